@@ -351,3 +351,36 @@ def test_drop_policy_cannot_drop_a_missing_column(rec: Path, tmp_path: Path,
     drop_column("odometry", "speed")(rec)
     proc, out = run_cli(tmp_path, f"data.path={rec}", "data.on_invalid_rows=drop", capfd=capfd)
     assert_refused(proc, out, "odometry.csv, column 'speed'", "missing required column")
+
+
+# --------------------------------------------------------------------------- +faults=
+
+
+@pytest.mark.parametrize(("overrides", "parts"), [
+    (["+faults=radar_blackout", "faults.radar_blackout.sensor=radr"],
+     ("faults.radar_blackout", "'radr'", "sensors: ['lidar', 'radar']")),
+    (["+faults=radar_blackout", "faults.radar_blackout.duration_s=-1"],
+     ("faults.radar_blackout.duration_s", "-1")),
+    (["+faults=duplicates", "faults.duplicates.fraction=2"],
+     ("faults.duplicates.fraction", "2")),
+    (["+faults=duplicates", "faults.duplicates.sensor=foo"], ("faults.duplicates", "'foo'")),
+    (["+faults.x=3"], ("faults.x", "_target_", "3")),
+    (["+faults=odometry_gap", "faults.odometry_gap._target_=trackfw.gating.EuclideanGate"],
+     ("faults.odometry_gap",)),
+    (["+faults=odometry_gap", "faults.odometry_gap.start_s=0",
+      "faults.odometry_gap.duration_s=1000"],
+     ("faults.odometry_gap", "removes every odometry sample")),
+    (["+faults=radar_blackout"], ("faults.radar_blackout", "start_s", "20.0",
+                                  "after the end of recording")),
+], ids=["unknown sensor", "negative duration", "fraction above 1", "unknown transport sensor",
+        "no _target_", "not a fault class", "gap removes all odometry",
+        "starts after the recording ends"])
+def test_bad_fault_is_refused(base: Path, tmp_path: Path, overrides: list[str],
+                              parts: tuple[str, ...], capfd: pytest.CaptureFixture[str]) -> None:
+    proc, out = run_cli(tmp_path, f"data.path={base}", *overrides, capfd=capfd)
+    assert_refused(proc, out, *parts)
+
+
+def test_unknown_fault_lists_the_choices(base: Path, tmp_path: Path) -> None:
+    proc, out = run_cli(tmp_path, f"data.path={base}", "+faults=nope")
+    assert_refused(proc, out, "faults/nope", "radar_blackout", "out_of_sequence")

@@ -370,3 +370,89 @@ def test_pipeline_counts_what_the_sequencer_drops(results) -> None:
     assert clean[["oosm_late", "oosm_duplicate"]].iloc[0].tolist() == [0, 0]
     # the frames tracked are those the sequencer passed on
     assert dup.frames == results["radar blackout 10 s", "robust"].frames
+
+
+# --------------------------------------------------------------------------- as configuration
+
+
+def test_fault_components_apply_the_functions_from_the_first_frame(rec) -> None:
+    """Each component is its function, with times counted from the first frame."""
+    start = float(rec.frames["t"].min())
+    ref = faults.sensor_blackout(rec, "radar", start + 1.0, 2.0)
+    got = faults.SensorBlackout(sensor="radar", start_s=1.0, duration_s=2.0).apply(
+        rec, np.random.default_rng(0))
+    pd.testing.assert_frame_equal(got.detections, ref.detections)
+    ref = faults.odometry_gap(rec, start + 1.0, 1.5)
+    got = faults.OdometryGap(start_s=1.0, duration_s=1.5).apply(rec, np.random.default_rng(0))
+    pd.testing.assert_frame_equal(got.odometry, ref.odometry)
+    ref = faults.clutter_burst(rec, "lidar", start + 2.0, np.random.default_rng(5), 30)
+    got = faults.ClutterBurst(sensor="lidar", at_s=2.0, n_objects=30).apply(
+        rec, np.random.default_rng(5))
+    pd.testing.assert_frame_equal(got.detections, ref.detections)
+    assert got.extra_metadata["faults"][-1]["kind"] == "clutter_burst"
+
+
+def test_inject_applies_recording_faults_and_returns_the_transport(rec) -> None:
+    plan = {"gap": faults.SensorBlackout(sensor="lidar", start_s=0.5, duration_s=1.0),
+            "late": faults.ArrivalDelay(latency_s=0.3, fraction=0.5),
+            "twice": faults.DuplicateFrames(fraction=0.2)}
+    recs, transport = faults.inject([rec, rec], plan, seed=4)
+    assert [len(r.detections) for r in recs] == [len(recs[0].detections)] * 2
+    assert len(recs[0].detections) < len(rec.detections)
+    assert transport is not None
+    frames = list(iter_frames(recs[0]))
+    sent = transport(frames)
+    assert len(sent) > len(frames)                       # duplicates added
+    assert [f.t for f in sent] != sorted(f.t for f in sent)   # and some out of order
+    # deterministic: the same seed gives the same stream
+    again = faults.inject([rec], plan, seed=4)[1]
+    assert again is not None
+    assert [f.t for f in again(frames)] == [f.t for f in sent]
+    assert faults.inject([rec], {"gap": plan["gap"]}, seed=0)[1] is None
+
+
+def test_inject_names_the_fault_that_does_not_fit(rec) -> None:
+    with pytest.raises(ConfigError, match=r"faults\.bad: .*'sonar' is not a sensor"):
+        faults.inject([rec], {"bad": faults.ClockOffset(sensor="sonar", offset_s=0.1)}, 0)
+    with pytest.raises(ConfigError, match=r"faults\[0\].*'sonar'"):
+        faults.inject([rec], [faults.DuplicateFrames(fraction=0.1, sensor="sonar")], 0)
+    with pytest.raises(ConfigError, match=r"faults\[0\]: .* neither"):
+        faults.inject([rec], [OosmConfig()], 0)  # type: ignore[list-item]
+
+
+def test_every_shipped_fault_config_builds() -> None:
+    from pathlib import Path
+
+    import yaml
+
+    from trackfw.config import build
+
+    conf = Path(__file__).resolve().parents[1] / "conf" / "faults"
+    names = sorted(p.stem for p in conf.glob("*.yaml"))
+    assert len(names) == 9
+    for name in names:
+        text = (conf / f"{name}.yaml").read_text()
+        assert text.startswith(f"# @package faults.{name}\n"), name
+        fault = build(yaml.safe_load(text), f"faults.{name}")
+        assert isinstance(fault, faults.RecordingFault | faults.TransportFault), name
+
+
+def test_faults_from_the_command_line(tmp_path) -> None:
+    """``trackfw-run +faults=[...]``: the blackout empties the radar, the delays are
+    counted by the out-of-sequence policy."""
+    from trackfw.cli.run import main
+
+    out = tmp_path / "out"
+    main(["+faults=[radar_blackout,out_of_sequence]", "scenario.repetitions=1",
+          "scenario.duration_s=30", f"hydra.run.dir={out}", "figures=false"])
+    runtime = pd.read_csv(out / "runtime.csv")
+    assert runtime["oosm_late"].iloc[0] > 0
+    clean = tmp_path / "clean"
+    main(["scenario.repetitions=1", "scenario.duration_s=30", f"hydra.run.dir={clean}",
+          "figures=false"])
+    assert pd.read_csv(clean / "runtime.csv")["oosm_late"].iloc[0] == 0
+    avail = pd.read_csv(out / "availability.csv").set_index("source")["availability"]
+    avail_clean = pd.read_csv(clean / "availability.csv").set_index("source")["availability"]
+    # the radar sees nothing for 10 of the 30 s
+    assert avail["radar"] < avail_clean["radar"] - 0.2
+    assert "radar_blackout" in (out / "config.yaml").read_text()

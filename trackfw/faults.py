@@ -28,13 +28,23 @@ and frames that come too late, and counting both.
     frames, counts = faults.sequence_frames(frames, "reorder", latency_s=0.1)
 
 Every random fault takes an explicit :class:`numpy.random.Generator`.
+
+The same faults as configuration (``+faults=radar_blackout`` on the command line,
+``conf/faults/``): :class:`RecordingFault` and :class:`TransportFault` are the two
+families, frozen pydantic components with one verb each, ``apply``;
+:func:`inject` applies a list of them to a run's recordings and returns the transport
+for :func:`trackfw.pipeline.track_and_score`::
+
+    plan = [SensorBlackout(sensor="radar", start_s=20.0, duration_s=10.0),
+            ArrivalDelay(latency_s=0.2, fraction=0.2)]
+    recordings, transport = faults.inject(recordings, plan, seed=0)
 """
 
 from __future__ import annotations
 
 import heapq
 from collections import deque
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any, Literal
 
@@ -47,7 +57,15 @@ from trackfw.frames import SensorFrame
 from trackfw.recording import Recording, from_relative_rate, odometry_at
 
 __all__ = [
+    "ArrivalDelay",
+    "ClockOffset",
+    "ClutterBurst",
+    "DuplicateFrames",
+    "OdometryGap",
     "OosmConfig",
+    "RecordingFault",
+    "SensorBlackout",
+    "TransportFault",
     "OosmPolicy",
     "SequenceCounts",
     "arrival_order",
@@ -55,6 +73,7 @@ __all__ = [
     "clock_offset",
     "clutter_burst",
     "duplicate_frames",
+    "inject",
     "odometry_gap",
     "sensor_blackout",
     "sequence_frames",
@@ -365,6 +384,179 @@ def arrival_order(frames: Sequence[SensorFrame], latency_s: float, rng: np.rando
     delay = np.where(late, rng.uniform(0.0, latency_s, len(frames)), 0.0)
     arrival = np.array([f.t for f in frames], dtype=np.float64) + delay
     return [frames[i] for i in np.argsort(arrival, kind="stable")]
+
+
+# --------------------------------------------------------------------------- as configuration
+
+
+def _within(recording: Recording, start_s: float, what: str) -> float:
+    """``start_s`` after the first frame, on the recording's clock; refused if the
+    recording has ended by then (the fault would silently do nothing)."""
+    t = recording.frames["t"].to_numpy(dtype=np.float64)
+    first, last = (float(t.min()), float(t.max())) if t.size else (0.0, 0.0)
+    if first + start_s > last:
+        raise ConfigError(f"{what}: {start_s!r} s after the first frame is after the end of "
+                          f"recording '{recording.name}' ({last - first:.3f} s long)")
+    return first + start_s
+
+
+class RecordingFault(BaseModel):
+    """Base of the faults a sensor or the CAN bus puts into a recording.
+
+    Verb: ``apply(recording, rng) -> Recording`` (the input is not changed). Times are
+    counted from the recording's first frame, so one config fits every run.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    def apply(self, recording: Recording, rng: np.random.Generator) -> Recording:
+        raise NotImplementedError
+
+
+class TransportFault(BaseModel):
+    """Base of the faults between the sensors and the tracker.
+
+    Verb: ``apply(frames, rng) -> frames`` (the order in which the frames arrive).
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    def apply(self, frames: Sequence[SensorFrame],
+              rng: np.random.Generator) -> list[SensorFrame]:
+        raise NotImplementedError
+
+
+class SensorBlackout(RecordingFault):
+    """:func:`sensor_blackout` from ``start_s`` after the first frame, for ``duration_s``."""
+
+    sensor: str
+    start_s: float = Field(ge=0.0, allow_inf_nan=False)
+    duration_s: float = Field(gt=0.0, allow_inf_nan=False)
+
+    def apply(self, recording: Recording, rng: np.random.Generator) -> Recording:
+        _check_sensor(recording, self.sensor, "sensor_blackout")
+        return sensor_blackout(recording, self.sensor,
+                               _within(recording, self.start_s, "start_s"), self.duration_s)
+
+
+class OdometryGap(RecordingFault):
+    """:func:`odometry_gap` from ``start_s`` after the first frame, for ``duration_s``."""
+
+    start_s: float = Field(ge=0.0, allow_inf_nan=False)
+    duration_s: float = Field(gt=0.0, allow_inf_nan=False)
+
+    def apply(self, recording: Recording, rng: np.random.Generator) -> Recording:
+        return odometry_gap(recording, _within(recording, self.start_s, "start_s"),
+                            self.duration_s)
+
+
+class ClockOffset(RecordingFault):
+    """:func:`clock_offset`: ``sensor``'s time stamps run ``offset_s`` ahead."""
+
+    sensor: str
+    offset_s: float = Field(allow_inf_nan=False)
+
+    def apply(self, recording: Recording, rng: np.random.Generator) -> Recording:
+        return clock_offset(recording, self.sensor, self.offset_s)
+
+
+class ClutterBurst(RecordingFault):
+    """:func:`clutter_burst`: ``n_objects`` false objects in ``sensor``'s first frame at
+    or after ``at_s`` from the first frame."""
+
+    sensor: str
+    at_s: float = Field(ge=0.0, allow_inf_nan=False)
+    n_objects: int = Field(default=500, ge=1)
+    velocity_std_mps: float = Field(default=10.0, ge=0.0, allow_inf_nan=False)
+
+    def apply(self, recording: Recording, rng: np.random.Generator) -> Recording:
+        _check_sensor(recording, self.sensor, "clutter_burst")
+        return clutter_burst(recording, self.sensor, _within(recording, self.at_s, "at_s"),
+                             rng, self.n_objects, self.velocity_std_mps)
+
+
+class DuplicateFrames(TransportFault):
+    """:func:`duplicate_frames`: a ``fraction`` of the frames (of ``sensor``, or all)
+    delivered twice."""
+
+    fraction: float = Field(ge=0.0, le=1.0)
+    sensor: str | None = None
+
+    def apply(self, frames: Sequence[SensorFrame],
+              rng: np.random.Generator) -> list[SensorFrame]:
+        return duplicate_frames(frames, self.fraction, rng, self.sensor)
+
+
+class ArrivalDelay(TransportFault):
+    """:func:`arrival_order`: a ``fraction`` of the frames (of ``sensor``, or all) delayed
+    by up to ``latency_s``: out-of-sequence measurements for ``data.oosm`` to handle."""
+
+    latency_s: float = Field(ge=0.0, allow_inf_nan=False)
+    fraction: float = Field(default=1.0, ge=0.0, le=1.0)
+    sensor: str | None = None
+
+    def apply(self, frames: Sequence[SensorFrame],
+              rng: np.random.Generator) -> list[SensorFrame]:
+        return arrival_order(frames, self.latency_s, rng, self.fraction, self.sensor)
+
+
+Transport = Callable[[list[SensorFrame]], list[SensorFrame]]
+
+
+def inject(recordings: Sequence[Recording],
+           faults: Mapping[str, RecordingFault | TransportFault]
+           | Sequence[RecordingFault | TransportFault], seed: int
+           ) -> tuple[list[Recording], Transport | None]:
+    """Apply ``faults`` (a list, or a mapping name -> fault as in ``conf/faults/``) to
+    every recording, in the order given.
+
+    Recording faults are applied here; transport faults are returned as one function
+    ``frames -> frames`` (``None`` when there is none) for the pipeline to apply to
+    each run's frames. Every draw comes from ``numpy.random.SeedSequence(seed)`` (one
+    generator for the recording faults, one for the transport, in run order).
+
+    Raises
+    ------
+    ConfigError
+        On a fault that is neither kind, or one that does not fit a recording (an
+        unknown sensor, a gap that removes all odometry, ...), naming it
+        (``faults.NAME`` or ``faults[i]``).
+    """
+    named = (list(faults.items()) if isinstance(faults, Mapping)
+             else [(f"[{i}]", f) for i, f in enumerate(faults)])
+    rec_rng, transport_rng = (np.random.default_rng(s)
+                              for s in np.random.SeedSequence(seed).spawn(2))
+    recording_faults, transport_faults = [], []
+    for name, f in named:
+        where = f"faults.{name}" if not name.startswith("[") else f"faults{name}"
+        if isinstance(f, RecordingFault):
+            recording_faults.append((where, f))
+        elif isinstance(f, TransportFault):
+            transport_faults.append((where, f))
+        else:
+            raise ConfigError(f"{where}: {f!r} is neither a RecordingFault nor a "
+                              "TransportFault (trackfw.faults)")
+    out = []
+    for rec in recordings:
+        for where, tf in transport_faults:
+            sensor = getattr(tf, "sensor", None)
+            if sensor is not None:
+                _check_sensor(rec, sensor, where)
+        for where, rf in recording_faults:
+            try:
+                rec = rf.apply(rec, rec_rng)
+            except ConfigError as err:
+                raise ConfigError(f"{where}: {err}") from None
+        out.append(rec)
+    if not transport_faults:
+        return out, None
+
+    def transport(frames: list[SensorFrame]) -> list[SensorFrame]:
+        for _, tf in transport_faults:
+            frames = tf.apply(frames, transport_rng)
+        return frames
+
+    return out, transport
 
 
 # --------------------------------------------------------------------------- the sequencer

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
@@ -25,6 +26,9 @@ from trackfw.cli.common import (
 )
 from trackfw.config import build, build_tracker
 from trackfw.errors import ConfigError
+
+if TYPE_CHECKING:
+    from trackfw.faults import RecordingFault, TransportFault
 
 log = logging.getLogger("trackfw.run")
 
@@ -46,10 +50,39 @@ def _recordings(cfg: DictConfig) -> tuple[str, list]:  # type: ignore[type-arg]
         raise ConfigError(f"scenario: expected a mapping, got {node!r}")
     scenario = scenario_from_config({str(k): v for k, v in node.items()})
     name = HydraConfig.get().runtime.choices.get("scenario", "scenario")
+    return str(name), simulate(scenario, _seed(cfg))
+
+
+def _seed(cfg: DictConfig) -> int:
     seed = cfg.seed
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise ConfigError(f"seed: expected an integer, got {seed!r}")
-    return str(name), simulate(scenario, seed)
+    return seed
+
+
+def _faults(cfg: DictConfig) -> dict[str, RecordingFault | TransportFault]:
+    """``faults.NAME`` nodes (``+faults=radar_blackout``, conf/faults/), built and checked."""
+    from trackfw.faults import RecordingFault, TransportFault
+
+    node = cfg.get("faults")
+    if node is None:
+        return {}
+    spec: Any = OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
+    if not isinstance(spec, dict):
+        raise ConfigError(f"faults: expected a mapping of name -> fault, got {spec!r}")
+    plan: dict[str, RecordingFault | TransportFault] = {}
+    for key, item in spec.items():
+        name = str(key)
+        if not isinstance(item, dict) or "_target_" not in item:
+            raise ConfigError(f"faults.{name}: expected a mapping with a _target_ (a class "
+                              f"of trackfw.faults, e.g. trackfw.faults.SensorBlackout), "
+                              f"got {item!r}")
+        fault = build(item, f"faults.{name}")
+        if not isinstance(fault, RecordingFault | TransportFault):
+            raise ConfigError(f"faults.{name}._target_: {item['_target_']} is not a "
+                              "trackfw.faults.RecordingFault or TransportFault")
+        plan[name] = fault
+    return plan
 
 
 def run(cfg: DictConfig) -> None:
@@ -69,10 +102,17 @@ def run(cfg: DictConfig) -> None:
     oosm = build({"_target_": "trackfw.faults.OosmConfig",
                   **OmegaConf.to_container(cfg.data.oosm, resolve=True)},  # type: ignore[dict-item]
                  "data.oosm")
+    plan = _faults(cfg)
     scenario, recordings = _recordings(cfg)
+    transport = None
+    if plan:
+        from trackfw.faults import inject
+
+        recordings, transport = inject(recordings, plan, seed=_seed(cfg))
+        print(f"faults injected: {', '.join(plan)}")
     sensors = list(cfg.data.sensors) if cfg.data.get("sensors") else None
     result = track_and_score(tracker, recordings, scenario, evaluation, progress=cfg.progress,
-                             sensors=sensors, oosm=oosm)
+                             sensors=sensors, oosm=oosm, transport=transport)
     figures = []
     if cfg.figures:
         from trackfw.plotting import plot_components, plot_ego_trajectory
