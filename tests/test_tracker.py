@@ -7,8 +7,8 @@ import numpy as np
 from trackfw import SensorFrame, Tracker, run_tracker
 from trackfw.association import MahalanobisCost
 from trackfw.gating import ChiSquareGate
+from trackfw.recording.velocity import affine_to_relative_rate
 from trackfw.sensors import LinearSensor
-from trackfw.velocity import affine_to_relative_rate
 
 NAMES = ("x", "y", "vx", "vy")
 
@@ -103,6 +103,24 @@ def test_output_is_relative_rate_and_state_is_over_ground() -> None:
     np.testing.assert_allclose(P_rr[0], np.diag([0.09, 0.09, 0.25, 0.25]), atol=1e-12)
     A, b = affine_to_relative_rate(speed, omega)
     np.testing.assert_allclose(state.tracks.x @ A.T + b, x_rr)
+
+
+def test_affine_state_maps_are_the_column_conversions() -> None:
+    """The tracker's affine maps and the recording's per-column conversion are one formula."""
+    from trackfw.recording import from_relative_rate, to_relative_rate
+    from trackfw.recording.velocity import affine_to_over_ground
+
+    rng = np.random.default_rng(7)
+    z = rng.normal(0, 10, (20, 4))
+    for speed, omega in ((15.0, 0.2), (0.0, -0.5), (30.0, 0.0)):
+        A, b = affine_to_over_ground(speed, omega)
+        np.testing.assert_allclose(z @ A.T + b,
+                                   from_relative_rate(z, NAMES, "over_ground", speed, omega),
+                                   atol=1e-12)
+        A, b = affine_to_relative_rate(speed, omega)
+        np.testing.assert_allclose(z @ A.T + b,
+                                   to_relative_rate(z, NAMES, "over_ground", speed, omega),
+                                   atol=1e-12)
 
 
 def test_unassociated_tracks_are_deleted_and_detections_start_tracks() -> None:

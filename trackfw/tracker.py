@@ -37,9 +37,9 @@ from trackfw.gating import ChiSquareGate, Gate
 from trackfw.kalman import Array
 from trackfw.management import FrameOutcome, PaperManagement, TrackManager
 from trackfw.motion import ConstantVelocity, InteractingMultipleModel, MotionModel
+from trackfw.recording.velocity import affine_to_over_ground, affine_to_relative_rate
 from trackfw.sensors import MeasurementPrediction, SensorModel
 from trackfw.tracks import TENTATIVE, TrackTable
-from trackfw.velocity import affine_to_over_ground, affine_to_relative_rate
 
 _CARTESIAN = ("x", "y", "vx", "vy")
 

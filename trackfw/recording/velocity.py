@@ -17,6 +17,11 @@ to the line of sight, so ``relative`` and ``relative_rate`` range rates are equa
 velocity, ``s * cos(azimuth)``.
 
 All functions work on a whole batch of rows at once (one row per detection).
+:func:`affine_to_over_ground` and :func:`affine_to_relative_rate` are the same
+conversion for a whole Cartesian state ``[x, y, vx, vy]`` in matrix form ``z' = A z + b``
+(what the tracker composes with its measurement and state maps), with
+``A = [[I, 0], [-omega J, I]]``, ``J = [[0, 1], [-1, 0]]``, ``b = (0, 0, s, 0)``;
+``tests/test_tracker.py`` checks that both forms agree.
 """
 
 from __future__ import annotations
@@ -28,7 +33,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from trackfw.recording.model import VelocityConvention
 
-__all__ = ["conversion_requirements", "from_relative_rate", "to_relative_rate"]
+__all__ = ["affine_to_over_ground", "affine_to_relative_rate", "conversion_requirements",
+           "from_relative_rate", "to_relative_rate"]
 
 
 def conversion_requirements(measures: Sequence[str], convention: VelocityConvention) -> list[str]:
@@ -150,3 +156,27 @@ def from_relative_rate(
         A new array with the velocity columns in ``convention``.
     """
     return _convert(z, measures, convention, speed, yaw_rate, -1.0)
+
+
+def affine_to_over_ground(speed_mps: float,
+                          yaw_rate_rps: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(A, b)`` mapping a state ``[x, y, vx, vy]`` from ``relative_rate`` to
+    ``over_ground``: :func:`from_relative_rate` with ``measures = [x, y, vx, vy]`` and
+    ``convention = "over_ground"``, as ``A @ z + b``."""
+    w = yaw_rate_rps
+    A = np.eye(4)
+    A[2, 1] = -w          # vx_og = vx - w y + s
+    A[3, 0] = w           # vy_og = vy + w x
+    return A, np.array([0.0, 0.0, speed_mps, 0.0])
+
+
+def affine_to_relative_rate(speed_mps: float,
+                            yaw_rate_rps: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(A, b)`` mapping ``[x, y, vx, vy]`` from ``over_ground`` to ``relative_rate``
+    (the inverse of :func:`affine_to_over_ground`; :func:`to_relative_rate` as
+    ``A @ z + b``)."""
+    w = yaw_rate_rps
+    A = np.eye(4)
+    A[2, 1] = w
+    A[3, 0] = -w
+    return A, np.array([0.0, 0.0, -speed_mps, 0.0])
