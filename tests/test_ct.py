@@ -217,3 +217,55 @@ def test_shipped_option_builds() -> None:
                              "sensors": {"radar": {"_target_": "trackfw.sensors.PolarRadar",
                                                    "measurement_noise_var": [0.09, 0.0009, 0.09]}}})
     assert isinstance(tracker.motion, ConstantTurn) and tracker.motion.n == 5
+
+
+def _lidar_birth(motion) -> tuple[np.ndarray, np.ndarray]:
+    tracker = Tracker(motion=motion, sensors={"lidar": LinearSensor(
+        measurement_noise_var=(0.0225, 0.0225), unmeasured_var=25.0)},
+        manager=MOfNManagement(confirm_hits=1, confirm_window=1))
+    frame = SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.array([[3.0, -1.0]]),
+                        measures=("x", "y"), object_id=np.array([-1]), speed_mps=0.0,
+                        yaw_rate_rps=0.0)
+    tracks = tracker.update(tracker.initial_state(), frame).tracks
+    return tracks.x[0], tracks.P[0]
+
+
+def test_birth_var_sets_the_turn_rate_prior() -> None:
+    """Without birth_var omega gets the sensor's unmeasured_var; with it, its own
+    variance, uncorrelated, and nothing else changes."""
+    x0, P0 = _lidar_birth(CT)
+    assert P0[4, 4] == 25.0
+    x1, P1 = _lidar_birth(ConstantTurn(**{**CT.model_dump(), "birth_var": {"omega": 0.1}}))
+    np.testing.assert_array_equal(x1, x0)
+    expect = P0.copy()
+    expect[4, 4] = 0.1
+    np.testing.assert_array_equal(P1, expect)
+    np.testing.assert_array_equal(P1[4, :4], 0.0)
+    assert np.all(np.linalg.eigvalsh(P1) > 0)
+
+
+def test_birth_var_of_an_imm_is_on_the_common_state() -> None:
+    from trackfw.motion import InteractingMultipleModel
+    cv = ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=1.0)
+    imm = InteractingMultipleModel(models=[cv, CT], transition_matrix=[[0.9, 0.1], [0.1, 0.9]],
+                                   birth_var={"omega": 0.04})
+    _, P = _lidar_birth(imm)
+    assert P[4, 4] == 0.04 and P[2, 2] == 25.0
+    with pytest.raises(ValidationError, match="set birth_var on the InteractingMultipleModel"):
+        InteractingMultipleModel(
+            models=[cv, ConstantTurn(**{**CT.model_dump(), "birth_var": {"omega": 0.1}})],
+            transition_matrix=[[0.9, 0.1], [0.1, 0.9]])
+
+
+@pytest.mark.parametrize("birth_var, message", [
+    ({"vx": 1.0}, "'vx' is not a state component the sensors leave unset"),
+    ({"yaw": 1.0}, r"ConstantTurn has \['omega'\]"),
+    ({"omega": 0.0}, "must be a finite variance > 0, got 0.0"),
+    ({"omega": float("inf")}, "must be a finite variance > 0"),
+])
+def test_bad_birth_var_is_refused(birth_var: dict, message: str) -> None:
+    with pytest.raises(ValidationError, match=message):
+        ConstantTurn(process_noise="continuous_white_noise", accel_noise_psd=1.0,
+                     turn_rate_noise_psd=0.01, birth_var=birth_var)
+    with pytest.raises(ValidationError, match="ConstantVelocity has none"):
+        ConstantVelocity(birth_var={"omega": 0.1})

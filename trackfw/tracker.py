@@ -285,6 +285,9 @@ class Tracker(Component):
         x0 = s0 @ E
         P0 = E.T @ Ps0 @ E
         P0 += sensor.unmeasured_var * (np.eye(n) - E.T @ E)
+        for name, var in self.motion.birth_var.items():   # uncorrelated: only the diagonal
+            i = self.motion.index(name)
+            P0[:, i, i] = var
         return x0, P0
 
     def _candidates(self, z_pred: Array, Pzz: Array, z: Array, R: Array,

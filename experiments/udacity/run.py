@@ -72,11 +72,8 @@ class Setup:
     ``birth_var`` overrides the covariance a new track is born with: for each named state
     component, its variance (and no correlation with the rest). The classic Udacity
     initialisation is ``P0 = diag(1, 1, 1000, 1000)``; trackfw's own (the sensors'
-    ``initiate``) gives the lidar's ``R`` to the position. The tracker fills the
-    components a sensor does not measure (here ``omega`` of the constant-turn model) with
-    the sensor's ``unmeasured_var``, the velocity's; ``{"omega": ...}`` sets the turn
-    rate's own prior (docs/nonlinear.md: the change to the tracker that would make this
-    a config option).
+    ``initiate``) gives the lidar's ``R`` to the position. The constant-turn setups need
+    no override: their turn rate's prior is ``ConstantTurn.birth_var``.
     """
 
     name: str
@@ -85,16 +82,19 @@ class Setup:
     note: str = ""
 
 
-def single_target_tracker(motion: MotionModel, radar_method: Method,
-                          velocity_var: float) -> Tracker:
+def single_target_tracker(motion: MotionModel, radar_method: Method, velocity_var: float,
+                          lidar_var: Sequence[float] = LIDAR_R,
+                          radar_var: Sequence[float] = RADAR_R) -> Tracker:
     """A tracker for the one-target log: every track/detection pair admitted (Euclidean
     gate of 1e9 m, innovation-covariance cost, which needs no positive definite ``Pzz``),
-    confirmation at the first hit, never deleted; the sensors' noises of the log."""
+    confirmation at the first hit, never deleted; the filter's measurement noises
+    (default: the log's)."""
     return Tracker(
         motion=motion,
-        sensors={"lidar": LinearSensor(measurement_noise_var=LIDAR_R, unmeasured_var=velocity_var),
-                 "radar": PolarRadar(measurement_noise_var=RADAR_R, method=radar_method,
-                                     unmeasured_var=velocity_var)},
+        sensors={"lidar": LinearSensor(measurement_noise_var=tuple(lidar_var),
+                                       unmeasured_var=velocity_var),
+                 "radar": PolarRadar(measurement_noise_var=tuple(radar_var),
+                                     method=radar_method, unmeasured_var=velocity_var)},
         cost=MahalanobisCost(covariance="innovation"),
         gate=EuclideanGate(max_distance_m=1e9),
         manager=MOfNManagement(confirm_hits=1, confirm_window=1, max_misses=10 ** 9,
@@ -118,27 +118,74 @@ def classic_cv(method: Method = "ekf") -> Setup:
 
 @dataclass(frozen=True)
 class CTParams:
-    """The tuned parameters of the constant-turn setups."""
+    """The tuned parameters of the constant-turn setups.
 
-    # defaults: the sweep's choice (RESULTS.md), used by --no-sweep
-    accel_noise_psd: float = 0.03          # (m/s^2)^2/Hz per axis, continuous
-    turn_rate_noise_psd: float = 0.01      # (rad/s^2)^2/Hz, continuous
-    velocity_var: float = 25.0             # (m/s)^2 at birth (unmeasured velocity)
-    turn_rate_var: float = 0.1             # (rad/s)^2 at birth
+    The defaults are the search's last choice (RESULTS.md), used by ``--no-sweep`` and
+    written in ``conf/tracker/udacity.yaml`` (``tests/test_udacity.py`` checks that they
+    agree). The measurement noises are standard deviations the filter assumes; the
+    log's are 0.15 m (lidar) and 0.3 m, 0.03 rad, 0.3 m/s (radar).
+    """
+
+    accel_noise_psd: float = 0.04          # (m/s^2)^2/Hz per axis, continuous
+    turn_rate_noise_psd: float = 0.007     # (rad/s^2)^2/Hz, continuous
+    velocity_var: float = 15.0             # (m/s)^2 at birth (unmeasured velocity)
+    turn_rate_var: float = 0.03            # (rad/s)^2 at birth (ConstantTurn.birth_var)
+    lidar_std_m: float = 0.15              # m
+    range_std_m: float = 0.5               # m
+    azimuth_std_rad: float = 0.021         # rad
+    range_rate_std_mps: float = 0.25       # m/s
 
     def label(self) -> str:
-        return (f"q_a={self.accel_noise_psd:g}, q_w={self.turn_rate_noise_psd:g}, "
-                f"P0_v={self.velocity_var:g}, P0_w={self.turn_rate_var:g}")
+        return ", ".join(f"{SHORT[k]}={v:g}" for k, v in self.__dict__.items())
+
+    @property
+    def lidar_var(self) -> tuple[float, float]:
+        return (self.lidar_std_m ** 2, self.lidar_std_m ** 2)
+
+    @property
+    def radar_var(self) -> tuple[float, float, float]:
+        return (self.range_std_m ** 2, self.azimuth_std_rad ** 2, self.range_rate_std_mps ** 2)
 
 
-def ct_setup(p: CTParams, method: Method = "ukf") -> Setup:
+SHORT = {"accel_noise_psd": "q_a", "turn_rate_noise_psd": "q_w", "velocity_var": "P0_v",
+         "turn_rate_var": "P0_w", "lidar_std_m": "sd_lidar", "range_std_m": "sd_r",
+         "azimuth_std_rad": "sd_az", "range_rate_std_mps": "sd_rr"}
+#: the log's measurement noise (data/udacity/README.md), as CTParams fields
+LOG_NOISE = {"lidar_std_m": 0.15, "range_std_m": 0.3, "azimuth_std_rad": 0.03,
+             "range_rate_std_mps": 0.3}
+PROCESS = ("accel_noise_psd", "turn_rate_noise_psd", "velocity_var", "turn_rate_var")
+MEASUREMENT = tuple(LOG_NOISE)
+#: the values the search may take, per parameter (it moves one rung at a time)
+LADDERS: dict[str, tuple[float, ...]] = {
+    "accel_noise_psd": (0.01, 0.015, 0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3,
+                        0.5, 1.0),
+    "turn_rate_noise_psd": (0.002, 0.003, 0.005, 0.007, 0.01, 0.015, 0.02, 0.03, 0.05, 0.1),
+    "velocity_var": (5.0, 10.0, 15.0, 20.0, 25.0, 35.0, 50.0, 100.0, 1000.0),
+    "turn_rate_var": (0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0),
+    "lidar_std_m": (0.1, 0.12, 0.135, 0.15, 0.165, 0.18, 0.2, 0.25),
+    "range_std_m": (0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.75),
+    "azimuth_std_rad": (0.012, 0.015, 0.018, 0.021, 0.024, 0.027, 0.03, 0.035, 0.04),
+    "range_rate_std_mps": (0.2, 0.25, 0.3, 0.35, 0.4, 0.5),
+}
+#: where the search starts: mid-ladder process noise, the log's measurement noise
+SEARCH_START = CTParams(accel_noise_psd=0.1, turn_rate_noise_psd=0.02, velocity_var=100.0,
+                        turn_rate_var=0.1, **LOG_NOISE)
+#: the first stage's last choice (process noise only, the log's measurement noise),
+#: used by --no-sweep
+PROCESS_ONLY = CTParams(accel_noise_psd=0.04, turn_rate_noise_psd=0.02, velocity_var=15.0,
+                        turn_rate_var=0.03, **LOG_NOISE)
+
+
+def ct_setup(p: CTParams, method: Method = "ukf", name: str = "") -> Setup:
     """Constant turn, continuous white-noise acceleration and turn-rate noise, the polar
-    radar by ``method``; trackfw's initiation with ``turn_rate_var`` for omega."""
+    radar by ``method``; trackfw's initiation, ``turn_rate_var`` for omega
+    (``ConstantTurn.birth_var``)."""
     ct = ConstantTurn(process_noise="continuous_white_noise", accel_noise_psd=p.accel_noise_psd,
-                      turn_rate_noise_psd=p.turn_rate_noise_psd)
-    note = p.label() + (" (the UKF's tuning)" if method == "ekf" else "")
-    return Setup(f"CT {method.upper()}, tuned", single_target_tracker(ct, method, p.velocity_var),
-                 {"omega": p.turn_rate_var}, note)
+                      turn_rate_noise_psd=p.turn_rate_noise_psd,
+                      birth_var={"omega": p.turn_rate_var})
+    return Setup(name or f"CT {method.upper()}, tuned",
+                 single_target_tracker(ct, method, p.velocity_var, p.lidar_var, p.radar_var),
+                 {}, p.label())
 
 
 @dataclass
@@ -253,28 +300,166 @@ class Benchmark:
         return track(setup, [self.frames[i] for i in keep], self.truth[keep])
 
 
-def sweep_grid() -> list[CTParams]:
-    """The tuning grid of the CT UKF (fused run)."""
-    return [CTParams(q, w, v, o) for q, w, v, o in itertools.product(
-        (0.02, 0.03, 0.04, 0.05, 0.1), (0.01, 0.015, 0.02, 0.03), (10.0, 25.0, 100.0),
-        (0.01, 0.1))]
-
-
 def worst_ratio(rmse: np.ndarray) -> float:
     """``max_i rmse_i / published_best_i``: below 1 beats the best published on all four."""
     return float(np.max(rmse / BEST_PUBLISHED))
 
 
-def run_sweep(bench: Benchmark, grid: Sequence[CTParams],
-              log: Callable[[str], None] = print) -> pd.DataFrame:
+def search(bench: Benchmark, start: CTParams, names: Sequence[str], stage: str,
+           cache: dict[CTParams, dict[str, float]] | None = None,
+           log: Callable[[str], None] = print) -> tuple[CTParams, pd.DataFrame]:
+    """Greedy search on the lattice ``LADDERS`` minimising the worst ratio of the CT UKF's
+    fused run: for each parameter of ``names`` in turn, step to the neighbouring rung
+    that lowers it and keep stepping that way while it does; repeat the round until no
+    one-rung move of any parameter lowers it (a local minimum of the lattice: every
+    neighbour has been evaluated). Returns the minimum and every evaluation, in order."""
+    cache = {} if cache is None else cache
+    rows: list[dict[str, object]] = []
+
+    def evaluate(p: CTParams) -> float:
+        if p not in cache:
+            sc = bench.run(ct_setup(p))
+            cache[p] = {**dict(zip(COMPONENTS, sc.rmse, strict=True)),
+                        "worst_ratio": worst_ratio(sc.rmse),
+                        "radar_nis_in_band": sc.nis_inside("radar")}
+            rows.append({"stage": stage, "evaluation": len(rows) + 1, **p.__dict__,
+                         **cache[p]})
+            log(f"{stage} {len(rows)}: {p.label()}: worst ratio {cache[p]['worst_ratio']:.4f}")
+        return cache[p]["worst_ratio"]
+
+    def moved(p: CTParams, name: str, step: int) -> CTParams | None:
+        ladder = LADDERS[name]
+        i = ladder.index(getattr(p, name)) + step
+        return replace(p, **{name: ladder[i]}) if 0 <= i < len(ladder) else None
+
+    best, value = start, evaluate(start)
+    improved = True
+    while improved:
+        improved = False
+        for name in names:
+            for step in (1, -1):
+                q = moved(best, name, step)
+                while q is not None and evaluate(q) < value - 1e-12:
+                    best, value, improved = q, evaluate(q), True
+                    q = moved(best, name, step)
+    return best, pd.DataFrame(rows)
+
+
+#: the grid of the second stage (around the first stage's choice): the parameters that
+#: trade px against py
+GRID = {"accel_noise_psd": (0.04, 0.05, 0.06), "turn_rate_noise_psd": (0.007, 0.01, 0.015, 0.02),
+        "range_std_m": (0.3, 0.4, 0.5), "azimuth_std_rad": (0.018, 0.021, 0.024)}
+
+
+def grid(bench: Benchmark, centre: CTParams, stage: str,
+         cache: dict[CTParams, dict[str, float]],
+         log: Callable[[str], None] = print) -> tuple[CTParams, pd.DataFrame]:
+    """Every combination of ``GRID`` (the other parameters as in ``centre``); returns the
+    one of lowest worst ratio and the evaluations."""
     rows = []
-    for i, p in enumerate(grid):
-        s = bench.run(ct_setup(p))
-        rows.append({**p.__dict__, **dict(zip(COMPONENTS, s.rmse, strict=True)),
-                     "worst_ratio": worst_ratio(s.rmse),
-                     "radar_nis_in_band": s.nis_inside("radar")})
-        log(f"sweep {i + 1}/{len(grid)}: {p.label()}: {np.round(s.rmse, 4)}")
-    return pd.DataFrame(rows).sort_values("worst_ratio", kind="stable").reset_index(drop=True)
+    for values in itertools.product(*GRID.values()):
+        p = replace(centre, **dict(zip(GRID, values, strict=True)))
+        if p not in cache:
+            sc = bench.run(ct_setup(p))
+            cache[p] = {**dict(zip(COMPONENTS, sc.rmse, strict=True)),
+                        "worst_ratio": worst_ratio(sc.rmse),
+                        "radar_nis_in_band": sc.nis_inside("radar")}
+        rows.append({"stage": stage, "evaluation": len(rows) + 1, **p.__dict__, **cache[p]})
+        log(f"{stage} {len(rows)}: {p.label()}: worst ratio {cache[p]['worst_ratio']:.4f}")
+    d = pd.DataFrame(rows)
+    best = d.loc[d["worst_ratio"].idxmin()]
+    return replace(centre, **{k: float(best[k]) for k in GRID}), d
+
+
+def neighbourhood(best: CTParams, names: Sequence[str],
+                  cache: dict[CTParams, dict[str, float]]) -> pd.DataFrame:
+    """The one-rung neighbours of ``best`` (all evaluated by the search), as a table."""
+    rows = []
+    for name in names:
+        ladder = LADDERS[name]
+        i = ladder.index(getattr(best, name))
+        for j in (i - 1, i + 1):
+            if 0 <= j < len(ladder):
+                q = replace(best, **{name: ladder[j]})
+                rows.append({"parameter": name, "value": ladder[j], **cache[q]})
+    return pd.DataFrame(rows)
+
+
+BEST_NAME = "CT UKF, tuned"
+PROCESS_NAME = "CT UKF, tuned process noise"
+CLI_CONFIG = "udacity"          # conf/tracker/udacity.yaml
+
+
+def empirical_noise(data: Path = DATA) -> dict[str, float]:
+    """Standard deviations of the log's measurements about its ground truth."""
+    log = read_udacity(data)
+    lid, rad = log[log.sensor == "lidar"], log[log.sensor == "radar"]
+    r = np.hypot(rad.x_gt, rad.y_gt)
+    az = np.arctan2(rad.y_gt, rad.x_gt)
+    rr = (rad.x_gt * rad.vx_gt + rad.y_gt * rad.vy_gt) / r
+    return {"lidar_x": float(np.std(lid.x - lid.x_gt)), "lidar_y": float(np.std(lid.y - lid.y_gt)),
+            "range": float(np.std(rad["range"] - r)),
+            "azimuth": float(np.std((rad.azimuth - az + np.pi) % (2 * np.pi) - np.pi)),
+            "range_rate": float(np.std(rad.range_rate - rr))}
+
+
+def _same(a: object, b: object) -> bool:
+    """Two dumped configurations agree (numbers to 1e-12 relative: a variance written in a
+    YAML file against the square of a standard deviation)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, float | int) and isinstance(b, float | int) and not isinstance(a, bool):
+        return bool(np.isclose(a, b, rtol=1e-12, atol=0))
+    return a == b
+
+
+def _cli(tool: str, *args: str) -> None:
+    """Run a trackfw console script (``trackfw-convert``, ``trackfw-run``) in a subprocess
+    with this interpreter."""
+    code = f"from trackfw.cli.{tool} import main; main()"
+    done = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
+                          timeout=600)
+    if done.returncode:
+        raise RuntimeError(f"trackfw-{tool} {' '.join(args)} failed: {done.stderr[-2000:]}")
+
+
+def cli_check(bench: Benchmark, best: Score, best_setup: Setup, data: Path = DATA) -> str:
+    """The best configuration from the command line: ``trackfw-convert udacity`` and
+    ``trackfw-run tracker=udacity``; its tracks against ``best`` (the same setup run
+    here). Returns the RESULTS.md paragraph."""
+    with tempfile.TemporaryDirectory() as tmp:
+        rec, out = Path(tmp) / "udacity", Path(tmp) / "run"
+        _cli("convert", "udacity", str(data), str(rec))
+        _cli("run", f"data.path={rec}", f"tracker={CLI_CONFIG}", f"hydra.run.dir={out}",
+             "figures=false")
+        tracks = pd.read_parquet(out / "tracks.parquet")
+        import yaml
+        composed = yaml.safe_load((out / "config.yaml").read_text())["tracker"]
+    same_config = _same(trackfw.build(composed).model_dump(), best_setup.tracker.model_dump())
+    if set(tracks.track_id) != {0}:
+        raise RuntimeError(f"trackfw-run wrote tracks {sorted(set(tracks.track_id))}")
+    k = tracks["output_frame"].to_numpy()
+    est = tracks[["x", "y", "vx", "vy"]].to_numpy()
+    diff = float(np.max(np.abs(est - best.estimates[k])))
+    rmse = np.sqrt(np.mean((est - bench.truth[k]) ** 2, axis=0))
+    here = np.sqrt(np.mean((best.estimates[k] - bench.truth[k]) ** 2, axis=0))
+    return (
+        "```bash\n"
+        "trackfw-convert udacity data/udacity/obj_pose-laser-radar-synthetic-input.txt "
+        "/tmp/udacity\n"
+        f"trackfw-run data.path=/tmp/udacity tracker={CLI_CONFIG}\n"
+        "```\n\n"
+        f"`conf/tracker/{CLI_CONFIG}.yaml` holds the tuned values; the tracker trackfw-run "
+        f"composes from it is {'identical to' if same_config else '**not** the same as'} "
+        f"the `{BEST_NAME}` setup of this run. Its `tracks.parquet` has {len(tracks)} rows "
+        f"(one per line, but for line 0: the track born there is tentative until its "
+        f"next hit, and trackfw-run writes confirmed tracks only); over those lines, "
+        f"against the log's ground truth: {_fmt(rmse)} (px, py, vx, vy; this run's "
+        f"estimates on the same lines: {_fmt(here)}, largest difference {diff:.1e}). "
+        f"trackfw-run's own metrics (the paper's target matching) do not apply to this "
+        f"log: RMSE as the projects compute it is what this script reports.")
 
 
 def _fmt(v: np.ndarray) -> str:
@@ -315,16 +500,16 @@ def ctrv_reference(data: Path = DATA) -> pd.DataFrame:
 
 
 def write_results(out: Path, results: list[tuple[Setup, dict[str, Score]]],
-                  sweep: pd.DataFrame | None, best: CTParams, seconds: float,
-                  ctrv: pd.DataFrame) -> None:
+                  tuning: tuple[pd.DataFrame, pd.DataFrame] | None, best: CTParams,
+                  seconds: float, ctrv: pd.DataFrame, cli: str, data: Path = DATA) -> None:
     """Write RESULTS.md: the reproduction, every run, the comparison, the sweep."""
     classic = results[0][1]["fused"].rmse
-    best_fused = next(sc for st, sc in results if st.name == "CT UKF, tuned")["fused"]
+    best_fused = next(sc for st, sc in results if st.name == BEST_NAME)["fused"]
     lines = [
         "# The Udacity lidar/radar fusion benchmark",
         "",
-        "Regenerate (writes this file and `sweep.csv`; about 2 to 4 min on a shared "
-        "2-core machine, 15 s with `--no-sweep`):",
+        "Regenerate (writes this file and `sweep.csv`; about 3 to 4 min on a shared "
+        "2-core machine, 20 s with `--no-sweep`):",
         "",
         "```bash",
         "python experiments/udacity/run.py",
@@ -393,45 +578,65 @@ def write_results(out: Path, results: list[tuple[Setup, dict[str, Score]]],
         for mode, sc in scores.items():
             lines.append(f"| {setup.name} | {mode} | {_fmt(sc.rmse_after(TRANSIENT_S))} |")
     wins = best_fused.rmse < BEST_PUBLISHED
+    proc = next(sc for st, sc in results if st.name == PROCESS_NAME)["fused"]
+    searched = tuning is not None
     lines += [
         "",
         "## Against the best published causal result",
         "",
-        "| | px | py | vx | vy |",
-        "|---|---|---|---|---|",
-        f"| best published (CTRV UKF) | {_fmt(BEST_PUBLISHED)} |",
-        f"| trackfw CT UKF, tuned | {_fmt(best_fused.rmse)} |",
-        "| better | " + " | ".join("yes" if w else "**no**" for w in wins) + " |",
-        "",
-        f"Tuned parameters ({best.label()}): chosen on this same log (the only one; an "
-        "in-sample tuning, as the published numbers are) by "
-        + ("the sweep below" if sweep is not None else "the sweep of `run.py` (this run "
-           "skipped it, `--no-sweep`, and used the defaults of `CTParams`, its last choice)")
-        + ", which minimises the worst ratio `max_i RMSE_i / best_published_i` of the "
-        "fused run. Tuned: the continuous white-noise acceleration PSD (per axis), the "
-        "turn-rate noise PSD, the velocity variance at birth and the turn-rate variance "
-        "at birth. Not tuned: the measurement noises (the log's: 0.15 m lidar; 0.3 m, "
-        "0.03 rad, 0.3 m/s radar), the UKF's sigma points (alpha = 1, beta = 2, "
-        "kappa = 0).",
+        "| | px | py | vx | vy | worst ratio | radar NIS in band |",
+        "|---|---|---|---|---|---|---|",
+        f"| best published (CTRV UKF) | {_fmt(BEST_PUBLISHED)} | 1 | |",
+        f"| trackfw CT UKF, tuned process noise, the log's measurement noise | "
+        f"{_fmt(proc.rmse)} | {worst_ratio(proc.rmse):.4f} | "
+        f"{proc.nis_inside('radar') * 100:.1f} % |",
+        f"| **trackfw CT UKF, tuned** (`tracker=udacity`) | {_fmt(best_fused.rmse)} | "
+        f"{worst_ratio(best_fused.rmse):.4f} | {best_fused.nis_inside('radar') * 100:.1f} % |",
+        "| better than published | " + " | ".join("yes" if w else "**no**" for w in wins)
+        + " | | |",
         "",
     ]
     if wins.all():
-        lines.append("trackfw's CT UKF beats the best published result on all four.")
+        lines.append("trackfw's best configuration beats the best published causal result on "
+                     "all four components (worst ratio "
+                     f"{worst_ratio(best_fused.rmse):.4f}).")
     else:
         lines.append(
             f"trackfw's best does **not** beat the best published result on all four "
-            f"(worst ratio {worst_ratio(best_fused.rmse):.3f}): it beats it on "
-            + ", ".join(c for c, w in zip(COMPONENTS, wins, strict=True) if w)
-            + " and misses " + ", ".join(c for c, w in zip(COMPONENTS, wins, strict=True)
-                                        if not w)
-            + ". Over the whole sweep px and py trade against each other (less "
-            "acceleration noise helps px and hurts py) and no Cartesian constant-turn "
-            "setting reaches both published position numbers. The CTRV UKF below (the "
-            "filter behind the published numbers, with a polar velocity: speed and "
-            "heading, noise on the speed and the yaw acceleration) reaches a better px/py "
-            "front; trackfw cannot host that state yet, because its map from the state to "
-            "the sensors' `[x, y, vx, vy]` is affine (docs/nonlinear.md, 'What is "
-            "missing').")
+            f"(worst ratio {worst_ratio(best_fused.rmse):.4f}): it misses "
+            + ", ".join(c for c, w in zip(COMPONENTS, wins, strict=True) if not w) + ".")
+    emp = empirical_noise(data)
+    lines += [
+        "",
+        "**What was tuned, on what.** Everything on this same log (the only one; an "
+        "in-sample tuning, as the published numbers are), minimising the worst ratio "
+        "`max_i RMSE_i / best_published_i` of the fused run, "
+        + ("by the search below" if searched else
+           "by the search of `run.py` (this run skipped it, `--no-sweep`, and used its last "
+           "choices, `PROCESS_ONLY` and the defaults of `CTParams`)")
+        + f". Tuned: the acceleration PSD q_a ((m/s^2)^2/Hz per axis, continuous white "
+        f"noise), the turn-rate PSD q_w ((rad/s^2)^2/Hz), the velocity variance at birth "
+        f"P0_v ((m/s)^2) and the turn-rate variance at birth P0_w ((rad/s)^2, "
+        f"`ConstantTurn.birth_var`), and the **measurement noise the filter assumes**: "
+        f"the lidar std sd_lidar (m, both axes) and the radar stds sd_r (m), sd_az (rad), "
+        f"sd_rr (m/s). The chosen values ({best.label()}) are not the log's noise: the "
+        f"log's stated stds are 0.15 m; 0.3 m, 0.03 rad, 0.3 m/s, and the measurements "
+        f"of the log against its ground truth have stds {emp['lidar_x']:.3f} m, "
+        f"{emp['lidar_y']:.3f} m (lidar x, y), {emp['range']:.3f} m, "
+        f"{emp['azimuth']:.4f} rad, {emp['range_rate']:.3f} m/s (radar). The tuned filter "
+        f"trusts the azimuth more than its noise warrants and the range and range rate "
+        f"less, which makes up for what a Cartesian constant-turn model gets wrong about "
+        f"this target (the published CTRV model has noise on the speed and the yaw "
+        f"acceleration instead); the price is consistency: "
+        f"{best_fused.nis_inside('radar') * 100:.1f} % of the radar NIS in the 90 % band "
+        f"(mean {best_fused.nis['radar'].mean():.2f} for 3 dof), against "
+        f"{proc.nis_inside('radar') * 100:.1f} % with the log's noise. Not tuned: the "
+        f"UKF's sigma points (alpha = 1, beta = 2, kappa = 0), the model (one constant-turn "
+        f"model; no smoothing: every estimate uses the lines up to its own). "
+        f"With the log's measurement noise, tuning the process noise alone gives the row "
+        f"above, which misses px and py.",
+    ]
+    lines += ["", "## The best configuration from the command line", "", cli]
     lines += [
         "",
         "## Reference: a CTRV UKF outside trackfw",
@@ -447,20 +652,61 @@ def write_results(out: Path, results: list[tuple[Setup, dict[str, Score]]],
     for _, r in ctrv.iterrows():
         lines.append(f"| {r['P0']} | {r['std_a']:g} | {r['std_yawdd']:g} | "
                      f"{_fmt(r[list(COMPONENTS)].to_numpy(float))} | {r['worst_ratio']:.4f} |")
-    if sweep is not None:
-        cols = ["accel_noise_psd", "turn_rate_noise_psd", "velocity_var", "turn_rate_var",
-                *COMPONENTS, "worst_ratio", "radar_nis_in_band"]
+    if tuning is not None:
+        evals, neigh = tuning
+        cols = [*SHORT, *COMPONENTS, "worst_ratio", "radar_nis_in_band"]
+
+        def row(r: pd.Series, first: list[str]) -> str:
+            return "| " + " | ".join(
+                [f"{r[c]}" for c in first]
+                + [f"{r[c]:g}" if c in SHORT else f"{r[c]:.4f}" for c in cols]) + " |"
+
+        stages = evals.groupby("stage", sort=False).size()
         lines += [
             "",
-            f"## Sweep ({len(sweep)} CT UKF settings, fused run, best 12 by worst ratio)",
+            f"## The search ({len(evals)} CT UKF runs, fused, "
+            f"{len(evals.drop(columns=['stage', 'evaluation']).drop_duplicates())} distinct)",
             "",
-            "| " + " | ".join(cols) + " |",
-            "|" + "---|" * len(cols),
+            "Three stages, each a run of the fused log per setting "
+            "(`experiments/udacity/run.py`: `search`, `grid`):",
+            "",
+            f"1. **{stages.index[0]}** ({stages.iloc[0]} runs): a greedy search on the "
+            "lattice `LADDERS` over q_a, q_w, P0_v, P0_w, from "
+            f"{SEARCH_START.label()} (mid-ladder, the log's measurement noise): for each "
+            "parameter in turn, step to the neighbouring rung that lowers the worst ratio "
+            "and keep stepping while it does; repeat until no one-rung move lowers it.",
+            f"2. **{stages.index[1]}** ({stages.iloc[1]} runs): every combination of "
+            + ", ".join(f"{SHORT[k]} in {{{', '.join(f'{v:g}' for v in vals)}}}"
+                        for k, vals in GRID.items())
+            + ", the rest at stage 1's choice (the greedy search alone stalls where px "
+            "and py are both binding, since one parameter at a time trades one against "
+            "the other).",
+            f"3. **{stages.index[2]}** ({stages.iloc[2]} runs): the greedy search of "
+            "stage 1 over all eight parameters, from stage 2's best.",
+            "",
+            "Best 12 settings:",
+            "",
+            "| stage | " + " | ".join(cols) + " |",
+            "|" + "---|" * (len(cols) + 1),
         ]
-        for _, r in sweep.head(12).iterrows():
-            lines.append("| " + " | ".join(
-                f"{r[c]:g}" if c in cols[:4] else f"{r[c]:.4f}" for c in cols) + " |")
-        lines += ["", "The whole sweep: `experiments/udacity/sweep.csv`."]
+        top = evals.sort_values("worst_ratio", kind="stable").drop_duplicates(list(SHORT))
+        for _, r in top.head(12).iterrows():
+            lines.append(row(r, ["stage"]))
+        lines += [
+            "",
+            "Every one-rung neighbour of the choice (each parameter one rung down and up "
+            "the ladder, the others at the choice; all worse, so the choice is a local "
+            "minimum of the lattice):",
+            "",
+            "| parameter | value | px | py | vx | vy | worst_ratio | radar_nis_in_band |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for _, r in neigh.iterrows():
+            lines.append(f"| {SHORT[r['parameter']]} | {r['value']:g} | "
+                         + " | ".join(f"{r[c]:.4f}" for c in
+                                      [*COMPONENTS, "worst_ratio", "radar_nis_in_band"])
+                         + " |")
+        lines += ["", "Every run of the search, in order: `experiments/udacity/sweep.csv`."]
     lines.append("")
     out.write_text("\n".join(lines))
 
@@ -471,24 +717,32 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--data", type=Path, default=DATA, help="the Udacity log")
     ap.add_argument("--out", type=Path, default=HERE / "RESULTS.md")
     ap.add_argument("--no-sweep", action="store_true",
-                    help="skip the tuning sweep and use the parameters of CTParams()")
+                    help="skip the tuning search and use its last choices "
+                         "(PROCESS_ONLY, CTParams())")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     bench = Benchmark.load(args.data)
-    sweep = None
-    best = CTParams()
+    tuning = None
+    process_only, best = PROCESS_ONLY, CTParams()
     if not args.no_sweep:
-        sweep = run_sweep(bench, sweep_grid(), log=lambda m: print(m, file=sys.stderr))
-        sweep.to_csv(args.out.with_name("sweep.csv"), index=False)
-        r = sweep.iloc[0]
-        best = CTParams(float(r["accel_noise_psd"]), float(r["turn_rate_noise_psd"]),
-                        float(r["velocity_var"]), float(r["turn_rate_var"]))
+        cache: dict[CTParams, dict[str, float]] = {}
+        say: Callable[[str], None] = lambda m: print(m, file=sys.stderr)  # noqa: E731
+        process_only, d1 = search(bench, SEARCH_START, PROCESS, "process noise", cache, say)
+        centre, d2 = grid(bench, process_only, "grid", cache, say)
+        best, d3 = search(bench, centre, PROCESS + MEASUREMENT, "all eight", cache, say)
+        evals = pd.concat([d1, d2, d3], ignore_index=True)
+        evals.to_csv(args.out.with_name("sweep.csv"), index=False)
+        tuning = (evals, neighbourhood(best, PROCESS + MEASUREMENT, cache))
     trackfw_init = classic_cv("ekf")
     trackfw_init = Setup("CV EKF, trackfw initiation", trackfw_init.tracker, {},
                          "as CV EKF classic, born with the sensors' initiate: "
                          "P0 = diag(R_lidar, 1000, 1000)")
-    setups = [classic_cv("ekf"), trackfw_init, classic_cv("ukf"), ct_setup(best, "ekf"),
-              ct_setup(best, "ukf")]
+    ekf = ct_setup(best, "ekf")
+    ekf = replace(ekf, note=ekf.note + " (the UKF's tuning)")
+    proc = ct_setup(process_only, "ukf", PROCESS_NAME)
+    proc = replace(proc, note=proc.note + " (the log's measurement noise)")
+    setups = [classic_cv("ekf"), trackfw_init, classic_cv("ukf"), proc, ekf,
+              ct_setup(best, "ukf", BEST_NAME)]
     results = []
     for setup in setups:
         scores = {}
@@ -496,8 +750,10 @@ def main(argv: list[str] | None = None) -> int:
             scores[mode] = bench.run(setup, sensors)
             print(f"{setup.name}, {mode}: {np.round(scores[mode].rmse, 4)}", file=sys.stderr)
         results.append((setup, scores))
+    cli = cli_check(bench, results[-1][1]["fused"], setups[-1], args.data)
     ctrv = ctrv_reference(args.data)
-    write_results(args.out, results, sweep, best, time.perf_counter() - t0, ctrv)
+    write_results(args.out, results, tuning, best, time.perf_counter() - t0, ctrv, cli,
+                  args.data)
     print(f"wrote {args.out}")
     return 0
 

@@ -14,6 +14,8 @@ from trackfw.components import Component
 from trackfw.kalman import Array
 
 ProcessNoiseChoice = Literal["sensor", "continuous_white_noise", "discrete_white_noise"]
+#: the state components a sensor model's ``initiate`` returns
+_SENSOR_COMPONENTS = ("x", "y", "vx", "vy")
 
 
 def white_noise_block(order: int, dt: float, psd: float, continuous: bool) -> Array:
@@ -55,6 +57,11 @@ class MotionModel(Component):
     options scale with ``dt`` from ``accel_noise_psd`` (for constant velocity: the
     acceleration's spectral density in (m/s^2)^2/Hz, or its per-step variance in
     (m/s^2)^2 for ``discrete_white_noise``; for constant acceleration: the jerk's).
+
+    ``birth_var`` gives a new track's variance of the state components beyond
+    ``x, y, vx, vy`` (which the sensor's ``initiate`` returns), by name; the tracker
+    fills the others with the sensor's ``unmeasured_var``. They start at zero mean,
+    uncorrelated with the rest.
     """
 
     state_names: ClassVar[tuple[str, ...]]
@@ -62,11 +69,28 @@ class MotionModel(Component):
 
     process_noise: ProcessNoiseChoice = "sensor"
     accel_noise_psd: float | None = Field(default=None, gt=0)
+    birth_var: dict[str, float] = Field(
+        default_factory=dict,
+        description="variance at birth of state components that no sensor initialises, by "
+                    "name (for example {'omega': 0.1} for ConstantTurn, in (rad/s)^2); "
+                    "the components not named get the sensor's unmeasured_var")
 
     @model_validator(mode="after")
     def _check_noise(self) -> MotionModel:
         if self.process_noise != "sensor" and self.accel_noise_psd is None:
             raise ValueError(f"process_noise={self.process_noise!r} needs accel_noise_psd")
+        return self
+
+    @model_validator(mode="after")
+    def _check_birth_var(self) -> MotionModel:
+        for name, var in self.birth_var.items():
+            if name not in self.state_names or name in _SENSOR_COMPONENTS:
+                free = [c for c in self.state_names if c not in _SENSOR_COMPONENTS]
+                raise ValueError(f"birth_var: '{name}' is not a state component the sensors "
+                                 f"leave unset; {type(self).__name__} has {free or 'none'} "
+                                 f"(x, y, vx, vy come from the sensor's initiate)")
+            if not (np.isfinite(var) and var > 0):
+                raise ValueError(f"birth_var['{name}'] must be a finite variance > 0, got {var}")
         return self
 
     @property

@@ -70,7 +70,9 @@ class ConstantTurn(MotionModel):
     the target's turn rate over ground. With ``velocity="relative_rate"`` the
     model assumes the *relative* velocity turns at a constant rate instead.
 
-    Tracks are born with ``omega = 0`` and the sensor's ``unmeasured_var``.
+    Tracks are born with ``omega = 0`` and variance ``birth_var['omega']`` if set (in
+    (rad/s)^2), else the sensor's ``unmeasured_var`` (the unmeasured velocity's, far
+    too wide for a turn rate when the velocity prior is wide).
     """
 
     state_names: ClassVar[tuple[str, ...]] = ("x", "y", "vx", "vy", "omega")

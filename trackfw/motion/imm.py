@@ -29,6 +29,10 @@ class InteractingMultipleModel(MotionModel):
     (``p_ij = P(model j at k | model i at k-1)``), per-model prediction, per-model
     Kalman correction with the associated detection, model probabilities from the
     per-model likelihoods, and the moment-matched mixture as the track's ``x, P``.
+
+    ``birth_var`` (the variance at birth of the components no sensor initialises, such
+    as a constant-turn mode's ``omega``) is the IMM's own, over the common state; its
+    models may not set one.
     """
 
     models: list[MotionModel]
@@ -49,6 +53,10 @@ class InteractingMultipleModel(MotionModel):
                 raise ValueError(f"model {type(m).__name__} with state {list(m.state_names)} "
                                  f"lacks {missing}: an IMM needs every model in x, y, vx, vy "
                                  f"(a state that needs a conversion is not supported)")
+            if m.birth_var:
+                raise ValueError(f"model {type(m).__name__} sets birth_var {m.birth_var}: "
+                                 f"tracks are born in the IMM's common state, so set birth_var "
+                                 f"on the InteractingMultipleModel")
         return v
 
     @model_validator(mode="after")
