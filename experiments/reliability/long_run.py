@@ -1,6 +1,6 @@
 """One-hour simulated drive with about 50 objects in view (issue 7, section 2).
 
-    python experiments/reliability/long_run.py       # about 15 min on two shared cores
+    python experiments/reliability/long_run.py       # about 25 min on two shared cores
 
 writes ``long_run.csv`` (one row per minute), ``long_run.json`` (the summary) and
 ``long_run.png`` here, and the long-run section of ``RESULTS.md`` (through
@@ -32,6 +32,13 @@ as white noise cannot be consistent, whatever its ``N_S``. So a second, 10-minut
 set to zero, every correlation time set to 1 ms and the lidar velocity updated at every
 frame, i.e. white noise; its NEES shows what the filter itself does, with the paper's
 ``P_S`` and with ``P_S`` scaled by :data:`Q_SCALE`.
+
+The consistent tracker: on the same realistic calibration drive (seed 1), a grid of scale
+factors on the matched ``N_S`` and on ``P_S`` (:data:`CONSISTENCY_GRID`) is tracked, and the
+pair whose mean NEES of the fused target is nearest to 4 (in ratio) is kept. It runs the
+hour in lockstep with the matched tracker. Its NEES against the hour's frames is the
+issue's check: at least :data:`IN_BAND_TARGET` of the frames inside the 95 % band and the
+mean within :data:`MEAN_TOLERANCE` of 4.
 """
 
 from __future__ import annotations
@@ -71,6 +78,10 @@ WHITE: dict[str, Any] = {"sensors": {
 ROBUST = ["management=m_of_n", "association=gnn_gate_first", "gating=chi2_innovation"]
 BAND = (0.484419, 11.143287)     # chi2.ppf([0.025, 0.975], 4)
 Q_SCALE = 0.05                   # P_S scale of the second white-noise tracker
+#: N_S scale x P_S scale tried on the calibration drive for the consistent tracker
+CONSISTENCY_GRID = {"r": (4.0, 6.0, 8.0, 11.0, 16.0), "q": (0.5, 1.0)}
+IN_BAND_TARGET = 0.90            # fraction of frames in the 95 % band called consistent
+MEAN_TOLERANCE = 0.25            # ... with the mean NEES within 4 x (1 +- this)
 #: What the first run found, fixed since (a constant note, not regenerated).
 HISTORY = (
     "History: the first run (RESULTS.md of commit 4343ea5, on the code before it) found "
@@ -103,17 +114,17 @@ def rss_mb() -> float:
         return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-def matched_tracker(white: bool,
-                    q_scale: float = 1.0) -> tuple[Any, dict[str, list[float]]]:
-    """The robust tracker with ``N_S`` = each raw sensor's MSE on a calibration drive and
-    ``P_S`` times ``q_scale``."""
+def matched_tracker(white: bool, q_scale: float = 1.0, r_scale: float = 1.0,
+                    calibration: Any = None) -> tuple[Any, dict[str, list[float]]]:
+    """The robust tracker with ``N_S`` = ``r_scale`` times each raw sensor's MSE on a
+    calibration drive (``calibration``, or a new one of seed 1) and ``P_S`` times
+    ``q_scale``."""
     from run import _compose
 
     from trackfw.config import build_tracker
     from trackfw.evaluation import evaluate_sensors, mse_table
-    from trackfw.simulate import simulate
 
-    cal = simulate(scenario(CALIBRATION_S, white), seed=1)[0]
+    cal = calibration if calibration is not None else drive(CALIBRATION_S, white, 1)
     pf = evaluate_sensors(cal)
     pf["scenario"] = "calibration"
     mse = mse_table(pf)
@@ -121,11 +132,31 @@ def matched_tracker(white: bool,
     sensors, noise = {}, {}
     for name, model in base.sensors.items():
         m = mse[mse["source"] == name].set_index("component")["mse"]
-        noise[name] = [float(m[c]) for c in ("x", "y", "vx", "vy")]
+        noise[name] = [r_scale * float(m[c]) for c in ("x", "y", "vx", "vy")]
         q = [q_scale * v for v in model.process_noise_var]
         sensors[name] = model.model_copy(update={"measurement_noise_var": noise[name],
                                                  "process_noise_var": q})
     return base.model_copy(update={"sensors": sensors}), noise
+
+
+def consistent_tracker() -> tuple[tuple[Any, dict[str, list[float]]], list[dict[str, Any]]]:
+    """The robust tracker whose NEES on the realistic calibration drive (seed 1) is nearest
+    to consistent: the (N_S scale, P_S scale) of :data:`CONSISTENCY_GRID` whose mean NEES
+    is nearest to 4 in ratio. Returns it (with its ``N_S``) and the grid's rows."""
+    cal = drive(CALIBRATION_S, False, 1)
+    grid = {(r, q): matched_tracker(False, q_scale=q, r_scale=r, calibration=cal)
+            for r in CONSISTENCY_GRID["r"] for q in CONSISTENCY_GRID["q"]}
+    per_frame = track({f"{r:g},{q:g}": tr for (r, q), (tr, _) in grid.items()}, cal)
+    rows = []
+    for (r, q), df in zip(grid, per_frame.values(), strict=True):
+        nees = df["nees"].dropna().to_numpy()
+        rows.append({"r_scale": r, "q_scale": q, "nees_mean": float(nees.mean()),
+                     "nees_in_band": float(((nees >= BAND[0]) & (nees <= BAND[1])).mean()),
+                     "pos_mse": float(np.nanmean(df["sq_pos"])),
+                     "vel_mse": float(np.nanmean(df["sq_vel"]))})
+    best = min(rows, key=lambda row: abs(np.log(row["nees_mean"] / 4.0)))
+    best["chosen"] = True
+    return grid[(best["r_scale"], best["q_scale"])], rows
 
 
 def _state_kb(tracks: Any) -> float:
@@ -145,7 +176,7 @@ def track(trackers: dict[str, Any], rec: Any) -> dict[str, pd.DataFrame]:
     gt = np.asarray(ground_truth(rec, ft), dtype=np.float64)
     F = ft.size
     names = ("t", "update_us", "cpu_us", "n_tracks", "n_reported", "eig_min", "eig_max", "nees",
-             "rss_mb", "state_kb")
+             "sq_pos", "sq_vel", "rss_mb", "state_kb")
     labels = list(trackers)
     cols = {lb: {name: np.full(F, np.nan) for name in names} for lb in labels}
     found = {lb: np.zeros(F, dtype=bool) for lb in labels}
@@ -190,6 +221,7 @@ def track(trackers: dict[str, Any], rec: Any) -> dict[str, pd.DataFrame]:
             i = int(np.flatnonzero(cand)[np.argmin(d[cand])])
             e = x[i] - g
             c["nees"][k] = float(e @ np.linalg.solve(P[i], e))
+            c["sq_pos"][k], c["sq_vel"][k] = e[0] ** 2 + e[1] ** 2, e[2] ** 2 + e[3] ** 2
             found[lb][k] = True
     out = {}
     for lb in labels:
@@ -264,6 +296,8 @@ def summary(per_frame: pd.DataFrame, win: pd.DataFrame, rec: Any, noise: dict[st
         "eig_min": float(per_frame["eig_min"].min()),
         "eig_max": float(per_frame["eig_max"].max()),
         "availability": float(per_frame.loc[per_frame["has_gt"], "found"].mean()),
+        "pos_mse": float(np.nanmean(per_frame["sq_pos"])),
+        "vel_mse": float(np.nanmean(per_frame["sq_vel"])),
         "nees_n": int(nees.size), "nees_mean": float(nees.mean()),
         "nees_median": float(np.median(nees)),
         "nees_in_band": float(((nees >= BAND[0]) & (nees <= BAND[1])).mean()),
@@ -317,12 +351,21 @@ def figure(data: dict[str, Any], path: Path) -> None:
         wq = pd.DataFrame(data["white_q"]["windows"])
         ax[4].plot(wq["t_min"], wq["nees_mean"], "^-", ms=3, color="tab:olive",
                    label=f"white errors, P_S x {Q_SCALE:g}")
+    if "consistent" in data:
+        wc = pd.DataFrame(data["consistent"]["windows"])
+        ax[4].plot(wc["t_min"], wc["nees_mean"], "d-", ms=3, color="tab:purple",
+                   label="realistic errors (hour), consistent tracker")
+        twin_c = wc
+    else:
+        twin_c = None
     ax[4].axhline(4.0, color="k", lw=0.8, ls="--", label="E = 4")
     ax[4].set_yscale("log")
     ax[4].set_ylabel("mean NEES per minute")
     twin = ax[4].twinx()
     twin.plot(w["t_min"], w["nees_in_band"], color="tab:red", lw=0.8, ls=":")
     twin.plot(ww["t_min"], ww["nees_in_band"], color="tab:green", lw=0.8, ls=":")
+    if twin_c is not None:
+        twin.plot(twin_c["t_min"], twin_c["nees_in_band"], color="tab:purple", lw=0.8, ls=":")
     twin.axhline(0.95, color="0.5", lw=0.8, ls=":")
     twin.set_ylim(0, 1)
     twin.set_ylabel("fraction in 95 % band (dotted)")
@@ -366,7 +409,11 @@ def _cells(m: dict[str, Any]) -> dict[str, str]:
 
 def section(data: dict[str, Any]) -> str:
     """The long-run section of RESULTS.md, from ``long_run.json``."""
-    m, w = data["main"], data["white"]
+    m, w, c = data["main"], data["white"], data["consistent"]
+    chosen = next(row for row in data["grid"] if row.get("chosen"))
+    consistent = (c["nees_in_band"] >= IN_BAND_TARGET
+                  and abs(c["nees_mean"] - 4.0) <= MEAN_TOLERANCE * 4.0)
+    verdict = "inside" if consistent else "**not** inside"
     objects = ", ".join(f"{v:.0f} per {k} frame" for k, v in m["objects_per_frame"].items())
 
     def noise(d: dict[str, Any]) -> str:
@@ -387,6 +434,9 @@ def section(data: dict[str, Any]) -> str:
         "availability": "fused target available (frames with ground truth)",
         "nees": "NEES of the fused target",
     }
+    cells = [(names[k], a[k]) for k in names]
+    cells.append(("NEES of the fused target, consistent tracker (below)",
+                  _cells(c)["nees"]))
     lines = [
         "## 2. One-hour drive",
         "",
@@ -403,7 +453,7 @@ def section(data: dict[str, Any]) -> str:
         "",
         "| quantity | result |",
         "|---|---|",
-        *(f"| {names[k]} | {a[k]} |" for k in names),
+        *(f"| {name} | {value} |" for name, value in cells),
         "",
         HISTORY,
         "",
@@ -413,7 +463,8 @@ def section(data: dict[str, Any]) -> str:
         "| drive | samples | mean | median | in the 95 % band | below / above | per-minute "
         "mean, range | per-minute in band, range |",
         "|---|---|---|---|---|---|---|---|",
-        _row(f"realistic errors, {m['duration_s'] / 60:.0f} min", m),
+        _row(f"realistic errors, {m['duration_s'] / 60:.0f} min, `N_S` = MSE", m),
+        _row(f"realistic errors, {m['duration_s'] / 60:.0f} min, consistent tracker", c),
         _row(f"white errors (seed 2), {w['duration_s'] / 60:.0f} min", w),
         _row(f"white errors, `P_S` x {Q_SCALE:g}", data["white_q"]),
         "",
@@ -438,6 +489,42 @@ def section(data: dict[str, Any]) -> str:
         " % in the band.",
         "",
         f"White-noise drive: `N_S` {noise(w)}.",
+        "",
+        "### The consistent tracker",
+        "",
+        "What makes the filter consistent with the realistic errors, without a bias or "
+        "coloured-noise state: an `N_S` inflated beyond the MSE, as many times as the "
+        "correlated errors' effective repetition (how many successive detections share "
+        "one error). Chosen on the realistic calibration drive (seed 1, "
+        f"{CALIBRATION_S / 60:.0f} min, the same traffic) over a grid of `N_S` = r x MSE "
+        "and `P_S` x q: the pair whose mean NEES is nearest to 4 (in ratio). Then run over "
+        "the hour (seed 0, a different drive) in lockstep with the matched tracker.",
+        "",
+        "| r (`N_S` = r x MSE) | q (`P_S` x q) | NEES mean | in the 95 % band | target "
+        "position MSE, m^2 | target velocity MSE, (m/s)^2 | chosen |",
+        "|---|---|---|---|---|---|---|",
+        *(f"| {row['r_scale']:g} | {row['q_scale']:g} | {row['nees_mean']:.2f} | "
+          f"{100 * row['nees_in_band']:.1f} % | {row['pos_mse']:.3f} | {row['vel_mse']:.3f} | "
+          f"{'yes' if row.get('chosen') else ''} |" for row in data["grid"]),
+        "",
+        f"Over the hour the consistent tracker (r = {chosen['r_scale']:g}, q = "
+        f"{chosen['q_scale']:g}) has NEES mean {c['nees_mean']:.2f} and "
+        f"{100 * c['nees_in_band']:.1f} % of the frames in the 95 % band: {verdict} the "
+        f"band by this experiment's criterion (at least {100 * IN_BAND_TARGET:.0f} % of the "
+        f"frames and the mean within 4 +- {100 * MEAN_TOLERANCE:.0f} %; 95 % is the "
+        "expectation for a consistent filter, and the white-noise drive's trackers above "
+        f"reach {100 * w['nees_in_band']:.0f} and {100 * data['white_q']['nees_in_band']:.0f} "
+        "%; with the biased, correlated errors no scaling of the grid passes "
+        f"{100 * max(row['nees_in_band'] for row in data['grid']):.1f} % on the calibration "
+        "drive; per-minute windows "
+        f"{100 * c['nees_window_in_band_range'][0]:.0f} - "
+        f"{100 * c['nees_window_in_band_range'][1]:.0f} %, per-minute mean "
+        f"{c['nees_window_mean_range'][0]:.1f} - {c['nees_window_mean_range'][1]:.1f}). "
+        "Accuracy over the hour: target position MSE "
+        f"{c['pos_mse']:.3f} m^2 against {m['pos_mse']:.3f} for the matched tracker, "
+        f"velocity {c['vel_mse']:.3f} against {m['vel_mse']:.3f} (m/s)^2; availability "
+        f"{100 * c['availability']:.2f} %; NaN or infinite values: {c['nonfinite']}; "
+        f"eigenvalues of `P` {c['eig_min']:.2e} to {c['eig_max']:.2e}. N_S: {noise(c)}.",
         "",
         "`long_run.png`: per-minute per-frame time, memory, live tracks, covariance "
         "eigenvalues and NEES over the hour; `long_run.csv`: the per-minute table.",
@@ -484,11 +571,16 @@ def main(argv: list[str] | None = None) -> int:
                        {"white": matched_tracker(True),
                         "white_q": matched_tracker(True, q_scale=Q_SCALE)})
     white, white_q = whites["white"][0], whites["white_q"][0]
+    consistent, grid = consistent_tracker()
     rec = drive(args.duration_s, False, 0)
-    main_s, win = run_drive(rec, {"hour": matched_tracker(False)})["hour"]
+    hour = run_drive(rec, {"hour": matched_tracker(False), "consistent": consistent})
     del rec
+    main_s, win = hour["hour"]
+    cons_s, cons_win = hour["consistent"]
     win.to_csv(args.out / "long_run.csv", index=False, float_format="%.6g")
-    data = {"main": main_s, "white": white, "white_q": white_q,
+    cons_win.to_csv(args.out / "long_run_consistent.csv", index=False, float_format="%.6g")
+    data = {"main": main_s, "consistent": cons_s, "grid": grid,
+            "white": white, "white_q": white_q,
             "machine": platform.machine(),
             "python": platform.python_version()}
     (args.out / "long_run.json").write_text(json.dumps(data, indent=1, default=float))

@@ -5,7 +5,7 @@ Regenerate ``RESULTS.md``, ``faults.csv``, ``faults.png`` (and the long run's fi
 
     python experiments/reliability/run.py
 
-(the fault suite, about 15 min on two shared cores, then ``long_run.py``, about 10 min).
+(the fault suite, about 15 min on two shared cores, then ``long_run.py``, about 25 min).
 ``--skip-long-run`` reruns the fault suite only and keeps the long-run section from
 ``long_run.json``; ``--repetitions 1`` is a quick check.
 
@@ -499,7 +499,7 @@ def write_results(fault_md: str, long_md: str) -> None:
     head = [
         "# Reliability: faults and a one-hour drive (issue 7, sections 1 and 2)",
         "",
-        "Regenerate everything (fault suite about 15 min, long run about 10 min on two "
+        "Regenerate everything (fault suite about 15 min, long run about 25 min on two "
         "shared cores):",
         "",
         "    python experiments/reliability/run.py",
