@@ -1,0 +1,1 @@
+"""IMM against single motion models on the bend under tracker=best (see run.py)."""
