@@ -131,6 +131,29 @@ def test_covariance_options_and_gates() -> None:
     assert not ChiSquareGate(probability=0.01).admit(pairs)[0]
 
 
+def test_negative_log_likelihood_cost_is_the_gaussian_density() -> None:
+    """d2 + log|S| = -2 log N(z; Hx, S) - m log(2 pi), against scipy, per pair."""
+    from scipy.stats import multivariate_normal
+
+    from trackfw.association import NegLogLikelihoodCost
+
+    rng = np.random.default_rng(3)
+    x = rng.normal(0, 5, (3, 4))
+    A = rng.normal(size=(3, 4, 4))
+    HPHt = A @ np.swapaxes(A, 1, 2) + 0.5 * np.eye(4)
+    z = rng.normal(0, 5, (4, 4))
+    R = np.diag([0.3, 0.2, 0.5, 0.4])
+    pairs = PairSet.all_pairs(x, HPHt, z, R, NAMES)
+    cost = NegLogLikelihoodCost().cost(pairs)
+    for k in range(pairs.K):
+        i, j = pairs.track[k], pairs.det[k]
+        logpdf = multivariate_normal(x[i], HPHt[i] + R).logpdf(z[j])
+        assert cost[k] == pytest.approx(-2 * logpdf - 4 * np.log(2 * np.pi), rel=1e-10)
+    pred = NegLogLikelihoodCost(covariance="predicted").cost(pairs)
+    np.testing.assert_allclose(pred, pairs.d2("predicted")
+                               + pairs.log_det("predicted")[pairs.track], rtol=1e-12)
+
+
 def test_pair_distances_match_dense() -> None:
     rng = np.random.default_rng(7)
     N, M = 5, 7

@@ -40,7 +40,7 @@ MOTIONS = [ConstantVelocity(), ConstantAcceleration(),
            ConstantAcceleration(process_noise="continuous_white_noise", accel_noise_psd=1.0),
            ConstantTurn(process_noise="continuous_white_noise", accel_noise_psd=1.0,
                         turn_rate_noise_psd=0.1)]
-MANAGERS = [PaperManagement(), MOfNManagement()]
+MANAGERS = [PaperManagement(), MOfNManagement(), MOfNManagement(min_hit_probability=0.5)]
 
 
 def scene(seed: int, N: int = 6, M: int = 8) -> PairSet:

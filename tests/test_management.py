@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from trackfw.association import Association
@@ -63,3 +65,33 @@ def test_tentative_dropped_when_it_can_no_longer_confirm() -> None:
     assert tr.N == 1
     tr = step(m, tr, 0.2, False)                      # 1 of 3: at most 2 of 4 now
     assert tr.N == 0
+
+
+def test_soft_hit_below_min_hit_probability_is_a_miss_with_its_correction() -> None:
+    """A softly updated track counts a hit only when 1 - miss_weight reaches the
+    threshold; below it the correction is kept and it coasts toward deletion."""
+    manager = MOfNManagement(confirm_hits=1, confirm_window=1, max_misses=2,
+                             min_hit_probability=0.5)
+    tracks = manager.manage(FrameOutcome(
+        t=0.0, predicted=TrackTable.empty(4), association=Association.none(),
+        x_updated=np.zeros((0, 4)), P_updated=np.zeros((0, 4, 4)),
+        x_birth=np.zeros((2, 4)), P_birth=np.broadcast_to(np.eye(4), (2, 4, 4)).copy()))
+    tracks = replace(tracks, status=np.full(2, CONFIRMED, dtype=tracks.status.dtype))
+    idx = np.arange(2, dtype=np.intp)
+    x_upd = np.array([[1.0, 0, 0, 0], [2.0, 0, 0, 0]])
+    for k, t in enumerate((0.04, 0.08)):
+        soft = Association(idx, idx, weights=np.eye(2) * [0.9, 0.3],
+                           miss_weight=np.array([0.1, 0.7]))
+        tracks = manager.manage(FrameOutcome(
+            t=t, predicted=tracks, association=soft, x_updated=x_upd + k,
+            P_updated=np.broadcast_to(np.eye(4), (2, 4, 4)).copy(), x_birth=np.zeros((0, 4)),
+            P_birth=np.zeros((0, 4, 4)), in_coverage=np.ones(tracks.N, bool), n_detections=2))
+        if k == 0:
+            assert list(tracks.status) == [CONFIRMED, COASTING]
+            np.testing.assert_allclose(tracks.x[:, 0], [1.0, 2.0])   # both corrected
+            assert list(tracks.misses) == [0, 1]
+    assert list(tracks.track_id) == [0]                               # 2 misses: deleted
+    # threshold 0 (the default): every updated track is a hit
+    assert MOfNManagement().min_hit_probability == 0.0
+    assert Association(idx, idx, weights=np.eye(2), miss_weight=np.array([0.1, 0.99])
+                       ).detected(0.0).all()

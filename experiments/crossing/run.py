@@ -1,9 +1,10 @@
 """Two close targets: GNN track swaps against JPDA/PDA coalescence.
 
 Two scenarios, tracked in the ego frame of a straight-driving ego by the same tracker
-with three association strategies (gate-first GNN, JPDA, PDA), plus two emulated
-engine changes (GNN on a likelihood cost, :class:`NegLogLikelihoodCost`; JPDA with a
-soft-hit track manager, :class:`SoftHitMOfN`):
+with three association strategies (gate-first GNN, JPDA, PDA), plus two options that
+came out of this experiment (GNN on the likelihood cost,
+:class:`trackfw.association.NegLogLikelihoodCost`, ``association=gnn_nll``; JPDA with
+``MOfNManagement(min_hit_probability=0.5)``):
 
 ``side_by_side``
     Two cars in adjacent lanes; the left one drifts towards the right one (a lane change
@@ -39,7 +40,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -49,20 +50,17 @@ import trackfw
 from trackfw import SensorFrame, Tracker
 from trackfw.association import (
     Associator,
-    Cost,
     GlobalNearestNeighbour,
     JointProbabilisticDataAssociation,
     MahalanobisCost,
-    PairSet,
+    NegLogLikelihoodCost,
     ProbabilisticDataAssociation,
 )
 from trackfw.gating import ChiSquareGate
-from trackfw.kalman import Array
-from trackfw.management import FrameOutcome, MOfNManagement
+from trackfw.management import MOfNManagement
 from trackfw.motion import ConstantVelocity
 from trackfw.sensors import LinearSensor
 from trackfw.tracker import run_tracker
-from trackfw.tracks import TrackTable
 
 HERE = Path(__file__).resolve().parent
 log = logging.getLogger("crossing")
@@ -205,44 +203,6 @@ def make_frames(scn: Scenario, cond: Condition,
     return frames, truth
 
 
-class SoftHitMOfN(MOfNManagement):
-    """M-of-N management in which a softly associated track counts a hit only when its
-    probability of being detected, ``1 - miss_weight``, reaches ``hit_threshold``.
-
-    Experiment-only emulation of a proposed engine change (MATLAB's ``trackerJPDA`` has
-    such a hit/miss threshold): every updated track keeps its PDA correction; one below
-    the threshold counts a miss for confirmation and deletion.
-    """
-
-    hit_threshold: float = 0.5
-
-    def manage(self, outcome: FrameOutcome) -> TrackTable:
-        a = outcome.association
-        if a.weights is None or a.miss_weight is None or a.track_index.size == 0:
-            return super().manage(outcome)
-        hit = 1.0 - a.miss_weight >= self.hit_threshold
-        # corrections go in through the predicted table, hits through the association
-        x, P = outcome.predicted.x.copy(), outcome.predicted.P.copy()
-        x[a.track_index], P[a.track_index] = outcome.x_updated, outcome.P_updated
-        kept = replace(a, track_index=a.track_index[hit], detection_index=a.detection_index[hit],
-                       weights=a.weights[hit], miss_weight=a.miss_weight[hit])
-        return super().manage(replace(
-            outcome, predicted=replace(outcome.predicted, x=x, P=P), association=kept,
-            x_updated=outcome.x_updated[hit], P_updated=outcome.P_updated[hit],
-            in_coverage=outcome.coverage()))
-
-
-class NegLogLikelihoodCost(Cost):
-    """``d2_ij + log|S_i|``: twice the negative Gaussian log-likelihood up to a constant,
-    so that a track with a large covariance is not "nearer" to everything.
-
-    Experiment-only emulation of a proposed engine option of ``MahalanobisCost``.
-    """
-
-    def cost(self, pairs: PairSet) -> Array:
-        return pairs.d2("innovation") + pairs.log_det("innovation")[pairs.track]
-
-
 def make_tracker(method: str, cond: Condition, accel_noise_psd: float) -> Tracker:
     """The same tracker for every method but the associator."""
     pg = cond.gate_probability
@@ -267,7 +227,7 @@ def make_tracker(method: str, cond: Condition, accel_noise_psd: float) -> Tracke
             covariance="innovation"),
         gate=ChiSquareGate(covariance="innovation", probability=pg),
         associator=assoc, sensors={"lidar": sensor},
-        manager=SoftHitMOfN() if method == "jpda_hit" else MOfNManagement())
+        manager=MOfNManagement(min_hit_probability=0.5 if method == "jpda_hit" else 0.0))
 
 
 # ---------------------------------------------------------------- metrics
@@ -562,10 +522,12 @@ def write_markdown(path: Path, args: argparse.Namespace, df: pd.DataFrame,
         "`GlobalNearestNeighbour(gate='before')` (`association=gnn_gate_first`), "
         "`JointProbabilisticDataAssociation` (exact events), `ProbabilisticDataAssociation`, "
         "the last two with the true P_D, gate probability and clutter density. Two more "
-        "rows emulate proposed engine changes (classes in run.py, not in trackfw): "
-        "`gnn_nll`, gate-first GNN on the cost `d2 + log|S_i|` (`NegLogLikelihoodCost`) "
-        "instead of `d2`, and `jpda_hit`, JPDA whose manager (`SoftHitMOfN`) counts a hit "
-        "only when `1 - miss_weight >= 0.5` (every updated track keeps its correction).",
+        "rows: `gnn_nll`, gate-first GNN on the cost `d2 + log|S_i|` "
+        "(`trackfw.association.NegLogLikelihoodCost`, `association=gnn_nll`) instead of "
+        "`d2`, and `jpda_hit`, JPDA whose manager counts a hit only when `1 - miss_weight "
+        ">= 0.5` (`MOfNManagement(min_hit_probability=0.5)`, "
+        "`tracker.manager.min_hit_probability=0.5`; every updated track keeps its "
+        "correction).",
         f"- {args.seeds} Monte Carlo runs (seeds 0-{args.seeds - 1}) per condition, scenario "
         "and method.",
         "",

@@ -6,13 +6,14 @@ Both see a :class:`PairSet` only, never the track table.
 """
 
 from trackfw.association.base import Association, Associator, Cost
-from trackfw.association.cost import MahalanobisCost
+from trackfw.association.cost import MahalanobisCost, NegLogLikelihoodCost
 from trackfw.association.gnn import GlobalNearestNeighbour, assign_by_clusters
 from trackfw.association.jpda import JointProbabilisticDataAssociation
 from trackfw.association.nn import NearestNeighbour
 from trackfw.association.pairs import PairSet
 from trackfw.association.pda import ProbabilisticDataAssociation
 
-__all__ = ["Association", "Associator", "Cost", "MahalanobisCost", "GlobalNearestNeighbour",
+__all__ = ["Association", "Associator", "Cost", "MahalanobisCost", "NegLogLikelihoodCost",
+           "GlobalNearestNeighbour",
            "NearestNeighbour", "PairSet", "ProbabilisticDataAssociation", "assign_by_clusters",
            "JointProbabilisticDataAssociation"]

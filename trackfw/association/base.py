@@ -42,6 +42,13 @@ class Association:
     def none(cls) -> Association:
         return cls(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))
 
+    def detected(self, min_probability: float = 0.0) -> NDArray[np.bool_]:
+        """(K,) whether each updated track counts as detected: always for a hard
+        assignment; for a soft one when ``1 - miss_weight >= min_probability``."""
+        if self.miss_weight is None:
+            return np.ones(self.track_index.size, dtype=bool)
+        return np.asarray(1.0 - self.miss_weight >= min_probability)
+
     def unassigned_detections(self, M: int) -> NDArray[np.intp]:
         mask = np.ones(M, dtype=bool) if self.used is None else ~self.used
         mask[self.detection_index] = False

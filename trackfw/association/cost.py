@@ -1,4 +1,5 @@
-"""Mahalanobis association cost (the paper's section III (b))."""
+"""Association costs: Mahalanobis (the paper's section III (b)), and the Gaussian
+negative log-likelihood."""
 
 from __future__ import annotations
 
@@ -20,3 +21,20 @@ class MahalanobisCost(Cost):
 
     def cost(self, pairs: PairSet) -> Array:
         return pairs.d2(self.covariance)
+
+
+class NegLogLikelihoodCost(Cost):
+    """``d2_ij + log|C_i|``: twice the negative Gaussian log-likelihood of the pair, up
+    to a constant, with ``C_i`` the innovation covariance ``S_i`` (default) or the
+    predicted one as in :class:`MahalanobisCost`.
+
+    With ``d2`` alone, a track with a large covariance (newborn, coasting) is "near" to
+    everything and wins detections from an established neighbour; the ``log|C_i|`` term
+    charges it for its uncertainty (experiments/crossing: fewer lost and swapped tracks
+    for gate-first GNN).
+    """
+
+    covariance: CovarianceChoice = "innovation"
+
+    def cost(self, pairs: PairSet) -> Array:
+        return pairs.d2(self.covariance) + pairs.log_det(self.covariance)[pairs.track]

@@ -44,6 +44,11 @@ class MOfNManagement(TrackManager):
     confirm_window: int = Field(default=5, ge=1, le=HISTORY_BITS)
     max_misses: int = Field(default=5, ge=1)
     max_coast_s: float = Field(default=1.0, gt=0)
+    min_hit_probability: float = Field(
+        default=0.0, ge=0.0, le=1.0,
+        description="soft association (PDA, JPDA): an updated track counts a hit only when "
+                    "its probability of being detected, 1 - miss_weight, reaches this; "
+                    "below it the track keeps its correction and counts a miss")
 
     @model_validator(mode="after")
     def _check(self) -> MOfNManagement:
@@ -57,7 +62,7 @@ class MOfNManagement(TrackManager):
         N = tracks.N
         hit = np.zeros(N, dtype=bool)
         ti = outcome.association.track_index
-        hit[ti] = True
+        hit[ti] = outcome.association.detected(self.min_hit_probability)
         # a miss counts only inside the sensor's coverage, and not in an empty frame
         counted = hit if outcome.n_detections == 0 else hit | outcome.coverage()
         x, P = tracks.x.copy(), tracks.P.copy()
