@@ -14,8 +14,6 @@ IMM's mode probabilities.
 from __future__ import annotations
 
 import json
-import platform
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -39,6 +37,7 @@ from experiments.bend_imm.models import (  # noqa: E402
     best_tracker_config,
     tracker_config,
 )
+from experiments.provenance import environment  # noqa: E402
 from trackfw.evaluation.matching import over_ground_velocity  # noqa: E402
 from trackfw.pipeline import track_and_score  # noqa: E402
 from trackfw.recording import odometry_at  # noqa: E402
@@ -238,18 +237,6 @@ def lag_summary(a_start: pd.DataFrame, a_end: pd.DataFrame) -> dict[str, float]:
 
 
 # -- output --------------------------------------------------------------------------------
-def environment() -> str:
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
-                                capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--", "trackfw"], cwd=REPO,
-                               capture_output=True, text=True, check=True).stdout.strip()
-        commit += " (trackfw/ with uncommitted changes)" if dirty else ""
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
-    return (f"trackfw {trackfw.__version__}, commit {commit}; Python "
-            f"{platform.python_version()}, numpy {np.__version__}")
-
 
 def md_table(df: pd.DataFrame, floatfmt: str = ".3f") -> str:
     cols = list(df.columns)

@@ -34,9 +34,7 @@ from __future__ import annotations
 
 import argparse
 import logging
-import platform
 import shlex
-import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -46,7 +44,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-import trackfw
 from trackfw import SensorFrame, Tracker
 from trackfw.association import (
     Associator,
@@ -63,6 +60,10 @@ from trackfw.sensors import LinearSensor
 from trackfw.tracker import run_tracker
 
 HERE = Path(__file__).resolve().parent
+if str(HERE.parents[1]) not in sys.path:  # run as a script: make `experiments` importable
+    sys.path.insert(0, str(HERE.parents[1]))
+from experiments.provenance import environment  # noqa: E402
+
 log = logging.getLogger("crossing")
 
 METHODS = ("gnn_gate_first", "jpda", "pda", "gnn_nll", "jpda_hit")
@@ -476,19 +477,6 @@ def figure(path: Path, runs: dict[tuple[str, str], tuple[pd.DataFrame, np.ndarra
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
-
-def environment() -> str:
-    try:
-        repo = HERE.parents[1]
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=repo,
-                                capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--", "trackfw"], cwd=repo,
-                               capture_output=True, text=True, check=True).stdout.strip()
-        commit += " (trackfw/ with uncommitted changes)" if dirty else ""
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
-    return (f"trackfw {trackfw.__version__}, commit {commit}; Python "
-            f"{platform.python_version()}, numpy {np.__version__}")
 
 
 def write_markdown(path: Path, args: argparse.Namespace, df: pd.DataFrame,
