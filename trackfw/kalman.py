@@ -10,15 +10,28 @@ Every function works on all N rows at once; none loops in Python.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 
 
+@lru_cache(maxsize=64)
+def all_pair_index(N: int, M: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """``(track, det)`` (N M,): every track/detection pair, track major (the order of
+    ``PairSet.all_pairs``; cached per size, read only)."""
+    track = np.repeat(np.arange(N, dtype=np.intp), M)
+    det = np.tile(np.arange(M, dtype=np.intp), N)
+    track.flags.writeable = False
+    det.flags.writeable = False
+    return track, det
+
+
 def symmetrize(P: Array) -> Array:
     """``(P + P^T) / 2`` on the last two axes."""
-    return 0.5 * (P + np.swapaxes(P, -1, -2))
+    return 0.5 * (P + P.swapaxes(-1, -2))
 
 
 def predict(x: Array, P: Array, F: Array, Q: Array) -> tuple[Array, Array]:
@@ -86,11 +99,15 @@ def whitened_sq(y: Array, L: Array) -> Array:
     w: list[Array] = []
     d2 = np.zeros(np.broadcast_shapes(y.shape[:-1], L.shape[:-2]))
     for i in range(m):
-        acc = y[..., i].copy() if i == 0 else y[..., i] - sum(
-            L[..., i, j] * w[j] for j in range(i))
+        acc = y[..., i]
+        if i:
+            s = L[..., i, 0] * w[0]
+            for j in range(1, i):
+                s = s + L[..., i, j] * w[j]
+            acc = acc - s
         wi = acc / L[..., i, i]
         w.append(wi)
-        d2 = d2 + wi * wi
+        d2 += wi * wi
     return d2
 
 
@@ -114,7 +131,8 @@ def mahalanobis_pairs(y: Array, L: Array, track: NDArray[np.intp]) -> Array:
     K, N = y.shape[0], L.shape[0]
     if K == 0:
         return np.zeros(0)
-    if N and K % N == 0 and np.array_equal(track, np.repeat(np.arange(N), K // N)):
+    if N and K % N == 0 and (track is all_pair_index(N, K // N)[0] or
+                             np.array_equal(track, np.repeat(np.arange(N), K // N))):
         # every track has the same number of candidates in order: broadcast, no gather
         return whitened_sq(y.reshape(N, K // N, -1), L[:, None]).reshape(K)
     return whitened_sq(y, L[track])

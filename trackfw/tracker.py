@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Literal
 
 import numpy as np
@@ -60,6 +60,30 @@ def in_coverage(x: Array, fov_deg: tuple[float, float], max_range_m: float) -> n
     inside = ((az >= lo) & (az <= hi)) | ((az + 360.0 >= lo) & (az + 360.0 <= hi)) | (
         (az - 360.0 >= lo) & (az - 360.0 <= hi))
     return np.asarray(inside & (rng <= max_range_m))
+
+
+@lru_cache(maxsize=64)
+def _state_to_sensor(rows: tuple[int, ...], n: int, velocity: str, speed_mps: float,
+                     yaw_rate_rps: float) -> tuple[Array, Array]:
+    """:meth:`Tracker.sensor_map` for the state rows ``rows`` of ``x, y, vx, vy`` in an
+    ``n``-dimensional state (cached by value: read only)."""
+    E = np.zeros((4, n))
+    E[np.arange(4), list(rows)] = 1.0
+    if velocity == "relative_rate":
+        T, c = E, np.zeros(4)
+    else:
+        A, c = affine_to_relative_rate(speed_mps, yaw_rate_rps)
+        T = A @ E
+    T.flags.writeable = c.flags.writeable = False
+    return T, c
+
+
+@lru_cache(maxsize=64)
+def _to_over_ground(speed_mps: float, yaw_rate_rps: float) -> tuple[Array, Array]:
+    """:func:`affine_to_over_ground` (cached by value: read only)."""
+    A, b = affine_to_over_ground(speed_mps, yaw_rate_rps)
+    A.flags.writeable = b.flags.writeable = False
+    return A, b
 
 
 class Tracker(Component):
@@ -266,17 +290,14 @@ class Tracker(Component):
     def sensor_map(self, speed_mps: float, yaw_rate_rps: float) -> tuple[Array, Array]:
         """``(T, c)``: the sensor quantities ``s = [x, y, vx, vy]`` (``relative_rate``
         velocity) of a state ``x`` are ``T x + c``; ``T`` is (4, n)."""
-        E = self._sensor_rows[0]
-        if self.velocity == "relative_rate":
-            return E, np.zeros(4)
-        A, b = affine_to_relative_rate(speed_mps, yaw_rate_rps)
-        return A @ E, b
+        return _state_to_sensor(tuple(self._sensor_rows[1]), self.motion.n, self.velocity,
+                                speed_mps, yaw_rate_rps)
 
     def _births(self, sensor: SensorModel, z: Array, frame: SensorFrame) -> tuple[Array, Array]:
         """States of new tracks from unassociated detections, in the tracking frame."""
         s0, Ps0 = sensor.initiate(z, frame.measures)
         if self.velocity == "over_ground":
-            A, b = affine_to_over_ground(frame.speed_mps, frame.yaw_rate_rps)
+            A, b = _to_over_ground(frame.speed_mps, frame.yaw_rate_rps)
             s0, Ps0 = s0 @ A.T + b, A @ Ps0 @ A.T
         n = self.motion.n
         E, idx = self._sensor_rows

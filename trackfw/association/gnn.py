@@ -10,7 +10,7 @@ from scipy.optimize import linear_sum_assignment
 
 from trackfw.association.base import Association, Associator
 from trackfw.association.pairs import PairSet
-from trackfw.kalman import Array
+from trackfw.kalman import Array, all_pair_index
 
 
 def cluster_labels(N: int, M: int, track: NDArray[np.intp],
@@ -60,11 +60,17 @@ def assign_by_clusters(N: int, M: int, track: NDArray[np.intp], det: NDArray[np.
     K = track.shape[0]
     if K == 0:
         return np.zeros(0, np.intp)
-    if K == N * M and np.array_equal(track, np.repeat(np.arange(N), M)) and \
-            np.array_equal(det, np.tile(np.arange(M), N)):
-        # every pair present, in PairSet.all_pairs order: one cluster, no bookkeeping
-        r, c = linear_sum_assignment(cost.reshape(N, M))
-        return (r * M + c).astype(np.intp)
+    if K == N * M:
+        every_track, every_det = all_pair_index(N, M)
+        if np.array_equal(track, every_track) and np.array_equal(det, every_det):
+            # every pair present, in PairSet.all_pairs order: one cluster, no bookkeeping
+            r, c = linear_sum_assignment(cost.reshape(N, M))
+            return (r * M + c).astype(np.intp)
+    if (K == 1 or bool((track[1:] > track[:-1]).all())) and \
+            int(np.bincount(det, minlength=M).max()) <= 1:
+        # no track and no detection in two pairs (tracks in increasing order): every pair
+        # is a cluster of its own, and the clusters come in the order of their labels
+        return np.arange(K, dtype=np.intp)
     pair_label = cluster_labels(N, M, track, det)
     order = np.argsort(pair_label, kind="stable")
     sorted_labels = pair_label[order]

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from trackfw import kalman
-from trackfw.kalman import Array
+from trackfw.kalman import Array, all_pair_index
 
 CovarianceChoice = Literal["predicted", "innovation"]
 
@@ -104,10 +104,13 @@ class PairSet:
         """Every track with every detection (``K = N M``); ``angular`` columns of the
         innovations are wrapped to [-pi, pi)."""
         N, M = z_pred.shape[0], z.shape[0]
-        track = np.repeat(np.arange(N, dtype=np.intp), M)
-        det = np.tile(np.arange(M, dtype=np.intp), N)
-        y = kalman.wrap_angles(
-            (z[None, :, :] - z_pred[:, None, :]).reshape(N * M, z.shape[1]), angular)
+        m = z.shape[1]
+        track, det = all_pair_index(N, M)
+        # Column-major (K, m): each innovation component is one contiguous (N, M) block,
+        # which is what the broadcast whitening reads; the values are those of
+        # ``(z[None] - z_pred[:, None]).reshape(N * M, m)``.
+        yT = np.ascontiguousarray(z.T)[:, None, :] - z_pred.T[:, :, None]     # (m, N, M)
+        y = kalman.wrap_angles(yT.reshape(m, N * M).T, angular)
         return cls(N=N, M=M, track=track, det=det, y=y, HPHt=HPHt, R=R, measures=measures)
 
     @classmethod

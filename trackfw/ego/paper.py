@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from trackfw import kalman
@@ -23,6 +25,20 @@ def frame_rotation(state_names: tuple[str, ...], angle: float) -> Array:
     return T
 
 
+@lru_cache(maxsize=64)
+def _paper_map(state_names: tuple[str, ...], speed_mps: float, yaw_rate_rps: float,
+               dt: float) -> tuple[Array, Array]:
+    """``(shift, T)`` of :class:`PaperEgoCompensation` (cached by value: read only)."""
+    theta = yaw_rate_rps * dt
+    d = speed_mps * dt
+    shift = np.zeros(len(state_names))
+    shift[state_names.index("x")] = d * np.cos(theta)
+    shift[state_names.index("y")] = d * np.sin(theta)
+    T = frame_rotation(state_names, -theta)
+    shift.flags.writeable = T.flags.writeable = False
+    return shift, T
+
+
 class PaperEgoCompensation(EgoCompensation):
     """``theta = omega * dt``, ``d = v * dt``; subtract the ego displacement, then rotate.
 
@@ -40,12 +56,7 @@ class PaperEgoCompensation(EgoCompensation):
 
     def compensate(self, x: Array, P: Array, state_names: tuple[str, ...], speed_mps: float,
                    yaw_rate_rps: float, dt: float) -> tuple[Array, Array]:
-        theta = yaw_rate_rps * dt
-        d = speed_mps * dt
-        shift = np.zeros(len(state_names))
-        shift[state_names.index("x")] = d * np.cos(theta)
-        shift[state_names.index("y")] = d * np.sin(theta)
-        T = frame_rotation(state_names, -theta)
+        shift, T = _paper_map(state_names, speed_mps, yaw_rate_rps, dt)
         x_new = (x - shift) @ T.T
         P_new = kalman.symmetrize(T @ P @ T.T)
         return x_new, P_new

@@ -18,7 +18,28 @@ class PaperManagement(TrackManager):
     """
 
     def manage(self, outcome: FrameOutcome) -> TrackTable:
-        kept = outcome.predicted.take(outcome.association.track_index)
+        predicted, ti = outcome.predicted, outcome.association.track_index
+        if predicted.mode_x is None:
+            # one table built at once (the same as take, replace, then append_new below)
+            K, B, t = ti.shape[0], outcome.x_birth.shape[0], outcome.t
+            ones = np.ones(B, dtype=np.int64)
+            return TrackTable(
+                x=np.concatenate([outcome.x_updated, outcome.x_birth]),
+                P=np.concatenate([outcome.P_updated, outcome.P_birth]),
+                track_id=np.concatenate([
+                    predicted.track_id[ti],
+                    np.arange(predicted.next_id, predicted.next_id + B, dtype=np.int64)]),
+                born_t=np.concatenate([predicted.born_t[ti], np.full(B, t)]),
+                hits=np.concatenate([predicted.hits[ti] + 1, ones]),
+                misses=np.zeros(K + B, dtype=np.int64),
+                status=np.concatenate([predicted.status[ti],
+                                       np.full(B, CONFIRMED, dtype=np.int8)]),
+                history=np.concatenate([(predicted.history[ti] << 1) | 1, ones]),
+                last_hit_t=np.full(K + B, t),
+                mode_prob_birth=predicted.mode_prob_birth,
+                next_id=predicted.next_id + B,
+            )
+        kept = predicted.take(ti)
         kept = replace(
             kept.with_state(outcome.x_updated, outcome.P_updated),
             hits=kept.hits + 1,

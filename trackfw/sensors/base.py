@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from abc import abstractmethod
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from pydantic import Field
@@ -51,6 +52,14 @@ class MeasurementPrediction:
     H: Array | None = None
 
 
+@lru_cache(maxsize=64)
+def _diagonal(var: tuple[float, ...], n: int) -> Array:
+    """``diag(var[:n])`` (cached: read only)."""
+    D = np.diag(np.asarray(var, dtype=float)[:n])
+    D.flags.writeable = False
+    return D
+
+
 class SensorModel(Component):
     """What the tracker knows about one sensor: its measurement model and noises.
 
@@ -78,7 +87,7 @@ class SensorModel(Component):
         detections ``z`` (K, m); unobserved components get ``unmeasured_var``."""
 
     def process_noise(self, n: int) -> Array:
-        """``P_S`` as an (n, n) matrix."""
+        """``P_S`` as an (n, n) matrix (read only)."""
         if self.process_noise_var is None:
             raise ValueError("this sensor has no process_noise_var (P_S)")
-        return np.diag(np.asarray(self.process_noise_var, dtype=float)[:n])
+        return _diagonal(self.process_noise_var, n)

@@ -27,6 +27,17 @@ def selection_matrix(measures: tuple[str, ...]) -> Array:
     return H
 
 
+@lru_cache(maxsize=64)
+def _birth_covariance(noise_var: tuple[float, ...], unmeasured_var: float,
+                      measures: tuple[str, ...]) -> Array:
+    """``H^T R H + unmeasured_var (I - H^T H)`` (4, 4) of a new track (cached: read only)."""
+    H = selection_matrix(measures)
+    R = np.diag(np.asarray(noise_var, float))
+    P0 = H.T @ R @ H + unmeasured_var * (np.eye(4) - H.T @ H)
+    P0.flags.writeable = False
+    return P0
+
+
 class LinearSensor(SensorModel):
     """A sensor reporting some of ``x, y, vx, vy`` with diagonal noise ``N_S``.
 
@@ -77,7 +88,7 @@ class LinearSensor(SensorModel):
                                      H=H)
 
     def initiate(self, z: Array, measures: tuple[str, ...]) -> tuple[Array, Array]:
+        self._R(measures)    # checks the number of columns
         H = selection_matrix(measures)
-        R = self._R(measures)
-        P0 = H.T @ R @ H + self.unmeasured_var * (np.eye(4) - H.T @ H)
-        return z @ H, np.broadcast_to(P0, (z.shape[0], 4, 4)).copy()
+        P0 = _birth_covariance(self.measurement_noise_var, self.unmeasured_var, measures)
+        return z @ H, np.repeat(P0[None], z.shape[0], axis=0)
