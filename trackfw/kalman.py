@@ -29,6 +29,13 @@ def all_pair_index(N: int, M: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     return track, det
 
 
+@lru_cache(maxsize=16)
+def _identity(n: int) -> Array:
+    eye = np.eye(n)
+    eye.flags.writeable = False
+    return eye
+
+
 def symmetrize(P: Array) -> Array:
     """``(P + P^T) / 2`` on the last two axes."""
     return 0.5 * (P + P.swapaxes(-1, -2))
@@ -158,12 +165,12 @@ def gain_update(x: Array, P: Array, y: Array, Pzz: Array, Pxz: Array, R: Array,
     R : (m, m)
     """
     S = Pzz + R
-    K = np.swapaxes(np.linalg.solve(S, np.swapaxes(Pxz, -1, -2)), -1, -2)       # (N, n, m)
+    K = np.linalg.solve(S, Pxz.swapaxes(-1, -2)).swapaxes(-1, -2)       # (N, n, m)
     x_upd = x + np.einsum("nij,nj->ni", K, y)
-    Kt = np.swapaxes(K, -1, -2)
+    Kt = K.swapaxes(-1, -2)
     if H is not None:
-        IKH = np.eye(x.shape[1]) - K @ H
-        P_upd = IKH @ P @ np.swapaxes(IKH, -1, -2) + K @ R @ Kt
+        IKH = _identity(x.shape[1]) - K @ H
+        P_upd = IKH @ P @ IKH.swapaxes(-1, -2) + K @ R @ Kt
     else:
         P_upd = P - K @ S @ Kt
     return x_upd, symmetrize(P_upd)
