@@ -161,3 +161,16 @@ def test_cli_user_errors_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     assert len(lines) == 1 and lines[0].startswith("trackfw-calibrate: error: "), err
     assert expect in lines[0]
     assert list(tmp_path.iterdir()) == []
+
+
+def test_bad_evaluation_field_is_named_like_trackfw_run(tmp_path) -> None:
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    exe = str(Path(sys.executable).with_name("trackfw-calibrate"))
+    proc = subprocess.run([exe, "evaluation.gate_m=-1", f"out={tmp_path}/t/tracker/t.yaml"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == ("trackfw-calibrate: error: evaluation.gate_m: Input should "
+                                   "be greater than 0 (got -1)")

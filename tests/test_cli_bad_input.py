@@ -384,3 +384,10 @@ def test_bad_fault_is_refused(base: Path, tmp_path: Path, overrides: list[str],
 def test_unknown_fault_lists_the_choices(base: Path, tmp_path: Path) -> None:
     proc, out = run_cli(tmp_path, f"data.path={base}", "+faults=nope")
     assert_refused(proc, out, "faults/nope", "radar_blackout", "out_of_sequence")
+
+
+def test_bad_policy_is_refused_on_a_simulated_run(tmp_path: Path,
+                                                  capfd: pytest.CaptureFixture[str]) -> None:
+    """``data.on_invalid_rows`` is checked even when no recording is loaded."""
+    proc, out = run_cli(tmp_path, "data.on_invalid_rows=maybe", capfd=capfd)
+    assert_refused(proc, out, "data.on_invalid_rows", "'maybe'")

@@ -107,7 +107,13 @@ def write_results(multiruns: list[Path], out_dir: Path) -> Path:
 
 
 def main(argv: list[str]) -> int:
-    tables = collect([Path(a) for a in argv])
+    from trackfw.errors import TrackfwError
+
+    try:
+        tables = collect([Path(a) for a in argv])
+    except TrackfwError as err:
+        print(f"collect.py: error: {err}", file=sys.stderr)
+        return 2
     with pd.option_context("display.width", 200, "display.max_columns", 30):
         print(summary_table(tables).to_string(index=False))
     return 0

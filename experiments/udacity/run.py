@@ -1,7 +1,7 @@
 """The Udacity lidar/radar fusion benchmark: trackfw against the published RMSE numbers.
 
     python experiments/udacity/run.py                 # writes experiments/udacity/RESULTS.md
-    python experiments/udacity/run.py --no-sweep      # the fixed configurations only
+    python experiments/udacity/run.py --no-sweep --out /tmp/udacity.md   # the fixed configurations only
 
 The log (data/udacity/, MIT) is converted with ``trackfw.convert.convert_udacity`` into a
 recording in a temporary directory, loaded back with ``load_recording`` and run through
@@ -509,7 +509,7 @@ def write_results(out: Path, results: list[tuple[Setup, dict[str, Score]]],
         "# The Udacity lidar/radar fusion benchmark",
         "",
         "Regenerate (writes this file and `sweep.csv`; about 3 to 4 min on a shared "
-        "2-core machine, 20 s with `--no-sweep`):",
+        "2-core machine; `--no-sweep --out PATH`, the fixed configurations only, 20 s):",
         "",
         "```bash",
         "python experiments/udacity/run.py",
@@ -720,6 +720,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="skip the tuning search and use its last choices "
                          "(PROCESS_ONLY, CTParams())")
     args = ap.parse_args(argv)
+    if args.no_sweep and args.out.resolve() == (HERE / "RESULTS.md").resolve():
+        ap.error("--no-sweep writes RESULTS.md without the search section; give --out "
+                 "PATH (the committed RESULTS.md comes from the full run)")
     t0 = time.perf_counter()
     bench = Benchmark.load(args.data)
     tuning = None

@@ -27,6 +27,7 @@ import hydra
 from omegaconf import DictConfig, OmegaConf
 
 from trackfw.cli.common import CONF_DIR, report_errors, run_hydra
+from trackfw.config import build
 from trackfw.errors import ConfigError
 
 PROG = "trackfw-calibrate"
@@ -74,11 +75,11 @@ def run(cfg: DictConfig) -> str:
     base = str(cfg.base)
     if not (Path(CONF_DIR) / "tracker" / f"{base}.yaml").is_file():
         raise ConfigError(f"base: no tracker config conf/tracker/{base}.yaml")
-    try:
-        evaluation = EvaluationConfig(**OmegaConf.to_container(cfg.evaluation,  # type: ignore[arg-type]
-                                                               resolve=True))
-    except Exception as err:  # pydantic ValidationError: name the field
-        raise ConfigError(f"evaluation: {' '.join(str(err).split())}") from None
+    evaluation = build({"_target_": "trackfw.evaluation.EvaluationConfig",
+                        **OmegaConf.to_container(cfg.evaluation, resolve=True)},  # type: ignore[dict-item]
+                       "evaluation")
+    if not isinstance(evaluation, EvaluationConfig):
+        raise ConfigError("evaluation: not an EvaluationConfig")
     sensors = cfg.get("sensors")
     names = None if sensors is None else [str(s) for s in sensors]
     start = time.perf_counter()

@@ -36,11 +36,11 @@ log = logging.getLogger("trackfw.run")
 def _recordings(cfg: DictConfig) -> tuple[str, list]:  # type: ignore[type-arg]
     from trackfw.pipeline import load_recordings
 
+    policy = cfg.data.get("on_invalid_rows", "error")
+    if policy not in ("error", "drop"):
+        raise ConfigError(f"data.on_invalid_rows: expected 'error' or 'drop', got {policy!r}")
     if cfg.data.path:
         path = Path(str(cfg.data.path))
-        policy = cfg.data.get("on_invalid_rows", "error")
-        if policy not in ("error", "drop"):
-            raise ConfigError(f"data.on_invalid_rows: expected 'error' or 'drop', got {policy!r}")
         recs = load_recordings(path, on_invalid_rows=policy)
         return path.resolve().name, recs
     from trackfw.simulate import scenario_from_config, simulate
