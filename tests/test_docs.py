@@ -18,3 +18,31 @@ def test_library_example_runs() -> None:
     assert state.tracks.N == 1
     x_rr = namespace["x_rr"]
     assert abs(x_rr[0, 2] - (-1.0)) < 0.05      # the relative velocity it was fed
+
+
+def test_snippets_on_recordings_run(tmp_path, monkeypatch) -> None:
+    """The snippets of evaluation.md, calibration.md and recording.md that read
+    ``drives/highway-03`` or ``drives/calibration-00`` (what ``trackfw-simulate`` writes)
+    run as written."""
+    from trackfw.recording import write_recording
+    from trackfw.simulate import load_scenario, simulate
+
+    drives = tmp_path / "drives"
+    for rec in simulate(load_scenario("highway", {"repetitions": 4, "duration_s": 12.0}), 0):
+        write_recording(rec, drives / rec.name, "parquet")
+    for rec in simulate(load_scenario("calibration", {"repetitions": 1, "duration_s": 20.0}), 0):
+        write_recording(rec, drives / rec.name, "parquet")
+    (tmp_path / "out").mkdir()
+    monkeypatch.chdir(tmp_path)
+    ran = []
+    for doc in ("evaluation.md", "calibration.md", "recording.md"):
+        text = (DOCS / doc).read_text()
+        for block in re.findall(r"```python\n(.*?)```", text, re.S):
+            if "drives/" not in block:
+                continue
+            code = block.replace("\n    ...", "\n    pass")
+            exec(compile(code, f"docs/{doc}", "exec"), {})
+            ran.append(doc)
+    assert sorted(set(ran)) == ["calibration.md", "evaluation.md", "recording.md"]
+    assert (tmp_path / "out" / "components.png").is_file()
+    assert (tmp_path / "mycar" / "tracker" / "mycar.yaml").is_file()
