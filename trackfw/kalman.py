@@ -11,6 +11,7 @@ Every function works on all N rows at once; none loops in Python.
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -36,6 +37,13 @@ def _identity(n: int) -> Array:
     return eye
 
 
+def right_matmul(X: Array, A: Array) -> Array:
+    """``X @ A`` for a stack ``X`` (..., p, q) and one matrix ``A`` (q, r), computed as a
+    single 2-D product (a batched matmul against a constant matrix is several times
+    slower for small blocks)."""
+    return (X.reshape(-1, X.shape[-1]) @ A).reshape(*X.shape[:-1], A.shape[-1])
+
+
 def symmetrize(P: Array) -> Array:
     """``(P + P^T) / 2`` on the last two axes."""
     return 0.5 * (P + P.swapaxes(-1, -2))
@@ -53,9 +61,10 @@ def predict(x: Array, P: Array, F: Array, Q: Array) -> tuple[Array, Array]:
     """
     if F.ndim == 2:
         x_pred = x @ F.T
+        P_pred = right_matmul(F @ P, F.T) + Q
     else:
         x_pred = np.einsum("nij,nj->ni", F, x)
-    P_pred = F @ P @ np.swapaxes(F, -1, -2) + Q
+        P_pred = F @ P @ np.swapaxes(F, -1, -2) + Q
     return x_pred, symmetrize(P_pred)
 
 
@@ -103,16 +112,18 @@ def whitened_sq(y: Array, L: Array) -> Array:
         array operations, no inverse and no per-row solver call.
     """
     m = y.shape[-1]
-    w: list[Array] = []
     d2 = np.zeros(np.broadcast_shapes(y.shape[:-1], L.shape[:-2]))
+    w: list[Array] = []
     for i in range(m):
-        acc = y[..., i]
-        if i:
-            s = L[..., i, 0] * w[0]
+        Li = L[..., i, :]
+        if i == 0:
+            wi = y[..., 0] / Li[..., 0]
+        else:   # (y_i - sum_j L_ij w_j) / L_ii, in place on the first product
+            wi = Li[..., 0] * w[0]
             for j in range(1, i):
-                s = s + L[..., i, j] * w[j]
-            acc = acc - s
-        wi = acc / L[..., i, i]
+                wi += Li[..., j] * w[j]
+            np.subtract(y[..., i], wi, out=wi)
+            np.divide(wi, Li[..., i], out=wi)
         w.append(wi)
         d2 += wi * wi
     return d2
@@ -165,12 +176,12 @@ def gain_update(x: Array, P: Array, y: Array, Pzz: Array, Pxz: Array, R: Array,
     R : (m, m)
     """
     S = Pzz + R
-    K = np.linalg.solve(S, Pxz.swapaxes(-1, -2)).swapaxes(-1, -2)       # (N, n, m)
+    K = cast(Array, np.linalg.solve(S, Pxz.swapaxes(-1, -2)).swapaxes(-1, -2))   # (N, n, m)
     x_upd = x + np.einsum("nij,nj->ni", K, y)
     Kt = K.swapaxes(-1, -2)
     if H is not None:
-        IKH = _identity(x.shape[1]) - K @ H
-        P_upd = IKH @ P @ IKH.swapaxes(-1, -2) + K @ R @ Kt
+        IKH = _identity(x.shape[1]) - right_matmul(K, H)
+        P_upd = IKH @ P @ IKH.swapaxes(-1, -2) + right_matmul(K, R) @ Kt
     else:
         P_upd = P - K @ S @ Kt
     return x_upd, symmetrize(P_upd)

@@ -245,11 +245,11 @@ class Tracker(Component):
                      ) -> tuple[MeasurementPrediction, Array, Array | None]:
         """The sensor's prediction for states ``x, P`` and the state/measurement
         cross-covariance; with a linear sensor also ``H`` in the state (for Joseph)."""
-        Ps = T @ P @ T.T
+        Ps = kalman.right_matmul(T @ P, T.T)
         pred = sensor.measure(x @ T.T + c, Ps, measures)
         if pred.H is not None:
             H_full = pred.H @ T
-            return pred, P @ H_full.T, H_full
+            return pred, kalman.right_matmul(P, H_full.T), H_full
         return pred, P @ T.T @ np.linalg.solve(Ps, pred.Psz), None
 
     def _correct_modes(self, tracks: TrackTable, sensor: SensorModel, frame: SensorFrame,
@@ -298,7 +298,7 @@ class Tracker(Component):
         s0, Ps0 = sensor.initiate(z, frame.measures)
         if self.velocity == "over_ground":
             A, b = _to_over_ground(frame.speed_mps, frame.yaw_rate_rps)
-            s0, Ps0 = s0 @ A.T + b, A @ Ps0 @ A.T
+            s0, Ps0 = s0 @ A.T + b, kalman.right_matmul(A @ Ps0, A.T)
         n = self.motion.n
         E, idx = self._sensor_rows
         if n == 4 and idx == [0, 1, 2, 3]:

@@ -129,9 +129,11 @@ class PairSet:
         # all pairs within the largest radius (in C), then each track's own radius
         near = cKDTree(z_pred[:, cols]).sparse_distance_matrix(
             cKDTree(z[:, cols]), float(np.max(radius_m)), output_type="ndarray")
-        keep = near["v"] <= radius_m[near["i"]]
-        order = np.lexsort((near["j"][keep], near["i"][keep]))
-        track = near["i"][keep][order].astype(np.intp)
-        det = near["j"][keep][order].astype(np.intp)
+        i, j = near["i"], near["j"]
+        keep = near["v"] <= radius_m[i]
+        i, j = i[keep], j[keep]
+        order = np.argsort(i * M + j)     # by track, then detection (the keys are unique)
+        track = i[order].astype(np.intp)
+        det = j[order].astype(np.intp)
         y = kalman.wrap_angles(z[det] - z_pred[track], angular)
         return cls(N=N, M=M, track=track, det=det, y=y, HPHt=HPHt, R=R, measures=measures)

@@ -39,4 +39,4 @@ class ExactEgoCompensation(EgoCompensation):
         shift[state_names.index("x")] = dx
         shift[state_names.index("y")] = dy
         T = frame_rotation(state_names, -yaw_rate_rps * dt)
-        return (x - shift) @ T.T, kalman.symmetrize(T @ P @ T.T)
+        return (x - shift) @ T.T, kalman.symmetrize(kalman.right_matmul(T @ P, T.T))

@@ -58,5 +58,5 @@ class PaperEgoCompensation(EgoCompensation):
                    yaw_rate_rps: float, dt: float) -> tuple[Array, Array]:
         shift, T = _paper_map(state_names, speed_mps, yaw_rate_rps, dt)
         x_new = (x - shift) @ T.T
-        P_new = kalman.symmetrize(T @ P @ T.T)
+        P_new = kalman.symmetrize(kalman.right_matmul(T @ P, T.T))
         return x_new, P_new

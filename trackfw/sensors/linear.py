@@ -7,6 +7,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 from pydantic import Field, field_validator
 
+from trackfw import kalman
 from trackfw.errors import ConfigError
 from trackfw.kalman import Array
 from trackfw.sensors.base import SENSOR_STATE, MeasurementPrediction, SensorModel
@@ -83,7 +84,7 @@ class LinearSensor(SensorModel):
 
     def measure(self, s: Array, Ps: Array, measures: tuple[str, ...]) -> MeasurementPrediction:
         H = selection_matrix(measures)
-        PsHt = Ps @ H.T
+        PsHt = kalman.right_matmul(Ps, H.T)
         return MeasurementPrediction(z_pred=s @ H.T, Pzz=H @ PsHt, Psz=PsHt, R=self._R(measures),
                                      H=H)
 
