@@ -3,7 +3,11 @@
 A component holds configuration only: a frozen pydantic model with ``extra="forbid"``
 whose fields are validated once, when it is built. Run-time state (the track table,
 the last frame time) is passed in and out of the component's one verb, never stored
-on it. Derived constant arrays may be cached with :func:`functools.cached_property`.
+on it. Derived constant arrays may be cached with :func:`functools.cached_property`;
+per-frame constants that depend on run-time values (the ego map of a time step and
+odometry, the tracker's sensor map) are cached by value in module-level
+:func:`functools.lru_cache` functions and returned read only
+(``flags.writeable = False``), so that a cycle does not rebuild them.
 
 Families (one base class and one verb each):
 

@@ -289,7 +289,8 @@ class Tracker(Component):
 
     def sensor_map(self, speed_mps: float, yaw_rate_rps: float) -> tuple[Array, Array]:
         """``(T, c)``: the sensor quantities ``s = [x, y, vx, vy]`` (``relative_rate``
-        velocity) of a state ``x`` are ``T x + c``; ``T`` is (4, n)."""
+        velocity) of a state ``x`` are ``T x + c``; ``T`` is (4, n). Both are cached by
+        value and read only."""
         return _state_to_sensor(tuple(self._sensor_rows[1]), self.motion.n, self.velocity,
                                 speed_mps, yaw_rate_rps)
 
