@@ -95,3 +95,12 @@ def test_soft_hit_below_min_hit_probability_is_a_miss_with_its_correction() -> N
     assert MOfNManagement().min_hit_probability == 0.0
     assert Association(idx, idx, weights=np.eye(2), miss_weight=np.array([0.1, 0.99])
                        ).detected(0.0).all()
+
+
+def test_a_birth_is_the_first_hit() -> None:
+    """``confirm_hits=1`` confirms a track at birth (reported at once); 3 of 5 does not."""
+    one = step(MOfNManagement(confirm_hits=1, confirm_window=1), TrackTable.empty(4), 0.0,
+               False, births=2)
+    assert list(one.status) == [CONFIRMED, CONFIRMED]
+    three = step(MOfNManagement(), TrackTable.empty(4), 0.0, False, births=2)
+    assert list(three.status) == [TENTATIVE, TENTATIVE]

@@ -26,8 +26,9 @@ def _bit_length(v: np.ndarray) -> np.ndarray:
 
 
 class MOfNManagement(TrackManager):
-    """Tentative tracks confirmed after ``confirm_hits`` hits in ``confirm_window`` frames;
-    confirmed tracks coast through misses.
+    """Tentative tracks confirmed after ``confirm_hits`` hits in ``confirm_window`` frames
+    (the birth counts as the first, so ``confirm_hits=1`` confirms at birth); confirmed
+    tracks coast through misses.
 
     A frame counts for a track only when the track lies inside the reporting sensor's
     field of view and range (a radar that cannot see a track is no evidence against
@@ -87,4 +88,6 @@ class MOfNManagement(TrackManager):
             (misses < self.max_misses) & (outcome.t - last_hit_t <= self.max_coast_s))
         new = replace(tracks, x=x, P=P, hits=tracks.hits + hit, misses=misses, status=status,
                       history=history, last_hit_t=last_hit_t).take(keep)
-        return new.append_new(outcome.x_birth, outcome.P_birth, outcome.t, status=TENTATIVE)
+        # a birth is the track's first hit: with confirm_hits=1 it is confirmed already
+        born = CONFIRMED if self.confirm_hits == 1 else TENTATIVE
+        return new.append_new(outcome.x_birth, outcome.P_birth, outcome.t, status=born)
