@@ -79,25 +79,38 @@ log = logging.getLogger("reliability")
 class Fault:
     """One fault of the suite.
 
-    ``recording(rec, t0, rng)`` injects the recording fault at absolute time ``t0``;
-    ``transport(rng)`` gives the frame-stream fault; ``duration_s`` is None for a fault
-    that lasts the whole drive (scored from ``SETTLE_S``, no recovery).
+    ``option`` names the shipped fault (``conf/faults/OPTION.yaml``, the one
+    ``trackfw-run +faults=OPTION`` injects), built by :func:`shipped`; ``duration_s`` is
+    None for a fault that lasts the whole drive (scored from ``SETTLE_S``, no recovery).
     """
 
     name: str
     does: str
     test: str
+    option: str                        # conf/faults/OPTION.yaml: `trackfw-run +faults=OPTION`
     healthy: tuple[str, ...] = ("lidar", "radar")
     duration_s: float | None = None
-    recording: Callable[[Any, float, np.random.Generator], Any] | None = None
-    transport: Callable[[np.random.Generator], Callable[[list[Any]], list[Any]]] | None = None
     oosm: dict[str, Any] | None = None
     during_s: float | None = None      # length of the "during" window when not duration_s
 
 
-def _faults() -> list[Fault]:
-    from trackfw import faults as F
+def shipped(option: str) -> Any:
+    """``conf/faults/OPTION.yaml`` built into its component (a RecordingFault or a
+    TransportFault), as ``trackfw-run +faults=OPTION`` builds it."""
+    import yaml
 
+    from trackfw import CONF_DIR
+    from trackfw.config import build
+
+    node = yaml.safe_load((Path(CONF_DIR) / "faults" / f"{option}.yaml").read_text())
+    fault = build(node, f"faults.{option}")
+    start = getattr(fault, "start_s", getattr(fault, "at_s", T0_S))
+    if start != T0_S:
+        raise ValueError(f"conf/faults/{option}.yaml starts at {start} s, the suite at {T0_S}")
+    return fault
+
+
+def _faults() -> list[Fault]:
     def test(case: str) -> str:
         return f"`test_faults.py::test_robust_configuration_keeps_the_target_available[{case}]`"
 
@@ -109,65 +122,58 @@ def _faults() -> list[Fault]:
               "frame starts it again from its detections; robust: an empty frame is a miss "
               "for no track, and lidar hits keep the target's track confirmed",
               f"{test('radar blackout 10 s')}, `{fin}`", healthy=("lidar",),
-              duration_s=10.0,
-              recording=lambda r, t0, g: F.sensor_blackout(r, "radar", t0, 10.0)),
+              duration_s=10.0, option="radar_blackout"),
         Fault("lidar blackout 5 s",
               "lidar frames arrive empty; paper: as above, each empty lidar frame empties "
               "the list; robust: a frame without any detection counts as a miss for no "
               "track (M-of-N), so the radar alone keeps the target's track confirmed",
               f"{test('lidar blackout 5 s')}, `{fin}`", healthy=("radar",),
-              duration_s=5.0,
-              recording=lambda r, t0, g: F.sensor_blackout(r, "lidar", t0, 5.0)),
+              duration_s=5.0, option="lidar_blackout"),
         Fault("CAN odometry missing 2 s",
               "the last speed and yaw rate before the gap are held (format rule) for the ego "
               "compensation and the velocity conversion",
-              f"{test('odometry gap 2 s')}, `{fin}`", duration_s=2.0,
-              recording=lambda r, t0, g: F.odometry_gap(r, t0, 2.0)),
+              f"{test('odometry gap 2 s')}, `{fin}`", duration_s=2.0, option="odometry_gap"),
         Fault("radar clock +50 ms",
               "nothing detects it: the radar's measurements are taken as 50 ms later than "
               "they are (a position error of 50 ms of relative motion)",
               f"{test('radar clock +50 ms')}, `{fin}`", healthy=("lidar",),
-              recording=lambda r, t0, g: F.clock_offset(r, "radar", 0.05)),
+              option="radar_clock"),
         Fault("lidar clock +50 ms",
               "as for the radar, on the lidar",
               f"{test('lidar clock +50 ms')}, `{fin}`", healthy=("radar",),
-              recording=lambda r, t0, g: F.clock_offset(r, "lidar", 0.05)),
+              option="lidar_clock"),
         Fault("10 % of frames duplicated",
               "the sequencer drops exact duplicates (same sensor, frame, t) with a count; "
               "the tracks are updated once",
               "`test_faults.py::test_a_duplicated_frame_does_not_update_the_tracks_twice`, "
-              f"{test('duplicated frames 10 %')}",
-              transport=lambda g: (lambda fr: F.duplicate_frames(fr, 0.1, g))),
+              f"{test('duplicated frames 10 %')}", option="duplicates"),
         Fault("out of sequence (20 % of frames up to 200 ms late), policy drop",
               "`data.oosm.policy=drop`: a frame older than the last one processed is "
               "dropped, with a count",
               "`test_faults.py::test_drop_policy_counts_every_frame_older_than_the_last_one`, "
               f"{test('out of sequence, drop')}",
-              transport=lambda g: (lambda fr: F.arrival_order(fr, 0.2, g, fraction=0.2)),
-              oosm={"policy": "drop"}),
+              option="out_of_sequence", oosm={"policy": "drop"}),
         Fault("out of sequence (20 % of frames up to 200 ms late), policy reorder 0.1 s",
               "`data.oosm.policy=reorder latency_s=0.1`: frames wait 0.1 s and are released "
               "in time order; later ones are dropped, with a count",
               "`test_faults.py::test_reorder_policy_restores_time_order_within_its_window`, "
               f"{test('out of sequence, reorder 0.1 s')}",
-              transport=lambda g: (lambda fr: F.arrival_order(fr, 0.2, g, fraction=0.2)),
-              oosm={"policy": "reorder", "latency_s": 0.1}),
+              option="out_of_sequence", oosm={"policy": "reorder", "latency_s": 0.1}),
         Fault("out of sequence (20 % of frames up to 200 ms late), policy reorder 0.25 s",
               "as above with a window longer than the largest delay: nothing is dropped, "
               "the output lags by 0.25 s",
               "`test_faults.py::test_reorder_policy_restores_time_order_within_its_window`",
-              transport=lambda g: (lambda fr: F.arrival_order(fr, 0.2, g, fraction=0.2)),
-              oosm={"policy": "reorder", "latency_s": 0.25}),
+              option="out_of_sequence", oosm={"policy": "reorder", "latency_s": 0.25}),
         Fault("500 clutter objects in one lidar frame",
               "every clutter object is a new track (paper: reported at once, deleted at the "
               "next frame; robust: tentative, never reported); the Hungarian assignment "
               "takes the 500 columns",
               f"{test('500 clutter objects, lidar')}, `{fin}`", during_s=1.0,
-              recording=lambda r, t0, g: F.clutter_burst(r, "lidar", t0, g)),
+              option="lidar_clutter"),
         Fault("500 clutter objects in one radar frame",
               "as for the lidar, 500 objects in the radar's 56 degree cone",
               f"{test('500 clutter objects, radar')}, `{fin}`", during_s=1.0,
-              recording=lambda r, t0, g: F.clutter_burst(r, "radar", t0, g)),
+              option="radar_clutter"),
     ]
 
 
@@ -305,7 +311,7 @@ def score(fault: Fault | None, result: Any, clean: Any, recordings: list[Any]) -
 
 def run_suite(repetitions: int, seed: int) -> tuple[pd.DataFrame, dict[str, Any]]:
     from trackfw.evaluation import EvaluationConfig
-    from trackfw.faults import OosmConfig
+    from trackfw.faults import OosmConfig, RecordingFault, TransportFault
     from trackfw.pipeline import track_and_score
     from trackfw.simulate import load_scenario, simulate
 
@@ -323,10 +329,12 @@ def run_suite(repetitions: int, seed: int) -> tuple[pd.DataFrame, dict[str, Any]
             t_start = time.perf_counter()
             for name, tr in trs.items():
                 rng = np.random.default_rng([seed, k, 0])
-                faulted = [fault.recording(r, float(r.frames["t"].min()) + T0_S,
-                                           np.random.default_rng([seed, k, i]))
-                           if fault.recording else r for i, r in enumerate(recs)]
-                transport = fault.transport(rng) if fault.transport else None
+                comp = shipped(fault.option)
+                faulted = [comp.apply(r, np.random.default_rng([seed, k, i]))
+                           if isinstance(comp, RecordingFault) else r
+                           for i, r in enumerate(recs)]
+                transport = ((lambda fr, c=comp, g=rng: c.apply(fr, g))
+                             if isinstance(comp, TransportFault) else None)
                 res = track_and_score(tr, faulted, scenario, EvaluationConfig(),
                                       oosm=OosmConfig(**(fault.oosm or {})),
                                       transport=transport)
@@ -421,7 +429,9 @@ def fault_section(df: pd.DataFrame, command: str, elapsed_s: float,
         f"duplicates); every fault starts {T0_S:.0f} s after the first frame. Trackers: "
         "**paper** (`tracker=paper`, default groups: a track is deleted at its first miss) "
         "and **robust** (`management=m_of_n association=gnn_gate_first "
-        "gating=chi2_innovation`). **The 99 % availability target applies to robust.**",
+        "gating=chi2_innovation`). **The 99 % availability target applies to robust.** "
+        "Each fault is the shipped command-line option (`trackfw-run +faults=OPTION`, "
+        "`conf/faults/OPTION.yaml`), built the same way.",
         "",
         "- *availability*: fused target found, over the fused frames (one per frame of any "
         "sensor) in which a healthy sensor's last frame found the target "
@@ -440,7 +450,7 @@ def fault_section(df: pd.DataFrame, command: str, elapsed_s: float,
         "drive's over the same second; worst drive. *—*: not applicable (whole-drive "
         "faults).",
         "",
-        "| fault | what trackfw does | availability paper / robust | pos. MSE during, "
+        "| fault (`+faults=`) | what trackfw does | availability paper / robust | pos. MSE during, "
         "paper / robust (fault-free) | pos. MSE after, paper / robust (fault-free) | "
         "recovery s, paper / robust | test |",
         "|---|---|---|---|---|---|---|",
@@ -453,8 +463,9 @@ def fault_section(df: pd.DataFrame, command: str, elapsed_s: float,
                      f"of {a.frames + a.oosm_late + a.oosm_duplicate} frames")
         test = "—" if name == "none" else info[name].test
         mark = "" if b.availability >= TARGET else " **(< 99 %)**"
+        label = name if name == "none" else f"{name} (`{info[name].option}`)"
         lines.append(
-            f"| {name} | {what} | {_pct(a.availability)} / {_pct(b.availability)}{mark} | "
+            f"| {label} | {what} | {_pct(a.availability)} / {_pct(b.availability)}{mark} | "
             f"{_f(a.pos_during)} / {_f(b.pos_during)} ({_f(a.pos_during_clean)} / "
             f"{_f(b.pos_during_clean)}) | {_f(a.pos_after)} / {_f(b.pos_after)} "
             f"({_f(a.pos_after_clean)} / {_f(b.pos_after_clean)}) | "
