@@ -73,6 +73,7 @@ __all__ = [
     "clock_offset",
     "clutter_burst",
     "duplicate_frames",
+    "from_config",
     "inject",
     "odometry_gap",
     "sensor_blackout",
@@ -501,6 +502,34 @@ class ArrivalDelay(TransportFault):
 
 
 Transport = Callable[[list[SensorFrame]], list[SensorFrame]]
+
+
+def from_config(spec: Any) -> dict[str, RecordingFault | TransportFault]:
+    """Build the faults of a config node ``{NAME: {_target_: ..., field: value}}`` (what
+    ``+faults=NAME`` composes from ``conf/faults/NAME.yaml``).
+
+    Raises
+    ------
+    ConfigError
+        Naming ``faults.NAME`` and its bad field, or a class that is not a fault.
+    """
+    from trackfw.config import build
+
+    if not isinstance(spec, Mapping):
+        raise ConfigError(f"faults: expected a mapping of name -> fault, got {spec!r}")
+    plan: dict[str, RecordingFault | TransportFault] = {}
+    for key, item in spec.items():
+        name = str(key)
+        if not isinstance(item, Mapping) or "_target_" not in item:
+            raise ConfigError(f"faults.{name}: expected a mapping with a _target_ (a class "
+                              f"of trackfw.faults, e.g. trackfw.faults.SensorBlackout), "
+                              f"got {item!r}")
+        fault = build(dict(item), f"faults.{name}")
+        if not isinstance(fault, RecordingFault | TransportFault):
+            raise ConfigError(f"faults.{name}._target_: {item['_target_']} is not a "
+                              "trackfw.faults.RecordingFault or TransportFault")
+        plan[name] = fault
+    return plan
 
 
 def inject(recordings: Sequence[Recording],

@@ -78,14 +78,6 @@ def _state_to_sensor(rows: tuple[int, ...], n: int, velocity: str, speed_mps: fl
     return T, c
 
 
-@lru_cache(maxsize=64)
-def _to_over_ground(speed_mps: float, yaw_rate_rps: float) -> tuple[Array, Array]:
-    """:func:`affine_to_over_ground` (cached by value: read only)."""
-    A, b = affine_to_over_ground(speed_mps, yaw_rate_rps)
-    A.flags.writeable = b.flags.writeable = False
-    return A, b
-
-
 class Tracker(Component):
     """A multi-sensor, multi-object tracker built from one component per stage.
 
@@ -298,7 +290,7 @@ class Tracker(Component):
         """States of new tracks from unassociated detections, in the tracking frame."""
         s0, Ps0 = sensor.initiate(z, frame.measures)
         if self.velocity == "over_ground":
-            A, b = _to_over_ground(frame.speed_mps, frame.yaw_rate_rps)
+            A, b = affine_to_over_ground(frame.speed_mps, frame.yaw_rate_rps)
             s0, Ps0 = s0 @ A.T + b, kalman.right_matmul(A @ Ps0, A.T)
         n = self.motion.n
         E, idx = self._sensor_rows

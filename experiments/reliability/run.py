@@ -100,10 +100,10 @@ def shipped(option: str) -> Any:
     import yaml
 
     from trackfw import CONF_DIR
-    from trackfw.config import build
+    from trackfw.faults import from_config
 
     node = yaml.safe_load((Path(CONF_DIR) / "faults" / f"{option}.yaml").read_text())
-    fault = build(node, f"faults.{option}")
+    fault = from_config({option: node})[option]
     start = getattr(fault, "start_s", getattr(fault, "at_s", T0_S))
     if start != T0_S:
         raise ValueError(f"conf/faults/{option}.yaml starts at {start} s, the suite at {T0_S}")

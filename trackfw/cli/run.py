@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
@@ -62,27 +62,13 @@ def _seed(cfg: DictConfig) -> int:
 
 def _faults(cfg: DictConfig) -> dict[str, RecordingFault | TransportFault]:
     """``faults.NAME`` nodes (``+faults=radar_blackout``, conf/faults/), built and checked."""
-    from trackfw.faults import RecordingFault, TransportFault
+    from trackfw.faults import from_config
 
     node = cfg.get("faults")
     if node is None:
         return {}
-    spec: Any = OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
-    if not isinstance(spec, dict):
-        raise ConfigError(f"faults: expected a mapping of name -> fault, got {spec!r}")
-    plan: dict[str, RecordingFault | TransportFault] = {}
-    for key, item in spec.items():
-        name = str(key)
-        if not isinstance(item, dict) or "_target_" not in item:
-            raise ConfigError(f"faults.{name}: expected a mapping with a _target_ (a class "
-                              f"of trackfw.faults, e.g. trackfw.faults.SensorBlackout), "
-                              f"got {item!r}")
-        fault = build(item, f"faults.{name}")
-        if not isinstance(fault, RecordingFault | TransportFault):
-            raise ConfigError(f"faults.{name}._target_: {item['_target_']} is not a "
-                              "trackfw.faults.RecordingFault or TransportFault")
-        plan[name] = fault
-    return plan
+    return from_config(OmegaConf.to_container(node, resolve=True)
+                       if OmegaConf.is_config(node) else node)
 
 
 def run(cfg: DictConfig) -> None:

@@ -27,6 +27,7 @@ conversion for a whole Cartesian state ``[x, y, vx, vy]`` in matrix form ``z' = 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -158,25 +159,34 @@ def from_relative_rate(
     return _convert(z, measures, convention, speed, yaw_rate, -1.0)
 
 
+def _read_only(A: NDArray[np.float64],
+               b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    A.flags.writeable = b.flags.writeable = False
+    return A, b
+
+
+@lru_cache(maxsize=64)
 def affine_to_over_ground(speed_mps: float,
                           yaw_rate_rps: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(A, b)`` mapping a state ``[x, y, vx, vy]`` from ``relative_rate`` to
     ``over_ground``: :func:`from_relative_rate` with ``measures = [x, y, vx, vy]`` and
-    ``convention = "over_ground"``, as ``A @ z + b``."""
+    ``convention = "over_ground"``, as ``A @ z + b``. Cached by value, read only (the
+    tracker asks for it every frame)."""
     w = yaw_rate_rps
     A = np.eye(4)
     A[2, 1] = -w          # vx_og = vx - w y + s
     A[3, 0] = w           # vy_og = vy + w x
-    return A, np.array([0.0, 0.0, speed_mps, 0.0])
+    return _read_only(A, np.array([0.0, 0.0, speed_mps, 0.0]))
 
 
+@lru_cache(maxsize=64)
 def affine_to_relative_rate(speed_mps: float,
                             yaw_rate_rps: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(A, b)`` mapping ``[x, y, vx, vy]`` from ``over_ground`` to ``relative_rate``
     (the inverse of :func:`affine_to_over_ground`; :func:`to_relative_rate` as
-    ``A @ z + b``)."""
+    ``A @ z + b``). Cached by value, read only."""
     w = yaw_rate_rps
     A = np.eye(4)
     A[2, 1] = w
     A[3, 0] = -w
-    return A, np.array([0.0, 0.0, -speed_mps, 0.0])
+    return _read_only(A, np.array([0.0, 0.0, -speed_mps, 0.0]))
