@@ -10,8 +10,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-
-sys.path.insert(0, str(Path(__file__).parent))
 from recording_factory import Drive, make_recording  # noqa: E402
 
 from trackfw.calibration import estimate_noise, process_residuals  # noqa: E402

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import copy
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +14,6 @@ from trackfw import ConfigError, SensorFrame, build_tracker
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "conf" / "tracker" / "paper.yaml"
-sys.path.insert(0, str(Path(__file__).parent))
 
 
 def paper_dict() -> dict:

@@ -14,17 +14,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-
-from experiments.runtime.impls import (  # noqa: E402
+from experiments.runtime.impls import (
     IMPLEMENTATIONS,
     CycleOutput,
     compare,
     paper_settings,
 )
-from experiments.runtime.scene import Scene, make_scene  # noqa: E402
+from experiments.runtime.scene import Scene, make_scene
 
+REPO = Path(__file__).resolve().parents[1]
 RUN = REPO / "experiments" / "runtime" / "run.py"
 COVARIANCES = ("predicted", "innovation")
 

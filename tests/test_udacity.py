@@ -2,21 +2,12 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from trackfw.cli.convert import main as convert_main
-from trackfw.convert import convert_udacity, read_udacity, udacity_recording
-from trackfw.errors import RecordingError
-from trackfw.recording import ground_truth, iter_frames, load_recording
-
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-
-from experiments.udacity.run import (  # noqa: E402
+from experiments.udacity.run import (
     BEST_PUBLISHED,
     CLASSIC_PUBLISHED,
     Benchmark,
@@ -24,7 +15,12 @@ from experiments.udacity.run import (  # noqa: E402
     classic_cv,
     ct_setup,
 )
+from trackfw.cli.convert import main as convert_main
+from trackfw.convert import convert_udacity, read_udacity, udacity_recording
+from trackfw.errors import RecordingError
+from trackfw.recording import ground_truth, iter_frames, load_recording
 
+REPO = Path(__file__).resolve().parents[1]
 LOG = REPO / "data" / "udacity" / "obj_pose-laser-radar-synthetic-input.txt"
 
 
