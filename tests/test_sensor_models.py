@@ -237,3 +237,19 @@ def test_out_of_range_sensor_parameters_name_the_field(overrides: dict, field: s
     with pytest.raises(ConfigError) as info:
         load_scenario("highway", overrides)
     assert field in str(info.value) and "\n" not in str(info.value)
+
+
+def test_a_model_copy_with_list_fields_still_initiates() -> None:
+    """``model_copy(update=...)`` skips validation, so tuple fields may hold lists: the
+    sensor's cached constants must not depend on their being hashable."""
+    from trackfw.sensors import LinearSensor
+
+    base = LinearSensor(measurement_noise_var=(0.1, 0.2, 0.3, 0.4),
+                        process_noise_var=(0.01, 0.01, 0.02, 0.02))
+    copy = base.model_copy(update={"measurement_noise_var": [0.1, 0.2, 0.3, 0.4],
+                                   "process_noise_var": [0.01, 0.01, 0.02, 0.02]})
+    z = np.array([[10.0, 1.0, 2.0, 0.5]])
+    names = ("x", "y", "vx", "vy")
+    for a, b in zip(base.initiate(z, names), copy.initiate(z, names), strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(base.process_noise(4), copy.process_noise(4))

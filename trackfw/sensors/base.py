@@ -90,4 +90,4 @@ class SensorModel(Component):
         """``P_S`` as an (n, n) matrix (read only)."""
         if self.process_noise_var is None:
             raise ValueError("this sensor has no process_noise_var (P_S)")
-        return _diagonal(self.process_noise_var, n)
+        return _diagonal(tuple(self.process_noise_var), n)

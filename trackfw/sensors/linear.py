@@ -91,5 +91,6 @@ class LinearSensor(SensorModel):
     def initiate(self, z: Array, measures: tuple[str, ...]) -> tuple[Array, Array]:
         self._R(measures)    # checks the number of columns
         H = selection_matrix(measures)
-        P0 = _birth_covariance(self.measurement_noise_var, self.unmeasured_var, measures)
+        P0 = _birth_covariance(tuple(self.measurement_noise_var), self.unmeasured_var,
+                               tuple(measures))
         return z @ H, np.repeat(P0[None], z.shape[0], axis=0)
