@@ -114,39 +114,44 @@ def rss_mb() -> float:
         return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-def matched_tracker(white: bool, q_scale: float = 1.0, r_scale: float = 1.0,
-                    calibration: Any = None) -> tuple[Any, dict[str, list[float]]]:
-    """The robust tracker with ``N_S`` = ``r_scale`` times each raw sensor's MSE on a
-    calibration drive (``calibration``, or a new one of seed 1) and ``P_S`` times
-    ``q_scale``."""
+def sensor_mse(calibration: Any) -> dict[str, list[float]]:
+    """Each raw sensor's MSE on ``x, y, vx, vy`` against the ground truth of the
+    calibration drive."""
+    from trackfw.evaluation import evaluate_sensors, mse_table
+
+    pf = evaluate_sensors(calibration)
+    pf["scenario"] = "calibration"
+    mse = mse_table(pf)
+    return {str(name): [float(v) for v in g.set_index("component")["mse"][["x", "y", "vx", "vy"]]]
+            for name, g in mse.groupby("source")}
+
+
+def matched_tracker(mse: dict[str, list[float]], q_scale: float = 1.0,
+                    r_scale: float = 1.0) -> tuple[Any, dict[str, list[float]]]:
+    """The robust tracker with ``N_S`` = ``r_scale`` times each raw sensor's calibration
+    MSE (:func:`sensor_mse`) and ``P_S`` times ``q_scale``; and its ``N_S``."""
     from run import _compose
 
     from trackfw.config import build_tracker
-    from trackfw.evaluation import evaluate_sensors, mse_table
 
-    cal = calibration if calibration is not None else drive(CALIBRATION_S, white, 1)
-    pf = evaluate_sensors(cal)
-    pf["scenario"] = "calibration"
-    mse = mse_table(pf)
     base = build_tracker(_compose(ROBUST).tracker)
     sensors, noise = {}, {}
     for name, model in base.sensors.items():
-        m = mse[mse["source"] == name].set_index("component")["mse"]
-        noise[name] = [r_scale * float(m[c]) for c in ("x", "y", "vx", "vy")]
+        noise[name] = [r_scale * v for v in mse[name]]
         q = [q_scale * v for v in model.process_noise_var]
-        sensors[name] = model.model_copy(update={"measurement_noise_var": noise[name],
-                                                 "process_noise_var": q})
+        sensors[name] = type(model)(**{**model.model_dump(), "measurement_noise_var": noise[name],
+                                       "process_noise_var": q})     # validated, unlike model_copy
     return base.model_copy(update={"sensors": sensors}), noise
 
 
-def consistent_tracker() -> tuple[tuple[Any, dict[str, list[float]]], list[dict[str, Any]]]:
-    """The robust tracker whose NEES on the realistic calibration drive (seed 1) is nearest
-    to consistent: the (N_S scale, P_S scale) of :data:`CONSISTENCY_GRID` whose mean NEES
+def consistent_tracker(calibration: Any, mse: dict[str, list[float]]
+                       ) -> tuple[tuple[Any, dict[str, list[float]]], list[dict[str, Any]]]:
+    """The robust tracker whose NEES on the realistic calibration drive is nearest to
+    consistent: the (N_S scale, P_S scale) of :data:`CONSISTENCY_GRID` whose mean NEES
     is nearest to 4 in ratio. Returns it (with its ``N_S``) and the grid's rows."""
-    cal = drive(CALIBRATION_S, False, 1)
-    grid = {(r, q): matched_tracker(False, q_scale=q, r_scale=r, calibration=cal)
+    grid = {(r, q): matched_tracker(mse, q_scale=q, r_scale=r)
             for r in CONSISTENCY_GRID["r"] for q in CONSISTENCY_GRID["q"]}
-    per_frame = track({f"{r:g},{q:g}": tr for (r, q), (tr, _) in grid.items()}, cal)
+    per_frame = track({f"{r:g},{q:g}": tr for (r, q), (tr, _) in grid.items()}, calibration)
     rows = []
     for (r, q), df in zip(grid, per_frame.values(), strict=True):
         nees = df["nees"].dropna().to_numpy()
@@ -567,13 +572,17 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
     sys.path.insert(0, str(HERE))
     args.out.mkdir(parents=True, exist_ok=True)
+    white_mse = sensor_mse(drive(CALIBRATION_S, True, 1))
     whites = run_drive(drive(args.white_duration_s, True, 2),
-                       {"white": matched_tracker(True),
-                        "white_q": matched_tracker(True, q_scale=Q_SCALE)})
+                       {"white": matched_tracker(white_mse),
+                        "white_q": matched_tracker(white_mse, q_scale=Q_SCALE)})
     white, white_q = whites["white"][0], whites["white_q"][0]
-    consistent, grid = consistent_tracker()
+    calibration = drive(CALIBRATION_S, False, 1)
+    mse = sensor_mse(calibration)
+    consistent, grid = consistent_tracker(calibration, mse)
+    del calibration
     rec = drive(args.duration_s, False, 0)
-    hour = run_drive(rec, {"hour": matched_tracker(False), "consistent": consistent})
+    hour = run_drive(rec, {"hour": matched_tracker(mse), "consistent": consistent})
     del rec
     main_s, win = hour["hour"]
     cons_s, cons_win = hour["consistent"]
