@@ -26,7 +26,7 @@ Regenerate ``RESULTS.md``, ``results.csv`` and ``typical_run.png`` with::
 
     python experiments/crossing/run.py --seeds 20
 
-(about a quarter of an hour on one core). ``--seeds 2 --conditions lidar --out /tmp/crossing`` is
+(about 2 to 5 min on two shared cores). ``--seeds 2 --conditions lidar --out /tmp/crossing`` is
 a quick check.
 """
 
@@ -666,11 +666,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--crossing-offset", type=float, default=0.5,
                    help="crossing: how far ahead the overtaker is at mid-lane-change, m")
     p.add_argument("--q", type=float, default=2.0, help="accel_noise_psd, m^2/s^3")
-    p.add_argument("--figure-condition", default="noisy", choices=list(CONDITIONS))
-    p.add_argument("--figure-seed", type=int, default=2)
+    p.add_argument("--figure-condition", default=None, choices=list(CONDITIONS),
+                   help="default: noisy if it is run, else the first of --conditions")
+    p.add_argument("--figure-seed", type=int, default=None,
+                   help="default: 2, or the last seed when fewer are run")
     args = p.parse_args(argv)
     if args.seeds < 1:
         p.error(f"--seeds must be at least 1, got {args.seeds}")
+    if args.figure_condition is None:
+        args.figure_condition = "noisy" if "noisy" in args.conditions else args.conditions[0]
+    if args.figure_seed is None:
+        args.figure_seed = min(2, args.seeds - 1)
     if args.figure_condition not in args.conditions or args.figure_seed >= args.seeds:
         p.error("--figure-condition must be one of --conditions and --figure-seed < --seeds")
     logging.basicConfig(level=logging.INFO, format="%(message)s")
