@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from trackfw.ego import PaperEgoCompensation, frame_rotation
+from trackfw.ego import PaperEgoCompensation
+from trackfw.geometry import frame_rotation
 from trackfw.motion import ConstantVelocity
 
 NAMES = ("x", "y", "vx", "vy")

@@ -7,7 +7,7 @@ import pytest
 from filterpy.kalman import KalmanFilter
 
 from trackfw import SensorFrame, Tracker, kalman
-from trackfw.ego import frame_rotation
+from trackfw.geometry import frame_rotation
 from trackfw.sensors import LinearSensor
 
 
@@ -81,7 +81,7 @@ def test_tracker_cycle_matches_filterpy_per_track() -> None:
     dt = 0.04
     z1 = s0.tracks.x + rng.normal(scale=0.1, size=(6, 4))   # over-ground frame values
     # express z1 back in relative_rate, the convention frames carry
-    from trackfw.recording.velocity import affine_to_relative_rate
+    from trackfw.geometry import affine_to_relative_rate
     A, b = affine_to_relative_rate(speed, omega)
     f1 = SensorFrame(t=dt, sensor="lidar", frame=1, z=z1 @ A.T + b,
                      measures=("x", "y", "vx", "vy"), object_id=np.full(6, -1),
@@ -96,7 +96,7 @@ def test_tracker_cycle_matches_filterpy_per_track() -> None:
     shift = np.array([d * np.cos(theta), d * np.sin(theta), 0, 0])
     # the sensor's N_S is given for relative_rate detections; in the over-ground tracking
     # frame it becomes A N_S A^T
-    from trackfw.recording.velocity import affine_to_over_ground
+    from trackfw.geometry import affine_to_over_ground
     A_og, _ = affine_to_over_ground(speed, omega)
     R_og = A_og @ np.diag(sensor.measurement_noise_var) @ A_og.T
     for i in range(6):

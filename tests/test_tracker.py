@@ -7,7 +7,7 @@ import numpy as np
 from trackfw import SensorFrame, Tracker, run_tracker
 from trackfw.association import MahalanobisCost
 from trackfw.gating import ChiSquareGate
-from trackfw.recording.velocity import affine_to_relative_rate
+from trackfw.geometry import affine_to_relative_rate
 from trackfw.sensors import LinearSensor
 
 NAMES = ("x", "y", "vx", "vy")
@@ -107,8 +107,8 @@ def test_output_is_relative_rate_and_state_is_over_ground() -> None:
 
 def test_affine_state_maps_are_the_column_conversions() -> None:
     """The tracker's affine maps and the recording's per-column conversion are one formula."""
+    from trackfw.geometry import affine_to_over_ground
     from trackfw.recording import from_relative_rate, to_relative_rate
-    from trackfw.recording.velocity import affine_to_over_ground
 
     rng = np.random.default_rng(7)
     z = rng.normal(0, 10, (20, 4))

@@ -12,7 +12,8 @@ Library use::
 from trackfw.config import build, build_tracker
 from trackfw.errors import ConfigError, RecordingError, TrackfwError
 from trackfw.frames import SensorFrame
-from trackfw.tracker import Tracker, TrackerState, run_tracker
+from trackfw.pipeline import run_tracker
+from trackfw.tracker import Tracker, TrackerState
 from trackfw.tracks import TrackTable
 
 __all__ = ["build", "build_tracker", "ConfigError", "RecordingError", "TrackfwError",

@@ -1,6 +1,8 @@
 """Track and score recordings: the work behind ``trackfw-run``, usable from Python.
 
-::
+:func:`run_tracker` runs a tracker over frames and returns its output as tables (the
+tracker itself knows no pandas); :func:`track_and_score` does it for every recording and
+scores the result::
 
     from trackfw.pipeline import load_recordings, track_and_score
     result = track_and_score(tracker, load_recordings("drives/"), scenario="my-drives")
@@ -11,7 +13,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -30,7 +32,8 @@ from trackfw.recording import (
     iter_frames,
     load_recording,
 )
-from trackfw.tracker import Tracker, run_tracker
+from trackfw.tracker import Tracker
+from trackfw.tracks import TENTATIVE, TrackTable
 
 log = logging.getLogger(__name__)
 
@@ -57,6 +60,67 @@ def load_recordings(path: str | Path, *,
         raise RecordingError(str(p), "neither a recording (no recording.yaml) nor a directory "
                                      "of recordings")
     return [load_recording(d, on_invalid_rows=on_invalid_rows) for d in subdirs]
+
+
+TRACK_COLUMNS = ("t", "sensor", "frame", "output_frame", "track_id", "x", "y", "vx", "vy",
+                 "var_x", "var_y", "var_vx", "var_vy", "hits", "status")
+
+
+def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
+                progress: bool = False) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Run ``tracker`` over ``frames`` and collect its output.
+
+    Returns
+    -------
+    tracks : DataFrame
+        One row per reported (confirmed or coasting) track per output frame: ``t, sensor,
+        frame, output_frame, track_id, x, y, vx, vy`` (ego frame, ``relative_rate``
+        velocity), ``var_*`` (diagonal of the covariance), ``hits, status``; with an IMM
+        also ``p_mode<j>_<Model>``, the model probabilities.
+    output_frames : DataFrame
+        One row per output frame (one per input frame, also when the list is empty):
+        ``output_frame, t, sensor, frame``.
+    """
+    state = tracker.initial_state()
+    chunks: list[tuple[int, SensorFrame, TrackTable]] = []
+    out_t: list[float] = []
+    out_sensor: list[str] = []
+    out_frame: list[int] = []
+    iterator: Iterable[SensorFrame] = frames
+    if progress:
+        from tqdm import tqdm
+        iterator = tqdm(frames, desc="tracking", unit="frame", leave=False)
+    for k, frame in enumerate(iterator):
+        state = tracker.update(state, frame)
+        out_t.append(frame.t)
+        out_sensor.append(frame.sensor)
+        out_frame.append(frame.frame)
+        reported = state.tracks.take(state.tracks.status != TENTATIVE)
+        if reported.N:
+            chunks.append((k, frame, reported))
+    output_frames = pd.DataFrame({"output_frame": np.arange(len(out_t)), "t": out_t,
+                                  "sensor": out_sensor, "frame": out_frame})
+    if not chunks:
+        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames
+    counts = np.array([tt.N for _, _, tt in chunks])
+    reports = [tracker.report(tt, f) for _, f, tt in chunks]
+    x = np.concatenate([xr for xr, _ in reports])
+    var = np.concatenate([np.diagonal(Pr, axis1=1, axis2=2) for _, Pr in reports])
+    tracks = pd.DataFrame({
+        "t": np.repeat([f.t for _, f, _ in chunks], counts),
+        "sensor": np.repeat([f.sensor for _, f, _ in chunks], counts),
+        "frame": np.repeat([f.frame for _, f, _ in chunks], counts),
+        "output_frame": np.repeat([k for k, _, _ in chunks], counts),
+        "track_id": np.concatenate([tt.track_id for _, _, tt in chunks]),
+        "x": x[:, 0], "y": x[:, 1], "vx": x[:, 2], "vy": x[:, 3],
+        "var_x": var[:, 0], "var_y": var[:, 1], "var_vx": var[:, 2], "var_vy": var[:, 3],
+        "hits": np.concatenate([tt.hits for _, _, tt in chunks]),
+        "status": np.concatenate([tt.status for _, _, tt in chunks]),
+    })
+    extra = [tracker.motion.track_columns(tt) for _, _, tt in chunks]
+    for name in extra[0]:
+        tracks[name] = np.concatenate([cols[name] for cols in extra])
+    return tracks, output_frames
 
 
 @dataclass

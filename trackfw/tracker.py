@@ -11,13 +11,11 @@ A :class:`Tracker` holds its components (configuration only); the run-time state
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from functools import cached_property, lru_cache
 from typing import Literal
 
 import numpy as np
-import pandas as pd
 from numpy.typing import NDArray
 from pydantic import Field, model_validator
 
@@ -34,12 +32,12 @@ from trackfw.ego import EgoCompensation, NoEgoCompensation, PaperEgoCompensation
 from trackfw.errors import ConfigError
 from trackfw.frames import SensorFrame
 from trackfw.gating import ChiSquareGate, Gate
+from trackfw.geometry import affine_to_over_ground, affine_to_relative_rate
 from trackfw.kalman import Array
 from trackfw.management import FrameOutcome, PaperManagement, TrackManager
 from trackfw.motion import ConstantVelocity, InteractingMultipleModel, MotionModel
-from trackfw.recording.velocity import affine_to_over_ground, affine_to_relative_rate
 from trackfw.sensors import MeasurementPrediction, SensorModel
-from trackfw.tracks import TENTATIVE, TrackTable
+from trackfw.tracks import TrackTable
 
 _CARTESIAN = ("x", "y", "vx", "vy")
 
@@ -50,16 +48,6 @@ class TrackerState:
 
     tracks: TrackTable
     t: float | None = None
-
-
-def in_coverage(x: Array, fov_deg: tuple[float, float], max_range_m: float) -> np.ndarray:
-    """Whether positions ``x[:, 0:2]`` lie inside an azimuth interval and range."""
-    az = np.degrees(np.arctan2(x[:, 1], x[:, 0]))
-    rng = np.hypot(x[:, 0], x[:, 1])
-    lo, hi = fov_deg
-    inside = ((az >= lo) & (az <= hi)) | ((az + 360.0 >= lo) & (az + 360.0 <= hi)) | (
-        (az - 360.0 >= lo) & (az - 360.0 <= hi))
-    return np.asarray(inside & (rng <= max_range_m))
 
 
 @lru_cache(maxsize=64)
@@ -319,65 +307,3 @@ class Tracker(Component):
         ``relative_rate`` convention (the recording format's), at ``frame``'s odometry."""
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
         return tracks.x @ T.T + c, T @ tracks.P @ T.T
-
-
-TRACK_COLUMNS = ("t", "sensor", "frame", "output_frame", "track_id", "x", "y", "vx", "vy",
-                 "var_x", "var_y", "var_vx", "var_vy", "hits", "status")
-
-
-def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
-                progress: bool = False) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Run ``tracker`` over ``frames`` and collect its output.
-
-    Returns
-    -------
-    tracks : DataFrame
-        One row per reported (confirmed or coasting) track per output frame: ``t, sensor,
-        frame, output_frame, track_id, x, y, vx, vy`` (ego frame, ``relative_rate``
-        velocity), ``var_*`` (diagonal of the covariance), ``hits, status``; with an IMM
-        also ``p_mode<j>_<Model>``, the model probabilities.
-    output_frames : DataFrame
-        One row per output frame (one per input frame, also when the list is empty):
-        ``output_frame, t, sensor, frame``.
-    """
-    state = tracker.initial_state()
-    chunks: list[tuple[int, SensorFrame, TrackTable]] = []
-    out_t: list[float] = []
-    out_sensor: list[str] = []
-    out_frame: list[int] = []
-    iterator: Iterable[SensorFrame] = frames
-    if progress:
-        from tqdm import tqdm
-        iterator = tqdm(frames, desc="tracking", unit="frame", leave=False)
-    for k, frame in enumerate(iterator):
-        state = tracker.update(state, frame)
-        out_t.append(frame.t)
-        out_sensor.append(frame.sensor)
-        out_frame.append(frame.frame)
-        reported = state.tracks.take(state.tracks.status != TENTATIVE)
-        if reported.N:
-            chunks.append((k, frame, reported))
-    output_frames = pd.DataFrame({"output_frame": np.arange(len(out_t)), "t": out_t,
-                                  "sensor": out_sensor, "frame": out_frame})
-    if not chunks:
-        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames
-    counts = np.array([tt.N for _, _, tt in chunks])
-    reports = [tracker.report(tt, f) for _, f, tt in chunks]
-    x = np.concatenate([xr for xr, _ in reports])
-    var = np.concatenate([np.diagonal(Pr, axis1=1, axis2=2) for _, Pr in reports])
-    tracks = pd.DataFrame({
-        "t": np.repeat([f.t for _, f, _ in chunks], counts),
-        "sensor": np.repeat([f.sensor for _, f, _ in chunks], counts),
-        "frame": np.repeat([f.frame for _, f, _ in chunks], counts),
-        "output_frame": np.repeat([k for k, _, _ in chunks], counts),
-        "track_id": np.concatenate([tt.track_id for _, _, tt in chunks]),
-        "x": x[:, 0], "y": x[:, 1], "vx": x[:, 2], "vy": x[:, 3],
-        "var_x": var[:, 0], "var_y": var[:, 1], "var_vx": var[:, 2], "var_vy": var[:, 3],
-        "hits": np.concatenate([tt.hits for _, _, tt in chunks]),
-        "status": np.concatenate([tt.status for _, _, tt in chunks]),
-    })
-    if isinstance(tracker.motion, InteractingMultipleModel):
-        mu = np.concatenate([tt.mode_prob for _, _, tt in chunks])   # type: ignore[misc]
-        for j, model in enumerate(tracker.motion.models):
-            tracks[f"p_mode{j}_{type(model).__name__}"] = mu[:, j]
-    return tracks, output_frames

@@ -56,8 +56,8 @@ from trackfw.association import (
 from trackfw.gating import ChiSquareGate
 from trackfw.management import MOfNManagement
 from trackfw.motion import ConstantVelocity
+from trackfw.pipeline import run_tracker
 from trackfw.sensors import LinearSensor
-from trackfw.tracker import run_tracker
 
 HERE = Path(__file__).resolve().parent
 if str(HERE.parents[1]) not in sys.path:  # run as a script: make `experiments` importable

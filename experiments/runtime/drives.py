@@ -15,9 +15,9 @@ import numpy as np
 import pandas as pd
 
 import trackfw
+from trackfw.pipeline import run_tracker
 from trackfw.recording import iter_frames
 from trackfw.simulate import load_scenario, simulate
-from trackfw.tracker import run_tracker
 
 
 def _tracker() -> trackfw.Tracker:

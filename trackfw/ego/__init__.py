@@ -3,7 +3,7 @@
 from trackfw.ego.base import EgoCompensation
 from trackfw.ego.exact import ExactEgoCompensation, arc_displacement
 from trackfw.ego.none import NoEgoCompensation
-from trackfw.ego.paper import PaperEgoCompensation, frame_rotation
+from trackfw.ego.paper import PaperEgoCompensation
 
 __all__ = ["EgoCompensation", "PaperEgoCompensation", "ExactEgoCompensation", "NoEgoCompensation",
-           "arc_displacement", "frame_rotation"]
+           "arc_displacement"]

@@ -6,7 +6,7 @@ import numpy as np
 
 from trackfw import kalman
 from trackfw.ego.base import EgoCompensation
-from trackfw.ego.paper import frame_rotation
+from trackfw.geometry import frame_rotation
 from trackfw.kalman import Array
 
 

@@ -8,21 +8,8 @@ import numpy as np
 
 from trackfw import kalman
 from trackfw.ego.base import EgoCompensation
+from trackfw.geometry import frame_rotation
 from trackfw.kalman import Array
-
-_PLANAR_PAIRS = (("x", "y"), ("vx", "vy"), ("ax", "ay"))
-
-
-def frame_rotation(state_names: tuple[str, ...], angle: float) -> Array:
-    """Block rotation ``R(angle)`` applied to every planar pair of the state."""
-    n = len(state_names)
-    T = np.eye(n)
-    c, s = np.cos(angle), np.sin(angle)
-    for a, b in _PLANAR_PAIRS:
-        if a in state_names and b in state_names:
-            i, j = state_names.index(a), state_names.index(b)
-            T[i, i], T[i, j], T[j, i], T[j, j] = c, -s, s, c
-    return T
 
 
 @lru_cache(maxsize=64)

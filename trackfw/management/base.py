@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from trackfw.association.base import Association
 from trackfw.components import Component
+from trackfw.geometry import in_coverage
 from trackfw.kalman import Array
 from trackfw.tracks import TrackTable
 
@@ -56,7 +57,6 @@ class FrameOutcome:
         """(N,) whether each predicted track lies inside the sensor's coverage."""
         if self.in_coverage is not None:
             return self.in_coverage
-        from trackfw.tracker import in_coverage
         return in_coverage(self.predicted.x, self.fov_deg, self.max_range_m)
 
 

@@ -12,6 +12,7 @@ from pydantic import Field, model_validator
 from trackfw import kalman
 from trackfw.components import Component
 from trackfw.kalman import Array
+from trackfw.tracks import TrackTable
 
 ProcessNoiseChoice = Literal["sensor", "continuous_white_noise", "discrete_white_noise"]
 #: the state components a sensor model's ``initiate`` returns
@@ -134,6 +135,12 @@ class MotionModel(Component):
                 raise ValueError("process_noise='sensor' needs the sensor's P_S")
             return kalman.predict(x, P, self.transition(dt), Q)
         return kalman.predict(x, P, self.transition(dt), self.noise(dt))
+
+    def track_columns(self, tracks: TrackTable) -> dict[str, Array]:
+        """The model's own output columns for the rows of ``tracks``, by column name, each
+        of shape (N,) (:func:`trackfw.pipeline.run_tracker` appends them to its table);
+        none for a single model."""
+        return {}
 
     def index(self, name: str) -> int:
         """Position of state component ``name`` (for example ``"vx"``)."""

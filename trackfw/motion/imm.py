@@ -11,6 +11,7 @@ from pydantic import Field, field_validator, model_validator
 from trackfw import kalman
 from trackfw.kalman import Array
 from trackfw.motion.base import MotionModel
+from trackfw.tracks import TrackTable
 
 _REQUIRED = ("x", "y", "vx", "vy")
 
@@ -112,6 +113,12 @@ class InteractingMultipleModel(MotionModel):
 
     def transition(self, dt: float) -> Array:  # pragma: no cover - not used for an IMM
         raise NotImplementedError("an IMM has one transition per model")
+
+    def track_columns(self, tracks: TrackTable) -> dict[str, Array]:
+        """``p_mode<j>_<Model>``: the probability of each model, (N,) each."""
+        assert tracks.mode_prob is not None
+        return {f"p_mode{j}_{type(model).__name__}": tracks.mode_prob[:, j]
+                for j, model in enumerate(self.models)}
 
     # -- the IMM cycle ------------------------------------------------------------------
     def mix(self, mode_x: Array, mode_P: Array, mode_prob: Array) -> tuple[Array, Array, Array]:

@@ -16,26 +16,24 @@ to the line of sight, so ``relative`` and ``relative_rate`` range rates are equa
 ``over_ground`` range rate is converted by subtracting the radial component of the ego
 velocity, ``s * cos(azimuth)``.
 
-All functions work on a whole batch of rows at once (one row per detection).
-:func:`affine_to_over_ground` and :func:`affine_to_relative_rate` are the same
+All functions work on a whole batch of rows at once (one row per detection). The same
 conversion for a whole Cartesian state ``[x, y, vx, vy]`` in matrix form ``z' = A z + b``
-(what the tracker composes with its measurement and state maps), with
-``A = [[I, 0], [-omega J, I]]``, ``J = [[0, 1], [-1, 0]]``, ``b = (0, 0, s, 0)``;
+(what the tracker composes with its measurement and state maps) is
+:func:`trackfw.geometry.affine_to_over_ground` and
+:func:`trackfw.geometry.affine_to_relative_rate`, on the ground floor;
 ``tests/test_tracker.py`` checks that both forms agree.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from trackfw.recording.model import VelocityConvention
 
-__all__ = ["affine_to_over_ground", "affine_to_relative_rate", "conversion_requirements",
-           "from_relative_rate", "to_relative_rate"]
+__all__ = ["conversion_requirements", "from_relative_rate", "to_relative_rate"]
 
 
 def conversion_requirements(measures: Sequence[str], convention: VelocityConvention) -> list[str]:
@@ -157,36 +155,3 @@ def from_relative_rate(
         A new array with the velocity columns in ``convention``.
     """
     return _convert(z, measures, convention, speed, yaw_rate, -1.0)
-
-
-def _read_only(A: NDArray[np.float64],
-               b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    A.flags.writeable = b.flags.writeable = False
-    return A, b
-
-
-@lru_cache(maxsize=64)
-def affine_to_over_ground(speed_mps: float,
-                          yaw_rate_rps: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(A, b)`` mapping a state ``[x, y, vx, vy]`` from ``relative_rate`` to
-    ``over_ground``: :func:`from_relative_rate` with ``measures = [x, y, vx, vy]`` and
-    ``convention = "over_ground"``, as ``A @ z + b``. Cached by value, read only (the
-    tracker asks for it every frame)."""
-    w = yaw_rate_rps
-    A = np.eye(4)
-    A[2, 1] = -w          # vx_og = vx - w y + s
-    A[3, 0] = w           # vy_og = vy + w x
-    return _read_only(A, np.array([0.0, 0.0, speed_mps, 0.0]))
-
-
-@lru_cache(maxsize=64)
-def affine_to_relative_rate(speed_mps: float,
-                            yaw_rate_rps: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(A, b)`` mapping ``[x, y, vx, vy]`` from ``over_ground`` to ``relative_rate``
-    (the inverse of :func:`affine_to_over_ground`; :func:`to_relative_rate` as
-    ``A @ z + b``). Cached by value, read only."""
-    w = yaw_rate_rps
-    A = np.eye(4)
-    A[2, 1] = w
-    A[3, 0] = -w
-    return _read_only(A, np.array([0.0, 0.0, -speed_mps, 0.0]))
