@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import textwrap
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
@@ -18,6 +19,22 @@ def test_library_example_runs() -> None:
     assert state.tracks.N == 1
     x_rr = namespace["x_rr"]
     assert abs(x_rr[0, 2] - (-1.0)) < 0.05      # the relative velocity it was fed
+
+
+def test_package_docstring_example_runs(tmp_path, monkeypatch) -> None:
+    """``help(trackfw)``'s example, on a short simulated drive written as ``my_drive``."""
+    import trackfw
+    from trackfw.recording import write_recording
+    from trackfw.simulate import load_scenario, simulate
+
+    rec = simulate(load_scenario("highway", {"repetitions": 1, "duration_s": 3.0}), 0)[0]
+    write_recording(rec, tmp_path / "my_drive")
+    monkeypatch.chdir(tmp_path)
+    block = re.search(r"Library use.*?::\n\n(.*?)\n\n?$", trackfw.__doc__ or "", re.S)
+    assert block is not None
+    namespace: dict = {}
+    exec(compile(textwrap.dedent(block.group(1)), "trackfw/__init__.py", "exec"), namespace)
+    assert namespace["state"].tracks.N >= 1
 
 
 def test_snippets_on_recordings_run(tmp_path, monkeypatch) -> None:

@@ -1,7 +1,7 @@
 """``trackfw-run data.path=DIR`` scores a recording written by another program.
 
 The recording here is written with the standard library only (``csv``, ``random``,
-``recording.yaml`` as text), following /work/shared/spec/RECORDING.md and nothing
+``recording.yaml`` as text), following docs/recording.md and nothing
 of trackfw's writer: sensor names other than ``lidar``/``radar`` (the tracker finds
 their models by kind), an RTK antenna away from the ego reference point, a target
 whose reported point is behind its antenna, a Unix-time epoch, frame counters that do

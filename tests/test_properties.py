@@ -1,7 +1,7 @@
 """Property-based tests (hypothesis): random valid recordings and tracker configs work;
 random corruptions of them are refused with a message, never with a traceback.
 
-- Valid recordings are drawn from the spec itself (/work/shared/spec/RECORDING.md), not
+- Valid recordings are drawn from the spec itself (docs/recording.md), not
   from trackfw's writer: 1-3 sensors with arbitrary names, kinds, Cartesian or polar
   ``measures``, any ``velocity`` convention their measures allow, any epoch, ties in
   ``t``, frames without detections, frame counters that do not start at 0, optional

@@ -1,9 +1,11 @@
 """trackfw: configurable multi-sensor, multi-object tracking.
 
-Library use::
+Library use (``my_drive``: a recording directory, docs/recording.md)::
 
-    from trackfw import build_tracker, load_recording, iter_frames
-    tracker = build_tracker("conf/tracker/paper.yaml")
+    from trackfw import CONF_DIR, build_tracker
+    from trackfw.recording import iter_frames, load_recording
+
+    tracker = build_tracker(CONF_DIR + "/tracker/paper.yaml")
     state = tracker.initial_state()
     for frame in iter_frames(load_recording("my_drive")):
         state = tracker.update(state, frame)
@@ -13,13 +15,12 @@ from trackfw.config import build, build_tracker
 from trackfw.errors import ConfigError, RecordingError, TrackfwError
 from trackfw.frames import SensorFrame
 from trackfw.pipeline import run_tracker
+from trackfw.resources import CONF_DIR
 from trackfw.tracker import Tracker, TrackerState
 from trackfw.tracks import TrackTable
 
 __all__ = ["build", "build_tracker", "ConfigError", "RecordingError", "TrackfwError",
-           "SensorFrame", "Tracker", "TrackerState", "run_tracker", "TrackTable"]
+           "SensorFrame", "Tracker", "TrackerState", "run_tracker", "TrackTable", "CONF_DIR"]
 
 __version__ = "0.1.0"
 
-#: The directory of the shipped Hydra configs (``conf/`` of the source tree).
-CONF_DIR = str(__import__("pathlib").Path(__file__).resolve().parent / "conf")

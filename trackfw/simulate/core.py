@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from trackfw.errors import ConfigError
 from trackfw.recording.model import Recording, SensorInfo, TargetInfo
+from trackfw.resources import CONF_DIR
 from trackfw.simulate.config import ScenarioConfig, validate_scenario
 from trackfw.simulate.road import Road, build_road
 from trackfw.simulate.sensors import (
@@ -61,7 +62,7 @@ FloatArray = NDArray[np.float64]
 KMH = 1.0 / 3.6
 
 #: Directory of the shipped scenario option files (``conf/scenario/``).
-SCENARIO_DIR = Path(__file__).resolve().parent.parent / "conf" / "scenario"
+SCENARIO_DIR = Path(CONF_DIR) / "scenario"
 
 _CHUNK_S = 10.0
 _MEASUREMENT_COLUMNS = ("x", "y", "vx", "vy", "range", "azimuth", "range_rate")
