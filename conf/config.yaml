@@ -19,7 +19,7 @@ data:
   path: null            # a recording directory, or a directory of recordings; null = simulate `scenario`
   on_invalid_rows: error  # error: stop at the first invalid row; drop: drop invalid rows, with a warning
   sensors: null         # the sensors the tracker uses, e.g. [lidar]; null = all
-  oosm:                 # frames reaching the tracker out of time order (trackfw.faults.sequence_frames);
+  oosm:                 # frames reaching the tracker out of time order (trackfw.sequencing.sequence_frames);
                         # exact duplicates (same sensor, frame, t) are always dropped, with a count
     policy: drop        # drop: skip a frame older than the last one processed, with a count;
                         # reorder: buffer latency_s, release in time order, drop what comes later

@@ -1,6 +1,6 @@
 """Sensor, clock and transport faults (trackfw.faults) and what the tracker does with them.
 
-Each fault function is checked on a small synthetic recording (does what it says, keeps
+Each fault is checked on a small synthetic recording (does what it says, keeps
 the recording valid, leaves its input alone); the frame sequencer is checked for its
 drop counts and its reordering; then the tracker runs on a short simulated drive under
 every fault of issue 7: its output never holds a NaN or an infinite value, and the
@@ -11,20 +11,31 @@ sees it. experiments/reliability/run.py measures the same on longer drives.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
 import pytest
+from pydantic import ValidationError
 from recording_factory import make_recording
 
 from trackfw import SensorFrame, Tracker, faults
 from trackfw.errors import ConfigError
-from trackfw.faults import OosmConfig, SequenceCounts, sequence_frames
+from trackfw.evaluation import availability_when_seen
+from trackfw.faults import (
+    ArrivalDelay,
+    ClockOffset,
+    ClutterBurst,
+    DuplicateFrames,
+    OdometryGap,
+    RecordingFault,
+    SensorBlackout,
+    TransportFault,
+)
 from trackfw.management import MOfNManagement
 from trackfw.pipeline import RunResult, track_and_score
 from trackfw.recording import iter_frames, odometry_at, validate_recording
+from trackfw.sequencing import OosmConfig, SequenceCounts, sequence_frames
 from trackfw.simulate import load_scenario, simulate
 
 TABLES = ("ego_rtk", "target_rtk", "odometry", "detections", "frames")
@@ -39,6 +50,9 @@ def assert_unchanged(rec, before: dict[str, pd.DataFrame]) -> None:
         pd.testing.assert_frame_equal(getattr(rec, name), before[name])
 
 
+RNG = np.random.default_rng(0)   # for the faults that draw nothing
+
+
 @pytest.fixture()
 def rec():
     return make_recording(duration_s=4.0, noise_std_m=0.1)
@@ -50,7 +64,7 @@ def rec():
 def test_sensor_blackout_removes_detections_and_keeps_frames(rec) -> None:
     before = snapshot(rec)
     t0 = float(rec.frames["t"].min()) + 1.0
-    out = faults.sensor_blackout(rec, "radar", t0, 2.0)
+    out = SensorBlackout(sensor="radar", start_s=1.0, duration_s=2.0).apply(rec, RNG)
     assert_unchanged(rec, before)
     validate_recording(out)
     pd.testing.assert_frame_equal(out.frames, rec.frames)
@@ -73,7 +87,7 @@ def test_odometry_gap_holds_the_last_sample_before_it(rec) -> None:
     rec.odometry = odo
     before = snapshot(rec)
     t0 = float(odo["t"].iloc[50]) - 1e-9
-    out = faults.odometry_gap(rec, t0, 0.5)
+    out = OdometryGap(start_s=t0 - float(rec.frames["t"].min()), duration_s=0.5).apply(rec, RNG)
     assert_unchanged(rec, before)
     validate_recording(out)
     assert len(out.odometry) == len(odo) - 25
@@ -81,12 +95,12 @@ def test_odometry_gap_holds_the_last_sample_before_it(rec) -> None:
     speed, _ = odometry_at(out, t)
     np.testing.assert_array_equal(speed, odo["speed"].iloc[49])
     with pytest.raises(ConfigError, match="removes every odometry sample"):
-        faults.odometry_gap(rec, -1e9, 2e9)
+        OdometryGap(start_s=0.0, duration_s=1e9).apply(rec, RNG)
 
 
 def test_clock_offset_shifts_one_sensor_and_keeps_tables_sorted(rec) -> None:
     before = snapshot(rec)
-    out = faults.clock_offset(rec, "radar", 0.05)
+    out = ClockOffset(sensor="radar", offset_s=0.05).apply(rec, RNG)
     assert_unchanged(rec, before)
     validate_recording(out)                                   # non-decreasing t, consistent
     for table in ("frames", "detections"):
@@ -106,7 +120,8 @@ def test_clock_offset_shifts_one_sensor_and_keeps_tables_sorted(rec) -> None:
 def test_clutter_burst_floods_one_frame(rec) -> None:
     before = snapshot(rec)
     t = float(rec.frames["t"].min()) + 1.001
-    out = faults.clutter_burst(rec, "lidar", t, np.random.default_rng(0), n_objects=500)
+    burst = ClutterBurst(sensor="lidar", at_s=1.001, n_objects=500)
+    out = burst.apply(rec, np.random.default_rng(0))
     assert_unchanged(rec, before)
     validate_recording(out)
     assert len(out.detections) == len(rec.detections) + 500
@@ -119,16 +134,20 @@ def test_clutter_burst_floods_one_frame(rec) -> None:
     z = frames[key].z
     assert np.isfinite(z).all() and np.hypot(z[:, 0], z[:, 1]).max() <= 200.0
     np.testing.assert_array_equal(frames[key].object_id[-500:], -1)
-    again = faults.clutter_burst(rec, "lidar", t, np.random.default_rng(0), n_objects=500)
+    again = burst.apply(rec, np.random.default_rng(0))
     pd.testing.assert_frame_equal(again.detections, out.detections)   # seeded
-    with pytest.raises(ConfigError, match="no frame at or after"):
-        faults.clutter_burst(rec, "lidar", 1e9, np.random.default_rng(0))
+    with pytest.raises(ConfigError, match="at_s: 1000000000.0 s after the first frame is after"):
+        ClutterBurst(sensor="lidar", at_s=1e9).apply(rec, RNG)
+    fr = rec.frames
+    early = fr[(fr["sensor"] != "lidar") | (fr["t"] < t)].reset_index(drop=True)
+    with pytest.raises(ConfigError, match="clutter_burst.t: sensor 'lidar' .* no frame at or"):
+        ClutterBurst(sensor="lidar", at_s=1.001).apply(replace(rec, frames=early), RNG)
 
 
 def test_clutter_burst_in_a_polar_sensor_is_in_its_own_measures() -> None:
     rec = make_recording(duration_s=1.0, radar_measures=("range", "azimuth", "range_rate"))
-    out = faults.clutter_burst(rec, "radar", float(rec.frames["t"].min()),
-                               np.random.default_rng(1), n_objects=50)
+    out = ClutterBurst(sensor="radar", at_s=0.0, n_objects=50).apply(
+        rec, np.random.default_rng(1))
     validate_recording(out)
     frame = next(f for f in iter_frames(out) if f.sensor == "radar" and f.M >= 50)
     assert np.all(np.abs(np.degrees(frame.z[-50:, 1])) <= 28.0)
@@ -136,11 +155,17 @@ def test_clutter_burst_in_a_polar_sensor_is_in_its_own_measures() -> None:
 
 def test_fault_arguments_are_checked(rec) -> None:
     with pytest.raises(ConfigError, match="sensor_blackout.sensor: 'sonar'"):
-        faults.sensor_blackout(rec, "sonar", 0.0, 1.0)
-    with pytest.raises(ConfigError, match="duration_s"):
-        faults.odometry_gap(rec, 0.0, -1.0)
-    with pytest.raises(ConfigError, match="offset_s"):
-        faults.clock_offset(rec, "radar", float("nan"))
+        SensorBlackout(sensor="sonar", start_s=0.0, duration_s=1.0).apply(rec, RNG)
+    with pytest.raises(ConfigError, match="clock_offset.sensor: 'sonar'"):
+        ClockOffset(sensor="sonar", offset_s=0.1).apply(rec, RNG)
+    with pytest.raises(ValidationError, match="duration_s"):
+        OdometryGap(start_s=0.0, duration_s=-1.0)
+    with pytest.raises(ValidationError, match="offset_s"):
+        ClockOffset(sensor="radar", offset_s=float("nan"))
+    with pytest.raises(ValidationError, match="fraction"):
+        DuplicateFrames(fraction=1.5)
+    with pytest.raises(ValidationError, match="latency_s"):
+        ArrivalDelay(latency_s=-0.1)
 
 
 # --------------------------------------------------------------------------- transport faults
@@ -160,14 +185,15 @@ def stream(n: int = 200) -> list[SensorFrame]:
 
 def test_duplicate_frames_and_the_sequencer_drops_them() -> None:
     frames = stream()
-    dup = faults.duplicate_frames(frames, 0.25, np.random.default_rng(0))
+    dup = DuplicateFrames(fraction=0.25).apply(frames, np.random.default_rng(0))
     n_dup = len(dup) - len(frames)
     assert 60 < n_dup < 140
     for policy in ("drop", "reorder"):
         out, counts = sequence_frames(dup, policy, 0.1)      # type: ignore[arg-type]
         assert counts == SequenceCounts(late=0, duplicate=n_dup)
         assert [id(f) for f in out] == [id(f) for f in frames]
-    only_radar = faults.duplicate_frames(frames, 1.0, np.random.default_rng(0), sensor="radar")
+    only_radar = DuplicateFrames(fraction=1.0, sensor="radar").apply(
+        frames, np.random.default_rng(0))
     assert len(only_radar) == len(frames) + 200
 
 
@@ -175,7 +201,7 @@ def test_a_duplicated_frame_does_not_update_the_tracks_twice(rec) -> None:
     tracker = Tracker(sensors={"lidar": _sensor(), "radar": _sensor()},
                       manager=MOfNManagement())
     frames = list(iter_frames(rec))
-    dup = faults.duplicate_frames(frames, 1.0, np.random.default_rng(0))
+    dup = DuplicateFrames(fraction=1.0).apply(frames, np.random.default_rng(0))
     seq, counts = sequence_frames(dup)
     assert counts.duplicate == len(frames)
     clean = _final_hits(tracker, frames)
@@ -199,22 +225,23 @@ def _final_hits(tracker: Tracker, frames: list[SensorFrame]) -> list[int]:
 
 def test_arrival_order_makes_out_of_sequence_frames() -> None:
     frames = stream()
-    late = faults.arrival_order(frames, 0.2, np.random.default_rng(1), fraction=0.3)
+    delay = ArrivalDelay(latency_s=0.2, fraction=0.3)
+    late = delay.apply(frames, np.random.default_rng(1))
     assert sorted(id(f) for f in late) == sorted(id(f) for f in frames)   # a permutation
     t = np.array([f.t for f in late])
     assert (np.diff(t) < 0).sum() > 20                     # out of sequence
-    again = faults.arrival_order(frames, 0.2, np.random.default_rng(1), fraction=0.3)
+    again = delay.apply(frames, np.random.default_rng(1))
     assert [id(f) for f in again] == [id(f) for f in late]
-    assert [id(f) for f in faults.arrival_order(frames, 0.0, np.random.default_rng(1))] == \
-        [id(f) for f in frames]
-    only = faults.arrival_order(frames, 0.2, np.random.default_rng(1), sensor="radar")
+    assert [id(f) for f in ArrivalDelay(latency_s=0.0).apply(frames, np.random.default_rng(1))] \
+        == [id(f) for f in frames]
+    only = ArrivalDelay(latency_s=0.2, sensor="radar").apply(frames, np.random.default_rng(1))
     lidar = [f.t for f in only if f.sensor == "lidar"]
     assert lidar == sorted(lidar)
 
 
 def test_drop_policy_counts_every_frame_older_than_the_last_one() -> None:
     frames = stream()
-    late = faults.arrival_order(frames, 0.2, np.random.default_rng(2), fraction=0.3)
+    late = ArrivalDelay(latency_s=0.2, fraction=0.3).apply(frames, np.random.default_rng(2))
     out, counts = sequence_frames(late, "drop")
     t = [f.t for f in out]
     assert t == sorted(t)
@@ -230,13 +257,13 @@ def test_drop_policy_counts_every_frame_older_than_the_last_one() -> None:
 def test_reorder_policy_restores_time_order_within_its_window() -> None:
     frames = stream()
     # every frame delayed by less than the window: all of them come out, in time order
-    late = faults.arrival_order(frames, 0.09, np.random.default_rng(3), fraction=0.5)
+    late = ArrivalDelay(latency_s=0.09, fraction=0.5).apply(frames, np.random.default_rng(3))
     out, counts = sequence_frames(late, "reorder", latency_s=0.1)
     assert counts == SequenceCounts()
     assert [f.t for f in out] == [f.t for f in frames]         # ties may swap sensors
     assert sorted(id(f) for f in out) == sorted(id(f) for f in frames)
     # delays beyond the window: what comes too late is dropped and counted, the rest ordered
-    later = faults.arrival_order(frames, 0.5, np.random.default_rng(3), fraction=0.5)
+    later = ArrivalDelay(latency_s=0.5, fraction=0.5).apply(frames, np.random.default_rng(3))
     out, counts = sequence_frames(later, "reorder", latency_s=0.1)
     t = [f.t for f in out]
     assert t == sorted(t) and counts.late == len(frames) - len(out) > 0
@@ -278,11 +305,12 @@ def trackers() -> dict[str, Tracker]:
 
 @dataclass(frozen=True)
 class Case:
-    """A fault on a drive: the recording fault, the transport fault, the policy, the
-    healthy sensors and the window [t0, t1] (s after the first frame) scored."""
+    """A fault on a drive: the recording or transport fault (and the seed of its draws),
+    the policy, the healthy sensors and the window [t0, t1] (s after the first frame)
+    scored."""
 
-    recording: Callable = lambda rec, t0: rec
-    transport: Callable | None = None
+    fault: RecordingFault | TransportFault
+    seed: int = 0
     oosm: OosmConfig | None = None
     healthy: tuple[str, ...] = ("lidar", "radar")
     window: tuple[float, float] = (2.0, 20.0)
@@ -290,27 +318,23 @@ class Case:
 
 T0 = 6.0      # s after the first frame: the fault starts once the tracks are established
 CASES = {
-    "radar blackout 10 s": Case(lambda r, t0: faults.sensor_blackout(r, "radar", t0, 10.0),
+    "radar blackout 10 s": Case(SensorBlackout(sensor="radar", start_s=T0, duration_s=10.0),
                                 healthy=("lidar",), window=(T0, T0 + 10.0 + 3.0)),
-    "lidar blackout 5 s": Case(lambda r, t0: faults.sensor_blackout(r, "lidar", t0, 5.0),
+    "lidar blackout 5 s": Case(SensorBlackout(sensor="lidar", start_s=T0, duration_s=5.0),
                                healthy=("radar",), window=(T0, T0 + 5.0 + 3.0)),
-    "odometry gap 2 s": Case(lambda r, t0: faults.odometry_gap(r, t0, 2.0),
+    "odometry gap 2 s": Case(OdometryGap(start_s=T0, duration_s=2.0),
                              window=(T0, T0 + 2.0 + 3.0)),
-    "radar clock +50 ms": Case(lambda r, t0: faults.clock_offset(r, "radar", 0.05),
-                               healthy=("lidar",)),
-    "lidar clock +50 ms": Case(lambda r, t0: faults.clock_offset(r, "lidar", 0.05),
-                               healthy=("radar",)),
-    "duplicated frames 10 %": Case(transport=lambda f: faults.duplicate_frames(
-        f, 0.1, np.random.default_rng(5))),
-    "out of sequence, drop": Case(transport=lambda f: faults.arrival_order(
-        f, 0.2, np.random.default_rng(6), fraction=0.2), oosm=OosmConfig(policy="drop")),
-    "out of sequence, reorder 0.1 s": Case(transport=lambda f: faults.arrival_order(
-        f, 0.2, np.random.default_rng(6), fraction=0.2),
-        oosm=OosmConfig(policy="reorder", latency_s=0.1)),
-    "500 clutter objects, lidar": Case(lambda r, t0: faults.clutter_burst(
-        r, "lidar", t0, np.random.default_rng(7)), window=(T0, T0 + 3.0)),
-    "500 clutter objects, radar": Case(lambda r, t0: faults.clutter_burst(
-        r, "radar", t0, np.random.default_rng(7)), window=(T0, T0 + 3.0)),
+    "radar clock +50 ms": Case(ClockOffset(sensor="radar", offset_s=0.05), healthy=("lidar",)),
+    "lidar clock +50 ms": Case(ClockOffset(sensor="lidar", offset_s=0.05), healthy=("radar",)),
+    "duplicated frames 10 %": Case(DuplicateFrames(fraction=0.1), seed=5),
+    "out of sequence, drop": Case(ArrivalDelay(latency_s=0.2, fraction=0.2), seed=6,
+                                  oosm=OosmConfig(policy="drop")),
+    "out of sequence, reorder 0.1 s": Case(ArrivalDelay(latency_s=0.2, fraction=0.2), seed=6,
+                                           oosm=OosmConfig(policy="reorder", latency_s=0.1)),
+    "500 clutter objects, lidar": Case(ClutterBurst(sensor="lidar", at_s=T0), seed=7,
+                                       window=(T0, T0 + 3.0)),
+    "500 clutter objects, radar": Case(ClutterBurst(sensor="radar", at_s=T0), seed=7,
+                                       window=(T0, T0 + 3.0)),
 }
 
 
@@ -322,13 +346,17 @@ def drive():
 @pytest.fixture(scope="module")
 def results(drive) -> dict[tuple[str, str], RunResult]:
     """Every fault under both configurations (run once for the module)."""
-    start = float(drive.frames["t"].min())
     out = {}
     for config, tracker in trackers().items():
         for name, case in CASES.items():
-            rec = case.recording(drive, start + T0)
+            rec, transport = drive, None
+            if isinstance(case.fault, RecordingFault):
+                rec = case.fault.apply(drive, np.random.default_rng(case.seed))
+            else:
+                def transport(f, fault=case.fault, seed=case.seed):
+                    return fault.apply(f, np.random.default_rng(seed))
             out[name, config] = track_and_score(tracker, [rec], "faults", oosm=case.oosm,
-                                                transport=case.transport)
+                                                transport=transport)
     return out
 
 
@@ -351,8 +379,8 @@ def test_robust_configuration_keeps_the_target_available(results, drive, fault: 
     plus 3 s of recovery; the whole drive after 2 s for the faults that last it)."""
     case = CASES[fault]
     start = float(drive.frames["t"].min())
-    n, found = faults.availability_when_seen(results[fault, "robust"].per_frame, case.healthy,
-                                             start + case.window[0], start + case.window[1])
+    n, found = availability_when_seen(results[fault, "robust"].per_frame, case.healthy,
+                                      start + case.window[0], start + case.window[1])
     assert n > 50
     assert found / n >= 0.99, f"{fault}: {found}/{n}"
 
@@ -375,21 +403,30 @@ def test_pipeline_counts_what_the_sequencer_drops(results) -> None:
 # --------------------------------------------------------------------------- as configuration
 
 
-def test_fault_components_apply_the_functions_from_the_first_frame(rec) -> None:
-    """Each component is its function, with times counted from the first frame."""
-    start = float(rec.frames["t"].min())
-    ref = faults.sensor_blackout(rec, "radar", start + 1.0, 2.0)
-    got = faults.SensorBlackout(sensor="radar", start_s=1.0, duration_s=2.0).apply(
-        rec, np.random.default_rng(0))
-    pd.testing.assert_frame_equal(got.detections, ref.detections)
-    ref = faults.odometry_gap(rec, start + 1.0, 1.5)
-    got = faults.OdometryGap(start_s=1.0, duration_s=1.5).apply(rec, np.random.default_rng(0))
-    pd.testing.assert_frame_equal(got.odometry, ref.odometry)
-    ref = faults.clutter_burst(rec, "lidar", start + 2.0, np.random.default_rng(5), 30)
-    got = faults.ClutterBurst(sensor="lidar", at_s=2.0, n_objects=30).apply(
-        rec, np.random.default_rng(5))
-    pd.testing.assert_frame_equal(got.detections, ref.detections)
-    assert got.extra_metadata["faults"][-1]["kind"] == "clutter_burst"
+def test_fault_times_count_from_the_first_frame(rec) -> None:
+    """One config fits every drive: the same fault on a drive whose clock starts 100 s
+    later does the same to it, 100 s later; a start after the end is refused."""
+    shift = 100.0
+    late = replace(rec, **{name: getattr(rec, name).assign(t=getattr(rec, name)["t"] + shift)
+                           for name in TABLES})
+    # (start and end times off the sensors' and the odometry's sampling grids)
+    for fault, table in ((SensorBlackout(sensor="radar", start_s=1.005, duration_s=2.0),
+                          "detections"),
+                         (OdometryGap(start_s=1.005, duration_s=1.5), "odometry"),
+                         (ClutterBurst(sensor="lidar", at_s=2.005, n_objects=30), "detections")):
+        a = fault.apply(rec, np.random.default_rng(5))
+        b = fault.apply(late, np.random.default_rng(5))
+        assert len(getattr(a, table)) != len(getattr(rec, table))
+        pd.testing.assert_frame_equal(getattr(b, table).drop(columns="t"),
+                                      getattr(a, table).drop(columns="t"))
+        np.testing.assert_allclose(getattr(b, table)["t"], getattr(a, table)["t"] + shift)
+        log_a, log_b = a.extra_metadata["faults"][-1], b.extra_metadata["faults"][-1]
+        key = "t" if "t" in log_a else "t0"
+        assert log_b[key] == pytest.approx(log_a[key] + shift)
+        start = "at_s" if "at_s" in type(fault).model_fields else "start_s"
+        with pytest.raises(ConfigError, match=f"{start}: 60.0 s after the first frame is after "
+                                              "the end of recording"):
+            type(fault)(**{**fault.model_dump(), start: 60.0}).apply(rec, RNG)
 
 
 def test_inject_applies_recording_faults_and_returns_the_transport(rec) -> None:
@@ -434,7 +471,7 @@ def test_every_shipped_fault_config_builds() -> None:
         text = (conf / f"{name}.yaml").read_text()
         assert text.startswith(f"# @package faults.{name}\n"), name
         fault = build(yaml.safe_load(text), f"faults.{name}")
-        assert isinstance(fault, faults.RecordingFault | faults.TransportFault), name
+        assert isinstance(fault, RecordingFault | TransportFault), name
 
 
 def test_faults_from_the_command_line(tmp_path) -> None:
@@ -456,3 +493,21 @@ def test_faults_from_the_command_line(tmp_path) -> None:
     # the radar sees nothing for 10 of the 30 s
     assert avail["radar"] < avail_clean["radar"] - 0.2
     assert "radar_blackout" in (out / "config.yaml").read_text()
+
+
+def test_the_main_path_imports_no_fault_unless_asked(tmp_path) -> None:
+    """``trackfw-run`` without ``+faults=`` (load or simulate, sequence, track, score)
+    never imports :mod:`trackfw.faults` (a fresh interpreter, so other tests don't count)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from trackfw.cli.run import main\n"
+        f"main(['scenario.repetitions=1', 'scenario.duration_s=3', 'figures=false',\n"
+        f"      'hydra.run.dir={tmp_path / 'out'}'])\n"
+        "print(sorted(m for m in sys.modules if m.startswith('trackfw.faults')))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip().splitlines()[-1] == "[]"
+    assert (tmp_path / "out" / "metrics.csv").is_file()

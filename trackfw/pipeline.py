@@ -23,7 +23,6 @@ import pandas as pd
 from trackfw.errors import ConfigError, RecordingError
 from trackfw.evaluation import EvaluationConfig, availability_table, mse_table
 from trackfw.evaluation.source import evaluate_sensors, evaluate_source
-from trackfw.faults import OosmConfig, SequenceCounts, sequence_frames
 from trackfw.frames import SensorFrame
 from trackfw.recording import (
     OnInvalidRows,
@@ -32,6 +31,7 @@ from trackfw.recording import (
     iter_frames,
     load_recording,
 )
+from trackfw.sequencing import OosmConfig, SequenceCounts, sequence_frames
 from trackfw.tracker import Tracker
 from trackfw.tracks import TENTATIVE, TrackTable
 
@@ -131,7 +131,7 @@ class RunResult:
     ``fusion``) with the matched target and its ground truth; ``metrics`` and
     ``availability`` are the paper's tables; ``tracks`` and ``ground_truth`` are long
     tables with a ``run`` column. ``oosm`` holds, per run, the frames the sequencer
-    dropped (:func:`trackfw.faults.sequence_frames`).
+    dropped (:func:`trackfw.sequencing.sequence_frames`).
     """
 
     per_frame: pd.DataFrame
@@ -166,10 +166,11 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
     ``sensors`` restricts the frames the tracker sees (say ``["lidar"]`` for a
     lidar-only tracker); the raw sensors are scored all the same. ``transport``, when
     given, maps a run's frames (in time order) to the order in which they reach the
-    tracker (fault injection: :func:`trackfw.faults.arrival_order`,
-    :func:`trackfw.faults.duplicate_frames`). The frames then go through the
+    tracker (fault injection, :func:`trackfw.faults.inject`: frames delayed by
+    :class:`~trackfw.faults.ArrivalDelay`, repeated by
+    :class:`~trackfw.faults.DuplicateFrames`). The frames then go through the
     out-of-sequence policy ``oosm`` (default ``OosmConfig()``: drop late frames), which
-    also drops exact duplicates (:func:`trackfw.faults.sequence_frames`); what it drops
+    also drops exact duplicates (:func:`trackfw.sequencing.sequence_frames`); what it drops
     is logged and counted in ``RunResult.oosm``.
     """
     evaluation = evaluation or EvaluationConfig()

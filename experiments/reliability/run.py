@@ -22,7 +22,7 @@ exactly as ``trackfw-run`` does, with two trackers:
 
 Measured per fault (pooled over the drives of both scenarios): the availability of the
 fused target in the frames in which a healthy sensor sees it
-(:func:`trackfw.faults.availability_when_seen`), the fused MSE of position
+(:func:`trackfw.evaluation.availability_when_seen`), the fused MSE of position
 (``(x - x_gt)^2 + (y - y_gt)^2``, m^2) and velocity during and after the fault next to
 the fault-free drive's in the same windows, the recovery time, and any NaN or infinite
 value in the output.
@@ -254,7 +254,7 @@ def _nan_stat(fn: Callable[[Any], Any], values: list[float]) -> float:
 
 def score(fault: Fault | None, result: Any, clean: Any, recordings: list[Any]) -> dict[str, Any]:
     """The numbers of one fault under one tracker, pooled over the drives."""
-    from trackfw.faults import availability_when_seen
+    from trackfw.evaluation import availability_when_seen
 
     start = {r.name: float(r.frames["t"].min()) for r in recordings}
     f = _fused(result.per_frame)
@@ -311,8 +311,9 @@ def score(fault: Fault | None, result: Any, clean: Any, recordings: list[Any]) -
 
 def run_suite(repetitions: int, seed: int) -> tuple[pd.DataFrame, dict[str, Any]]:
     from trackfw.evaluation import EvaluationConfig
-    from trackfw.faults import OosmConfig, RecordingFault, TransportFault
+    from trackfw.faults import RecordingFault, TransportFault
     from trackfw.pipeline import track_and_score
+    from trackfw.sequencing import OosmConfig
     from trackfw.simulate import load_scenario, simulate
 
     trs = trackers()
@@ -435,7 +436,7 @@ def fault_section(df: pd.DataFrame, command: str, elapsed_s: float,
         "",
         "- *availability*: fused target found, over the fused frames (one per frame of any "
         "sensor) in which a healthy sensor's last frame found the target "
-        "(`trackfw.faults.availability_when_seen`; raw nearest non-static match of "
+        "(`trackfw.evaluation.availability_when_seen`; raw nearest non-static match of "
         "`trackfw.evaluation`), in the fault window plus "
         f"{AVAIL_RECOVERY_S:.0f} s (the whole drive after {SETTLE_S:.0f} s for the faults "
         "that last it). Healthy: the other sensor for a sensor fault, either sensor "

@@ -61,12 +61,14 @@ def _seed(cfg: DictConfig) -> int:
 
 
 def _faults(cfg: DictConfig) -> dict[str, RecordingFault | TransportFault]:
-    """``faults.NAME`` nodes (``+faults=radar_blackout``, conf/faults/), built and checked."""
-    from trackfw.faults import from_config
+    """``faults.NAME`` nodes (``+faults=radar_blackout``, conf/faults/), built and checked.
 
+    :mod:`trackfw.faults` is imported only when ``+faults=`` is given."""
     node = cfg.get("faults")
     if node is None:
         return {}
+    from trackfw.faults import from_config
+
     return from_config(OmegaConf.to_container(node, resolve=True)
                        if OmegaConf.is_config(node) else node)
 
@@ -85,7 +87,7 @@ def run(cfg: DictConfig) -> None:
                        "evaluation")
     if not isinstance(evaluation, EvaluationConfig):
         raise ConfigError("evaluation: not an EvaluationConfig")
-    oosm = build({"_target_": "trackfw.faults.OosmConfig",
+    oosm = build({"_target_": "trackfw.sequencing.OosmConfig",
                   **OmegaConf.to_container(cfg.data.oosm, resolve=True)},  # type: ignore[dict-item]
                  "data.oosm")
     plan = _faults(cfg)

@@ -3,9 +3,11 @@
 The method of Hajri & Rahal, section IV (see ``docs/evaluation.md``): per frame, the
 target is the nearest non-static object to the ground truth (:func:`match_target`);
 errors are summarised as pooled MSE of x, y, vx, vy (:func:`mse_table`) and by the
-availability of the target (:func:`availability_table`).
+availability of the target (:func:`availability_table`; in the frames in which a
+healthy sensor sees it, :func:`availability_when_seen`).
 """
 
+from trackfw.evaluation.availability import availability_when_seen
 from trackfw.evaluation.config import EvaluationConfig
 from trackfw.evaluation.matching import match_target, over_ground_velocity
 from trackfw.evaluation.source import (
@@ -32,6 +34,7 @@ __all__ = [
     "PER_FRAME_COLUMNS",
     "EvaluationConfig",
     "availability_table",
+    "availability_when_seen",
     "cartesian_sensors",
     "evaluate_sensors",
     "evaluate_source",
