@@ -5,7 +5,7 @@ defaults:
   - ego: paper
   - frame: over_ground    # after ego: frame=relative_rate also sets the ego compensation
   - gating: chi2
-  - association: gnn      # after gating: association=pda also sets the gate it needs
+  - association: gnn      # association=pda, jpda bring the gate they need (not gating)
   - management: paper
   - tracker: paper        # the tracker node and its sensor models (noise matrices); last of the
                           # stages so that an option like tracker=best can override them

@@ -122,11 +122,19 @@ def test_every_component_option_composes_and_instantiates(override: str) -> None
     assert isinstance(tracker, trackfw.Tracker)
 
 
-def test_pda_with_the_paper_gate_names_both_parts() -> None:
-    with pytest.raises(ConfigError) as err:
-        build_tracker(composed(["association=pda", "tracker.gate.covariance=predicted"]).tracker)
-    assert "ProbabilisticDataAssociation" in str(err.value)
-    assert "ChiSquareGate" in str(err.value) and "gating=chi2_innovation" in str(err.value)
+@pytest.mark.parametrize("option", ["pda", "jpda"])
+def test_soft_association_brings_its_own_gate(option: str) -> None:
+    """association=pda/jpda writes no gate: the tracker uses the associator's (chi-square
+    on S at its gate_probability), not the gating group's, and follows gate_probability."""
+    from trackfw.gating import ChiSquareGate
+
+    assert "gate:" not in (ROOT / "conf" / "association" / f"{option}.yaml").read_text()
+    tracker = build_tracker(composed([f"association={option}"]).tracker)
+    assert tracker.gate == ChiSquareGate()                 # gating=chi2 (the paper's), unused
+    assert tracker.active_gate == ChiSquareGate(probability=0.99, covariance="innovation")
+    other = build_tracker(composed([f"association={option}", "gating=euclidean",
+                                    "tracker.associator.gate_probability=0.95"]).tracker)
+    assert other.active_gate == ChiSquareGate(probability=0.95, covariance="innovation")
 
 
 def test_ca_with_cv_sensor_noise_names_both_parts() -> None:

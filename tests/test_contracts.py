@@ -31,7 +31,7 @@ ASSOCIATORS = [
     JointProbabilisticDataAssociation(clutter_density=1e-3, gate_probability=0.99,
                                       max_exact_events=3, k_best=10),
 ]
-HARD = [a for a in ASSOCIATORS if not hasattr(a, "clutter_density")]   # not soft (PDA, JPDA)
+HARD = [a for a in ASSOCIATORS if not a.soft]   # not PDA, JPDA
 GATES = [ChiSquareGate(), ChiSquareGate(covariance="innovation", probability=0.99),
          EuclideanGate(max_distance_m=2.0)]
 MOTIONS = [ConstantVelocity(), ConstantAcceleration(),

@@ -294,7 +294,9 @@ def test_small_clusters_are_exact_large_ones_capped() -> None:
 # ---------------------------------------------------------------- in the tracker
 
 
-def test_tracker_runs_jpda_and_checks_its_gate() -> None:
+def test_tracker_runs_jpda_with_the_gate_it_requires() -> None:
+    """The JPDA brings its gate (chi-square on S at its P_G): the tracker is built without
+    one and uses it."""
     from trackfw import SensorFrame, Tracker
     from trackfw.management import MOfNManagement
     from trackfw.motion import ConstantVelocity
@@ -302,8 +304,10 @@ def test_tracker_runs_jpda_and_checks_its_gate() -> None:
 
     sensor = LinearSensor(measurement_noise_var=(0.3, 0.3))
     motion = ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=1.0)
-    tracker = Tracker(motion=motion, gate=ChiSquareGate(covariance="innovation", probability=PG),
-                      associator=jpda(), manager=MOfNManagement(), sensors={"lidar": sensor})
+    tracker = Tracker(motion=motion, associator=jpda(), manager=MOfNManagement(),
+                      sensors={"lidar": sensor})
+    assert tracker.gate == ChiSquareGate()          # the paper's, which the JPDA replaces
+    assert tracker.active_gate == ChiSquareGate(covariance="innovation", probability=PG)
     rng = np.random.default_rng(0)
     state = tracker.initial_state()
     for k in range(20):
@@ -314,5 +318,3 @@ def test_tracker_runs_jpda_and_checks_its_gate() -> None:
         state = tracker.update(state, frame)
     assert state.tracks.N == 2
     np.testing.assert_allclose(np.sort(state.tracks.x[:, 1]), [-0.8, 0.8], atol=0.4)
-    with pytest.raises(ValueError, match="JointProbabilisticDataAssociation"):
-        Tracker(associator=jpda(), sensors={"lidar": sensor})

@@ -11,16 +11,28 @@ Library use (``my_drive``: a recording directory, docs/recording.md)::
         state = tracker.update(state, frame)
 """
 
+from typing import TYPE_CHECKING, Any
+
 from trackfw.config import build, build_tracker
 from trackfw.errors import ConfigError, RecordingError, TrackfwError
 from trackfw.frames import SensorFrame
-from trackfw.pipeline import run_tracker
 from trackfw.resources import CONF_DIR
 from trackfw.tracker import Tracker, TrackerState
 from trackfw.tracks import TrackTable
+
+if TYPE_CHECKING:
+    from trackfw.pipeline import run_tracker
 
 __all__ = ["build", "build_tracker", "ConfigError", "RecordingError", "TrackfwError",
            "SensorFrame", "Tracker", "TrackerState", "run_tracker", "TrackTable", "CONF_DIR"]
 
 __version__ = "0.1.0"
 
+
+def __getattr__(name: str) -> Any:
+    # run_tracker (pandas tables) lives in the pipeline, above the tracker: loaded on first
+    # use, so that importing the tracker's hot path loads no pandas and no file format
+    if name == "run_tracker":
+        from trackfw.pipeline import run_tracker
+        return run_tracker
+    raise AttributeError(f"module 'trackfw' has no attribute '{name}'")

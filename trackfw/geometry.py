@@ -1,6 +1,7 @@
 """Plane geometry of the ego frame: the ground floor under the tracker and its stages.
 
-Three pure functions on arrays, with no knowledge of components, recordings or files:
+Pure functions on arrays and the names of the measured quantities, with no knowledge of
+components, recordings or files:
 
 - :func:`in_coverage`: which positions a sensor's azimuth interval and range cover (the
   track managers count a miss only inside it);
@@ -19,11 +20,22 @@ Three pure functions on arrays, with no knowledge of components, recordings or f
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["affine_to_over_ground", "affine_to_relative_rate", "frame_rotation", "in_coverage"]
+__all__ = ["CARTESIAN_COLUMNS", "POLAR_COLUMNS", "VelocityFrame", "affine_to_over_ground",
+           "affine_to_relative_rate", "frame_rotation", "in_coverage"]
+
+#: The quantities a detection measures in the ego frame: Cartesian (m, m/s) and polar
+#: (m, rad, m/s), in their canonical order (the recording format's measurement columns).
+CARTESIAN_COLUMNS = ("x", "y", "vx", "vy")
+POLAR_COLUMNS = ("range", "azimuth", "range_rate")
+
+#: The frame of a tracking state's velocity: the target's over-ground velocity in the ego
+#: frame, or ``dr/dt`` of the ego frame (the recording format's ``relative_rate``).
+VelocityFrame = Literal["over_ground", "relative_rate"]
 
 #: the planar pairs of a state that rotate together (position, velocity, acceleration)
 _PLANAR_PAIRS = (("x", "y"), ("vx", "vy"), ("ax", "ay"))

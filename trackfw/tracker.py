@@ -11,12 +11,11 @@ A :class:`Tracker` holds its components (configuration only); the run-time state
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from functools import cached_property, lru_cache
-from typing import Literal
+import logging
+from dataclasses import dataclass
+from functools import cached_property, lru_cache, partial
 
 import numpy as np
-from numpy.typing import NDArray
 from pydantic import Field, model_validator
 
 from trackfw import kalman
@@ -28,16 +27,18 @@ from trackfw.association import (
     PairSet,
 )
 from trackfw.components import Component
-from trackfw.ego import EgoCompensation, NoEgoCompensation, PaperEgoCompensation
+from trackfw.ego import EgoCompensation, PaperEgoCompensation
 from trackfw.errors import ConfigError
 from trackfw.frames import SensorFrame
 from trackfw.gating import ChiSquareGate, Gate
-from trackfw.geometry import affine_to_over_ground, affine_to_relative_rate
+from trackfw.geometry import VelocityFrame, affine_to_over_ground, affine_to_relative_rate
 from trackfw.kalman import Array
 from trackfw.management import FrameOutcome, PaperManagement, TrackManager
-from trackfw.motion import ConstantVelocity, InteractingMultipleModel, MotionModel
-from trackfw.sensors import MeasurementPrediction, SensorModel
+from trackfw.motion import ConstantVelocity, MotionModel, PredictedMeasurement
+from trackfw.sensors import SensorModel
 from trackfw.tracks import TrackTable
+
+log = logging.getLogger(__name__)
 
 _CARTESIAN = ("x", "y", "vx", "vy")
 
@@ -84,6 +85,15 @@ class Tracker(Component):
     constant-velocity assumption on the relative motion and no ego compensation
     (:class:`~trackfw.ego.NoEgoCompensation`).
 
+    The tracker never asks what a component is; the components declare what it needs:
+    the motion model runs its own cycle over the track table (``initial_tracks``,
+    ``predict_tracks`` with the ego stage handed in, ``correct_tracks``, so an IMM's
+    mixing and per-model correction live in the model); a soft associator (``soft``)
+    needs a motion model that takes one (``accepts_soft_association``), and an
+    associator that names the gate its weights assume (``required_gate()``, PDA and
+    JPDA) gets it: :attr:`active_gate` is that gate, else ``gate``; the ego
+    compensation declares the velocity frame it is for (``state_velocity``).
+
     Up to ``dense_pair_limit`` track/detection pairs, every pair is a candidate (the
     paper's full Hungarian). Beyond it, candidates come from a k-d tree pre-gate with the
     gate's own reach (:meth:`~trackfw.gating.Gate.search_radius`): exact for gate-first
@@ -98,7 +108,7 @@ class Tracker(Component):
     associator: Associator = Field(default_factory=GlobalNearestNeighbour)
     manager: TrackManager = Field(default_factory=PaperManagement)
     sensors: dict[str, SensorModel]
-    velocity: Literal["over_ground", "relative_rate"] = "over_ground"
+    velocity: VelocityFrame = "over_ground"
     dense_pair_limit: int = Field(default=4096, ge=0)
 
     @model_validator(mode="after")
@@ -107,27 +117,25 @@ class Tracker(Component):
             raise ValueError("sensors: at least one sensor model is needed")
         motion = type(self.motion).__name__
         ego = type(self.ego).__name__
-        if self.velocity == "relative_rate" and not isinstance(self.ego, NoEgoCompensation):
-            raise ValueError(f"velocity='relative_rate' tracks the relative motion, which needs "
-                             f"ego NoEgoCompensation, got ego {ego} (command line: "
-                             f"frame=relative_rate)")
-        if self.velocity == "over_ground" and isinstance(self.ego, NoEgoCompensation):
-            raise ValueError("velocity='over_ground' needs an ego compensation (paper or exact), "
-                             "got NoEgoCompensation")
-        if isinstance(self.motion, InteractingMultipleModel) and \
-                hasattr(self.associator, "gate_probability"):
-            raise ValueError(f"associator {type(self.associator).__name__} (soft association) "
-                             f"with motion InteractingMultipleModel is not supported: use a "
-                             f"hard association (gnn, gnn_gate_first, nn) with an IMM")
-        pg = getattr(self.associator, "gate_probability", None)
-        if pg is not None and isinstance(self.gate, ChiSquareGate):
-            if self.gate.covariance != "innovation" or abs(self.gate.probability - pg) > 1e-12:
+        associator = type(self.associator).__name__
+        if self.ego.state_velocity != self.velocity:
+            if self.velocity == "relative_rate":
                 raise ValueError(
-                    f"associator {type(self.associator).__name__} (gate_probability={pg}) "
-                    f"needs gate ChiSquareGate with covariance='innovation' and probability "
-                    f"{pg}; got covariance={self.gate.covariance!r}, "
-                    f"probability={self.gate.probability} (command line: "
-                    f"gating=chi2_innovation)")
+                    f"velocity='relative_rate' tracks the relative motion, which needs an ego "
+                    f"compensation for states of that velocity (NoEgoCompensation), got ego "
+                    f"{ego}, made for velocity={self.ego.state_velocity!r} (command line: "
+                    f"frame=relative_rate)")
+            raise ValueError(
+                f"velocity={self.velocity!r} needs an ego compensation (paper or exact), got "
+                f"{ego}, made for velocity={self.ego.state_velocity!r}")
+        if self.associator.soft and not self.motion.accepts_soft_association:
+            raise ValueError(f"associator {associator} (soft association) with motion {motion} "
+                             f"is not supported: {motion} corrects with one detection per "
+                             f"track; use a hard association (gnn, gnn_gate_first, nn)")
+        required = self.associator.required_gate()
+        if required is not None and self.gate != required and self.gate != ChiSquareGate():
+            log.warning("associator %s brings its own gate %r; the tracker's gate %r is not "
+                        "used", associator, required, self.gate)
         for name, sensor in self.sensors.items():
             if not self.motion.uses_sensor_noise:
                 continue
@@ -148,18 +156,26 @@ class Tracker(Component):
                 f"configured: {sorted(self.sensors)}")
         return model
 
+    @cached_property
+    def active_gate(self) -> Gate:
+        """The gate in use: the associator's :meth:`~trackfw.association.Associator.
+        required_gate` if it names one (a soft associator's weights assume their gate),
+        else ``gate``."""
+        required = self.associator.required_gate()
+        return self.gate if required is None else required
+
     def initial_state(self) -> TrackerState:
-        """An empty track list."""
-        if isinstance(self.motion, InteractingMultipleModel):
-            return TrackerState(tracks=TrackTable.empty(self.motion.n, self.motion.mu0))
-        return TrackerState(tracks=TrackTable.empty(self.motion.n))
+        """An empty track list (the motion model's table)."""
+        return TrackerState(tracks=self.motion.initial_tracks())
 
     def update(self, state: TrackerState, frame: SensorFrame) -> TrackerState:
         """One fusion cycle: the fused list after the sensor frame ``frame``.
 
-        Prediction to ``frame.t`` with the sensor's process noise, ego compensation with
-        the frame's odometry, cost, gate, assignment, Kalman correction and track
-        management. Frames must come in non-decreasing time order.
+        Prediction to ``frame.t`` with the sensor's process noise and ego compensation
+        with the frame's odometry (the motion model's ``predict_tracks``), the sensor's
+        prediction, cost, gate, association, correction (the motion model's
+        ``correct_tracks``) and track management. Frames must come in non-decreasing
+        time order.
         """
         sensor = self.sensor_model(frame.sensor, frame.kind)
         tracks = state.tracks
@@ -169,24 +185,13 @@ class Tracker(Component):
                               f"t={state.t}")
         tracks = self._predict(tracks, sensor, frame, dt)
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
-        pred, Pxz, H_full = self._measurement(sensor, tracks.x, tracks.P, T, c, frame.measures)
+        measure = partial(self._measurement, sensor, T, c, frame.measures)
+        pred = measure(tracks.x, tracks.P)
         z = frame.z
         pairs = self._candidates(pred.z_pred, pred.Pzz, z, pred.R, frame.measures, pred.angular)
-        assoc = self.associator.associate(pairs, self.cost.cost(pairs), self.gate.admit(pairs))
-        ti, di = assoc.track_index, assoc.detection_index
-        if len(ti) and assoc.weights is not None and assoc.miss_weight is not None:
-            nu_all = kalman.wrap_angles(z[None, :, :] - pred.z_pred[ti][:, None, :],
-                                        pred.angular)
-            x_upd, P_upd = kalman.update_pda(tracks.x[ti], tracks.P[ti], nu_all, pred.Pzz[ti],
-                                             Pxz[ti], pred.R, assoc.weights, assoc.miss_weight)
-        elif len(ti) and isinstance(self.motion, InteractingMultipleModel):
-            x_upd, P_upd, tracks = self._correct_modes(tracks, sensor, frame, z, ti, di, T, c)
-        elif len(ti):
-            y = kalman.wrap_angles(z[di] - pred.z_pred[ti], pred.angular)
-            x_upd, P_upd = kalman.gain_update(tracks.x[ti], tracks.P[ti], y, pred.Pzz[ti],
-                                              Pxz[ti], pred.R, H_full)
-        else:
-            x_upd, P_upd = tracks.x[:0], tracks.P[:0]
+        assoc = self.associator.associate(pairs, self.cost.cost(pairs),
+                                          self.active_gate.admit(pairs))
+        tracks, x_upd, P_upd = self.motion.correct_tracks(tracks, assoc, z, pred, measure)
         x_birth, P_birth = self._births(sensor, z[assoc.unassigned_detections(frame.M)],
                                         frame)
         outcome = FrameOutcome(
@@ -198,66 +203,30 @@ class Tracker(Component):
 
     def _predict(self, tracks: TrackTable, sensor: SensorModel, frame: SensorFrame,
                  dt: float) -> TrackTable:
-        """Motion prediction to the frame time and ego compensation (every model of an
-        IMM after its mixing step)."""
+        """The motion model's prediction to the frame time, with the ego stage bound to
+        the frame's odometry."""
         if not tracks.N:
             return tracks
         names = self.motion.state_names
         Q = sensor.process_noise(tracks.n) if self.motion.uses_sensor_noise else None
-        if not isinstance(self.motion, InteractingMultipleModel):
-            x, P = self.motion.predict(tracks.x, tracks.P, dt, Q)
-            x, P = self.ego.compensate(x, P, names, frame.speed_mps, frame.yaw_rate_rps, dt)
-            return tracks.with_state(x, P)
-        imm = self.motion
-        assert tracks.mode_x is not None and tracks.mode_P is not None
-        assert tracks.mode_prob is not None
-        x0, P0, c = imm.mix(tracks.mode_x, tracks.mode_P, tracks.mode_prob)
-        mx, mP = imm.predict(x0, P0, dt, Q)
-        N, r, n = mx.shape
-        fx, fP = self.ego.compensate(mx.reshape(N * r, n), mP.reshape(N * r, n, n), names,
-                                     frame.speed_mps, frame.yaw_rate_rps, dt)
-        mx, mP = fx.reshape(N, r, n), fP.reshape(N, r, n, n)
-        x, P = imm.combine(mx, mP, c)
-        return replace(tracks, x=x, P=P, mode_x=mx, mode_P=mP, mode_prob=c)
 
-    def _measurement(self, sensor: SensorModel, x: Array, P: Array, T: Array, c: Array,
-                     measures: tuple[str, ...]
-                     ) -> tuple[MeasurementPrediction, Array, Array | None]:
-        """The sensor's prediction for states ``x, P`` and the state/measurement
+        def compensate(x: Array, P: Array) -> tuple[Array, Array]:
+            return self.ego.compensate(x, P, names, frame.speed_mps, frame.yaw_rate_rps, dt)
+
+        return self.motion.predict_tracks(tracks, dt, Q, compensate)
+
+    def _measurement(self, sensor: SensorModel, T: Array, c: Array, measures: tuple[str, ...],
+                     x: Array, P: Array) -> PredictedMeasurement:
+        """The sensor's prediction for states ``x, P`` with the state/measurement
         cross-covariance; with a linear sensor also ``H`` in the state (for Joseph)."""
         Ps = kalman.right_matmul(T @ P, T.T)
         pred = sensor.measure(x @ T.T + c, Ps, measures)
         if pred.H is not None:
             H_full = pred.H @ T
-            return pred, kalman.right_matmul(P, H_full.T), H_full
-        return pred, P @ T.T @ np.linalg.solve(Ps, pred.Psz), None
-
-    def _correct_modes(self, tracks: TrackTable, sensor: SensorModel, frame: SensorFrame,
-                       z: Array, ti: NDArray[np.intp], di: NDArray[np.intp], T: Array,
-                       c: Array) -> tuple[Array, Array, TrackTable]:
-        """IMM correction of the associated tracks: every model with the detection, model
-        probabilities from their likelihoods, and the mixture."""
-        imm = self.motion
-        assert isinstance(imm, InteractingMultipleModel)
-        assert tracks.mode_x is not None and tracks.mode_P is not None
-        assert tracks.mode_prob is not None
-        K, r, n = len(ti), imm.r, tracks.n
-        mx = tracks.mode_x[ti].reshape(K * r, n)
-        mP = tracks.mode_P[ti].reshape(K * r, n, n)
-        pred, Pxz, H_full = self._measurement(sensor, mx, mP, T, c, frame.measures)
-        y = kalman.wrap_angles(np.repeat(z[di], r, axis=0) - pred.z_pred, pred.angular)
-        xu, Pu = kalman.gain_update(mx, mP, y, pred.Pzz, Pxz, pred.R, H_full)
-        L = np.asarray(np.linalg.cholesky(pred.Pzz + pred.R), float)
-        d2 = kalman.whitened_sq(y, L)
-        log_lik = -0.5 * (d2 + 2 * np.log(np.diagonal(L, axis1=1, axis2=2)).sum(axis=1)
-                          + y.shape[1] * np.log(2 * np.pi))
-        mu = imm.posterior(tracks.mode_prob[ti], log_lik.reshape(K, r))
-        xu, Pu = xu.reshape(K, r, n), Pu.reshape(K, r, n, n)
-        x_upd, P_upd = imm.combine(xu, Pu, mu)
-        mode_x, mode_P, mode_prob = (tracks.mode_x.copy(), tracks.mode_P.copy(),
-                                     tracks.mode_prob.copy())
-        mode_x[ti], mode_P[ti], mode_prob[ti] = xu, Pu, mu
-        return x_upd, P_upd, replace(tracks, mode_x=mode_x, mode_P=mode_P, mode_prob=mode_prob)
+            return PredictedMeasurement(pred.z_pred, pred.Pzz, pred.R,
+                                        kalman.right_matmul(P, H_full.T), H_full, pred.angular)
+        return PredictedMeasurement(pred.z_pred, pred.Pzz, pred.R,
+                                    P @ T.T @ np.linalg.solve(Ps, pred.Psz), None, pred.angular)
 
     @cached_property
     def _sensor_rows(self) -> tuple[Array, list[int]]:
@@ -297,7 +266,7 @@ class Tracker(Component):
         """Every pair for small problems; spatially pre-gated pairs beyond
         ``dense_pair_limit`` (when the gate can bound its reach)."""
         if z_pred.shape[0] * z.shape[0] > self.dense_pair_limit:
-            radius = self.gate.search_radius(Pzz, R, measures)
+            radius = self.active_gate.search_radius(Pzz, R, measures)
             if radius is not None:
                 return PairSet.near_pairs(z_pred, Pzz, z, R, measures, radius, angular)
         return PairSet.all_pairs(z_pred, Pzz, z, R, measures, angular)

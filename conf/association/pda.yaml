@@ -1,12 +1,9 @@
 # @package tracker
-# Probabilistic data association, with the gate it needs: chi-square on the innovation
-# covariance at the probability P_G the weights assume (this option sets both).
+# Probabilistic data association. It brings the gate its weights assume (chi-square on
+# the innovation covariance at gate_probability, ProbabilisticDataAssociation.required_gate),
+# so the gating group does not apply to it.
 associator:
   _target_: trackfw.association.ProbabilisticDataAssociation
   detection_probability: 0.9
   gate_probability: 0.99
   clutter_density: 1.0e-4     # false detections per m^2 (m/s)^2 of [x, y, vx, vy] space
-gate:
-  _target_: trackfw.gating.ChiSquareGate
-  probability: 0.99
-  covariance: innovation

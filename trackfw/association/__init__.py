@@ -10,8 +10,8 @@ from trackfw.association.cost import MahalanobisCost, NegLogLikelihoodCost
 from trackfw.association.gnn import GlobalNearestNeighbour, assign_by_clusters
 from trackfw.association.jpda import JointProbabilisticDataAssociation
 from trackfw.association.nn import NearestNeighbour
-from trackfw.association.pairs import PairSet
 from trackfw.association.pda import ProbabilisticDataAssociation
+from trackfw.pairs import PairSet
 
 __all__ = ["Association", "Associator", "Cost", "MahalanobisCost", "NegLogLikelihoodCost",
            "GlobalNearestNeighbour",

@@ -1,6 +1,6 @@
 """Bases of the association stage: ``Cost.cost`` and ``Associator.associate``.
 
-Both work on a :class:`~trackfw.association.pairs.PairSet` (the candidate pairs and
+Both work on a :class:`~trackfw.pairs.PairSet` (the candidate pairs and
 their innovations). An association strategy sees only the pairs, their costs and the
 gate's verdict; it never touches the track table, the filter or the sensor. That keeps
 every strategy interchangeable and testable on bare arrays.
@@ -10,13 +10,15 @@ from __future__ import annotations
 
 from abc import abstractmethod
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from trackfw.association.pairs import PairSet
 from trackfw.components import Component
+from trackfw.gating import Gate
 from trackfw.kalman import Array
+from trackfw.pairs import PairSet
 
 
 @dataclass(frozen=True)
@@ -64,7 +66,25 @@ class Cost(Component):
 
 
 class Associator(Component):
-    """Chooses which detection updates which track."""
+    """Chooses which detection updates which track.
+
+    An associator declares what the rest of the tracker needs to know about it, so that
+    the tracker never asks what it is:
+
+    - ``soft``: whether its :class:`Association` carries ``weights`` over several
+      detections per track (PDA, JPDA) rather than one detection per track; the tracker
+      refuses a soft associator with a motion model that cannot correct with one
+      (:attr:`trackfw.motion.MotionModel.accepts_soft_association`).
+    - :meth:`required_gate`: the gate its weights assume, if any.
+    """
+
+    soft: ClassVar[bool] = False
+
+    def required_gate(self) -> Gate | None:
+        """The gate this associator needs (its probabilities assume that gate), which the
+        tracker then uses instead of its own ``gate``; ``None`` (the default) leaves the
+        tracker's gate in use."""
+        return None
 
     @abstractmethod
     def associate(self, pairs: PairSet, cost: Array, admissible: NDArray[np.bool_]) -> Association:

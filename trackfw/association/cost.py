@@ -4,8 +4,8 @@ negative log-likelihood."""
 from __future__ import annotations
 
 from trackfw.association.base import Cost
-from trackfw.association.pairs import CovarianceChoice, PairSet
 from trackfw.kalman import Array
+from trackfw.pairs import CovarianceChoice, PairSet
 
 
 class MahalanobisCost(Cost):

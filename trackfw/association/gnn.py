@@ -9,8 +9,8 @@ from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
 
 from trackfw.association.base import Association, Associator
-from trackfw.association.pairs import PairSet
 from trackfw.kalman import Array, all_pair_index
+from trackfw.pairs import PairSet
 
 
 def cluster_labels(N: int, M: int, track: NDArray[np.intp],

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import heapq
 from dataclasses import dataclass
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,8 +23,9 @@ from scipy.optimize import linear_sum_assignment
 
 from trackfw.association.base import Association, Associator
 from trackfw.association.gnn import cluster_labels
-from trackfw.association.pairs import PairSet
+from trackfw.gating import ChiSquareGate
 from trackfw.kalman import Array
+from trackfw.pairs import PairSet
 
 EventMethod = Literal["exact", "murty"]
 
@@ -277,9 +278,12 @@ class JointProbabilisticDataAssociation(Associator):
     ``max_exact_events`` events (``method="exact"``); beyond that, and for every cluster
     with ``method="murty"``, the ``k_best`` most likely events by Murty's algorithm are
     normalised among themselves (the k-best approximation: exact once ``k_best`` reaches
-    the number of events). ``gate_probability`` must be that of the gate in use (the
-    tracker checks it against a chi-square gate on the innovation covariance).
+    the number of events). The gate is the associator's own
+    (:meth:`required_gate`: chi-square on the innovation covariance at
+    ``gate_probability``), so the event likelihoods and the gate agree by construction.
     """
+
+    soft: ClassVar[bool] = True
 
     detection_probability: float = Field(default=0.9, gt=0.0, le=1.0)
     gate_probability: float = Field(default=0.99, gt=0.0, lt=1.0)
@@ -290,6 +294,11 @@ class JointProbabilisticDataAssociation(Associator):
                                   "events a cluster may have to be enumerated exactly")
     k_best: int = Field(default=100, ge=1, description="number of most likely joint events "
                         "taken from Murty's algorithm for a larger cluster")
+
+    def required_gate(self) -> ChiSquareGate:
+        """The chi-square gate on the innovation covariance at ``gate_probability``: the
+        gate whose probability ``P_G`` the weights assume."""
+        return ChiSquareGate(probability=self.gate_probability, covariance="innovation")
 
     def associate(self, pairs: PairSet, cost: Array, admissible: NDArray[np.bool_]) -> Association:
         return self.solve(pairs, admissible).association

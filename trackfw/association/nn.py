@@ -6,8 +6,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from trackfw.association.base import Association, Associator
-from trackfw.association.pairs import PairSet
 from trackfw.kalman import Array
+from trackfw.pairs import PairSet
 
 
 class NearestNeighbour(Associator):

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
 from trackfw.association.base import Association, Associator
-from trackfw.association.pairs import PairSet
+from trackfw.gating import ChiSquareGate
 from trackfw.kalman import Array
+from trackfw.pairs import PairSet
 
 
 class ProbabilisticDataAssociation(Associator):
@@ -21,16 +24,24 @@ class ProbabilisticDataAssociation(Associator):
         b_i   = clutter_density (2 pi)^(m/2) sqrt|S_i| (1 - P_D P_G) / P_D
         beta_ij = e_ij / (b_i + sum_j e_ij),   beta_i0 = b_i / (b_i + sum_j e_ij)
 
-    over the detections inside track ``i``'s gate. ``gate_probability`` ``P_G`` must be the
-    probability of the gate in use (the tracker checks it against a chi-square gate).
+    over the detections inside track ``i``'s gate. The gate is the associator's own
+    (:meth:`required_gate`: chi-square on ``S_i`` at ``gate_probability`` ``P_G``), so
+    the weights and the gate agree by construction.
     Tracks with no gated detection are missed; detections inside any gate start no track.
     The update (``trackfw.kalman.update_pda``) adds the spread-of-innovations term.
     """
+
+    soft: ClassVar[bool] = True
 
     detection_probability: float = Field(default=0.9, gt=0.0, le=1.0)
     gate_probability: float = Field(default=0.99, gt=0.0, lt=1.0)
     clutter_density: float = Field(gt=0.0, description="false detections per unit volume "
                                                         "of measurement space")
+
+    def required_gate(self) -> ChiSquareGate:
+        """The chi-square gate on the innovation covariance at ``gate_probability``: the
+        gate whose probability ``P_G`` the weights assume."""
+        return ChiSquareGate(probability=self.gate_probability, covariance="innovation")
 
     def associate(self, pairs: PairSet, cost: Array, admissible: NDArray[np.bool_]) -> Association:
         if pairs.K == 0 or not admissible.any():

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 from abc import abstractmethod
+from typing import ClassVar
 
 from trackfw.components import Component
+from trackfw.geometry import VelocityFrame
 from trackfw.kalman import Array
 
 
@@ -13,7 +15,14 @@ class EgoCompensation(Component):
 
     Applied by the tracker after :meth:`trackfw.motion.MotionModel.predict`. It sees the
     state names of the motion model so that it can rotate every planar vector.
+
+    ``state_velocity`` declares the velocity frame of the states it is made for (the
+    tracker's ``velocity`` must match it): ``over_ground`` for a compensation of the ego's
+    displacement and turn, ``relative_rate`` for states that live in the moving ego frame
+    already.
     """
+
+    state_velocity: ClassVar[VelocityFrame] = "over_ground"
 
     @abstractmethod
     def compensate(self, x: Array, P: Array, state_names: tuple[str, ...], speed_mps: float,

@@ -7,9 +7,9 @@ from abc import abstractmethod
 import numpy as np
 from numpy.typing import NDArray
 
-from trackfw.association.pairs import PairSet
 from trackfw.components import Component
 from trackfw.kalman import Array
+from trackfw.pairs import PairSet
 
 
 class Gate(Component):

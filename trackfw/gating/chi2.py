@@ -9,9 +9,9 @@ from numpy.typing import NDArray
 from pydantic import Field
 from scipy.stats import chi2
 
-from trackfw.association.pairs import CovarianceChoice, PairSet
 from trackfw.gating.base import Gate
 from trackfw.kalman import Array
+from trackfw.pairs import CovarianceChoice, PairSet
 
 
 @lru_cache(maxsize=64)

@@ -1,8 +1,27 @@
-"""Base of the motion models: one verb, ``predict``."""
+"""Base of the motion models: a model owns its whole cycle over a track table.
+
+The tracker calls three verbs of :class:`MotionModel`, the same for a single model and a
+multiple-model filter (the base implements the single-model cycle; an interacting
+multiple model overrides all three, :mod:`trackfw.motion.imm`):
+
+- :meth:`~MotionModel.initial_tracks`: the empty track table the model works on;
+- :meth:`~MotionModel.predict_tracks`: the table predicted by ``dt`` and expressed in the
+  new ego frame (the ego stage is handed in, bound to the frame, as a
+  :data:`Compensate`);
+- :meth:`~MotionModel.correct_tracks`: the Kalman correction of the associated tracks
+  (hard or soft association) from the reporting sensor's :class:`PredictedMeasurement`
+  of the tracks, and a :data:`Measure` for any other states the model corrects (an
+  IMM's modes).
+
+``predict`` (arrays in, arrays out) is the per-model transition the single-model cycle
+is built on.
+"""
 
 from __future__ import annotations
 
 from abc import abstractmethod
+from collections.abc import Callable
+from dataclasses import dataclass
 from math import factorial
 from typing import ClassVar, Literal
 
@@ -10,6 +29,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from trackfw import kalman
+from trackfw.association.base import Association
 from trackfw.components import Component
 from trackfw.kalman import Array
 from trackfw.tracks import TrackTable
@@ -17,6 +37,47 @@ from trackfw.tracks import TrackTable
 ProcessNoiseChoice = Literal["sensor", "continuous_white_noise", "discrete_white_noise"]
 #: the state components a sensor model's ``initiate`` returns
 _SENSOR_COMPONENTS = ("x", "y", "vx", "vy")
+
+
+@dataclass(frozen=True)
+class PredictedMeasurement:
+    """The reporting sensor's prediction for ``N`` states, against the tracking state.
+
+    What a correction needs; the tracker builds it from the sensor model and the velocity
+    frame's map of the state to the sensor quantities.
+
+    Attributes
+    ----------
+    z_pred : ndarray, shape (N, m)
+        Predicted measurements.
+    Pzz : ndarray, shape (N, m, m)
+        Their covariance without the measurement noise (``H P H^T`` for a linear sensor).
+    R : ndarray, shape (m, m)
+        Measurement noise covariance.
+    Pxz : ndarray, shape (N, n, m)
+        State/measurement cross-covariance.
+    H : ndarray, shape (m, n), or None
+        The measurement matrix in the tracking state for a linear sensor (the update then
+        takes the Joseph form); None for a non-linear one.
+    angular : tuple of int
+        Measurement columns holding angles (their innovations are wrapped).
+    """
+
+    z_pred: Array
+    Pzz: Array
+    R: Array
+    Pxz: Array
+    H: Array | None
+    angular: tuple[int, ...]
+
+
+#: The ego stage of one step, bound by the tracker to the frame's odometry and ``dt``:
+#: means (K, n) and covariances (K, n, n) in the previous ego frame -> the same in the
+#: frame of the new frame time (:meth:`trackfw.ego.EgoCompensation.compensate`).
+Compensate = Callable[[Array, Array], tuple[Array, Array]]
+#: The sensor stage of one frame, bound by the tracker: means (K, n) and covariances
+#: (K, n, n) -> their :class:`PredictedMeasurement`.
+Measure = Callable[[Array, Array], PredictedMeasurement]
 
 
 def white_noise_block(order: int, dt: float, psd: float, continuous: bool) -> Array:
@@ -67,6 +128,9 @@ class MotionModel(Component):
 
     state_names: ClassVar[tuple[str, ...]]
     order: ClassVar[int]
+    #: whether :meth:`correct_tracks` takes a soft association (PDA/JPDA weights over
+    #: several detections per track); the tracker refuses a soft associator otherwise
+    accepts_soft_association: ClassVar[bool] = True
 
     process_noise: ProcessNoiseChoice = "sensor"
     accel_noise_psd: float | None = Field(default=None, gt=0)
@@ -135,6 +199,59 @@ class MotionModel(Component):
                 raise ValueError("process_noise='sensor' needs the sensor's P_S")
             return kalman.predict(x, P, self.transition(dt), Q)
         return kalman.predict(x, P, self.transition(dt), self.noise(dt))
+
+    # -- the cycle over a track table ----------------------------------------------------
+    def initial_tracks(self) -> TrackTable:
+        """The empty track table of this model (``n`` state components)."""
+        return TrackTable.empty(self.n)
+
+    def predict_tracks(self, tracks: TrackTable, dt: float, Q: Array | None,
+                       compensate: Compensate) -> TrackTable:
+        """``tracks`` predicted by ``dt`` seconds (:meth:`predict`, with the sensor's
+        ``P_S`` ``Q`` when ``process_noise="sensor"``), then mapped into the new ego frame
+        by ``compensate``."""
+        x, P = self.predict(tracks.x, tracks.P, dt, Q)
+        x, P = compensate(x, P)
+        return tracks.with_state(x, P)
+
+    def correct_tracks(self, tracks: TrackTable, association: Association, z: Array,
+                       predicted: PredictedMeasurement,
+                       measure: Measure) -> tuple[TrackTable, Array, Array]:
+        """The Kalman correction of the ``K`` tracks that ``association`` updates.
+
+        Parameters
+        ----------
+        tracks : TrackTable
+            The ``N`` predicted tracks.
+        association : Association
+            Which detection updates which track; with ``weights`` (a soft association),
+            the PDA update with every detection (Bar-Shalom & Fortmann 1988).
+        z : ndarray, shape (M, m)
+            The frame's detections.
+        predicted : PredictedMeasurement
+            The sensor's prediction for ``tracks.x, tracks.P`` (all ``N`` rows).
+        measure : Measure
+            The sensor's prediction for other states (not needed by a single model).
+
+        Returns
+        -------
+        tracks : TrackTable
+            The table the track manager builds on (for a single model: ``tracks``).
+        x, P : ndarrays, shapes (K, n), (K, n, n)
+            The corrected states of ``tracks.take(association.track_index)``.
+        """
+        ti, di = association.track_index, association.detection_index
+        if not len(ti):
+            return tracks, tracks.x[:0], tracks.P[:0]
+        x, P, pm = tracks.x[ti], tracks.P[ti], predicted
+        if association.weights is not None and association.miss_weight is not None:
+            nu_all = kalman.wrap_angles(z[None, :, :] - pm.z_pred[ti][:, None, :], pm.angular)
+            x, P = kalman.update_pda(x, P, nu_all, pm.Pzz[ti], pm.Pxz[ti], pm.R,
+                                     association.weights, association.miss_weight)
+        else:
+            y = kalman.wrap_angles(z[di] - pm.z_pred[ti], pm.angular)
+            x, P = kalman.gain_update(x, P, y, pm.Pzz[ti], pm.Pxz[ti], pm.R, pm.H)
+        return tracks, x, P
 
     def track_columns(self, tracks: TrackTable) -> dict[str, Array]:
         """The model's own output columns for the rows of ``tracks``, by column name, each

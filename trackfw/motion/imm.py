@@ -3,17 +3,29 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import cached_property
+from typing import ClassVar
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
 from trackfw import kalman
+from trackfw.association.base import Association
 from trackfw.kalman import Array
-from trackfw.motion.base import MotionModel
+from trackfw.motion.base import Compensate, Measure, MotionModel, PredictedMeasurement
 from trackfw.tracks import TrackTable
 
 _REQUIRED = ("x", "y", "vx", "vy")
+
+
+def gaussian_log_likelihood(y: Array, S: Array) -> Array:
+    """(K,) ``log N(y; 0, S)`` of innovations ``y`` (K, m) with covariances ``S``
+    (K, m, m)."""
+    L = np.asarray(np.linalg.cholesky(S), float)
+    d2 = kalman.whitened_sq(y, L)
+    return np.asarray(-0.5 * (d2 + 2 * np.log(np.diagonal(L, axis1=1, axis2=2)).sum(axis=1)
+                              + y.shape[1] * np.log(2 * np.pi)))
 
 
 class InteractingMultipleModel(MotionModel):
@@ -26,15 +38,22 @@ class InteractingMultipleModel(MotionModel):
     have ``x, y, vx, vy``: an IMM over states that need a conversion (a polar velocity,
     say) is refused at build time.
 
-    One cycle (the tracker drives it): mixing with ``transition_matrix``
-    (``p_ij = P(model j at k | model i at k-1)``), per-model prediction, per-model
-    Kalman correction with the associated detection, model probabilities from the
-    per-model likelihoods, and the moment-matched mixture as the track's ``x, P``.
+    The whole cycle lives here, in the motion family's verbs: :meth:`predict_tracks`
+    mixes with ``transition_matrix`` (``p_ij = P(model j at k | model i at k-1)``),
+    predicts every model and applies the ego compensation to each of them;
+    :meth:`correct_tracks` corrects every model with the associated detection, updates
+    the model probabilities from the per-model likelihoods, and both give the
+    moment-matched mixture as the track's ``x, P``. The per-model states live in the
+    track table (``mode_x, mode_P, mode_prob``). The correction takes one detection per
+    track: a soft association (PDA, JPDA) is refused at build time
+    (``accepts_soft_association = False``).
 
     ``birth_var`` (the variance at birth of the components no sensor initialises, such
     as a constant-turn mode's ``omega``) is the IMM's own, over the common state; its
     models may not set one.
     """
+
+    accepts_soft_association: ClassVar[bool] = False
 
     models: list[MotionModel]
     transition_matrix: list[list[float]]
@@ -113,6 +132,56 @@ class InteractingMultipleModel(MotionModel):
 
     def transition(self, dt: float) -> Array:  # pragma: no cover - not used for an IMM
         raise NotImplementedError("an IMM has one transition per model")
+
+    # -- the cycle over a track table ----------------------------------------------------
+    def initial_tracks(self) -> TrackTable:
+        """An empty multiple-model table; new tracks start with ``initial_probabilities``."""
+        return TrackTable.empty(self.n, self.mu0)
+
+    def predict_tracks(self, tracks: TrackTable, dt: float, Q: Array | None,
+                       compensate: Compensate) -> TrackTable:
+        """Mixing, per-model prediction, ego compensation of every model, mixture."""
+        assert tracks.mode_x is not None and tracks.mode_P is not None
+        assert tracks.mode_prob is not None
+        x0, P0, c = self.mix(tracks.mode_x, tracks.mode_P, tracks.mode_prob)
+        mx, mP = self.predict(x0, P0, dt, Q)
+        N, r, n = mx.shape
+        fx, fP = compensate(mx.reshape(N * r, n), mP.reshape(N * r, n, n))
+        mx, mP = fx.reshape(N, r, n), fP.reshape(N, r, n, n)
+        x, P = self.combine(mx, mP, c)
+        return replace(tracks, x=x, P=P, mode_x=mx, mode_P=mP, mode_prob=c)
+
+    def correct_tracks(self, tracks: TrackTable, association: Association, z: Array,
+                       predicted: PredictedMeasurement,
+                       measure: Measure) -> tuple[TrackTable, Array, Array]:
+        """Every model of each associated track corrected with its detection (the
+        sensor's prediction of the models from ``measure``), model probabilities from the
+        per-model likelihoods (:meth:`posterior`), and the mixture (:meth:`combine`).
+        Returns the table with the corrected models and probabilities, and the mixture
+        of the ``K`` associated tracks."""
+        ti, di = association.track_index, association.detection_index
+        if not len(ti):
+            return tracks, tracks.x[:0], tracks.P[:0]
+        if association.weights is not None:
+            raise ValueError("InteractingMultipleModel.correct_tracks takes one detection "
+                             "per track, got a soft association (weights)")
+        assert tracks.mode_x is not None and tracks.mode_P is not None
+        assert tracks.mode_prob is not None
+        K, r, n = len(ti), self.r, tracks.n
+        mx = tracks.mode_x[ti].reshape(K * r, n)
+        mP = tracks.mode_P[ti].reshape(K * r, n, n)
+        pm = measure(mx, mP)
+        y = kalman.wrap_angles(np.repeat(z[di], r, axis=0) - pm.z_pred, pm.angular)
+        xu, Pu = kalman.gain_update(mx, mP, y, pm.Pzz, pm.Pxz, pm.R, pm.H)
+        log_lik = gaussian_log_likelihood(y, pm.Pzz + pm.R)
+        mu = self.posterior(tracks.mode_prob[ti], log_lik.reshape(K, r))
+        xu, Pu = xu.reshape(K, r, n), Pu.reshape(K, r, n, n)
+        x_upd, P_upd = self.combine(xu, Pu, mu)
+        mode_x, mode_P, mode_prob = (tracks.mode_x.copy(), tracks.mode_P.copy(),
+                                     tracks.mode_prob.copy())
+        mode_x[ti], mode_P[ti], mode_prob[ti] = xu, Pu, mu
+        return (replace(tracks, mode_x=mode_x, mode_P=mode_P, mode_prob=mode_prob),
+                x_upd, P_upd)
 
     def track_columns(self, tracks: TrackTable) -> dict[str, Array]:
         """``p_mode<j>_<Model>``: the probability of each model, (N,) each."""

@@ -16,8 +16,8 @@ from typing import Literal
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-CARTESIAN_COLUMNS = ("x", "y", "vx", "vy")
-POLAR_COLUMNS = ("range", "azimuth", "range_rate")
+from trackfw.geometry import CARTESIAN_COLUMNS, POLAR_COLUMNS
+
 MEASUREMENT_COLUMNS = CARTESIAN_COLUMNS + POLAR_COLUMNS
 
 VelocityConvention = Literal["relative_rate", "relative", "over_ground"]

@@ -23,8 +23,8 @@ import numpy as np
 from pydantic import Field, field_validator
 
 from trackfw.errors import ConfigError
+from trackfw.geometry import POLAR_COLUMNS
 from trackfw.kalman import Array
-from trackfw.recording.model import POLAR_COLUMNS
 from trackfw.sensors.base import MeasurementPrediction, SensorModel
 
 
