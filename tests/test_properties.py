@@ -323,7 +323,7 @@ def test_drop_policy_returns_a_valid_recording(tmp_path_factory: pytest.TempPath
     root = drawn.write(tmp_path_factory.mktemp("drop") / "rec")
     _apply(root, c)
     caplog.clear()
-    with caplog.at_level(logging.WARNING, logger="trackfw.recording.io"):
+    with caplog.at_level(logging.WARNING, logger="trackfw.recording.load"):
         try:
             rec = load_recording(root, on_invalid_rows="drop")
         except RecordingError as err:   # nothing valid left: a table or a sensor emptied

@@ -341,18 +341,11 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
 
 def write_tracker_config(calibration: Calibration, path: str | Path,
                          base: str = "paper") -> Path:
-    """Write :meth:`Calibration.tracker_config` to ``path`` atomically; return the path."""
-    import os
-    import tempfile
+    """Write :meth:`Calibration.tracker_config` to ``path`` atomically
+    (:func:`trackfw.atomic.write_atomic`); return the path."""
+    from trackfw.atomic import write_atomic
 
+    text = calibration.tracker_config(base)
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(calibration.tracker_config(base))
-        os.replace(tmp, p)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    write_atomic(p, lambda tmp: tmp.write_text(text, encoding="utf-8"))
     return p

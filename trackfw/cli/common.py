@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import os
 import sys
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -12,6 +11,7 @@ from typing import Any
 import pandas as pd
 
 import trackfw
+from trackfw.atomic import write_atomic
 from trackfw.errors import TrackfwError
 
 CONF_DIR = trackfw.CONF_DIR
@@ -76,28 +76,12 @@ def report_errors(prog: str, fn: Callable[[], Any]) -> Any:
         sys.exit(2)
 
 
-def write_atomic(path: Path, write: Callable[[Path], object]) -> None:
-    """Write through a temporary file in the same directory, then rename over ``path``.
-
-    A run killed midway leaves no file at ``path`` that looks complete.
-    """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
 def write_csv(df: pd.DataFrame, path: Path) -> None:
+    """``df`` as CSV at ``path``, atomically (a run killed midway leaves no file that
+    looks complete)."""
     write_atomic(path, lambda p: df.to_csv(p, index=False))
 
 
 def write_parquet(df: pd.DataFrame, path: Path) -> None:
+    """``df`` as Parquet at ``path``, atomically."""
     write_atomic(path, lambda p: df.to_parquet(p, index=False))
