@@ -91,7 +91,7 @@ def test_cli_converts_and_fails_on_one_line(tmp_path: Path,
     cases = [
         (["udacity", str(LOG), str(out)], "exists and is not empty; pass --overwrite"),
         (["udacity", str(tmp_path / "missing.txt"), str(tmp_path / "x")], "missing.txt"),
-        (["kitti", "a", "b"], "invalid choice: 'kitti'"),
+        (["nuscenes", "a", "b"], "invalid choice: 'nuscenes'"),
         (["udacity", str(LOG)], "required: out_dir"),
         (["udacity", str(LOG), str(tmp_path / "y"), "--format", "xml"], "invalid choice"),
     ]

@@ -6,13 +6,19 @@ The log (``data/udacity/obj_pose-laser-radar-synthetic-input.txt``, MIT licence,
     L  x  y                 t_us  x_gt  y_gt  vx_gt  vy_gt  yaw_gt  yawrate_gt
     R  rho  phi  rho_dot    t_us  x_gt  y_gt  vx_gt  vy_gt  yaw_gt  yawrate_gt
 
+Two variants exist: the *current* one above (L lines 10 fields, R lines 11), and an
+*earlier* one whose lines end after ``vy_gt`` (L lines 8 fields, R lines 9): no yaw or
+yaw-rate ground truth. The variant is taken from the first line; every line must follow it.
+
 Both sensors sit at the origin of a fixed frame. The recording: the ego at rest at the
 origin with heading 0 (``ego_rtk`` and ``odometry`` rows at every time of the log, all
 zero), so the world frame is the ego frame and every velocity convention is the same;
 a ``lidar`` sensor measuring ``[x, y]`` and a ``radar`` measuring
 ``[range, azimuth, range_rate]``, one frame per line (frame counters per sensor from 0);
 the ground truth of each line as ``target_rtk`` of target 0 (``heading`` = ``yaw_gt``,
-and the extra column ``yaw_rate``). ``t`` is in seconds from the first timestamp of the
+and the extra column ``yaw_rate``; both absent for the earlier variant). The variant is
+kept in ``recording.yaml`` as ``udacity_variant`` (``current`` or ``earlier``). ``t`` is in
+seconds from the first timestamp of the
 log, ``(t_us - t_us[0]) / 1e6``; the origin is kept in ``recording.yaml`` as
 ``time_origin_us``. Bearings are kept as logged (three lie slightly outside [-pi, pi]).
 """
@@ -34,6 +40,8 @@ from trackfw.recording import Recording, SensorInfo, write_recording
 UDACITY_COLUMNS = ("sensor", "t_us", "t", "x", "y", "range", "azimuth", "range_rate", "x_gt",
                    "y_gt", "vx_gt", "vy_gt", "yaw_gt", "yawrate_gt")
 _GT = ("x_gt", "y_gt", "vx_gt", "vy_gt", "yaw_gt", "yawrate_gt")
+#: the ground-truth fields of each variant (``read_udacity(...).attrs["variant"]``)
+VARIANTS = {"current": _GT, "earlier": _GT[:4]}
 _LAYOUT = {"L": ("lidar", ("x", "y")), "R": ("radar", ("range", "azimuth", "range_rate"))}
 _MAX_RANGE_M = 1000.0
 
@@ -42,8 +50,12 @@ def read_udacity(path: str | os.PathLike[str]) -> pd.DataFrame:
     """The log as a table, one row per line, columns :data:`UDACITY_COLUMNS`.
 
     ``sensor`` is ``lidar`` or ``radar``; the measurement columns the line does not
-    have are NaN. Raises :class:`~trackfw.errors.RecordingError` naming the file and
-    the line (1-based) for an unknown sensor letter, a wrong number of fields, a
+    have are NaN, and so are ``yaw_gt`` and ``yawrate_gt`` in the earlier variant.
+    ``attrs["variant"]`` says which variant the file is (``current`` or ``earlier``,
+    :data:`VARIANTS`; decided by the first line). Raises
+    :class:`~trackfw.errors.RecordingError` naming the file and the line (1-based) for an
+    unknown sensor letter, a wrong number of fields (or a line of another variant than the
+    first line's), a
     non-numeric or non-finite value, or a timestamp going backwards.
     """
     file = str(path)
@@ -53,6 +65,7 @@ def read_udacity(path: str | os.PathLike[str]) -> pd.DataFrame:
         raise RecordingError(file, f"cannot read the Udacity log: {err.strerror or err}") from None
     rows: list[dict[str, object]] = []
     last_t: int | None = None
+    variant: str | None = None
     for n, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
             continue
@@ -62,17 +75,23 @@ def read_udacity(path: str | os.PathLike[str]) -> pd.DataFrame:
             raise RecordingError(file, f"line {n}: unknown sensor {letter!r} (expected L for "
                                        f"lidar or R for radar)")
         sensor, measured = _LAYOUT[letter]
-        expected = 1 + len(measured) + 1 + len(_GT)
-        if len(fields) != expected:
+        sizes = {v: 1 + len(measured) + 1 + len(gt) for v, gt in VARIANTS.items()}
+        found = next((v for v, size in sizes.items() if len(fields) == size), None)
+        if variant is None and found is not None:
+            variant = found
+        if found is None or found != variant:
+            want = (f"{sizes[variant]} ({variant} variant, as line 1)" if variant
+                    else " or ".join(f"{k} ({v} variant)" for v, k in sizes.items()))
             raise RecordingError(file, f"line {n}: {letter} line has {len(fields)} fields, "
-                                       f"expected {expected}")
+                                       f"expected {want}")
+        gt_names = VARIANTS[variant]
         try:
             t_us = int(fields[1 + len(measured)])
         except ValueError:
             raise RecordingError(file, f"line {n}: timestamp {fields[1 + len(measured)]!r} is "
                                        f"not an integer number of microseconds") from None
         values = fields[1:1 + len(measured)] + fields[2 + len(measured):]
-        names = measured + _GT
+        names = measured + gt_names
         row: dict[str, object] = {"sensor": sensor, "t_us": t_us}
         for name, v in zip(names, values, strict=True):
             try:
@@ -94,7 +113,9 @@ def read_udacity(path: str | os.PathLike[str]) -> pd.DataFrame:
     for c in UDACITY_COLUMNS:
         if c not in df:
             df[c] = np.nan
-    return df[list(UDACITY_COLUMNS)].astype({"t_us": "int64"})
+    out = df[list(UDACITY_COLUMNS)].astype({"t_us": "int64"})
+    out.attrs["variant"] = variant
+    return out
 
 
 def udacity_recording(path: str | os.PathLike[str], name: str | None = None) -> Recording:
@@ -117,17 +138,20 @@ def udacity_recording(path: str | os.PathLike[str], name: str | None = None) -> 
     ego_rtk = pd.DataFrame({"t": t, "east": zeros, "north": zeros, "v_east": zeros,
                             "v_north": zeros, "heading": zeros, "yaw_rate": zeros})
     odometry = pd.DataFrame({"t": t, "speed": zeros, "yaw_rate": zeros})
+    variant = log.attrs["variant"]
     target_rtk = pd.DataFrame({"t": t, "target_id": np.zeros(len(log), dtype=np.int64),
                                "east": log["x_gt"], "north": log["y_gt"],
-                               "v_east": log["vx_gt"], "v_north": log["vy_gt"],
-                               "heading": log["yaw_gt"], "yaw_rate": log["yawrate_gt"]})
+                               "v_east": log["vx_gt"], "v_north": log["vy_gt"]})
+    if variant == "current":
+        target_rtk["heading"] = log["yaw_gt"]
+        target_rtk["yaw_rate"] = log["yawrate_gt"]
     return Recording(
         name=name or Path(path).stem,
         description="Udacity CarND lidar/radar fusion log (simulated, one target, sensors "
                     "at rest at the origin); converted by trackfw-convert udacity",
         sensors=sensors, ego_rtk=ego_rtk, odometry=odometry, detections=detections,
         frames=frames, target_rtk=target_rtk,
-        extra_metadata={"time_origin_us": int(log["t_us"].iloc[0]),
+        extra_metadata={"time_origin_us": int(log["t_us"].iloc[0]), "udacity_variant": variant,
                         "source": "github.com/udacity/CarND-Extended-Kalman-Filter-Project, "
                                   "data/obj_pose-laser-radar-synthetic-input.txt (MIT)"},
     )
