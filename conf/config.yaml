@@ -19,6 +19,8 @@ data:
   path: null            # a recording directory, or a directory of recordings; null = simulate `scenario`
   on_invalid_rows: error  # error: stop at the first invalid row; drop: drop invalid rows, with a warning
   sensors: null         # the sensors the tracker uses, e.g. [lidar]; null = all
+  min_score: null       # drop detections whose `score` column is below this (a detector's
+                        # confidence threshold, e.g. KITTI detector files); null = keep all
   oosm:                 # frames reaching the tracker out of time order (trackfw.sequencing.sequence_frames);
                         # exact duplicates (same sensor, frame, t) are always dropped, with a count
     policy: drop        # drop: skip a frame older than the last one processed, with a count;

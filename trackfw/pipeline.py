@@ -14,7 +14,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -40,14 +40,35 @@ log = logging.getLogger(__name__)
 FUSION = "fusion"
 
 
-def load_recordings(path: str | Path, *,
-                    on_invalid_rows: OnInvalidRows = "error") -> list[Recording]:
+def load_recordings(path: str | Path, *, on_invalid_rows: OnInvalidRows = "error",
+                    min_score: float | None = None) -> list[Recording]:
     """One recording (a directory with ``recording.yaml``) or every recording directly
     under ``path`` (sorted by name).
 
     ``on_invalid_rows`` is passed to :func:`trackfw.recording.load_recording`:
     ``"error"`` (raise at the first invalid row) or ``"drop"`` (drop them, with a warning).
+    ``min_score``, when given, drops the detections below it (:func:`drop_low_scores`).
     """
+    recs = _load_recordings(path, on_invalid_rows)
+    if min_score is None:
+        return recs
+    return [drop_low_scores(r, min_score) for r in recs]
+
+
+def drop_low_scores(rec: Recording, min_score: float) -> Recording:
+    """``rec`` without the detections whose ``score`` column is below ``min_score``
+    (``trackfw-run data.min_score``: a detector's confidence threshold chosen at run
+    time). Rows with an empty score are kept; the frames stay. A recording without a
+    ``score`` column is a :class:`~trackfw.errors.ConfigError`."""
+    det = rec.detections
+    if "score" not in det:
+        raise ConfigError(f"data.min_score: recording {rec.name!r} has no detection column "
+                          f"'score' (got min_score={min_score})")
+    keep = ~(det["score"].to_numpy(np.float64) < min_score)
+    return replace(rec, detections=det[keep].reset_index(drop=True))
+
+
+def _load_recordings(path: str | Path, on_invalid_rows: OnInvalidRows) -> list[Recording]:
     p = Path(path)
     if not p.exists():
         raise RecordingError(str(p), "no such recording directory")

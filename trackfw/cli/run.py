@@ -35,7 +35,11 @@ def _recordings(cfg: DictConfig) -> tuple[str, list]:  # type: ignore[type-arg]
         raise ConfigError(f"data.on_invalid_rows: expected 'error' or 'drop', got {policy!r}")
     if cfg.data.path:
         path = Path(str(cfg.data.path))
-        recs = load_recordings(path, on_invalid_rows=policy)
+        min_score = cfg.data.get("min_score")
+        if min_score is not None and (isinstance(min_score, bool)
+                                      or not isinstance(min_score, int | float)):
+            raise ConfigError(f"data.min_score: expected a number or null, got {min_score!r}")
+        recs = load_recordings(path, on_invalid_rows=policy, min_score=min_score)
         return path.resolve().name, recs
     from trackfw.simulate import scenario_from_config, simulate
 
