@@ -21,12 +21,9 @@ def paper_dict() -> dict:
 
 
 def composed(overrides: list[str] | None = None):
-    from hydra import compose, initialize_config_dir
+    from trackfw.cli.compose import compose
 
-    from trackfw.cli.simulate import register_configs
-    register_configs()
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base=None):
-        return compose(config_name="config", overrides=overrides or [])
+    return compose(overrides or [])
 
 
 def composed_tracker_dict(overrides: list[str] | None = None) -> dict:

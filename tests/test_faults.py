@@ -288,19 +288,13 @@ def test_sequencer_arguments_are_checked() -> None:
 
 
 def trackers() -> dict[str, Tracker]:
-    from hydra import compose, initialize_config_dir
+    from trackfw import build_tracker
+    from trackfw.cli.compose import compose
 
-    from trackfw import CONF_DIR, build_tracker
-    from trackfw.cli.simulate import register_configs
-
-    register_configs()
-    out = {}
-    for name, overrides in (("paper", []), ("robust", ["management=m_of_n",
-                                                       "association=gnn_gate_first",
-                                                       "gating=chi2_innovation"])):
-        with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
-            out[name] = build_tracker(compose(config_name="config", overrides=overrides).tracker)
-    return out
+    return {name: build_tracker(compose(overrides).tracker)
+            for name, overrides in (("paper", []), ("robust", ["management=m_of_n",
+                                                               "association=gnn_gate_first",
+                                                               "gating=chi2_innovation"]))}
 
 
 @dataclass(frozen=True)

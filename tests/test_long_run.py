@@ -46,15 +46,10 @@ class Run:
 
 @pytest.fixture(scope="module")
 def run() -> Run:
-    from hydra import compose, initialize_config_dir
+    from trackfw import build_tracker
+    from trackfw.cli.compose import compose
 
-    from trackfw import CONF_DIR, build_tracker
-    from trackfw.cli.simulate import register_configs
-
-    register_configs()
-    with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
-        cfg = compose(config_name="config", overrides=[
-            "management=m_of_n", "association=gnn_gate_first", "gating=chi2_innovation"])
+    cfg = compose(["management=m_of_n", "association=gnn_gate_first", "gating=chi2_innovation"])
     tracker = build_tracker(cfg.tracker)
     rec = simulate(load_scenario("highway", {"repetitions": 1, "duration_s": DURATION_S,
                                              **TRAFFIC}), seed=4)[0]

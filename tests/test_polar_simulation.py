@@ -13,13 +13,9 @@ from trackfw.simulate import load_scenario, simulate
 
 
 def polar_tracker() -> trackfw.Tracker:
-    from hydra import compose, initialize_config_dir
+    from trackfw.cli.compose import compose
 
-    from trackfw.cli.simulate import register_configs
-    register_configs()
-    with initialize_config_dir(config_dir=trackfw.CONF_DIR, version_base=None):
-        cfg = compose(config_name="config", overrides=["tracker=polar_radar"])
-    return trackfw.build_tracker(cfg.tracker)
+    return trackfw.build_tracker(compose(["tracker=polar_radar"]).tracker)
 
 
 def test_polar_radar_recording_round_trips_and_is_tracked(tmp_path: Path) -> None:

@@ -23,7 +23,6 @@ from experiments.runtime.impls import (
 from experiments.runtime.scene import Scene, make_scene
 
 REPO = Path(__file__).resolve().parents[1]
-RUN = REPO / "experiments" / "runtime" / "run.py"
 COVARIANCES = ("predicted", "innovation")
 
 
@@ -104,8 +103,8 @@ def test_compare_reports_differences() -> None:
 
 
 def run_script(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, str(RUN), *args], capture_output=True, text=True,
-                          timeout=300, cwd=REPO)
+    return subprocess.run([sys.executable, "-m", "experiments.runtime.run", *args],
+                          capture_output=True, text=True, timeout=300, cwd=REPO)
 
 
 def test_absurd_size_is_refused_up_front(tmp_path: Path) -> None:

@@ -135,15 +135,13 @@ def test_tuned_ct_ukf(bench: Benchmark) -> None:
 def test_udacity_option_is_the_tuned_setup() -> None:
     """conf/tracker/udacity.yaml, composed as trackfw-run composes it, builds the tracker
     of ct_setup(CTParams()): the command line runs the benchmark's best configuration."""
-    from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 
     import trackfw
     from experiments.udacity.run import _same
-    from trackfw.cli.simulate import register_configs
-    register_configs()
-    with initialize_config_dir(config_dir=str(REPO / "conf"), version_base=None):
-        cfg = compose("config", overrides=["tracker=udacity"])
+    from trackfw.cli.compose import compose
+
+    cfg = compose(["tracker=udacity"])
     tracker = trackfw.build(OmegaConf.to_container(cfg.tracker, resolve=True))
     assert _same(tracker.model_dump(), ct_setup(CTParams()).tracker.model_dump())
     assert tracker.motion.birth_var == {"omega": CTParams().turn_rate_var}

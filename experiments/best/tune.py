@@ -11,11 +11,10 @@ import itertools
 from pathlib import Path
 
 import pandas as pd
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 import trackfw
-from trackfw.cli.simulate import register_configs
+from trackfw.cli.compose import compose
 from trackfw.pipeline import track_and_score
 from trackfw.simulate import load_scenario, simulate
 
@@ -28,11 +27,8 @@ REPS = 3
 def base_config() -> dict:
     """tracker=best with the calibrated sensor noise of tracker=paper (the grid scales
     those, so re-running gives the same table whatever best.yaml ships)."""
-    register_configs()
-    with initialize_config_dir(config_dir=trackfw.CONF_DIR, version_base=None):
-        best = OmegaConf.to_container(compose(config_name="config", overrides=BASE).tracker,
-                                      resolve=True)
-        paper = OmegaConf.to_container(compose(config_name="config").tracker, resolve=True)
+    best = OmegaConf.to_container(compose(BASE).tracker, resolve=True)
+    paper = OmegaConf.to_container(compose().tracker, resolve=True)
     assert isinstance(best, dict) and isinstance(paper, dict)
     best["sensors"] = paper["sensors"]
     return best

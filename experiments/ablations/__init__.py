@@ -1,0 +1,1 @@
+"""ablations experiment (see run.py and RESULTS.md)."""

@@ -1,0 +1,1 @@
+"""best experiment (see run.py and RESULTS.md)."""

@@ -1,0 +1,1 @@
+"""crossing experiment (see run.py and RESULTS.md)."""

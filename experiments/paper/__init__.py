@@ -1,0 +1,1 @@
+"""paper experiment (see run.py and RESULTS.md)."""

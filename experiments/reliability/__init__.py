@@ -1,0 +1,1 @@
+"""reliability experiment (see run.py and RESULTS.md)."""
