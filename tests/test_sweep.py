@@ -9,7 +9,6 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
 SMALL = ["scenario.repetitions=1", "scenario.duration_s=4"]
 
 
@@ -35,17 +34,36 @@ def test_submitit_sweep_runs_every_job(sweep: Path) -> None:
 
 
 def test_collect_turns_the_sweep_into_one_table(sweep: Path) -> None:
-    from trackfw.collect import collect, summary_table
-    summary = summary_table(collect([sweep]))
+    from experiments.ablations.report import write_results
+    from trackfw.cli.collect import collect, summary_table
+    tables = collect([sweep])
+    summary = summary_table(tables)
     assert set(summary["config"]) == {"gating=chi2", "gating=chi2_innovation"}
     assert set(summary["scenario"]) == {"highway", "bend"}
     for c in ("x", "y", "vx", "vy", "availability", "us_per_frame"):
         assert summary[c].notna().all()
-    sys.path.insert(0, str(ROOT / "experiments" / "ablations"))
-    from collect import write_results
-    md = write_results([sweep], sweep.parent / "results")
+    sensors = tables["metrics"][tables["metrics"]["source"] != "fusion"]
+    md = write_results(summary, sensors, sweep.parent / "results")
     assert "## gating" in md.read_text()
     assert (sweep.parent / "results" / "figures" / "gating.png").stat().st_size > 1000
+
+
+def test_trackfw_collect_prints_the_table_and_refuses_a_bad_directory(
+        sweep: Path, tmp_path: Path) -> None:
+    exe = Path(sys.executable).parent / "trackfw-collect"
+    out = tmp_path / "summary.csv"
+    proc = subprocess.run([str(exe), str(sweep), "--out", str(out)], capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    header = proc.stdout.splitlines()[0].split()
+    assert header[:7] == ["experiment", "config", "scenario", "x", "y", "vx", "vy"]
+    assert sum("gating=chi2_innovation" in line for line in proc.stdout.splitlines()) == 2
+    assert len(out.read_text().splitlines()) == 5          # header + 2 configs x 2 scenarios
+    for bad in (tmp_path / "missing", tmp_path):            # no such directory; no finished job
+        proc = subprocess.run([str(exe), str(bad)], capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 2
+        assert proc.stderr.startswith("trackfw-collect: error: ") and str(bad) in proc.stderr
+        assert len(proc.stderr.strip().splitlines()) == 1
 
 
 def test_rerun_resumes_a_killed_sweep(sweep: Path) -> None:

@@ -1,7 +1,7 @@
 # @package _global_
 # Ablation "association": trackfw-run experiment=association   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/association
+# trackfw-collect multirun/ablations/association
 defaults:
   - override /hydra/launcher: joblib
 

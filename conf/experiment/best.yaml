@@ -1,7 +1,7 @@
 # @package _global_
 # The reference against the winner: trackfw-run experiment=best   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/best
+# trackfw-collect multirun/ablations/best
 defaults:
   - override /hydra/launcher: joblib
 

@@ -1,7 +1,7 @@
 # @package _global_
 # Ablation "ego": trackfw-run experiment=ego   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/ego
+# trackfw-collect multirun/ablations/ego
 defaults:
   - override /hydra/launcher: joblib
 

@@ -1,7 +1,7 @@
 # @package _global_
 # Ablation "frame": trackfw-run experiment=frame   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/frame
+# trackfw-collect multirun/ablations/frame
 defaults:
   - override /hydra/launcher: joblib
 

@@ -1,7 +1,7 @@
 # @package _global_
 # Ablation "gating": trackfw-run experiment=gating   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/gating
+# trackfw-collect multirun/ablations/gating
 defaults:
   - override /hydra/launcher: joblib
 

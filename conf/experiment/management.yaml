@@ -1,7 +1,7 @@
 # @package _global_
 # Ablation "management": trackfw-run experiment=management   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/management
+# trackfw-collect multirun/ablations/management
 defaults:
   - override /hydra/launcher: joblib
 

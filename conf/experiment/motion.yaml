@@ -1,7 +1,7 @@
 # @package _global_
 # Ablation "motion": trackfw-run experiment=motion   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/motion
+# trackfw-collect multirun/ablations/motion
 defaults:
   - override /hydra/launcher: joblib
 

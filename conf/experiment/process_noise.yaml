@@ -1,7 +1,7 @@
 # @package _global_
 # Ablation "process_noise": trackfw-run experiment=process_noise   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/process_noise
+# trackfw-collect multirun/ablations/process_noise
 defaults:
   - override /hydra/launcher: joblib
 

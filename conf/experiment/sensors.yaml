@@ -1,7 +1,7 @@
 # @package _global_
 # Ablation "sensors": trackfw-run experiment=sensors   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
-# python experiments/ablations/collect.py multirun/ablations/sensors
+# trackfw-collect multirun/ablations/sensors
 defaults:
   - override /hydra/launcher: joblib
 

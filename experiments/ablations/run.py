@@ -1,12 +1,15 @@
-"""Run every ablation sweep of conf/experiment/ and write experiments/ablations/RESULTS.md.
+"""The compute step of the ablations: every sweep of conf/experiment/, collected into
+summary.csv and sensors.csv here; then the report step (report.py) writes RESULTS.md.
 
     python experiments/ablations/run.py                  # all, joblib launcher, 2 jobs
     python experiments/ablations/run.py --only association motion
     python experiments/ablations/run.py --launcher submitit_local
+    python experiments/ablations/report.py               # RESULTS.md again from the CSVs
 
 Each sweep is `trackfw-run experiment=NAME`; its multirun directory is fixed
 (multirun/ablations/NAME), so re-running after an interruption resumes: finished jobs are
-skipped. Then the collect step (trackfw.collect) writes the tables and figures.
+skipped. Then `trackfw.cli.collect` (what `trackfw-collect` prints) gives the summary:
+one row per sweep, configuration and scenario.
 """
 
 from __future__ import annotations
@@ -15,6 +18,9 @@ import argparse
 import subprocess
 import sys
 from pathlib import Path
+
+from experiments.ablations import report
+from trackfw.cli.collect import collect, summary_table
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
@@ -43,10 +49,12 @@ def main(argv: list[str] | None = None) -> int:
             rc = subprocess.call(cmd, cwd=ROOT)
             if rc:
                 return rc
-    sys.path.insert(0, str(HERE))
-    from collect import write_results
-
-    write_results([root / n for n in names if (root / n).is_dir()], HERE)
+    tables = collect([root / n for n in names if (root / n).is_dir()])
+    m = tables["metrics"]
+    sensors = m[m["source"] != "fusion"].drop_duplicates(["scenario", "source", "component"])
+    summary_table(tables).to_csv(HERE / "summary.csv", index=False)
+    sensors.drop(columns=["experiment", "config", "job"]).to_csv(HERE / "sensors.csv", index=False)
+    report.main(HERE)
     return 0
 
 

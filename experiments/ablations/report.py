@@ -1,14 +1,14 @@
-"""Collect ablation multiruns into experiments/ablations/RESULTS.md and figures.
+"""The report step of the ablations: summary.csv and sensors.csv -> RESULTS.md, figures/.
 
-    python experiments/ablations/collect.py multirun/ablations/association [...]
+    python experiments/ablations/report.py      # or: python -m experiments.ablations.report
 
-prints the summary table; `write_results` (used by run.py) also writes the markdown and
-the figures.
+reads the tables that the compute step (run.py: the sweeps, then ``trackfw-collect``'s
+summary) wrote beside this file, and writes RESULTS.md (keeping its hand-written analysis
+after the ``<!-- analysis -->`` marker) and one figure per sweep.
 """
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import matplotlib
@@ -17,8 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from trackfw.collect import collect, summary_table  # noqa: E402
-
+HERE = Path(__file__).resolve().parent
 COMPONENTS = ("x", "y", "vx", "vy")
 
 
@@ -65,11 +64,9 @@ def plot_experiment(summary: pd.DataFrame, sensors: pd.DataFrame, experiment: st
     return path
 
 
-def write_results(multiruns: list[Path], out_dir: Path) -> Path:
-    tables = collect(multiruns)
-    summary = summary_table(tables)
-    m = tables["metrics"]
-    sensors = m[m["source"] != "fusion"].drop_duplicates(["scenario", "source", "component"])
+def write_results(summary: pd.DataFrame, sensors: pd.DataFrame, out_dir: Path) -> Path:
+    """RESULTS.md and figures/ in ``out_dir`` from the summary table
+    (``trackfw.cli.collect.summary_table``) and the raw sensors' MSE rows."""
     lines = [
         "# Ablations",
         "",
@@ -106,18 +103,18 @@ def write_results(multiruns: list[Path], out_dir: Path) -> Path:
     return out
 
 
-def main(argv: list[str]) -> int:
-    from trackfw.errors import TrackfwError
-
-    try:
-        tables = collect([Path(a) for a in argv])
-    except TrackfwError as err:
-        print(f"collect.py: error: {err}", file=sys.stderr)
-        return 2
-    with pd.option_context("display.width", 200, "display.max_columns", 30):
-        print(summary_table(tables).to_string(index=False))
-    return 0
+def main(directory: Path = HERE) -> Path:
+    """RESULTS.md and figures/ of ``directory`` from its summary.csv and sensors.csv."""
+    for name in ("summary.csv", "sensors.csv"):
+        if not (directory / name).is_file():
+            raise SystemExit(f"report.py: error: {directory / name} is missing: run the "
+                             "sweeps first (python experiments/ablations/run.py)")
+    summary = pd.read_csv(directory / "summary.csv")
+    sensors = pd.read_csv(directory / "sensors.csv")
+    out = write_results(summary, sensors, directory)
+    print(f"wrote {out}")
+    return out
 
 
 if __name__ == "__main__":
-    raise SystemExit(main(sys.argv[1:]))
+    main()

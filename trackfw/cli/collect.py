@@ -1,4 +1,18 @@
-"""Collect a Hydra multirun of ``trackfw-run`` into long tables: the ablation step.
+"""``trackfw-collect``: a Hydra multirun of ``trackfw-run`` as one table.
+
+::
+
+    trackfw-collect multirun/ablations/association [multirun/ablations/motion ...]
+    trackfw-collect multirun/ablations/association --out summary.csv
+
+prints one row per (sweep, configuration, scenario): the fused MSE per component, the
+better raw sensor's, the fused availability and longest outage, the tracker's time per
+frame, and whether fusion beats the better sensor on all four components
+(:func:`summary_table`); ``--out`` also writes it as CSV. A directory that does not
+exist, holds no finished job, or holds an unreadable result file prints
+``trackfw-collect: error: <message>`` on one line and exits with status 2.
+The ablation experiment (experiments/ablations/) builds its RESULTS.md on
+:func:`collect` and :func:`summary_table`.
 
 Each finished job directory holds ``metrics.csv``, ``availability.csv``,
 ``runtime.csv`` and ``.hydra/overrides.yaml``. A job's *configuration label* is its
@@ -8,8 +22,11 @@ overrides minus the ones that only select data (``scenario``, ``scenario.*``,
 
 from __future__ import annotations
 
+import argparse
+import sys
 from collections.abc import Iterable
 from pathlib import Path
+from typing import NoReturn
 
 import pandas as pd
 import yaml
@@ -38,6 +55,14 @@ def job_dirs(multirun: str | Path) -> list[Path]:
     return sorted(p.parent for p in root.rglob("metrics.csv"))
 
 
+def _read(path: Path, read):  # type: ignore[no-untyped-def]
+    try:
+        return read(path)
+    except (OSError, ValueError, yaml.YAMLError) as err:
+        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+        raise TrackfwError(f"{path}: cannot read it ({first})") from None
+
+
 def collect(multiruns: Iterable[str | Path]) -> dict[str, pd.DataFrame]:
     """``metrics``, ``availability`` and ``runtime`` tables of every finished job.
 
@@ -48,14 +73,14 @@ def collect(multiruns: Iterable[str | Path]) -> dict[str, pd.DataFrame]:
     for multirun in multiruns:
         for job in job_dirs(multirun):
             overrides_file = job / ".hydra" / "overrides.yaml"
-            overrides = yaml.safe_load(overrides_file.read_text()) if overrides_file.is_file() \
-                else []
+            overrides = _read(overrides_file, lambda f: yaml.safe_load(f.read_text())) \
+                if overrides_file.is_file() else []
             label = config_label(overrides or [])
             for name in parts:
                 f = job / f"{name}.csv"
                 if not f.is_file():
                     continue
-                df = pd.read_csv(f)
+                df = _read(f, pd.read_csv)
                 df.insert(0, "config", label)
                 df.insert(0, "experiment", Path(multirun).name)
                 df["job"] = str(job)
@@ -90,3 +115,45 @@ def summary_table(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
         all(row[c] < row[f"best_sensor_{c}"] for c in ("x", "y", "vx", "vy"))
         for _, row in out.iterrows()]
     return out
+
+
+PROG = "trackfw-collect"
+COLUMNS = ["experiment", "config", "scenario", "x", "y", "vx", "vy", "availability",
+           "longest_outage_s", "us_per_frame", "beats_best_sensor"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line (``trackfw-collect: error: ...``) and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"{PROG}: error: {message} (see {PROG} --help)", file=sys.stderr)
+        sys.exit(2)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point (``trackfw-collect DIR [DIR ...] [--out CSV]``)."""
+    ap = _Parser(prog=PROG, description="One table of the finished jobs of trackfw-run "
+                                        "multiruns (fused MSE, availability, time per frame).")
+    ap.add_argument("multirun", nargs="+", type=Path,
+                    help="multirun directories (hydra.sweep.dir of trackfw-run experiment=...)")
+    ap.add_argument("--out", type=Path, default=None, help="also write the table as CSV")
+    args = ap.parse_args(argv)
+    try:
+        summary = summary_table(collect(args.multirun))
+    except TrackfwError as err:
+        print(f"{PROG}: error: {err}", file=sys.stderr)
+        return 2
+    table = summary[[c for c in COLUMNS if c in summary]]
+    with pd.option_context("display.width", 200, "display.max_columns", 30,
+                           "display.float_format", "{:.3f}".format):
+        print(table.to_string(index=False))
+    if args.out is not None:
+        from trackfw.cli.common import write_csv
+
+        write_csv(table, args.out)
+        print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
