@@ -1,7 +1,11 @@
 """The Udacity lidar/radar fusion benchmark: trackfw against the published RMSE numbers.
 
-    python experiments/udacity/run.py                 # writes experiments/udacity/RESULTS.md
-    python experiments/udacity/run.py --no-sweep --out /tmp/udacity.md   # the fixed configurations only
+    python experiments/udacity/run.py          # experiments/udacity/RESULTS.md and its tables
+    python experiments/udacity/run.py --no-sweep --out /tmp/udacity/RESULTS.md   # fixed setups
+
+The compute step: results.csv (every setup and run), ctrv.csv, sweep.csv and
+neighbourhood.csv (the search) and run.json, beside the RESULTS.md it then writes
+through the report step (report.py, from those files alone).
 
 The log (data/udacity/, MIT) is converted with ``trackfw.convert.convert_udacity`` into a
 recording in a temporary directory, loaded back with ``load_recording`` and run through
@@ -21,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import json
 import platform
 import subprocess
 import sys
@@ -35,20 +40,19 @@ import numpy as np
 import pandas as pd
 from scipy.stats import chi2
 
-ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
+import trackfw
+from experiments.udacity import report
+from experiments.udacity.ctrv import ctrv_ukf
+from trackfw import SensorFrame, Tracker, TrackerState, kalman
+from trackfw.association import MahalanobisCost
+from trackfw.convert import convert_udacity, read_udacity
+from trackfw.gating import EuclideanGate
+from trackfw.management import MOfNManagement
+from trackfw.motion import ConstantTurn, ConstantVelocity, MotionModel
+from trackfw.recording import ground_truth, iter_frames, load_recording
+from trackfw.sensors import LinearSensor, PolarRadar
 
-import trackfw  # noqa: E402
-from experiments.udacity.ctrv import ctrv_ukf  # noqa: E402
-from trackfw import SensorFrame, Tracker, TrackerState, kalman  # noqa: E402
-from trackfw.association import MahalanobisCost  # noqa: E402
-from trackfw.convert import convert_udacity, read_udacity  # noqa: E402
-from trackfw.gating import EuclideanGate  # noqa: E402
-from trackfw.management import MOfNManagement  # noqa: E402
-from trackfw.motion import ConstantTurn, ConstantVelocity, MotionModel  # noqa: E402
-from trackfw.recording import ground_truth, iter_frames, load_recording  # noqa: E402
-from trackfw.sensors import LinearSensor, PolarRadar  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
 
 DATA = ROOT / "data" / "udacity" / "obj_pose-laser-radar-synthetic-input.txt"
 HERE = Path(__file__).resolve().parent
@@ -425,10 +429,12 @@ def _cli(tool: str, *args: str) -> None:
         raise RuntimeError(f"trackfw-{tool} {' '.join(args)} failed: {done.stderr[-2000:]}")
 
 
-def cli_check(bench: Benchmark, best: Score, best_setup: Setup, data: Path = DATA) -> str:
+def cli_check(bench: Benchmark, best: Score, best_setup: Setup,
+              data: Path = DATA) -> dict[str, object]:
     """The best configuration from the command line: ``trackfw-convert udacity`` and
     ``trackfw-run tracker=udacity``; its tracks against ``best`` (the same setup run
-    here). Returns the RESULTS.md paragraph."""
+    here): whether the config is the same, its rows, RMSE, this run's on the same lines
+    and the largest difference."""
     with tempfile.TemporaryDirectory() as tmp:
         rec, out = Path(tmp) / "udacity", Path(tmp) / "run"
         _cli("convert", "udacity", str(data), str(rec))
@@ -445,25 +451,9 @@ def cli_check(bench: Benchmark, best: Score, best_setup: Setup, data: Path = DAT
     diff = float(np.max(np.abs(est - best.estimates[k])))
     rmse = np.sqrt(np.mean((est - bench.truth[k]) ** 2, axis=0))
     here = np.sqrt(np.mean((best.estimates[k] - bench.truth[k]) ** 2, axis=0))
-    return (
-        "```bash\n"
-        "trackfw-convert udacity data/udacity/obj_pose-laser-radar-synthetic-input.txt "
-        "/tmp/udacity\n"
-        f"trackfw-run data.path=/tmp/udacity tracker={CLI_CONFIG}\n"
-        "```\n\n"
-        f"`conf/tracker/{CLI_CONFIG}.yaml` holds the tuned values; the tracker trackfw-run "
-        f"composes from it is {'identical to' if same_config else '**not** the same as'} "
-        f"the `{BEST_NAME}` setup of this run. Its `tracks.parquet` has {len(tracks)} rows "
-        f"({'one per line' if len(tracks) == len(bench.truth) else 'not one per line'}; "
-        f"the track is confirmed at birth, `confirm_hits: 1`); over those lines, "
-        f"against the log's ground truth: {_fmt(rmse)} (px, py, vx, vy; this run's "
-        f"estimates on the same lines: {_fmt(here)}, largest difference {diff:.1e}). "
-        f"trackfw-run's own metrics (the paper's target matching) do not apply to this "
-        f"log: RMSE as the projects compute it is what this script reports.")
-
-
-def _fmt(v: np.ndarray) -> str:
-    return " | ".join(f"{x:.4f}" for x in v)
+    return {"same_config": bool(same_config), "rows": len(tracks),
+            "one_per_line": len(tracks) == len(bench.truth), "rmse": [float(v) for v in rmse],
+            "here": [float(v) for v in here], "max_difference": diff}
 
 
 def _environment() -> str:
@@ -499,218 +489,6 @@ def ctrv_reference(data: Path = DATA) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def write_results(out: Path, results: list[tuple[Setup, dict[str, Score]]],
-                  tuning: tuple[pd.DataFrame, pd.DataFrame] | None, best: CTParams,
-                  seconds: float, ctrv: pd.DataFrame, cli: str, data: Path = DATA) -> None:
-    """Write RESULTS.md: the reproduction, every run, the comparison, the sweep."""
-    classic = results[0][1]["fused"].rmse
-    best_fused = next(sc for st, sc in results if st.name == BEST_NAME)["fused"]
-    lines = [
-        "# The Udacity lidar/radar fusion benchmark",
-        "",
-        "Regenerate (writes this file and `sweep.csv`; about 3 to 4 min on a shared "
-        "2-core machine; `--no-sweep --out PATH`, the fixed configurations only, 20 s):",
-        "",
-        "```bash",
-        "python experiments/udacity/run.py",
-        "```",
-        "",
-        f"Environment: {_environment()}. Deterministic: no random numbers anywhere; run "
-        f"time here {seconds:.0f} s.",
-        "",
-        "Data: `data/udacity/obj_pose-laser-radar-synthetic-input.txt` (Udacity, MIT; "
-        "500 lines, 250 lidar and 250 radar, one every 50 ms, one target on a figure "
-        "eight), converted by `trackfw-convert udacity` into a recording (sensors at rest "
-        "at the origin) and run through `trackfw.Tracker` with one never-deleted track. "
-        "RMSE as the Udacity projects compute it: the estimate after each measurement "
-        "against the ground truth of that line, over every line the run used (500 fused, "
-        "250 for a single sensor), the initialising line included. NIS band: fraction of "
-        "updates with NIS in 0.352..7.815 (radar, 3 dof) or 0.103..5.991 (lidar, 2 dof), "
-        "the 5th to 95th percentiles, so about 90 % for a consistent filter. How it is "
-        "computed and why: docs/nonlinear.md.",
-        "",
-        "## Reproduction of the classic constant-velocity EKF",
-        "",
-        "| | px | py | vx | vy |",
-        "|---|---|---|---|---|",
-        f"| published | {_fmt(CLASSIC_PUBLISHED)} |",
-        f"| trackfw, CV EKF classic | {_fmt(classic)} |",
-        f"| difference | {_fmt(classic - CLASSIC_PUBLISHED)} |",
-        "",
-        "Classic settings: `ConstantVelocity(process_noise='discrete_white_noise', "
-        "accel_noise_psd=9)` (Udacity's `noise_ax = noise_ay = 9` with "
-        "`Q = [[dt^4/4, dt^3/2], [dt^3/2, dt^2]] * 9` per axis, filterpy's "
-        "`Q_discrete_white_noise`), lidar `R = diag(0.0225, 0.0225)`, radar "
-        "`R = diag(0.09, 0.0009, 0.09)`, `PolarRadar(method='ekf')`, the first measurement "
-        "initialises the state (a lidar one: `(px, py, 0, 0)`) with "
-        "`P0 = diag(1, 1, 1000, 1000)`. With trackfw's own initiation instead "
-        "(`P0 = diag(R_lidar, 1000, 1000)`) the same filter gives the row "
-        "'CV EKF, trackfw initiation' below: the initial position variance alone moves "
-        "vy by 0.018.",
-        "",
-        "## All runs",
-        "",
-        "| setup | run | px | py | vx | vy | radar NIS in band | lidar NIS in band | "
-        "radar NIS mean |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
-    for setup, scores in results:
-        for mode, sc in scores.items():
-            rn = sc.nis.get("radar", np.zeros(0))
-            band = {s: (f"{sc.nis_inside(s) * 100:.1f} %" if s in sc.nis else "-")
-                    for s in ("radar", "lidar")}
-            lines.append(f"| {setup.name} | {mode} | {_fmt(sc.rmse)} | {band['radar']} | "
-                         f"{band['lidar']} | {f'{rn.mean():.2f}' if len(rn) else '-'} |")
-    lines += ["", "Setups:", ""]
-    for setup, _ in results:
-        lines.append(f"- **{setup.name}**: {setup.note}")
-    lines += [
-        "",
-        f"Without the initial transient (lines at t >= {TRANSIENT_S:g} s; the filters "
-        "start at zero velocity when the first line is a lidar one, as in the fused and "
-        "lidar-only runs, whereas the radar-only run starts from the range rate along "
-        "the bearing, so its first velocity error is about 1 m/s instead of 5.2):",
-        "",
-        "| setup | run | px | py | vx | vy |",
-        "|---|---|---|---|---|---|",
-    ]
-    for setup, scores in results:
-        for mode, sc in scores.items():
-            lines.append(f"| {setup.name} | {mode} | {_fmt(sc.rmse_after(TRANSIENT_S))} |")
-    wins = best_fused.rmse < BEST_PUBLISHED
-    proc = next(sc for st, sc in results if st.name == PROCESS_NAME)["fused"]
-    searched = tuning is not None
-    lines += [
-        "",
-        "## Against the best published causal result",
-        "",
-        "| | px | py | vx | vy | worst ratio | radar NIS in band |",
-        "|---|---|---|---|---|---|---|",
-        f"| best published (CTRV UKF) | {_fmt(BEST_PUBLISHED)} | 1 | |",
-        f"| trackfw CT UKF, tuned process noise, the log's measurement noise | "
-        f"{_fmt(proc.rmse)} | {worst_ratio(proc.rmse):.4f} | "
-        f"{proc.nis_inside('radar') * 100:.1f} % |",
-        f"| **trackfw CT UKF, tuned** (`tracker=udacity`) | {_fmt(best_fused.rmse)} | "
-        f"{worst_ratio(best_fused.rmse):.4f} | {best_fused.nis_inside('radar') * 100:.1f} % |",
-        "| better than published | " + " | ".join("yes" if w else "**no**" for w in wins)
-        + " | | |",
-        "",
-    ]
-    if wins.all():
-        lines.append("trackfw's best configuration beats the best published causal result on "
-                     "all four components (worst ratio "
-                     f"{worst_ratio(best_fused.rmse):.4f}).")
-    else:
-        lines.append(
-            f"trackfw's best does **not** beat the best published result on all four "
-            f"(worst ratio {worst_ratio(best_fused.rmse):.4f}): it misses "
-            + ", ".join(c for c, w in zip(COMPONENTS, wins, strict=True) if not w) + ".")
-    emp = empirical_noise(data)
-    lines += [
-        "",
-        "**What was tuned, on what.** Everything on this same log (the only one; an "
-        "in-sample tuning, as the published numbers are), minimising the worst ratio "
-        "`max_i RMSE_i / best_published_i` of the fused run, "
-        + ("by the search below" if searched else
-           "by the search of `run.py` (this run skipped it, `--no-sweep`, and used its last "
-           "choices, `PROCESS_ONLY` and the defaults of `CTParams`)")
-        + f". Tuned: the acceleration PSD q_a ((m/s^2)^2/Hz per axis, continuous white "
-        f"noise), the turn-rate PSD q_w ((rad/s^2)^2/Hz), the velocity variance at birth "
-        f"P0_v ((m/s)^2) and the turn-rate variance at birth P0_w ((rad/s)^2, "
-        f"`ConstantTurn.birth_var`), and the **measurement noise the filter assumes**: "
-        f"the lidar std sd_lidar (m, both axes) and the radar stds sd_r (m), sd_az (rad), "
-        f"sd_rr (m/s). The chosen values ({best.label()}) are not the log's noise: the "
-        f"log's stated stds are 0.15 m; 0.3 m, 0.03 rad, 0.3 m/s, and the measurements "
-        f"of the log against its ground truth have stds {emp['lidar_x']:.3f} m, "
-        f"{emp['lidar_y']:.3f} m (lidar x, y), {emp['range']:.3f} m, "
-        f"{emp['azimuth']:.4f} rad, {emp['range_rate']:.3f} m/s (radar). The tuned filter "
-        f"trusts the azimuth more than its noise warrants and the range and range rate "
-        f"less, which makes up for what a Cartesian constant-turn model gets wrong about "
-        f"this target (the published CTRV model has noise on the speed and the yaw "
-        f"acceleration instead); the price is consistency: "
-        f"{best_fused.nis_inside('radar') * 100:.1f} % of the radar NIS in the 90 % band "
-        f"(mean {best_fused.nis['radar'].mean():.2f} for 3 dof), against "
-        f"{proc.nis_inside('radar') * 100:.1f} % with the log's noise. Not tuned: the "
-        f"UKF's sigma points (alpha = 1, beta = 2, kappa = 0), the model (one constant-turn "
-        f"model; no smoothing: every estimate uses the lines up to its own). "
-        f"With the log's measurement noise, tuning the process noise alone gives the row "
-        f"above, which misses px and py.",
-    ]
-    lines += ["", "## The best configuration from the command line", "", cli]
-    lines += [
-        "",
-        "## Reference: a CTRV UKF outside trackfw",
-        "",
-        "`experiments/udacity/ctrv.py`, plain numpy: the Udacity UKF project's filter "
-        "(state `[px, py, v, yaw, yaw_rate]`, augmented sigma points, "
-        "`lambda = 3 - n_aug`, initialised from the first lidar line with "
-        "`v = yaw = yaw_rate = 0`), fused run, same scoring.",
-        "",
-        "| P0 | std_a | std_yawdd | px | py | vx | vy | worst ratio |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for _, r in ctrv.iterrows():
-        lines.append(f"| {r['P0']} | {r['std_a']:g} | {r['std_yawdd']:g} | "
-                     f"{_fmt(r[list(COMPONENTS)].to_numpy(float))} | {r['worst_ratio']:.4f} |")
-    if tuning is not None:
-        evals, neigh = tuning
-        cols = [*SHORT, *COMPONENTS, "worst_ratio", "radar_nis_in_band"]
-
-        def row(r: pd.Series, first: list[str]) -> str:
-            return "| " + " | ".join(
-                [f"{r[c]}" for c in first]
-                + [f"{r[c]:g}" if c in SHORT else f"{r[c]:.4f}" for c in cols]) + " |"
-
-        stages = evals.groupby("stage", sort=False).size()
-        lines += [
-            "",
-            f"## The search ({len(evals)} CT UKF runs, fused, "
-            f"{len(evals.drop(columns=['stage', 'evaluation']).drop_duplicates())} distinct)",
-            "",
-            "Three stages, each a run of the fused log per setting "
-            "(`experiments/udacity/run.py`: `search`, `grid`):",
-            "",
-            f"1. **{stages.index[0]}** ({stages.iloc[0]} runs): a greedy search on the "
-            "lattice `LADDERS` over q_a, q_w, P0_v, P0_w, from "
-            f"{SEARCH_START.label()} (mid-ladder, the log's measurement noise): for each "
-            "parameter in turn, step to the neighbouring rung that lowers the worst ratio "
-            "and keep stepping while it does; repeat until no one-rung move lowers it.",
-            f"2. **{stages.index[1]}** ({stages.iloc[1]} runs): every combination of "
-            + ", ".join(f"{SHORT[k]} in {{{', '.join(f'{v:g}' for v in vals)}}}"
-                        for k, vals in GRID.items())
-            + ", the rest at stage 1's choice (the greedy search alone stalls where px "
-            "and py are both binding, since one parameter at a time trades one against "
-            "the other).",
-            f"3. **{stages.index[2]}** ({stages.iloc[2]} runs): the greedy search of "
-            "stage 1 over all eight parameters, from stage 2's best.",
-            "",
-            "Best 12 settings:",
-            "",
-            "| stage | " + " | ".join(cols) + " |",
-            "|" + "---|" * (len(cols) + 1),
-        ]
-        top = evals.sort_values("worst_ratio", kind="stable").drop_duplicates(list(SHORT))
-        for _, r in top.head(12).iterrows():
-            lines.append(row(r, ["stage"]))
-        lines += [
-            "",
-            "Every one-rung neighbour of the choice (each parameter one rung down and up "
-            "the ladder, the others at the choice; all worse, so the choice is a local "
-            "minimum of the lattice):",
-            "",
-            "| parameter | value | px | py | vx | vy | worst_ratio | radar_nis_in_band |",
-            "|---|---|---|---|---|---|---|---|",
-        ]
-        for _, r in neigh.iterrows():
-            lines.append(f"| {SHORT[r['parameter']]} | {r['value']:g} | "
-                         + " | ".join(f"{r[c]:.4f}" for c in
-                                      [*COMPONENTS, "worst_ratio", "radar_nis_in_band"])
-                         + " |")
-        lines += ["", "Every run of the search, in order: `experiments/udacity/sweep.csv`."]
-    lines.append("")
-    out.write_text("\n".join(lines))
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -734,7 +512,7 @@ def main(argv: list[str] | None = None) -> int:
         centre, d2 = grid(bench, process_only, "grid", cache, say)
         best, d3 = search(bench, centre, PROCESS + MEASUREMENT, "all eight", cache, say)
         evals = pd.concat([d1, d2, d3], ignore_index=True)
-        evals.to_csv(args.out.with_name("sweep.csv"), index=False)
+        evals.to_csv(args.out.parent / "sweep.csv", index=False)
         tuning = (evals, neighbourhood(best, PROCESS + MEASUREMENT, cache))
     trackfw_init = classic_cv("ekf")
     trackfw_init = Setup("CV EKF, trackfw initiation", trackfw_init.tracker, {},
@@ -755,9 +533,35 @@ def main(argv: list[str] | None = None) -> int:
         results.append((setup, scores))
     cli = cli_check(bench, results[-1][1]["fused"], setups[-1], args.data)
     ctrv = ctrv_reference(args.data)
-    write_results(args.out, results, tuning, best, time.perf_counter() - t0, ctrv, cli,
-                  args.data)
-    print(f"wrote {args.out}")
+    tables = args.out.parent
+    rows = []
+    for setup, scores in results:
+        for mode, sc in scores.items():
+            rn = sc.nis.get("radar", np.zeros(0))
+            rows.append({"setup": setup.name, "run": mode,
+                         **dict(zip(COMPONENTS, sc.rmse, strict=True)),
+                         **{f"{c}_after": v for c, v in
+                            zip(COMPONENTS, sc.rmse_after(TRANSIENT_S), strict=True)},
+                         "worst_ratio": worst_ratio(sc.rmse),
+                         "radar_nis_in_band": sc.nis_inside("radar"),
+                         "lidar_nis_in_band": sc.nis_inside("lidar"),
+                         "radar_nis_mean": float(rn.mean()) if len(rn) else float("nan")})
+    pd.DataFrame(rows).to_csv(tables / "results.csv", index=False)
+    ctrv.to_csv(tables / "ctrv.csv", index=False)
+    if tuning is not None:
+        tuning[1].to_csv(tables / "neighbourhood.csv", index=False)
+    run = {
+        "environment": _environment(), "elapsed_s": time.perf_counter() - t0,
+        "searched": tuning is not None, "best": best.label(),
+        "search_start": SEARCH_START.label(), "setups": {st.name: st.note for st in setups},
+        "classic_published": CLASSIC_PUBLISHED.tolist(),
+        "best_published": BEST_PUBLISHED.tolist(), "best_name": BEST_NAME,
+        "process_name": PROCESS_NAME, "cli_config": CLI_CONFIG, "cli": cli,
+        "empirical_noise": empirical_noise(args.data), "transient_s": TRANSIENT_S,
+        "short": SHORT, "grid": {k: list(v) for k, v in GRID.items()},
+    }
+    (tables / "run.json").write_text(json.dumps(run, indent=1) + "\n")
+    report.main(args.out)
     return 0
 
 
