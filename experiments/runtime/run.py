@@ -22,7 +22,7 @@ import argparse
 import cProfile
 import csv
 import gc
-import math
+import json
 import os
 import platform
 import pstats
@@ -39,19 +39,18 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import nnls
 
-REPO = Path(__file__).resolve().parents[2]
-if str(REPO) not in sys.path:  # run as a script: make `experiments.runtime` importable
-    sys.path.insert(0, str(REPO))
-
-from experiments.runtime.impls import (  # noqa: E402
+from experiments.runtime import report
+from experiments.runtime.impls import (
     IMPLEMENTATIONS,
     Implementation,
     Settings,
     compare,
     paper_settings,
 )
-from experiments.runtime.scene import Scene, expected_detections, make_scene  # noqa: E402
+from experiments.runtime.report import HEADER, table_rows
+from experiments.runtime.scene import Scene, expected_detections, make_scene
 
+REPO = Path(__file__).resolve().parents[2]
 CSV_COLUMNS = ("impl", "n_objects", "us_per_cycle", "peak_mem_mb")
 DEFAULT_SIZES = (10, 50, 200, 1000, 10000)
 # The estimates are fitted on the two sizes of each implementation, large enough to be in
@@ -135,7 +134,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="numbers of objects N (about as many detections)")
     p.add_argument("--out", type=Path, help="CSV to write (impl, n_objects, us_per_cycle, "
                    "peak_mem_mb; empty values for a skipped run)")
-    p.add_argument("--markdown", type=Path, help="also write the results as Markdown")
+    p.add_argument("--markdown", type=Path,
+                   help="also write the tables of the report (cycles.csv, drives.csv, "
+                        "hour.csv, run.json) beside this path and the report itself "
+                        "(report.py)")
     p.add_argument("--drives", action="store_true",
                    help="also time the 14 simulated drives and a one-hour drive (drives.py)")
     p.add_argument("--impls", nargs="+", choices=list(IMPLEMENTATIONS),
@@ -364,34 +366,16 @@ def write_csv(path: Path, results: list[Result]) -> None:
                         "" if r.peak_bytes is None else f"{r.peak_bytes / MB:.3f}"])
 
 
-def _fmt(v: float | None, digits: int = 3) -> str:
-    if v is None or not math.isfinite(v):
-        return "-"
-    return f"{v:.{digits}g}" if abs(v) < 10 ** digits else f"{v:,.0f}"
-
-
-def table_rows(results: list[Result]) -> list[list[str]]:
-    ref = {r.N: r.us_per_cycle for r in results if r.impl == "trackfw"}
-    rows = []
-    for r in results:
-        us = r.us_per_cycle
-        base = ref.get(r.N)
-        ratio = us / base if us is not None and base else None
-        rows.append([
-            r.impl, str(r.N), str(r.M), _fmt(us), _fmt(us / r.N if us is not None else None),
-            _fmt(ratio), _fmt(r.peak_bytes / MB if r.peak_bytes is not None else None),
-            _fmt(r.input_bytes / MB if r.input_bytes is not None else None),
-            str(len(r.times_s)) if r.skip is None else "skipped",
-        ])
-    return rows
-
-
-HEADER = ["impl", "N", "M", "median us/cycle", "us/object", "x trackfw", "peak MB",
-          "of which inputs MB", "reps"]
+def cycle_rows(results: list[Result]) -> list[dict[str, object]]:
+    """The rows of cycles.csv: every implementation and size, at full precision."""
+    return [{"impl": r.impl, "N": r.N, "M": r.M, "reps": len(r.times_s),
+             "us_per_cycle": r.us_per_cycle, "peak_mb": None if r.peak_bytes is None
+             else r.peak_bytes / MB, "inputs_mb": None if r.input_bytes is None
+             else r.input_bytes / MB, "skip": r.skip} for r in results]
 
 
 def print_table(results: list[Result]) -> None:
-    rows = [HEADER, *table_rows(results)]
+    rows = [HEADER, *table_rows(cycle_rows(results))]
     widths = [max(len(row[i]) for row in rows) for i in range(len(HEADER))]
     for k, row in enumerate(rows):
         print("  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)))
@@ -433,136 +417,6 @@ def environment() -> dict[str, str]:
     }
 
 
-def _md(df: object) -> list[str]:
-    import pandas as pd
-    assert isinstance(df, pd.DataFrame)
-    cols = list(df.columns)
-    out = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
-    for _, row in df.iterrows():
-        out.append("| " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v)
-                                     for v in row) + " |")
-    return out
-
-
-def drives_section(drives: object, hour: object) -> list[str]:
-    import pandas as pd
-    assert isinstance(drives, pd.DataFrame) and isinstance(hour, pd.DataFrame)
-    per = drives.groupby("scenario")[["duration_s", "frames", "tracking_s"]].sum()
-    per["x_real_time"] = per["duration_s"] / per["tracking_s"]
-    per["us_per_frame"] = 1e6 * per["tracking_s"] / per["frames"]
-    return [
-        "## Whole drives (reference tracker, `tracker=paper`)",
-        "",
-        "Each scenario's 7 simulated drives, frames in memory, the paper's tracker with all "
-        "its sensors (`drives.py: drive_times`):",
-        "",
-        *_md(per.reset_index()),
-        "",
-        "Per drive:",
-        "",
-        *_md(drives),
-        "",
-        "A one-hour highway drive, in six-minute windows (`drives.py: hour_drive`): per-frame "
-        "time, live tracks, Python heap in use (tracemalloc) and the process's maximum RSS "
-        "(tracemalloc's own bookkeeping is included in the RSS):",
-        "",
-        *_md(hour),
-        "",
-    ]
-
-
-def write_markdown(path: Path, args: argparse.Namespace, argv: list[str],
-                   results: list[Result], extra: list[str] | None = None) -> None:
-    cmd = "python experiments/runtime/run.py " + shlex.join(argv)
-    covariance = "H P H^T" if args.covariance == "predicted" else "S = H P H^T + R"
-    lines = [
-        "# Runtime of one fusion cycle: trackfw, Stone Soup, a filterpy loop",
-        "",
-        "Written by `experiments/runtime/run.py`; regenerate with:",
-        "",
-        "```bash",
-        cmd,
-        "```",
-        "",
-        "## Environment",
-        "",
-        *[f"- {k}: {v}" for k, v in environment().items()],
-        f"- scene seed {args.seed}; cost and gate covariance `{args.covariance}`; timing "
-        f"budget {args.budget_s:g} s per implementation and size, at least "
-        f"{args.min_reps} repetitions",
-        "",
-        "## Results",
-        "",
-        "| " + " | ".join(HEADER) + " |",
-        "|" + "|".join("---" for _ in HEADER) + "|",
-        *["| " + " | ".join(row) + " |" for row in table_rows(results)],
-        "",
-    ]
-    lines += extra or []
-    skipped = [r for r in results if r.skip]
-    if skipped:
-        lines += ["Skipped:", "", *[f"- {r.impl} at N={r.N}: {r.skip}" for r in skipped], ""]
-    lines += [
-        "## The common configuration",
-        "",
-        "What all three compute identically (see `impls.py`):",
-        "",
-        "- Constant velocity with `F(dt)`, `dt = 0.1 s`, and the constant process noise "
-        "`Q = P_S` of the lidar of `conf/tracker/paper.yaml`; the ego is at rest (speed 0, "
-        "yaw rate 0), so trackfw's ego compensation and velocity conversion are identities "
-        "(it still runs them) and the other two have none. Stone Soup: "
-        "`LinearGaussianTimeInvariantTransitionModel(F(dt), Q)` (its `ConstantVelocity` "
-        "model has the white-noise-acceleration `Q(dt)`, not the paper's `P_S`).",
-        f"- Cost and gate on `d2 = y^T C^-1 y` with `C = {covariance}`"
-        f" (`--covariance {args.covariance}`). Stone Soup's `DistanceHypothesiser` measures "
-        "against the measurement prediction, whose covariance is `S` by default; "
-        "`associate(..., measurement_noise=False)` reaches "
-        "`KalmanUpdater.predict_measurement` and gives `H P H^T`, and the update then uses "
-        "a fresh `SingleHypothesis` so that its gain is built with `S`. Its measure is "
-        "`SquaredMahalanobis` (the sum of `Mahalanobis` distances would be a different "
-        "assignment objective from trackfw's sum of `d2`).",
-        "- Gate `d2 < chi2.ppf(0.9, 4)` before the assignment, then the maximum number of "
-        "gated pairs at the minimum total `d2` (trackfw `GlobalNearestNeighbour(gate="
-        "\"before\")`; the paper's own order, assign then gate, is not timed here). "
-        "Stone Soup's `GNNWith2DAssignment` minimises the chosen distances plus "
-        "`missed_distance` per missed track, so `missed_distance` is set above "
-        "`gamma * min(N, M)` and the gate is a `DistanceGater`; the filterpy loop gives the "
-        "non-gated pairs that cost in a dense matrix for `linear_sum_assignment`.",
-        "- Kalman update (Joseph form) of every assigned track, deletion of every "
-        "unassigned track (Stone Soup: `UpdateTimeStepsDeleter(1)`), a new track "
-        "`x = z, P = R` per unassigned detection (Stone Soup: "
-        "`SimpleMeasurementInitiator`).",
-        "",
-        "## What is measured",
-        "",
-        "- One cycle: tracks at step k-1 and the detections of step k of the same seeded "
-        "dense-traffic scene (`scene.py`) through prediction, (identity) ego compensation, "
-        "Mahalanobis cost, chi-square gate (0.9), max-cardinality min-cost assignment over "
-        "gated pairs, Kalman update, deletion of unassigned tracks and a new track per "
-        "unassigned detection (`impls.py` gives the common configuration and how each "
-        "implementation expresses it). All outputs are checked equal (same tracks, states "
-        "and covariances within 1e-6) before timing.",
-        "- Scene: N vehicles on max(2, ceil(sqrt(N / 8))) lanes 3.5 m apart, bumper-to-"
-        "bumper gaps of 2 m plus an exponential of mean 6 m, 8-16 m/s; a track per vehicle "
-        "with its error drawn from its covariance; a detection per vehicle (5 % missed) "
-        "with the lidar's noise `N_S`, plus 5 % clutter, in random order.",
-        "- Time: median wall time (`time.perf_counter`) of the cycle alone; building each "
-        "implementation's inputs (track table, Stone Soup tracks, filterpy filters) is not "
-        "timed. Garbage collection stays on (collected before each repetition; the objects "
-        "alive before the timing phase are frozen out of it).",
-        "- Memory: `tracemalloc` peak of building the inputs plus the cycle, in a separate "
-        "pass (Python and numpy allocations; native buffers of LAPACK and of scipy's "
-        "assignment solver are not traced). MB = 10^6 bytes.",
-        "- `x trackfw`: the median time divided by trackfw's at the same size.",
-        "",
-    ]
-    analysis = Path(__file__).with_name("analysis.md")
-    if analysis.is_file():   # the hand-written reading of the numbers (profile, gaps)
-        lines += ["", analysis.read_text()]
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("\n".join(lines))
-
-
 def profile(args: argparse.Namespace, settings: Settings) -> None:
     impl = IMPLEMENTATIONS["trackfw"](settings)
     scene = make_scene(args.profile, args.seed, settings.process_noise_var,
@@ -601,14 +455,29 @@ def main(argv: list[str] | None = None) -> int:
     print_table(results)
     if args.out is not None:
         write_csv(args.out, results)
-    extra = None
+    drives = hour = None
     if args.drives:
         from experiments.runtime.drives import drive_times, hour_drive
         print("timing whole drives ...", file=sys.stderr)
-        extra = drives_section(drive_times(args.seed), hour_drive(args.seed))
-        print("\n".join(extra))
+        drives, hour = drive_times(args.seed), hour_drive(args.seed)
+        print(drives.to_string(index=False), hour.to_string(index=False), sep="\n")
     if args.markdown is not None:
-        write_markdown(args.markdown, args, argv, results, extra)
+        import pandas as pd
+
+        tables = args.markdown.parent
+        tables.mkdir(parents=True, exist_ok=True)
+        pd.DataFrame(cycle_rows(results)).to_csv(tables / "cycles.csv", index=False)
+        for name, df in (("drives", drives), ("hour", hour)):
+            if df is not None:
+                df.to_csv(tables / f"{name}.csv", index=False)
+            elif (tables / f"{name}.csv").exists():
+                (tables / f"{name}.csv").unlink()
+        run = {"command": "python experiments/runtime/run.py " + shlex.join(argv),
+               "environment": environment(), "seed": args.seed,
+               "covariance": args.covariance, "budget_s": args.budget_s,
+               "min_reps": args.min_reps}
+        (tables / "run.json").write_text(json.dumps(run, indent=1) + "\n")
+        report.main(args.markdown)
     return 0
 
 

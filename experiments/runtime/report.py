@@ -1,0 +1,219 @@
+"""The report step of the runtime benchmark: cycles.csv, drives.csv, hour.csv and run.json
+-> RESULTS.md (with the hand-written analysis.md appended).
+
+    python experiments/runtime/report.py [--markdown experiments/runtime/RESULTS.md]
+
+``run.py --markdown PATH`` (the compute step) writes the tables beside ``PATH`` and ends by
+calling this on ``PATH``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from experiments.tables import require
+
+HERE = Path(__file__).resolve().parent
+
+
+def _fmt(v: float | None, digits: int = 3) -> str:
+    if v is None or not math.isfinite(v):
+        return "-"
+    return f"{v:.{digits}g}" if abs(v) < 10 ** digits else f"{v:,.0f}"
+
+
+def _value(v: object) -> float | None:
+    """A cell of cycles.csv as a number; None when empty (written from None)."""
+    if v is None:
+        return None
+    f = float(v)  # type: ignore[arg-type]
+    return None if math.isnan(f) else f
+
+
+def _skip(v: object) -> str | None:
+    return None if v is None or (isinstance(v, float) and math.isnan(v)) else str(v)
+
+
+def table_rows(rows_in: list[dict[str, object]]) -> list[list[str]]:
+    """The results table's rows from cycles.csv's rows (or run.py's ``cycle_rows``)."""
+    ref = {r["N"]: _value(r["us_per_cycle"]) for r in rows_in if r["impl"] == "trackfw"}
+    rows = []
+    for r in rows_in:
+        us = _value(r["us_per_cycle"])
+        base = ref.get(r["N"])
+        ratio = us / base if us is not None and base else None
+        n = int(r["N"])  # type: ignore[call-overload]
+        rows.append([
+            str(r["impl"]), str(n), str(int(r["M"])),  # type: ignore[call-overload]
+            _fmt(us), _fmt(us / n if us is not None else None),
+            _fmt(ratio), _fmt(_value(r["peak_mb"])), _fmt(_value(r["inputs_mb"])),
+            str(int(r["reps"])) if _skip(r["skip"]) is None  # type: ignore[call-overload]
+            else "skipped",
+        ])
+    return rows
+
+
+HEADER = ["impl", "N", "M", "median us/cycle", "us/object", "x trackfw", "peak MB",
+          "of which inputs MB", "reps"]
+
+
+def _md(df: object) -> list[str]:
+    import pandas as pd
+    assert isinstance(df, pd.DataFrame)
+    cols = list(df.columns)
+    out = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
+    for _, row in df.iterrows():
+        out.append("| " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v)
+                                     for v in row) + " |")
+    return out
+
+
+def drives_section(drives: object, hour: object) -> list[str]:
+    import pandas as pd
+    assert isinstance(drives, pd.DataFrame) and isinstance(hour, pd.DataFrame)
+    per = drives.groupby("scenario")[["duration_s", "frames", "tracking_s"]].sum()
+    per["x_real_time"] = per["duration_s"] / per["tracking_s"]
+    per["us_per_frame"] = 1e6 * per["tracking_s"] / per["frames"]
+    return [
+        "## Whole drives (reference tracker, `tracker=paper`)",
+        "",
+        "Each scenario's 7 simulated drives, frames in memory, the paper's tracker with all "
+        "its sensors (`drives.py: drive_times`):",
+        "",
+        *_md(per.reset_index()),
+        "",
+        "Per drive:",
+        "",
+        *_md(drives),
+        "",
+        "A one-hour highway drive, in six-minute windows (`drives.py: hour_drive`): per-frame "
+        "time, live tracks, Python heap in use (tracemalloc) and the process's maximum RSS "
+        "(tracemalloc's own bookkeeping is included in the RSS):",
+        "",
+        *_md(hour),
+        "",
+    ]
+
+
+def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, object]],
+                   extra: list[str] | None = None) -> None:
+    cmd = run["command"]
+    args = argparse.Namespace(**{k: run[k] for k in ("seed", "covariance", "budget_s",
+                                                      "min_reps")})
+    covariance = "H P H^T" if args.covariance == "predicted" else "S = H P H^T + R"
+    lines = [
+        "# Runtime of one fusion cycle: trackfw, Stone Soup, a filterpy loop",
+        "",
+        "Written by `experiments/runtime/run.py`; regenerate with:",
+        "",
+        "```bash",
+        cmd,
+        "```",
+        "",
+        "## Environment",
+        "",
+        *[f"- {k}: {v}" for k, v in run["environment"].items()],
+        f"- scene seed {args.seed}; cost and gate covariance `{args.covariance}`; timing "
+        f"budget {args.budget_s:g} s per implementation and size, at least "
+        f"{args.min_reps} repetitions",
+        "",
+        "## Results",
+        "",
+        "| " + " | ".join(HEADER) + " |",
+        "|" + "|".join("---" for _ in HEADER) + "|",
+        *["| " + " | ".join(row) + " |" for row in table_rows(cycles)],
+        "",
+    ]
+    lines += extra or []
+    skipped = [r for r in cycles if _skip(r["skip"]) is not None]
+    if skipped:
+        lines += ["Skipped:", "", *[f"- {r['impl']} at N={r['N']}: {r['skip']}"
+                                    for r in skipped], ""]
+    lines += [
+        "## The common configuration",
+        "",
+        "What all three compute identically (see `impls.py`):",
+        "",
+        "- Constant velocity with `F(dt)`, `dt = 0.1 s`, and the constant process noise "
+        "`Q = P_S` of the lidar of `conf/tracker/paper.yaml`; the ego is at rest (speed 0, "
+        "yaw rate 0), so trackfw's ego compensation and velocity conversion are identities "
+        "(it still runs them) and the other two have none. Stone Soup: "
+        "`LinearGaussianTimeInvariantTransitionModel(F(dt), Q)` (its `ConstantVelocity` "
+        "model has the white-noise-acceleration `Q(dt)`, not the paper's `P_S`).",
+        f"- Cost and gate on `d2 = y^T C^-1 y` with `C = {covariance}`"
+        f" (`--covariance {args.covariance}`). Stone Soup's `DistanceHypothesiser` measures "
+        "against the measurement prediction, whose covariance is `S` by default; "
+        "`associate(..., measurement_noise=False)` reaches "
+        "`KalmanUpdater.predict_measurement` and gives `H P H^T`, and the update then uses "
+        "a fresh `SingleHypothesis` so that its gain is built with `S`. Its measure is "
+        "`SquaredMahalanobis` (the sum of `Mahalanobis` distances would be a different "
+        "assignment objective from trackfw's sum of `d2`).",
+        "- Gate `d2 < chi2.ppf(0.9, 4)` before the assignment, then the maximum number of "
+        "gated pairs at the minimum total `d2` (trackfw `GlobalNearestNeighbour(gate="
+        "\"before\")`; the paper's own order, assign then gate, is not timed here). "
+        "Stone Soup's `GNNWith2DAssignment` minimises the chosen distances plus "
+        "`missed_distance` per missed track, so `missed_distance` is set above "
+        "`gamma * min(N, M)` and the gate is a `DistanceGater`; the filterpy loop gives the "
+        "non-gated pairs that cost in a dense matrix for `linear_sum_assignment`.",
+        "- Kalman update (Joseph form) of every assigned track, deletion of every "
+        "unassigned track (Stone Soup: `UpdateTimeStepsDeleter(1)`), a new track "
+        "`x = z, P = R` per unassigned detection (Stone Soup: "
+        "`SimpleMeasurementInitiator`).",
+        "",
+        "## What is measured",
+        "",
+        "- One cycle: tracks at step k-1 and the detections of step k of the same seeded "
+        "dense-traffic scene (`scene.py`) through prediction, (identity) ego compensation, "
+        "Mahalanobis cost, chi-square gate (0.9), max-cardinality min-cost assignment over "
+        "gated pairs, Kalman update, deletion of unassigned tracks and a new track per "
+        "unassigned detection (`impls.py` gives the common configuration and how each "
+        "implementation expresses it). All outputs are checked equal (same tracks, states "
+        "and covariances within 1e-6) before timing.",
+        "- Scene: N vehicles on max(2, ceil(sqrt(N / 8))) lanes 3.5 m apart, bumper-to-"
+        "bumper gaps of 2 m plus an exponential of mean 6 m, 8-16 m/s; a track per vehicle "
+        "with its error drawn from its covariance; a detection per vehicle (5 % missed) "
+        "with the lidar's noise `N_S`, plus 5 % clutter, in random order.",
+        "- Time: median wall time (`time.perf_counter`) of the cycle alone; building each "
+        "implementation's inputs (track table, Stone Soup tracks, filterpy filters) is not "
+        "timed. Garbage collection stays on (collected before each repetition; the objects "
+        "alive before the timing phase are frozen out of it).",
+        "- Memory: `tracemalloc` peak of building the inputs plus the cycle, in a separate "
+        "pass (Python and numpy allocations; native buffers of LAPACK and of scipy's "
+        "assignment solver are not traced). MB = 10^6 bytes.",
+        "- `x trackfw`: the median time divided by trackfw's at the same size.",
+        "",
+    ]
+    analysis = Path(__file__).with_name("analysis.md")
+    if analysis.is_file():   # the hand-written reading of the numbers (profile, gaps)
+        lines += ["", analysis.read_text()]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines))
+
+
+def main(markdown: Path = HERE / "RESULTS.md") -> Path:
+    """``markdown`` from the tables beside it."""
+    d = markdown.parent
+    require(d, ("run.json", "cycles.csv"), "the benchmark (the command at the top of "
+            "RESULTS.md)")
+    run = json.loads((d / "run.json").read_text())
+    cycles = pd.read_csv(d / "cycles.csv").astype(object).where(
+        lambda df: df.notna(), None).to_dict(orient="records")
+    extra = None
+    if (d / "drives.csv").exists() and (d / "hour.csv").exists():
+        extra = drives_section(pd.read_csv(d / "drives.csv"), pd.read_csv(d / "hour.csv"))
+    write_markdown(markdown, run, cycles, extra)
+    print(f"wrote {markdown}")
+    return markdown
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description="RESULTS.md of the runtime benchmark from its "
+                                             "tables")
+    ap.add_argument("--markdown", type=Path, default=HERE / "RESULTS.md")
+    main(ap.parse_args().markdown)
