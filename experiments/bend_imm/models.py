@@ -12,11 +12,9 @@ import copy
 import itertools
 from typing import Any
 
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-import trackfw
-from trackfw.cli.simulate import register_configs
+from trackfw.cli.compose import compose
 
 CWN = "continuous_white_noise"
 MODELS = ("CV", "CA", "CT", "IMM CV+CA", "IMM CV+CT")
@@ -97,10 +95,7 @@ GRIDS: dict[str, list[dict[str, float]]] = {
 
 def best_tracker_config() -> dict[str, Any]:
     """The composed `tracker=best` node, as a plain dict."""
-    register_configs()
-    with initialize_config_dir(config_dir=trackfw.CONF_DIR, version_base=None):
-        cfg = OmegaConf.to_container(
-            compose(config_name="config", overrides=["tracker=best"]).tracker, resolve=True)
+    cfg = OmegaConf.to_container(compose(["tracker=best"]).tracker, resolve=True)
     assert isinstance(cfg, dict)
     return cfg
 
@@ -110,3 +105,31 @@ def tracker_config(base: dict[str, Any], model: str, p: dict[str, float]) -> dic
     c = copy.deepcopy(base)
     c["motion"] = motion(model, p)
     return c
+
+
+# -- the experiment (run.py computes, report.py writes RESULTS.md) -------------------------
+
+SEED = 0
+COMPONENTS = ("x", "y", "vx", "vy")
+SINGLE = ("CV", "CA", "CT")
+IMMS = ("IMM CV+CA", "IMM CV+CT")
+#: A reference, not a contender: CV with the quiet noise of the tuned IMM CV+CT's CV mode
+#: (what the IMM switches away from in a bend), to show the lag a CV filter has when it
+#: is not given the large noise that tuning on the bend gives it.
+QUIET_CV = "CV quiet"
+#: A second reference: tracker=best exactly as shipped (its IMM CV+CT with the switching
+#: probabilities 0.05 per frame), the IMM that keeps switching.
+SHIPPED_IMM = "IMM CV+CT shipped"
+REFERENCES = (QUIET_CV, SHIPPED_IMM)
+ALL = (*MODELS, *REFERENCES)
+FIGURE_MODELS = ("CV", QUIET_CV, "CT", "IMM CV+CT", SHIPPED_IMM)
+#: The manoeuvre: |target yaw rate over ground| at or above this (rad/s). The curves of
+#: the bend scenario hold 0.2-0.5 rad/s (radius 30-55 m at 40-60 km/h); on the straights
+#: the measured rate stays within +-0.01 rad/s.
+BEND_YAW_RATE = 0.05
+SMOOTH_S = 0.5          # moving average of the yaw rate derived from the RTK heading, s
+WINDOW_S = 2.0          # entry / exit windows: the first 2 s after a bend's start / end
+ALIGN = (-1.0, 4.0)     # time around a bend's start / end for the aligned curves, s
+BIN_S = 0.1
+PEAK_SEARCH = (0.0, 3.0)  # where the velocity-error peak after a start / end is sought
+PHASES = ("all", "straight", "bend", "entry", "exit")

@@ -13,20 +13,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-HERE = Path(__file__).resolve().parent
-REPO = HERE.parents[1]
-if str(REPO) not in sys.path:  # run as a script: make `experiments.bend_imm` importable
-    sys.path.insert(0, str(REPO))
-
-import trackfw  # noqa: E402
-from experiments.bend_imm.models import (  # noqa: E402
+import trackfw
+from experiments.bend_imm.models import (
     GRIDS,
     MODELS,
     SCENARIO,
@@ -35,9 +29,10 @@ from experiments.bend_imm.models import (  # noqa: E402
     best_tracker_config,
     tracker_config,
 )
-from trackfw.pipeline import track_and_score  # noqa: E402
-from trackfw.simulate import load_scenario, simulate  # noqa: E402
+from trackfw.pipeline import track_and_score
+from trackfw.simulate import load_scenario, simulate
 
+HERE = Path(__file__).resolve().parent
 COMPONENTS = ("x", "y", "vx", "vy")
 
 
