@@ -22,7 +22,9 @@ same detections for the three strategies. Measured per Monte Carlo run (see
 coalescence (the two tracks' distance against the truths' while close), merged and
 duplicate tracks.
 
-Regenerate ``RESULTS.md``, ``results.csv`` and ``typical_run.png`` with::
+The compute step: ``results.csv`` (one row per run), ``run.json`` (the setup and
+provenance) and ``typical_run.png``; it ends with the report step (``report.py``:
+those files -> ``RESULTS.md``). Regenerate everything with::
 
     python experiments/crossing/run.py --seeds 20
 
@@ -33,6 +35,7 @@ a quick check.
 from __future__ import annotations
 
 import argparse
+import json
 import logging
 import shlex
 import sys
@@ -44,6 +47,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from experiments.crossing import report
+from experiments.provenance import environment
 from trackfw import SensorFrame, Tracker
 from trackfw.association import (
     Associator,
@@ -60,9 +65,6 @@ from trackfw.pipeline import run_tracker
 from trackfw.sensors import LinearSensor
 
 HERE = Path(__file__).resolve().parent
-if str(HERE.parents[1]) not in sys.path:  # run as a script: make `experiments` importable
-    sys.path.insert(0, str(HERE.parents[1]))
-from experiments.provenance import environment  # noqa: E402
 
 log = logging.getLogger("crossing")
 
@@ -372,52 +374,6 @@ def run_one(scn: Scenario, cond: Condition, method: str, seed: int,
     return run_metrics(tracks, truth, scn.close_m), tracks, truth
 
 
-SUMMARY = {  # column -> (heading, kind): "rate" runs with the event, "share", "value"
-    "principal_swapped": ("track swap (principal)", "rate"),
-    "any_switch": ("id switch (any track)", "rate"),
-    "principal_merged": ("both tracks on one target", "rate"),
-    "sep_ratio": ("track / truth separation, close", "value"),
-    "coalesced_frac": ("coalesced close frames", "share"),
-    "pull_in_m": ("pull-in, close (m)", "value"),
-    "duplicate_frac": ("frames with a duplicate", "share"),
-    "principal_lost": ("principal track lost", "rate"),
-    "pos_err_m": ("position error (m)", "value"),
-    "n_track_ids": ("track ids / run", "value"),
-}
-
-
-def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """95 % Wilson interval of a binomial rate ``k / n``."""
-    p = k / n
-    den = 1 + z ** 2 / n
-    mid = (p + z ** 2 / (2 * n)) / den
-    half = z * np.sqrt(p * (1 - p) / n + z ** 2 / (4 * n ** 2)) / den
-    return max(mid - half, 0.0), min(mid + half, 1.0)
-
-
-def cell(values: pd.Series, kind: str) -> str:
-    v = values.dropna()
-    if v.empty:
-        return "n/a"
-    if kind == "rate":
-        k, n = int(v.sum()), int(v.size)
-        lo, hi = wilson(k, n)
-        return f"{k}/{n} ({100 * lo:.0f}-{100 * hi:.0f} %)"
-    if kind == "share":
-        return f"{100 * v.mean():.0f} %"
-    return f"{v.mean():.2f}"
-
-
-def summary_table(df: pd.DataFrame) -> list[str]:
-    heads = [SUMMARY[c][0] for c in SUMMARY]
-    lines = ["| scenario | method | " + " | ".join(heads) + " |",
-             "|---|---|" + "---|" * len(heads)]
-    for (scn, method), g in df.groupby(["scenario", "method"], sort=False):
-        lines.append(f"| {scn} | {method} | "
-                     + " | ".join(cell(g[c], kind) for c, (_, kind) in SUMMARY.items()) + " |")
-    return lines
-
-
 def figure(path: Path, runs: dict[tuple[str, str], tuple[pd.DataFrame, np.ndarray]],
            scns: dict[str, Scenario], title: str) -> None:
     import matplotlib
@@ -479,183 +435,6 @@ def figure(path: Path, runs: dict[tuple[str, str], tuple[pd.DataFrame, np.ndarra
 
 
 
-def write_markdown(path: Path, args: argparse.Namespace, df: pd.DataFrame,
-                   scns: dict[str, Scenario], elapsed_s: float, fig_name: str) -> None:
-    cmd = "python experiments/crossing/run.py " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    lines = [
-        "# Two close targets: GNN swaps, JPDA and PDA coalescence",
-        "",
-        "Written by `experiments/crossing/run.py` (results.csv, this file and "
-        f"`{fig_name}`); regenerate with:",
-        "",
-        "```bash",
-        cmd.strip(),
-        "```",
-        "",
-        f"{environment()}; {elapsed_s / 60:.1f} min.",
-        "",
-        "## Setup",
-        "",
-        f"- `side_by_side` ({scns['side_by_side'].duration_s:g} s): "
-        f"{scns['side_by_side'].description}.",
-        f"- `crossing` ({scns['crossing'].duration_s:g} s): {scns['crossing'].description}.",
-        f"- Ego straight along x. Lidar-like detections of positions `(x, y)` in the ego "
-        f"frame at {RATE_HZ:g} Hz, Gaussian noise, Poisson clutter uniform over x in "
-        f"{list(FOV_X)} m, y in {list(FOV_Y)} m, built as `SensorFrame`s from a seeded "
-        "Generator; the three methods see the same detections.",
-        "- Tracker: `trackfw.Tracker` with constant velocity and continuous white-noise "
-        f"acceleration (`accel_noise_psd` {args.q:g} m^2/s^3), Mahalanobis cost and "
-        "chi-square gate on the innovation covariance, `MOfNManagement` (3 of 5, delete after "
-        "5 misses or 1 s), birth velocity variance 25 (m/s)^2. Only the associator differs: "
-        "`GlobalNearestNeighbour(gate='before')` (`association=gnn_gate_first`), "
-        "`JointProbabilisticDataAssociation` (exact events), `ProbabilisticDataAssociation`, "
-        "the last two with the true P_D, gate probability and clutter density. Two more "
-        "rows: `gnn_nll`, gate-first GNN on the cost `d2 + log|S_i|` "
-        "(`trackfw.association.NegLogLikelihoodCost`, `association=gnn_nll`) instead of "
-        "`d2`, and `jpda_hit`, JPDA whose manager counts a hit only when `1 - miss_weight "
-        ">= 0.5` (`MOfNManagement(min_hit_probability=0.5)`, "
-        "`tracker.manager.min_hit_probability=0.5`; every updated track keeps its "
-        "correction).",
-        f"- {args.seeds} Monte Carlo runs (seeds 0-{args.seeds - 1}) per condition, scenario "
-        "and method.",
-        "",
-        "| condition | sigma x, y (m) | P_D | clutter / frame (per m^2) | gate P_G |",
-        "|---|---|---|---|---|",
-    ]
-    for name in args.conditions:
-        c = CONDITIONS[name]
-        lines.append(f"| {name} | {c.sigma_x_m}, {c.sigma_y_m} | {c.detection_probability} | "
-                     f"{c.clutter_per_frame} ({c.clutter_density:.1e}) | {c.gate_probability} |")
-    lines += [
-        "",
-        "`lidar` has about the project's lidar position noise (`conf/tracker/paper.yaml`: "
-        "N_S x, y variances 0.6, 0.2 m^2, 0.83, 0.21 after recalibration); `noisy` about 1.6 "
-        "times its standard deviations (far range, rain, one car partly hiding the other); "
-        "`default_gate` the gate probability of the shipped `association=pda` / "
-        "`association=jpda` options with four times the clutter. `lidar` and `noisy` use "
-        "P_G 0.999 so that a target's own detections rarely fall outside its gate (each such "
-        "detection starts a track).",
-        "",
-        "## Metrics (per run, `run_metrics` in run.py)",
-        "",
-        "A track *follows* a truth when it is within 3 m of it and at most half as far from "
-        "it as from the other (a track between the two follows neither). The *principal* "
-        "track of a truth follows it at t = 1.5 s, before the targets are close.",
-        "",
-        "- **track swap**: a principal track's followed truth changes (between stretches of "
-        "at least 0.5 s); **id switch (any track)**: the same for any track id, duplicates "
-        "and clutter-born tracks included (the brief's \"a track id whose nearest truth "
-        "changes\").",
-        "- **both tracks on one target**: both principal tracks follow the same truth for "
-        "at least 0.5 s (coalescence ending in a merge).",
-        "- **coalescence**, while the truths are close and both principal tracks exist: "
-        "*track / truth separation* is the summed track-to-track distance over the summed "
-        "truth distance (1: faithful, below 1: pulled together), *coalesced close frames* "
-        "the share with the tracks less than half as far apart as the truths, *pull-in* the "
-        "mean of truth minus track separation.",
-        "- **frames with a duplicate**: a second track follows a truth that a principal "
-        "track follows; **principal track lost**: a principal deleted before the end; "
-        "**position error**: mean distance of the principal tracks to their own truths.",
-        "",
-        "Rates are runs with the event, with a 95 % Wilson interval; the other columns are "
-        "means over runs. Per-run values: `results.csv`.",
-        "",
-    ]
-    for name in args.conditions:
-        sub = df[df["condition"] == name]
-        lines += [f"## Results: {name}", "", *summary_table(sub), ""]
-    lines += [
-        f"![typical run]({fig_name})",
-        "",
-        f"`{fig_name}`: condition `{args.figure_condition}`, seed {args.figure_seed}: lateral "
-        "position over time of the truths (grey) and of every track id near them (one colour "
-        "each, the principal tracks named), and for `side_by_side` the principal tracks' "
-        "separation against the truths' (shaded: close). The default seed, 2 of `noisy`, is "
-        "the first in which gate-first GNN swaps at the crossing; it also shows the other "
-        "modes that are common in that condition (see the table).",
-        "",
-        *findings(df, args.conditions),
-    ]
-    path.write_text("\n".join(lines) + "\n")
-
-
-def findings(df: pd.DataFrame, conditions: list[str]) -> list[str]:
-    """The reading of the tables, its numbers taken from them (true when re-run)."""
-    g = df.groupby(["condition", "scenario", "method"])
-
-    def rate(c: str, scn: str, m: str, col: str) -> str:
-        v = g.get_group((c, scn, m))[col]
-        return f"{int(v.sum())}/{v.size}"
-
-    def mean(c: str, scn: str, m: str, col: str, pct: bool = False) -> str:
-        v = float(g.get_group((c, scn, m))[col].mean())
-        return f"{100 * v:.0f} %" if pct else f"{v:.2f}"
-
-    out = ["## Reading", ""]
-    for c in conditions:
-        out += [
-            f"**{c}.** Track swaps at the crossing: gate-first GNN "
-            f"{rate(c, 'crossing', 'gnn_gate_first', 'principal_swapped')} runs, JPDA "
-            f"{rate(c, 'crossing', 'jpda', 'principal_swapped')}, PDA "
-            f"{rate(c, 'crossing', 'pda', 'principal_swapped')} (side by side: "
-            f"{rate(c, 'side_by_side', 'gnn_gate_first', 'principal_swapped')}, "
-            f"{rate(c, 'side_by_side', 'jpda', 'principal_swapped')}, "
-            f"{rate(c, 'side_by_side', 'pda', 'principal_swapped')}). "
-            "Track / truth separation while close, side by side and crossing: GNN "
-            f"{mean(c, 'side_by_side', 'gnn_gate_first', 'sep_ratio')} and "
-            f"{mean(c, 'crossing', 'gnn_gate_first', 'sep_ratio')}, JPDA "
-            f"{mean(c, 'side_by_side', 'jpda', 'sep_ratio')} and "
-            f"{mean(c, 'crossing', 'jpda', 'sep_ratio')}, PDA "
-            f"{mean(c, 'side_by_side', 'pda', 'sep_ratio')} and "
-            f"{mean(c, 'crossing', 'pda', 'sep_ratio')}; both tracks end on one target with "
-            f"PDA in {rate(c, 'side_by_side', 'pda', 'principal_merged')} and "
-            f"{rate(c, 'crossing', 'pda', 'principal_merged')} runs, with JPDA in "
-            f"{rate(c, 'side_by_side', 'jpda', 'principal_merged')} and "
-            f"{rate(c, 'crossing', 'jpda', 'principal_merged')}. JPDA has a duplicate track "
-            f"in {mean(c, 'side_by_side', 'jpda', 'duplicate_frac', True)} and "
-            f"{mean(c, 'crossing', 'jpda', 'duplicate_frac', True)} of the frames; with the "
-            f"soft-hit manager (`jpda_hit`) in "
-            f"{mean(c, 'side_by_side', 'jpda_hit', 'duplicate_frac', True)} and "
-            f"{mean(c, 'crossing', 'jpda_hit', 'duplicate_frac', True)}, with swaps in "
-            f"{rate(c, 'side_by_side', 'jpda_hit', 'principal_swapped')} and "
-            f"{rate(c, 'crossing', 'jpda_hit', 'principal_swapped')} runs and both tracks on "
-            f"one target in {rate(c, 'side_by_side', 'jpda_hit', 'principal_merged')} and "
-            f"{rate(c, 'crossing', 'jpda_hit', 'principal_merged')}. GNN loses a principal "
-            f"track in {rate(c, 'side_by_side', 'gnn_gate_first', 'principal_lost')} and "
-            f"{rate(c, 'crossing', 'gnn_gate_first', 'principal_lost')} runs, on the "
-            f"likelihood cost (`gnn_nll`) in "
-            f"{rate(c, 'side_by_side', 'gnn_nll', 'principal_lost')} and "
-            f"{rate(c, 'crossing', 'gnn_nll', 'principal_lost')}, which swaps in "
-            f"{rate(c, 'crossing', 'gnn_nll', 'principal_swapped')} crossing runs.",
-            "",
-        ]
-    out += [
-        "What the runs show (from the per-run tables and figures of this experiment):",
-        "",
-        "- **GNN swaps** happen at the crossing: a hard decision is never revisited, so when "
-        "the detections are ambiguous for a few frames each track can leave on the other "
-        "target. They grow with the noise and hardly change with the likelihood cost.",
-        "- **PDA coalescence**: a detection inside two gates counts fully for both tracks, so "
-        "the tracks are pulled together while the targets are close and often end on one "
-        "of them; with the larger noise this is the rule even side by side at 2.5 m.",
-        "- **JPDA**: the joint events make every detection exclusive, and as long as only the "
-        "two principal tracks exist JPDA keeps them apart (its separation ratio stays near "
-        "1, and `jpda_hit` hardly ever swaps or merges). Its failures here come from track "
-        "management: with soft association every track with a gated detection counts a hit, "
-        "so a track born near a target (from clutter next to it, or from one of its "
-        "detections outside its gate) is confirmed on that target's detections and lives "
-        "on as a duplicate; duplicates take part in the joint events, share the targets' "
-        "detections, and are behind JPDA's switches and merges. Counting a hit only when "
-        "`1 - miss_weight >= 0.5` removes nearly all of them.",
-        "- **GNN track loss**: a young track has a larger covariance, hence a smaller `d2` "
-        "to a target's detections than the established track; GNN on `d2` gives it the "
-        "detection and the established track starves and is deleted (a replacement, not a "
-        "swap). The likelihood cost `d2 + log|S|` makes this rarer.",
-        "",
-    ]
-    return out
-
-
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -702,7 +481,20 @@ def main(argv: list[str] | None = None) -> int:
     figure(args.out / fig_name, keep, scns,
            f"Condition {args.figure_condition}, seed {args.figure_seed}: tracks (one colour "
            "per id) and truths")
-    write_markdown(args.out / "RESULTS.md", args, df, scns, time.perf_counter() - t0, fig_name)
+    cmd = "python experiments/crossing/run.py " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    run = {
+        "command": cmd.strip(), "environment": environment(),
+        "elapsed_s": time.perf_counter() - t0, "figure": fig_name,
+        "seeds": args.seeds, "conditions": args.conditions, "q": args.q,
+        "figure_condition": args.figure_condition, "figure_seed": args.figure_seed,
+        "rate_hz": RATE_HZ, "fov_x": list(FOV_X), "fov_y": list(FOV_Y),
+        "scenarios": {name: {"duration_s": scn.duration_s, "description": scn.description}
+                      for name, scn in scns.items()},
+        "condition_table": {name: {**asdict(c), "clutter_density": c.clutter_density}
+                            for name, c in CONDITIONS.items() if name in args.conditions},
+    }
+    (args.out / "run.json").write_text(json.dumps(run, indent=1) + "\n")
+    report.main(args.out)
     return 0
 
 
