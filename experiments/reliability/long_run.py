@@ -3,8 +3,8 @@
     python experiments/reliability/long_run.py       # about 25 min on two shared cores
 
 writes ``long_run.csv`` (one row per minute), ``long_run.json`` (the summary) and
-``long_run.png`` here, and the long-run section of ``RESULTS.md`` (through
-``run.py --skip-faults --skip-long-run``, which this script calls at the end).
+``long_run.png`` here, then RESULTS.md through the report step (``report.py``, which
+reads ``long_run.json`` and the fault suite's files).
 
 The drive is the ``highway`` scenario, seed 0, one repetition of 3600 s, with denser
 traffic (:data:`TRAFFIC`: roadside posts every 12 m, 20 cars per minute in the other
@@ -57,40 +57,28 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from experiments.reliability import report
+from experiments.reliability.suite import (
+    BAND,
+    CALIBRATION_S,
+    CONSISTENCY_GRID,
+    Q_SCALE,
+    ROBUST,
+    TRAFFIC,
+)
+from trackfw.cli.compose import compose
+
 HERE = Path(__file__).resolve().parent
 DURATION_S = 3600.0
 WHITE_DURATION_S = 600.0
-CALIBRATION_S = 300.0
 WINDOW_S = 60.0
 RSS_EVERY = 1000
-TRAFFIC: dict[str, Any] = {"traffic": {
-    "statics": {"spacing_m": 12.0},
-    "same_direction": {"per_min": 20.0},
-    "oncoming": {"per_min": 30.0},
-    "followers": {"count": 3},
-}}
 WHITE: dict[str, Any] = {"sensors": {
     "lidar": {"reference_depth_bias": 0.0, "reference_wander_time_s": 0.001,
               "velocity_update_interval_s": 0.04, "latency_jitter_s": 0.0},
     "radar": {"reflection_depth_bias": 0.0, "reflection_wander_time_s": 0.001,
               "velocity_error_time_s": 0.001, "latency_jitter_s": 0.0},
 }}
-ROBUST = ["management=m_of_n", "association=gnn_gate_first", "gating=chi2_innovation"]
-BAND = (0.484419, 11.143287)     # chi2.ppf([0.025, 0.975], 4)
-Q_SCALE = 0.05                   # P_S scale of the second white-noise tracker
-#: N_S scale x P_S scale tried on the calibration drive for the consistent tracker
-CONSISTENCY_GRID = {"r": (4.0, 6.0, 8.0, 11.0, 16.0), "q": (0.5, 1.0)}
-IN_BAND_TARGET = 0.90            # fraction of frames in the 95 % band called consistent
-MEAN_TOLERANCE = 0.25            # ... with the mean NEES within 4 x (1 +- this)
-#: What the first run found, fixed since (a constant note, not regenerated).
-HISTORY = (
-    "History: the first run (RESULTS.md of commit 4343ea5, on the code before it) found "
-    "tentative tracks that never died: outside every sensor's coverage their frames were "
-    "never counted and `max_coast_s` applied to confirmed tracks only, so they lived on "
-    "unreported with covariance eigenvalues growing to 1.4e9 over the hour (about 10 such "
-    "tracks at a time). `MOfNManagement` now deletes a tentative track `max_coast_s` after "
-    "its last hit; run then as a subclass over the same hour it kept every eigenvalue "
-    "below 1.81.")
 
 log = logging.getLogger("long_run")
 
@@ -130,11 +118,9 @@ def matched_tracker(mse: dict[str, list[float]], q_scale: float = 1.0,
                     r_scale: float = 1.0) -> tuple[Any, dict[str, list[float]]]:
     """The robust tracker with ``N_S`` = ``r_scale`` times each raw sensor's calibration
     MSE (:func:`sensor_mse`) and ``P_S`` times ``q_scale``; and its ``N_S``."""
-    from run import _compose
-
     from trackfw.config import build_tracker
 
-    base = build_tracker(_compose(ROBUST).tracker)
+    base = build_tracker(compose(ROBUST).tracker)
     sensors, noise = {}, {}
     for name, model in base.sensors.items():
         noise[name] = [r_scale * v for v in mse[name]]
@@ -381,163 +367,6 @@ def figure(data: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
-def _row(label: str, s: dict[str, Any]) -> str:
-    return (f"| {label} | {s['nees_n']} | {s['nees_mean']:.1f} | {s['nees_median']:.2f} | "
-            f"{100 * s['nees_in_band']:.1f} % | {100 * s['nees_below']:.1f} % / "
-            f"{100 * s['nees_above']:.1f} % | {s['nees_window_mean_range'][0]:.1f} - "
-            f"{s['nees_window_mean_range'][1]:.1f} | "
-            f"{100 * s['nees_window_in_band_range'][0]:.0f} - "
-            f"{100 * s['nees_window_in_band_range'][1]:.0f} % |")
-
-
-def _cells(m: dict[str, Any]) -> dict[str, str]:
-    return {
-        "nonfinite": f"{m['nonfinite']}",
-        "tracks": f"mean {m['tracks_mean']:.0f}, max {m['tracks_max']}; reported at most "
-                  f"{m['reported_max']}",
-        "eig": f"{m['eig_min']:.2e} to {m['eig_max']:.2e}",
-        "time": f"mean {m['update_us_mean'] / 1e3:.2f} ms, 99th percentile "
-                f"{m['update_us_p99'] / 1e3:.2f} ms, max {m['update_us_max'] / 1e3:.0f} ms",
-        "trend": f"{m['update_us_first_window'] / 1e3:.2f} ms in the first minute, "
-                 f"{m['update_us_last_window'] / 1e3:.2f} ms in the last (trend "
-                 f"{m['update_us_slope_per_min']:+.1f} us per minute)",
-        "cpu": f"mean {m['cpu_us_mean'] / 1e3:.2f} ms; {m['cpu_us_first_window'] / 1e3:.2f} "
-               f"ms in the first minute, {m['cpu_us_last_window'] / 1e3:.2f} ms in the last "
-               f"(trend {m['cpu_us_slope_per_min']:+.1f} us per minute)",
-        "rss": f"{m['rss_first_mb']:.0f} MB after 1000 frames, {m['rss_last_mb']:.0f} MB at "
-               f"the end, max {m['rss_max_mb']:.0f} MB",
-        "state": f"max {m['state_kb_max']:.0f} kB, {m['state_kb_last']:.0f} kB at the end",
-        "availability": f"{100 * m['availability']:.2f} %",
-        "nees": f"mean {m['nees_mean']:.1f}, {100 * m['nees_in_band']:.1f} % in the band",
-    }
-
-
-def section(data: dict[str, Any]) -> str:
-    """The long-run section of RESULTS.md, from ``long_run.json``."""
-    m, w, c = data["main"], data["white"], data["consistent"]
-    chosen = next(row for row in data["grid"] if row.get("chosen"))
-    consistent = (c["nees_in_band"] >= IN_BAND_TARGET
-                  and abs(c["nees_mean"] - 4.0) <= MEAN_TOLERANCE * 4.0)
-    verdict = "inside" if consistent else "**not** inside"
-    objects = ", ".join(f"{v:.0f} per {k} frame" for k, v in m["objects_per_frame"].items())
-
-    def noise(d: dict[str, Any]) -> str:
-        return "; ".join(f"{k}: [{', '.join(f'{x:.3f}' for x in v)}]"
-                         for k, v in d["noise"].items())
-
-    a = _cells(m)
-    names = {
-        "nonfinite": "NaN or infinite values in any track's `x` or `P`",
-        "tracks": "live tracks (tentative included)",
-        "eig": "eigenvalues of every live track's `P`, every frame (m^2, (m/s)^2)",
-        "time": "`Tracker.update` per frame",
-        "trend": "per-frame wall-clock time, per-minute mean",
-        "cpu": "per-frame CPU time of the thread (`time.thread_time`, less sensitive to the "
-               "load of the shared machine)",
-        "rss": "resident memory of the process (the recording included)",
-        "state": "tracker state (the track table's arrays)",
-        "availability": "fused target available (frames with ground truth)",
-        "nees": "NEES of the fused target",
-    }
-    cells = [(names[k], a[k]) for k in names]
-    cells.append(("NEES of the fused target, consistent tracker (below)",
-                  _cells(c)["nees"]))
-    lines = [
-        "## 2. One-hour drive",
-        "",
-        f"`python experiments/reliability/long_run.py` (tracking: {m['elapsed_s'] / 60:.0f} "
-        f"min for the hour, {w['elapsed_s'] / 60:.0f} min for the white-noise drive and "
-        f"its two trackers in lockstep). `highway`, seed 0, {m['duration_s']:.0f} s, "
-        f"{m['frames']} frames, {m['detections']} detections; traffic "
-        f"`{json.dumps(TRAFFIC['traffic'])}`: {objects} on average (simulated objects "
-        "seen; clutter and ghosts not counted). Tracker: robust (`management=m_of_n "
-        "association=gnn_gate_first gating=chi2_innovation`, CV with the paper's `P_S`), "
-        "`N_S` matched to the simulation (each raw sensor's MSE on a "
-        f"{CALIBRATION_S / 60:.0f}-minute calibration drive, seed 1; x, y, vx, vy): "
-        f"{noise(m)}.",
-        "",
-        "| quantity | result |",
-        "|---|---|",
-        *(f"| {name} | {value} |" for name, value in cells),
-        "",
-        HISTORY,
-        "",
-        "NEES of the fused target against chi-square(4) (95 % band "
-        f"[{BAND[0]:.3f}, {BAND[1]:.2f}], mean 4), per-minute windows:",
-        "",
-        "| drive | samples | mean | median | in the 95 % band | below / above | per-minute "
-        "mean, range | per-minute in band, range |",
-        "|---|---|---|---|---|---|---|---|",
-        _row(f"realistic errors, {m['duration_s'] / 60:.0f} min, `N_S` = MSE", m),
-        _row(f"realistic errors, {m['duration_s'] / 60:.0f} min, consistent tracker", c),
-        _row(f"white errors (seed 2), {w['duration_s'] / 60:.0f} min", w),
-        _row(f"white errors, `P_S` x {Q_SCALE:g}", data["white_q"]),
-        "",
-        "Reading. The realistic errors are not white noise: the lidar's reference point "
-        "is biased toward the sensor (0.2 of the half-length of the car, about 0.45 m) and "
-        "wanders over the box with a 1.5 s correlation time, the lidar's velocities are "
-        "held between the updates of its own tracker and jump at each, the radar's "
-        "reflection glints over the outline and its velocity errors drift with a 1 s "
-        "correlation time. The Kalman filter averages successive detections as if their "
-        "errors were independent, so its covariance shrinks faster than the actual error: "
-        f"NEES mean {m['nees_mean']:.1f} (4 expected), {100 * m['nees_above']:.0f} % of the "
-        "frames above the band. Matching `N_S` to the raw MSE (what this run does) "
-        "gives the right variance but not the correlation; a consistent filter would need "
-        "the correlated part in the model (a bias or coloured-noise state) or an `N_S` "
-        "inflated well beyond the MSE. With white errors of the same size the filter is "
-        "on the "
-        f"other side, conservative (mean {w['nees_mean']:.1f}, "
-        f"{100 * w['nees_below']:.0f} % below the band): the paper's `P_S`, added at every "
-        "frame of either sensor (40 times a second), is more process noise than the "
-        f"target's motion needs; with `P_S` x {Q_SCALE:g} the NEES is "
-        f"{data['white_q']['nees_mean']:.1f} with {100 * data['white_q']['nees_in_band']:.0f}"
-        " % in the band.",
-        "",
-        f"White-noise drive: `N_S` {noise(w)}.",
-        "",
-        "### The consistent tracker",
-        "",
-        "What makes the filter consistent with the realistic errors, without a bias or "
-        "coloured-noise state: an `N_S` inflated beyond the MSE, as many times as the "
-        "correlated errors' effective repetition (how many successive detections share "
-        "one error). Chosen on the realistic calibration drive (seed 1, "
-        f"{CALIBRATION_S / 60:.0f} min, the same traffic) over a grid of `N_S` = r x MSE "
-        "and `P_S` x q: the pair whose mean NEES is nearest to 4 (in ratio). Then run over "
-        "the hour (seed 0, a different drive) in lockstep with the matched tracker.",
-        "",
-        "| r (`N_S` = r x MSE) | q (`P_S` x q) | NEES mean | in the 95 % band | target "
-        "position MSE, m^2 | target velocity MSE, (m/s)^2 | chosen |",
-        "|---|---|---|---|---|---|---|",
-        *(f"| {row['r_scale']:g} | {row['q_scale']:g} | {row['nees_mean']:.2f} | "
-          f"{100 * row['nees_in_band']:.1f} % | {row['pos_mse']:.3f} | {row['vel_mse']:.3f} | "
-          f"{'yes' if row.get('chosen') else ''} |" for row in data["grid"]),
-        "",
-        f"Over the hour the consistent tracker (r = {chosen['r_scale']:g}, q = "
-        f"{chosen['q_scale']:g}) has NEES mean {c['nees_mean']:.2f} and "
-        f"{100 * c['nees_in_band']:.1f} % of the frames in the 95 % band: {verdict} the "
-        f"band by this experiment's criterion (at least {100 * IN_BAND_TARGET:.0f} % of the "
-        f"frames and the mean within 4 +- {100 * MEAN_TOLERANCE:.0f} %; 95 % is the "
-        "expectation for a consistent filter, and the white-noise drive's trackers above "
-        f"reach {100 * w['nees_in_band']:.0f} and {100 * data['white_q']['nees_in_band']:.0f} "
-        "%; with the biased, correlated errors no scaling of the grid passes "
-        f"{100 * max(row['nees_in_band'] for row in data['grid']):.1f} % on the calibration "
-        "drive; per-minute windows "
-        f"{100 * c['nees_window_in_band_range'][0]:.0f} - "
-        f"{100 * c['nees_window_in_band_range'][1]:.0f} %, per-minute mean "
-        f"{c['nees_window_mean_range'][0]:.1f} - {c['nees_window_mean_range'][1]:.1f}). "
-        "Accuracy over the hour: target position MSE "
-        f"{c['pos_mse']:.3f} m^2 against {m['pos_mse']:.3f} for the matched tracker, "
-        f"velocity {c['vel_mse']:.3f} against {m['vel_mse']:.3f} (m/s)^2; availability "
-        f"{100 * c['availability']:.2f} %; NaN or infinite values: {c['nonfinite']}; "
-        f"eigenvalues of `P` {c['eig_min']:.2e} to {c['eig_max']:.2e}. N_S: {noise(c)}.",
-        "",
-        "`long_run.png`: per-minute per-frame time, memory, live tracks, covariance "
-        "eigenvalues and NEES over the hour; `long_run.csv`: the per-minute table.",
-        "",
-    ]
-    return "\n".join(lines)
-
-
 def run_drive(rec: Any, trackers: dict[str, tuple[Any, dict[str, Any]]]
               ) -> dict[str, tuple[dict[str, Any], pd.DataFrame]]:
     """Track ``rec`` with every tracker (label -> (tracker, its N_S)); summaries and
@@ -568,9 +397,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--duration-s", type=float, default=DURATION_S)
     parser.add_argument("--white-duration-s", type=float, default=WHITE_DURATION_S)
     parser.add_argument("--out", type=Path, default=HERE)
+    parser.add_argument("--no-report", action="store_true",
+                        help="do not rewrite RESULTS.md (report.py) at the end")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
-    sys.path.insert(0, str(HERE))
     args.out.mkdir(parents=True, exist_ok=True)
     white_mse = sensor_mse(drive(CALIBRATION_S, True, 1))
     whites = run_drive(drive(args.white_duration_s, True, 2),
@@ -594,10 +424,8 @@ def main(argv: list[str] | None = None) -> int:
             "python": platform.python_version()}
     (args.out / "long_run.json").write_text(json.dumps(data, indent=1, default=float))
     figure(data, args.out / "long_run.png")
-    if args.out == HERE:
-        import run
-
-        run.main(["--skip-faults", "--skip-long-run"])
+    if args.out == HERE and not args.no_report:
+        report.main(HERE)
     return 0
 
 
