@@ -17,6 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from experiments.tables import require  # noqa: E402
+
 HERE = Path(__file__).resolve().parent
 COMPONENTS = ("x", "y", "vx", "vy")
 
@@ -105,10 +107,7 @@ def write_results(summary: pd.DataFrame, sensors: pd.DataFrame, out_dir: Path) -
 
 def main(directory: Path = HERE) -> Path:
     """RESULTS.md and figures/ of ``directory`` from its summary.csv and sensors.csv."""
-    for name in ("summary.csv", "sensors.csv"):
-        if not (directory / name).is_file():
-            raise SystemExit(f"report.py: error: {directory / name} is missing: run the "
-                             "sweeps first (python experiments/ablations/run.py)")
+    require(directory, ("summary.csv", "sensors.csv"), "python experiments/ablations/run.py")
     summary = pd.read_csv(directory / "summary.csv")
     sensors = pd.read_csv(directory / "sensors.csv")
     out = write_results(summary, sensors, directory)

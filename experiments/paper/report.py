@@ -338,7 +338,8 @@ def explanation(t: Tables) -> list[str]:
 
 def main(directory: Path = HERE) -> Path:
     """RESULTS.md of ``directory`` from the tables beside it."""
-    require(directory, ("run.json", "metrics.csv", "availability.csv", "diagnostics.csv", "calibration.csv"), "python experiments/paper/run.py")
+    require(directory, ("run.json", "metrics.csv", "availability.csv", "diagnostics.csv",
+                        "calibration.csv"), "python experiments/paper/run.py")
     out = write_results(Tables.load(directory), directory / "RESULTS.md")
     print(f"wrote {out}")
     return out
