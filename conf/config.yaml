@@ -3,7 +3,7 @@
 defaults:
   - motion: cv            # the stages, each a group: `association=pda`, `ego=exact`, ...
   - ego: paper
-  - frame: over_ground    # after ego: frame=relative_rate also sets the ego compensation
+  - velocity: over_ground # after ego: velocity=relative_rate also sets the ego compensation
   - gating: chi2
   - association: gnn      # association=pda, jpda bring the gate they need (not gating)
   - management: paper

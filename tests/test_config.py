@@ -107,7 +107,7 @@ def test_sensor_found_by_kind() -> None:
     assert tracker.update(tracker.initial_state(), frame).tracks.N == 1
 
 
-COMPONENT_GROUPS = ("tracker", "motion", "ego", "frame", "association", "gating", "management")
+COMPONENT_GROUPS = ("tracker", "motion", "ego", "velocity", "association", "gating", "management")
 NEEDS: dict[str, list[str]] = {}
 
 
@@ -148,7 +148,7 @@ def test_pda_without_clutter_density_fails_at_build() -> None:
 
 
 def test_relative_rate_frame_needs_no_ego_compensation() -> None:
-    assert build_tracker(composed(["frame=relative_rate"]).tracker).velocity == "relative_rate"
+    assert build_tracker(composed(["velocity=relative_rate"]).tracker).velocity == "relative_rate"
     with pytest.raises(ConfigError, match="NoEgoCompensation"):
-        build_tracker(composed(["frame=relative_rate",
+        build_tracker(composed(["velocity=relative_rate",
                                 "tracker.ego._target_=trackfw.ego.ExactEgoCompensation"]).tracker)

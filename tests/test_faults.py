@@ -456,7 +456,7 @@ def test_every_shipped_fault_config_builds() -> None:
 
     import yaml
 
-    from trackfw.config import build
+    from trackfw.builder import build
 
     conf = Path(__file__).resolve().parents[1] / "conf" / "faults"
     names = sorted(p.stem for p in conf.glob("*.yaml"))

@@ -13,7 +13,7 @@ Library use (``my_drive``: a recording directory, docs/recording.md)::
 
 from typing import TYPE_CHECKING, Any
 
-from trackfw.config import build, build_tracker
+from trackfw.builder import build, build_tracker
 from trackfw.errors import ConfigError, RecordingError, TrackfwError
 from trackfw.frames import SensorFrame
 from trackfw.resources import CONF_DIR

@@ -124,7 +124,7 @@ class Tracker(Component):
                     f"velocity='relative_rate' tracks the relative motion, which needs an ego "
                     f"compensation for states of that velocity (NoEgoCompensation), got ego "
                     f"{ego}, made for velocity={self.ego.state_velocity!r} (command line: "
-                    f"frame=relative_rate)")
+                    f"velocity=relative_rate)")
             raise ValueError(
                 f"velocity={self.velocity!r} needs an ego compensation (paper or exact), got "
                 f"{ego}, made for velocity={self.ego.state_velocity!r}")

@@ -25,7 +25,7 @@ from trackfw.cli.collect import collect, summary_table
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 EXPERIMENTS = ["association", "motion", "management", "ego", "process_noise", "gating",
-               "frame", "sensors", "best"]
+               "velocity", "sensors", "best"]
 
 
 def main(argv: list[str] | None = None) -> int:

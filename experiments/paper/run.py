@@ -89,7 +89,7 @@ class ScenarioRun:
 
 
 def run_scenario(name: str, seed: int, variants: bool) -> ScenarioRun:
-    from trackfw.config import build_tracker
+    from trackfw.builder import build_tracker
     from trackfw.pipeline import track_and_score
 
     start = time.perf_counter()

@@ -118,7 +118,7 @@ def matched_tracker(mse: dict[str, list[float]], q_scale: float = 1.0,
                     r_scale: float = 1.0) -> tuple[Any, dict[str, list[float]]]:
     """The robust tracker with ``N_S`` = ``r_scale`` times each raw sensor's calibration
     MSE (:func:`sensor_mse`) and ``P_S`` times ``q_scale``; and its ``N_S``."""
-    from trackfw.config import build_tracker
+    from trackfw.builder import build_tracker
 
     base = build_tracker(compose(ROBUST).tracker)
     sensors, noise = {}, {}

@@ -72,7 +72,7 @@ log = logging.getLogger("reliability")
 
 
 def trackers() -> dict[str, Any]:
-    from trackfw.config import build_tracker
+    from trackfw.builder import build_tracker
 
     return {name: build_tracker(compose(ov).tracker) for name, ov in CONFIGS.items()}
 

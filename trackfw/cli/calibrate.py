@@ -26,8 +26,8 @@ from typing import Any
 import hydra
 from omegaconf import DictConfig, OmegaConf
 
+from trackfw.builder import build
 from trackfw.cli.common import CONF_DIR, report_errors, run_hydra
-from trackfw.config import build
 from trackfw.errors import ConfigError
 
 PROG = "trackfw-calibrate"

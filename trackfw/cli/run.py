@@ -17,8 +17,8 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from trackfw.atomic import write_atomic
+from trackfw.builder import build, build_tracker
 from trackfw.cli.common import CONF_DIR, report_errors, run_hydra, write_csv, write_parquet
-from trackfw.config import build, build_tracker
 from trackfw.errors import ConfigError
 
 if TYPE_CHECKING:

@@ -36,7 +36,7 @@ def from_config(spec: Any) -> dict[str, RecordingFault | TransportFault]:
     ConfigError
         Naming ``faults.NAME`` and its bad field, or a class that is not a fault.
     """
-    from trackfw.config import build
+    from trackfw.builder import build
 
     if not isinstance(spec, Mapping):
         raise ConfigError(f"faults: expected a mapping of name -> fault, got {spec!r}")
