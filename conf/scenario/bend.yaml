@@ -1,7 +1,7 @@
 # Car following on a succession of tight bends (Hajri & Rahal, section IV-B): radius
 # 30-55 m, 40-60 km/h, the ego 30-45 m behind the target, which leaves the radar's
 # field of view in the bends. Only the values that differ from the defaults
-# (trackfw/simulate/config.py, which describe the highway scenario).
+# (trackfw/simulate/: config.py, road.py, sensors/; which describe the highway scenario).
 name: bend
 description: car following on a succession of tight bends, 40-60 km/h
 road:

@@ -3,7 +3,7 @@
 # road -- long straights, sweeping and tighter curves (radius 60-1500 m), 50-100 km/h,
 # braking and accelerating, traffic both ways. Used only by trackfw-calibrate (see
 # docs/calibration.md); the evaluation drives (highway, bend) are independent data.
-# Only the values that differ from the defaults (trackfw/simulate/config.py).
+# Only the values that differ from the defaults (trackfw/simulate/: config.py, road.py, sensors/).
 name: calibration
 description: 10-minute calibration drive on a mixed road, 50-100 km/h
 repetitions: 1

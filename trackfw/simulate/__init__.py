@@ -8,19 +8,15 @@
 
 A scenario (:class:`ScenarioConfig`) describes the road (a curvature profile), the
 target car and its speed profile, the ego following it at a time gap, other traffic and
-static roadside objects, and the sensors (lidar, radar, RTK, CAN odometry) with their
-error models (:mod:`trackfw.simulate.sensors`). See ``docs/simulator.md``.
+static roadside objects, and the sensors (lidar, radar, RTK, CAN odometry), each with
+its parameters beside its error model (:mod:`trackfw.simulate.sensors`: one module per
+sensor). See ``docs/simulator.md``.
 """
 
 from trackfw.simulate.config import (
     EgoConfig,
     FollowersConfig,
-    LidarConfig,
-    OdometryConfig,
     OncomingConfig,
-    RadarConfig,
-    RoadConfig,
-    RtkConfig,
     SameDirectionConfig,
     ScenarioConfig,
     SensorsConfig,
@@ -38,7 +34,17 @@ from trackfw.simulate.core import (
     simulate,
     simulate_to_dir,
 )
-from trackfw.simulate.sensors import LidarModel, OdometryModel, RadarModel, RtkModel
+from trackfw.simulate.road import RoadConfig
+from trackfw.simulate.sensors import (
+    LidarConfig,
+    LidarModel,
+    OdometryConfig,
+    OdometryModel,
+    RadarConfig,
+    RadarModel,
+    RtkConfig,
+    RtkModel,
+)
 
 __all__ = [
     "SCENARIO_DIR",

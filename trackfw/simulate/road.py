@@ -9,21 +9,61 @@ position follow in closed form (no Euler drift):
 
 with ``sinc(x) = sin(pi x) / (pi x)`` (the chord of the arc). The reference line of the
 road is the centre of the ego lane; other lanes and roadside objects are at constant
-lateral offsets ``d`` (left positive) from it.
+lateral offsets ``d`` (left positive) from it. Its parameters: :class:`RoadConfig`
+(``scenario.road``).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
+from pydantic import Field, NonNegativeFloat
 
-from trackfw.simulate.config import RoadConfig
+from trackfw.simulate.params import Frozen, NonNegativeRange, PositiveRange
 
-__all__ = ["Road", "RoadPoints", "build_road", "curvature_profile"]
+__all__ = ["Road", "RoadConfig", "RoadPoints", "build_road", "curvature_profile"]
 
 FloatArray = NDArray[np.float64]
+
+
+class RoadConfig(Frozen):
+    """The road, built from a curvature profile (see :mod:`trackfw.simulate.road`).
+
+    The road alternates straight sections and curves of constant radius joined by
+    linear curvature transitions (clothoids). Lengths and radii are drawn uniformly in
+    the given intervals. The road is drawn once per seed and shared by all
+    repetitions of a scenario: each repetition drives the same portion of road.
+
+    Attributes
+    ----------
+    curve_radius_m : [min, max]
+        Radius of the constant-curvature part of a curve, m.
+    curve_length_m : [min, max]
+        Arc length of the constant-curvature part of a curve, m.
+    straight_length_m : [min, max]
+        Length of the straight section between two curves, m.
+    transition_length_m : float
+        Length of the linear curvature ramp at each end of a curve, m.
+    turn_direction : {"alternate", "random"}
+        Successive curves turn left and right alternately, or each at random.
+    start_heading_deg : float or None
+        Heading of the road at the ego's start point, degrees counter-clockwise from
+        east; None draws it uniformly.
+    step_m : float
+        Arc-length step of the curvature profile, m. The profile is constant on each
+        step and each step is integrated exactly as a circular arc.
+    """
+
+    curve_radius_m: PositiveRange = (1000.0, 3000.0)
+    curve_length_m: PositiveRange = (150.0, 500.0)
+    straight_length_m: NonNegativeRange = (100.0, 400.0)
+    transition_length_m: NonNegativeFloat = 80.0
+    turn_direction: Literal["alternate", "random"] = "alternate"
+    start_heading_deg: float | None = None
+    step_m: float = Field(default=0.5, gt=0.0, le=5.0)
 
 
 @dataclass(frozen=True)
