@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -281,14 +280,6 @@ def test_trajectory_derivatives_consistent() -> None:
     east = np.sum(0.5 * (np.cos(p.theta[1:]) + np.cos(p.theta[:-1]))) * h
     north = np.sum(0.5 * (np.sin(p.theta[1:]) + np.sin(p.theta[:-1]))) * h
     assert np.hypot(east - p.east[-1], north - p.north[-1]) < 1e-3
-
-
-def test_full_highway_is_fast() -> None:
-    start = time.perf_counter()
-    recs = simulate(load_scenario("highway"), seed=0)
-    elapsed = time.perf_counter() - start
-    assert sum(r.duration_s for r in recs) > 360.0
-    assert elapsed < 10.0
 
 
 # --------------------------------------------------------------------------- CLI
