@@ -1,0 +1,190 @@
+"""KITTI tracking: the report step. Reads ``metrics.csv``, ``tuning.csv`` and
+``configs.csv`` (written by ``run.py``) and writes ``RESULTS.md``.
+
+    python experiments/kitti/report.py
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import pandas as pd
+
+from experiments.kitti.definitions import CHOSEN, OBJECTIVE, PAPER, SPLITS, TRAIN, VAL
+from experiments.provenance import environment
+from experiments.tables import require
+
+HERE = Path(__file__).resolve().parent
+METRICS = [("mota", "MOTA", "{:.3f}"), ("idf1", "IDF1", "{:.3f}"), ("hota", "HOTA", "{:.3f}"),
+           ("gospa", "GOSPA (m)", "{:.3f}"), ("idsw", "IDsw", "{:.0f}"), ("fp", "FP", "{:.0f}"),
+           ("fn", "FN", "{:.0f}")]
+
+
+def _wide(metrics: pd.DataFrame, config: str, split: str) -> pd.DataFrame:
+    m = metrics[(metrics["config"] == config) & (metrics["split"] == split)]
+    return m.pivot_table(index="run", columns="metric", values="value", sort=False)
+
+
+def _table(rows: list[list[str]], header: list[str]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def _cells(w: pd.Series) -> list[str]:
+    return [fmt.format(w[m]) for m, _, fmt in METRICS]
+
+
+def report(metrics: pd.DataFrame, tuning: pd.DataFrame, runs: pd.DataFrame) -> str:
+    configs = list(runs["config"])
+    overrides = dict(zip(runs["config"], runs["overrides"], strict=True))
+    pooled = {(c, s): _wide(metrics, c, s).loc["all"] for c in configs for s in SPLITS}
+    det = str(runs["detections"].iloc[0])
+    min_score = runs["min_score"].iloc[0]
+    out = ["# KITTI tracking: trackers scored on every car", ""]
+    out += [
+        "Produced by `python experiments/kitti/run.py --kitti PATH` (its compute step "
+        "writes `tuning.csv`, `metrics.csv` and `configs.csv`, then `report.py` this "
+        "file);",
+        f"{environment()}.", "",
+        "**Data.** The 21 KITTI tracking training sequences (labels and ORB-SLAM3 stereo "
+        "ego poses), each converted by `trackfw-convert kitti` (t = frame / 10 s; "
+        "targets: the `Car` labels, track id as target id). Detections: "
+        + ("simulated from the labels with the calibrated lidar model "
+           "(`--simulate lidar`, trackfw.simulate's `LidarModel` defaults at 10 Hz over the "
+           "camera's -41..41 degrees, seed = the sequence number), measured `[x, y]`"
+           if det == "simulated lidar" else f"a detector's output files in `{det}`, "
+           f"measured `[x, y]`")
+        + (f", detections below score {min_score} dropped" if pd.notna(min_score) else "")
+        + ". The trackers see one position-only lidar.",
+        "",
+        f"**Split.** Tuned on the training half ({', '.join(TRAIN)}) only; reported on the "
+        f"validation half ({', '.join(VAL)}).",
+        "",
+        "**Metrics** (`trackfw.evaluation.mot`, docs/evaluation.md): every labelled car in "
+        "the sensor's coverage is scored; a track matches a car within 2 m (ego-plane "
+        "centre distance); CLEAR MOT and IDF1 by motmetrics, HOTA by TrackEval, GOSPA "
+        "(p = 2, c = 2 m) per frame, averaged. Pooled = over all sequences of the split.",
+        "",
+        "## Validation, pooled", "",
+    ]
+    rows = [[f"`{c}`", *_cells(pooled[(c, "val")]),
+             f"{pooled[(c, 'train')]['mota']:.3f} / {pooled[(c, 'train')]['idf1']:.3f}"]
+            for c in configs]
+    out.append(_table(rows, ["configuration", *[h for _, h, _ in METRICS],
+                             "train MOTA / IDF1"]))
+    out += ["", "Configurations (Hydra overrides of `trackfw-run`):", ""]
+    out += [f"- `{c}`: `{overrides[c]}`" for c in configs]
+    out += ["", "`PAPER_LIDAR_XY` keeps the paper's calibrated lidar noise on x and y "
+            "(the paper's lidar also measures velocity; this one does not)."]
+
+    chosen, paper = pooled[(CHOSEN, "val")], pooled[(PAPER, "val")]
+    beats = {m: chosen[m] > paper[m] for m in ("mota", "idf1")}
+    out += ["", "## The chosen configuration", "",
+            f"`{CHOSEN}` (the grid point with the best pooled "
+            f"({' + '.join(m.upper() for m in OBJECTIVE)}) / {len(OBJECTIVE)} on the training "
+            f"half) against the paper's tracker on the validation half: MOTA "
+            f"{chosen['mota']:.3f} vs {paper['mota']:.3f} "
+            f"({'better' if beats['mota'] else 'NOT better'}), IDF1 {chosen['idf1']:.3f} vs "
+            f"{paper['idf1']:.3f} ({'better' if beats['idf1'] else 'NOT better'}); identity "
+            f"switches {chosen['idsw']:.0f} vs {paper['idsw']:.0f}, FP {chosen['fp']:.0f} vs "
+            f"{paper['fp']:.0f}, FN {chosen['fn']:.0f} vs {paper['fn']:.0f}."]
+    shipped = bool(runs["shipped_is_tuned"].iloc[0])
+    out += ["", ("`conf/tracker/lidar_mot.yaml` ships this point: `trackfw-run "
+                 "data.path=DIR tracker=lidar_mot` runs it." if shipped else
+                 "**`conf/tracker/lidar_mot.yaml` is not this point** (run.py compares "
+                 "the two trackers).")]
+    out += ["", _limits(pooled, configs, tuning), "", _coasting(tuning)]
+
+    out += ["", "## Validation, per sequence", ""]
+    for c in configs:
+        w = _wide(metrics, c, "val")
+        rows = [[str(run), *_cells(w.loc[run])] for run in w.index]
+        out += [f"### `{c}`", "", _table(rows, ["sequence", *[h for _, h, _ in METRICS]]), ""]
+
+    top = tuning.sort_values("objective", ascending=False)
+    out += ["## Tuning (training half)", "",
+            f"{len(tuning)} points of `tracker=lidar_mot`; the five best and the worst by "
+            f"the objective, pooled over the training sequences (all in `tuning.csv`):", ""]
+    rows = [[f"`{r.overrides}`", f"{r.mota:.3f}", f"{r.idf1:.3f}", f"{r.hota:.3f}",
+             f"{r.idsw:.0f}", f"{r.fp:.0f}", f"{r.fn:.0f}"]
+            for r in pd.concat([top.head(5), top.tail(1)]).itertuples()]
+    out.append(_table(rows, ["overrides", "MOTA", "IDF1", "HOTA", "IDsw", "FP", "FN"]))
+    return "\n".join(out) + "\n"
+
+
+def _limits(pooled: dict[tuple[str, str], pd.Series], configs: list[str],
+            tuning: pd.DataFrame) -> str:
+    """What limits the chosen configuration, from its own numbers."""
+    c = pooled[(CHOSEN, "val")]
+    best = str(tuning.loc[tuning["objective"].idxmax(), "overrides"])
+    hits = _param(best, "tracker.manager.confirm_hits")
+    n_gt, fn, fp, idsw = c["n_gt"], c["fn"], c["fp"], c["idsw"]
+    return (
+        "**What limits it.** Of the "
+        f"{n_gt:.0f} scored car-frames, {fn:.0f} are missed ({fn / n_gt:.1%}) and "
+        f"{fp:.0f} track-frames are false ({fp / n_gt:.1%} of the car-frames); identity "
+        f"switches {idsw:.0f}. HOTA, which rewards localisation far tighter than the 2 m "
+        f"of MOTA and IDF1, is lower: LocA {c['loca']:.3f}, DetA {c['deta']:.3f}, AssA "
+        f"{c['assa']:.3f}; the lidar model reports a reference point pulled toward the "
+        "sensor and wandering on the box (trackfw.simulate.LidarModel), not the label's "
+        "centre, and the detections carry no velocity, so a new track's velocity is "
+        "unknown until its second update. The false tracks grow with the coasting time "
+        "(the table below): a coasting track with no labelled car within 2 m (the car left "
+        "the camera's view, or is occluded and no longer labelled) is a false one. "
+        f"The chosen point confirms a track after {hits} detection(s)"
+        + (" (at its first), which only works because the simulated detections have no "
+           "clutter" if hits == "1" else "")
+        + ": the simulated lidar sees every car in its field of view, occluded or not, "
+        "with its calibrated defaults (no clutter, 99.5 % detection probability). A real "
+        "detector misses occluded cars and adds false detections, so these numbers are "
+        "an upper bound for the same trackers; on real detections, re-tune "
+        "(`--detections DIR`, `--min-score`): confirmation and coasting will move.")
+
+
+def _param(overrides: str, key: str) -> str:
+    for item in overrides.split():
+        if item.startswith(f"{key}="):
+            return item.split("=", 1)[1]
+    raise KeyError(key)
+
+
+def _coasting(tuning: pd.DataFrame) -> str:
+    """The tuning grid along max_coast_s, the other parameters at the chosen point."""
+    best = tuning.loc[tuning["objective"].idxmax(), "overrides"]
+    coast_key = "tracker.manager.max_coast_s"
+    others = [o for o in str(best).split() if not o.startswith(coast_key + "=")]
+    rows = []
+    for r in tuning.itertuples():
+        items = str(r.overrides).split()
+        if [o for o in items if not o.startswith(coast_key + "=")] == others:
+            rows.append([_param(r.overrides, coast_key), f"{r.mota:.3f}", f"{r.idf1:.3f}",
+                         f"{r.idsw:.0f}", f"{r.fp:.0f}", f"{r.fn:.0f}"])
+    rows.sort(key=lambda r: float(r[0]))
+    lo, hi = rows[0], rows[-1]
+    return ("How long a track may coast without a detection (`max_coast_s`) matters most "
+            "for the false tracks (training half; the other parameters at the chosen "
+            f"point): from {lo[0]} s to {hi[0]} s the false track-frames go from {lo[4]} to "
+            f"{hi[4]} (a coasting track with no labelled car within 2 m is a false track, e.g. "
+            f"past the last label of a car that left the view), while the identity switches "
+            f"go from {lo[3]} to {hi[3]}: a short coast ends the track of a car that is "
+            "missed for longer.\n\n"
+            + _table(rows, ["max_coast_s", "MOTA", "IDF1", "IDsw", "FP", "FN"]))
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--dir", type=Path, default=HERE, help="where the CSV files are")
+    ap.add_argument("--out", type=Path, default=None, help="default DIR/RESULTS.md")
+    args = ap.parse_args(argv)
+    tables = ("metrics.csv", "tuning.csv", "configs.csv")
+    require(args.dir, tables, "python experiments/kitti/run.py")
+    text = report(*(pd.read_csv(args.dir / name) for name in tables))
+    out = args.out or args.dir / "RESULTS.md"
+    out.write_text(text)
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
