@@ -1,0 +1,14 @@
+"""The compiled fast path: numba kernels of the standard components' fusion cycle.
+
+A ground-floor package (it imports nothing above ``trackfw.tracks``): the kernels
+(:mod:`~trackfw.fast.stages`, :mod:`~trackfw.fast.cycle`, the assignment solver
+:mod:`~trackfw.fast.lsap`, the closed-form algebra :mod:`~trackfw.fast.algebra`), the
+vocabulary the components use to declare their kernel (:mod:`~trackfw.fast.layout`,
+:mod:`~trackfw.fast.spec`), the packed track table (:mod:`~trackfw.fast.table`) and the
+call of one frame (:mod:`~trackfw.fast.path`). numba is optional at run time
+(:func:`available`); the numpy path is the reference the kernels are tested against.
+"""
+
+from trackfw.fast.jit import available, cache_dir
+
+__all__ = ["available", "cache_dir"]

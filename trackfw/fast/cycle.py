@@ -1,0 +1,980 @@
+"""The compiled fusion cycle: one driver over the packed track table.
+
+:func:`run_cycle` is what ``Tracker.update`` calls when every component of the tracker
+has a compiled kernel: prediction (a single model or an IMM's mixing, mode-matched
+prediction and combination), ego compensation, the linear sensor's prediction, the
+candidate pairs (all of them, or a spatial grid pre-gate with the gate's reach beyond
+``dense_pair_limit`` pairs, as ``PairSet.near_pairs``), cost, gate, association (GNN in
+either gate order, cluster by cluster with the compiled assignment solver, or NN),
+Kalman correction (Joseph form; per mode with likelihoods for an IMM), births and track
+management (the paper's list update or M-of-N), in one call. The components' kernel
+ids and parameters arrive in ``ci`` and ``cf`` (:mod:`trackfw.fast.layout`); the driver
+names every kernel it runs, so numba caches it (a kernel passed as an argument would be
+recompiled per process and cost microseconds per call).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from trackfw.fast.algebra import sandwich
+from trackfw.fast.jit import njit
+from trackfw.fast.layout import (
+    ASSOC_GNN,
+    CF_BIRTH_VAR,
+    CF_GATE,
+    CF_MAX_COAST_S,
+    CF_MU0,
+    CF_PI,
+    CF_R,
+    CF_UNMEASURED_VAR,
+    CF_UNMODELLED_VAR,
+    CI_ASSOC,
+    CI_BIRTH_STATUS,
+    CI_CONFIRM_HITS,
+    CI_CONFIRM_WINDOW,
+    CI_COST,
+    CI_COST_COV,
+    CI_DENSE_LIMIT,
+    CI_E,
+    CI_GATE,
+    CI_GATE_COV,
+    CI_M,
+    CI_MANAGER,
+    CI_MAX_MISSES,
+    CI_MEAS,
+    CI_MODELS,
+    CI_MOTION,
+    CI_N,
+    CI_ORDER,
+    CI_POS_X,
+    CI_POS_Y,
+    CI_R,
+    CI_VELOCITY,
+    COST_NLL,
+    COV_INNOVATION,
+    GATE_CHI2,
+    I_HISTORY,
+    I_HITS,
+    I_ID,
+    I_MISSES,
+    I_STATUS,
+    INT_WIDTH,
+    MANAGER_PAPER,
+    MOTION_CV,
+    MOTION_IMM,
+    ORDER_AFTER,
+    VELOCITY_OVER_GROUND,
+)
+from trackfw.fast.lsap import linear_sum_assignment
+from trackfw.fast.stages import (
+    apply_ego,
+    combine,
+    ego_map,
+    measure,
+    measure_selected,
+    mix,
+    model_matrices,
+    predict_cv_packed,
+    predict_model,
+    selection,
+    sensor_map,
+)
+
+TENTATIVE, CONFIRMED, COASTING = 0, 1, 2
+HISTORY_MASK = (1 << 52) - 1
+LOG_2PI = math.log(2 * math.pi)
+
+
+@njit
+def float_width(n: int, r: int) -> int:
+    return n + n * n + 2 + r * (n + n * n + 1)
+
+
+@njit
+def _chol_at(A: np.ndarray, i: int, R: np.ndarray, add_noise: bool, L: np.ndarray,
+             m: int) -> None:
+    """Lower Cholesky factor ``L[i]`` of ``A[i]`` (plus ``R`` with ``add_noise``)."""
+    for a in range(m):
+        for b in range(a + 1):
+            s = A[i, a, b] + R[a, b] if add_noise else A[i, a, b]
+            for c in range(b):
+                s -= L[i, a, c] * L[i, b, c]
+            if a == b:
+                L[i, a, a] = math.sqrt(s) if s > 0.0 else math.nan
+            else:
+                L[i, a, b] = s / L[i, b, b]
+        for b in range(a + 1, m):
+            L[i, a, b] = 0.0
+
+
+@njit
+def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
+    """``y^T C^-1 y`` of ``y = z[j] - zp[i]`` with ``C = L[i] L[i]^T``: forward
+    substitution in scalars, in the order of ``kalman.whitened_sq``."""
+    w0 = (z[j, 0] - zp[i, 0]) / L[i, 0, 0]
+    d2 = w0 * w0
+    if m > 1:
+        w1 = ((z[j, 1] - zp[i, 1]) - L[i, 1, 0] * w0) / L[i, 1, 1]
+        d2 += w1 * w1
+        if m > 2:
+            w2 = ((z[j, 2] - zp[i, 2]) - (L[i, 2, 0] * w0 + L[i, 2, 1] * w1)) / L[i, 2, 2]
+            d2 += w2 * w2
+            if m > 3:
+                w3 = ((z[j, 3] - zp[i, 3]) - (L[i, 3, 0] * w0 + L[i, 3, 1] * w1
+                                              + L[i, 3, 2] * w2)) / L[i, 3, 3]
+                d2 += w3 * w3
+    return d2
+
+
+@njit
+def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+            Pxz: np.ndarray, io: int, R: np.ndarray, Hf: np.ndarray, n: int, m: int,
+            XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
+    """``kalman.gain_update`` with ``H`` for ``X[i], P[i]`` and the prediction row
+    ``io``: ``S = Pzz + R``, ``K = Pxz S^-1``, ``x + K y``,
+    ``(I - K H) P (I - K H)^T + K R K^T``, into ``XU[o], PU[o]``. Leaves the Cholesky
+    factor of ``S`` in ``W[0]`` (``W`` (5, 8, 8) scratch)."""
+    for a in range(m):          # S = L L^T
+        for b in range(a + 1):
+            s = Pzz[io, a, b] + R[a, b]
+            for c in range(b):
+                s -= W[0, a, c] * W[0, b, c]
+            if a == b:
+                W[0, a, a] = math.sqrt(s) if s > 0.0 else math.nan
+            else:
+                W[0, a, b] = s / W[0, b, b]
+    for r_ in range(n):         # K = Pxz S^-1: L w = Pxz^T, L^T k = w
+        for a in range(m):
+            s = Pxz[io, r_, a]
+            for b in range(a):
+                s -= W[0, a, b] * W[1, r_, b]
+            W[1, r_, a] = s / W[0, a, a]
+        for a in range(m - 1, -1, -1):
+            s = W[1, r_, a]
+            for b in range(a + 1, m):
+                s -= W[0, b, a] * W[1, r_, b]
+            W[1, r_, a] = s / W[0, a, a]
+    for a in range(n):
+        acc = 0.0
+        for j in range(m):
+            acc += W[1, a, j] * y[j]
+        XU[o, a] = X[i, a] + acc
+    for a in range(n):          # I - K H
+        for b in range(n):
+            acc = 0.0
+            for j in range(m):
+                if Hf[j, b] != 0.0:
+                    acc += W[1, a, j] * Hf[j, b]
+            W[2, a, b] = (1.0 if a == b else 0.0) - acc
+    for a in range(n):          # (I - K H) P
+        for b in range(n):
+            acc = 0.0
+            for c in range(n):
+                acc += W[2, a, c] * P[i, c, b]
+            W[3, a, b] = acc
+    for a in range(n):          # K R
+        for j in range(m):
+            acc = 0.0
+            for c in range(m):
+                if R[c, j] != 0.0:
+                    acc += W[1, a, c] * R[c, j]
+            W[4, a, j] = acc
+    for a in range(n):
+        for b in range(n):
+            acc = 0.0
+            for c in range(n):
+                acc += W[3, a, c] * W[2, b, c]
+            acc2 = 0.0
+            for j in range(m):
+                acc2 += W[4, a, j] * W[1, b, j]
+            PU[o, a, b] = acc + acc2
+    for a in range(n):
+        for b in range(a + 1, n):
+            v = 0.5 * (PU[o, a, b] + PU[o, b, a])
+            PU[o, a, b] = v
+            PU[o, b, a] = v
+
+
+@njit(inline="always")
+def _joseph_selected_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray,
+                          Pzz: np.ndarray, Pxz: np.ndarray, io: int, Rd: np.ndarray,
+                          sel: np.ndarray, n: int, m: int, XU: np.ndarray, PU: np.ndarray,
+                          o: int, W: np.ndarray) -> None:
+    """:func:`_joseph` for a selection ``H`` (``H[j, sel[j]] = 1``) and a diagonal ``R``
+    (``Rd``): with ``B = (I - K H) P``, ``B = P - K P[sel, :]`` and
+    ``(I - K H) P (I - K H)^T + K R K^T = B - (B[:, sel] - K R) K^T`` (the same matrix
+    in fewer products, symmetrised)."""
+    for a in range(m):          # S = L L^T
+        for b in range(a + 1):
+            s = Pzz[io, a, b] + (Rd[a] if a == b else 0.0)
+            for c in range(b):
+                s -= W[0, a, c] * W[0, b, c]
+            if a == b:
+                W[0, a, a] = math.sqrt(s) if s > 0.0 else math.nan
+            else:
+                W[0, a, b] = s / W[0, b, b]
+    for r_ in range(n):         # K = Pxz S^-1
+        for a in range(m):
+            s = Pxz[io, r_, a]
+            for b in range(a):
+                s -= W[0, a, b] * W[1, r_, b]
+            W[1, r_, a] = s / W[0, a, a]
+        for a in range(m - 1, -1, -1):
+            s = W[1, r_, a]
+            for b in range(a + 1, m):
+                s -= W[0, b, a] * W[1, r_, b]
+            W[1, r_, a] = s / W[0, a, a]
+    for a in range(n):
+        acc = 0.0
+        for j in range(m):
+            acc += W[1, a, j] * y[j]
+        XU[o, a] = X[i, a] + acc
+    for a in range(n):          # B = P - K H P
+        for c in range(n):
+            acc = 0.0
+            for j in range(m):
+                acc += W[1, a, j] * P[i, sel[j], c]
+            W[2, a, c] = P[i, a, c] - acc
+    for a in range(n):          # D = B H^T - K R
+        for j in range(m):
+            W[3, a, j] = W[2, a, sel[j]] - W[1, a, j] * Rd[j]
+    for a in range(n):
+        for b in range(a, n):
+            acc = 0.0
+            for j in range(m):
+                acc += W[3, a, j] * W[1, b, j]
+            v = W[2, a, b] - acc
+            if b > a:
+                acc = 0.0
+                for j in range(m):
+                    acc += W[3, b, j] * W[1, a, j]
+                v = 0.5 * (v + (W[2, b, a] - acc))
+            PU[o, a, b] = v
+            PU[o, b, a] = v
+
+
+@njit
+def _joseph_selected(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+                     Pxz: np.ndarray, io: int, Rd: np.ndarray, sel: np.ndarray, n: int,
+                     m: int, XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
+    """:func:`_joseph_selected_body`, with the loop bounds constant for the usual sizes
+    (4 or 5 states, 4 measured columns), which the compiler unrolls."""
+    if n == 4 and m == 4:
+        _joseph_selected_body(X, P, i, y, Pzz, Pxz, io, Rd, sel, 4, 4, XU, PU, o, W)
+    elif n == 5 and m == 4:
+        _joseph_selected_body(X, P, i, y, Pzz, Pxz, io, Rd, sel, 5, 4, XU, PU, o, W)
+    else:
+        _joseph_selected_body(X, P, i, y, Pzz, Pxz, io, Rd, sel, n, m, XU, PU, o, W)
+
+
+@njit
+def _nearest(N: int, M: int, track: np.ndarray, det: np.ndarray, cost: np.ndarray,
+             K: int, chosen: np.ndarray) -> int:
+    """``NearestNeighbour`` over the ``K`` gated pairs: by increasing cost (stable),
+    greedy."""
+    order = np.argsort(cost[:K], kind="mergesort")
+    free_t = np.ones(N, np.bool_)
+    free_d = np.ones(M, np.bool_)
+    q = 0
+    for k in order:
+        if free_t[track[k]] and free_d[det[k]]:
+            free_t[track[k]] = False
+            free_d[det[k]] = False
+            chosen[q] = k
+            q += 1
+    return q
+
+
+@njit
+def _admit(z: np.ndarray, j: int, zp: np.ndarray, i: int, Lg: np.ndarray, m: int,
+           is_chi2: bool, gamma: float, px: int, py: int) -> bool:
+    """The gate: ``d2 < gamma`` (chi-square) or the position distance ``<= gamma`` m."""
+    if is_chi2:
+        return _d2(z, j, zp, i, Lg, m) < gamma
+    if px < 0 and py < 0:
+        return True
+    s = 0.0
+    if px >= 0:
+        s += (z[j, px] - zp[i, px]) ** 2
+    if py >= 0:
+        s += (z[j, py] - zp[i, py]) ** 2
+    return math.sqrt(s) <= gamma
+
+
+@njit
+def _write_row(out: np.ndarray, k: int, n: int, r: int, X: np.ndarray, P: np.ndarray,
+               i: int, born: float, last: float, MX: np.ndarray, MP: np.ndarray,
+               MU: np.ndarray, im: int) -> None:
+    """Row ``k`` of the packed output from ``X[i], P[i]`` and the modes of ``im``."""
+    for a in range(n):
+        out[k, a] = X[i, a]
+        for b in range(n):
+            out[k, n + a * n + b] = P[i, a, b]
+    out[k, n + n * n] = born
+    out[k, n + n * n + 1] = last
+    o_mx = n + n * n + 2
+    o_mp = o_mx + r * n
+    o_mu = o_mp + r * n * n
+    for j in range(r):
+        for a in range(n):
+            out[k, o_mx + j * n + a] = MX[im, j, a]
+            for b in range(n):
+                out[k, o_mp + j * n * n + a * n + b] = MP[im, j, a, b]
+        out[k, o_mu + j] = MU[im, j]
+
+
+@njit
+def _grid_pairs(zp: np.ndarray, z: np.ndarray, px: int, py: int, radius: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs whose detection lies within ``radius[i]`` of track ``i``'s predicted
+    position (columns ``px, py``), sorted by track then detection: a uniform grid with
+    cells at least the largest radius wide (``PairSet.near_pairs`` uses a k-d tree)."""
+    N, M = zp.shape[0], z.shape[0]
+    h = 0.0
+    for i in range(N):
+        h = max(h, radius[i])
+    xmin, xmax, ymin, ymax = np.inf, -np.inf, np.inf, -np.inf
+    for j in range(M):
+        xmin, xmax = min(xmin, z[j, px]), max(xmax, z[j, px])
+        ymin, ymax = min(ymin, z[j, py]), max(ymax, z[j, py])
+    h = max(h, 1e-9)
+    while True:   # at most about 4 M cells
+        nx = int((xmax - xmin) / h) + 1
+        ny = int((ymax - ymin) / h) + 1
+        if nx * ny <= 4 * M + 16:
+            break
+        h *= 2.0
+    cell = np.empty(M, np.int64)
+    count = np.zeros(nx * ny + 1, np.int64)
+    for j in range(M):
+        cx = min(int((z[j, px] - xmin) / h), nx - 1)
+        cy = min(int((z[j, py] - ymin) / h), ny - 1)
+        cell[j] = cx * ny + cy
+        count[cell[j] + 1] += 1
+    for c in range(nx * ny):
+        count[c + 1] += count[c]
+    members = np.empty(M, np.int64)
+    fill = count[:-1].copy()
+    for j in range(M):          # ascending j within each cell
+        members[fill[cell[j]]] = j
+        fill[cell[j]] += 1
+    per_track = np.zeros(N + 1, np.int64)
+    for sweep in range(2):      # count, then fill
+        if sweep == 1:
+            for i in range(N):
+                per_track[i + 1] += per_track[i]
+            track = np.empty(per_track[N], np.int64)
+            det = np.empty(per_track[N], np.int64)
+        for i in range(N):
+            r, qx, qy = radius[i], zp[i, px], zp[i, py]
+            x0 = max(int(math.floor((qx - r - xmin) / h)), 0)
+            x1 = min(int(math.floor((qx + r - xmin) / h)), nx - 1)
+            y0 = max(int(math.floor((qy - r - ymin) / h)), 0)
+            y1 = min(int(math.floor((qy + r - ymin) / h)), ny - 1)
+            k0 = per_track[i] if sweep == 1 else 0
+            k = k0
+            for cx in range(x0, x1 + 1):
+                for cy in range(y0, y1 + 1):
+                    c = cx * ny + cy
+                    for p in range(count[c], count[c + 1]):
+                        j = members[p]
+                        dx, dy = z[j, px] - qx, z[j, py] - qy
+                        if math.sqrt(dx * dx + dy * dy) <= r:
+                            if sweep == 1:
+                                det[k] = j
+                            k += 1
+            if sweep == 0:
+                per_track[i + 1] = k
+            else:
+                det[k0:k] = np.sort(det[k0:k])
+                track[k0:k] = i
+    return track, det
+
+
+@njit
+def _cluster_assign(N: int, M: int, track: np.ndarray, det: np.ndarray, cost: np.ndarray,
+                    chosen: np.ndarray) -> int:
+    """``assign_by_clusters``: the minimum-cost one-to-one assignment over the given
+    pairs, cluster by cluster, in the numpy path's order (clusters of one pair by label,
+    then the larger clusters by label, each by track). Writes the chosen pair indices
+    into ``chosen``; returns their number."""
+    K = track.shape[0]
+    if K == 0:
+        return 0
+    if K == N * M:
+        full = True
+        for k in range(K):
+            if track[k] != k // M or det[k] != k % M:
+                full = False
+                break
+        if full:
+            rows = np.empty(min(N, M), np.int64)
+            cols = np.empty(min(N, M), np.int64)
+            L = linear_sum_assignment(cost.reshape(N, M), rows, cols)
+            for q in range(L):
+                chosen[q] = rows[q] * M + cols[q]
+            return L
+    simple = True
+    seen = np.zeros(M, np.bool_)
+    for k in range(K):
+        if (k > 0 and track[k] <= track[k - 1]) or seen[det[k]]:
+            simple = False
+            break
+        seen[det[k]] = True
+    if simple:
+        for k in range(K):
+            chosen[k] = k
+        return K
+    # connected components: union-find, the label of a cluster its smallest track row
+    parent = np.arange(N + M)
+    for k in range(K):
+        a, b = track[k], N + det[k]
+        while parent[a] != a:
+            a = parent[a]
+        while parent[b] != b:
+            b = parent[b]
+        if a != b:
+            lo, hi = min(a, b), max(a, b)
+            parent[hi] = lo
+    label = np.empty(K, np.int64)
+    for k in range(K):
+        a = track[k]
+        while parent[a] != a:
+            a = parent[a]
+        label[k] = a
+    order = np.argsort(label, kind="mergesort")
+    size = np.zeros(N + M, np.int64)
+    for k in range(K):
+        size[label[k]] += 1
+    q = 0
+    for s in range(K):          # clusters of one pair, by label
+        k = order[s]
+        if size[label[k]] == 1:
+            chosen[q] = k
+            q += 1
+    s = 0
+    t_index = np.full(N, -1, np.int64)
+    d_index = np.full(M, -1, np.int64)
+    while s < K:
+        lab = label[order[s]]
+        n_pairs = size[lab]
+        if n_pairs == 1:
+            s += 1
+            continue
+        idx = order[s:s + n_pairs]
+        ut = np.unique(track[idx])
+        ud = np.unique(det[idx])
+        for a in range(ut.shape[0]):
+            t_index[ut[a]] = a
+        for b in range(ud.shape[0]):
+            d_index[ud[b]] = b
+        top = 0.0
+        for p in range(n_pairs):
+            top = max(top, abs(cost[idx[p]]))
+        big = 1.0 + 2.0 * top * min(ut.shape[0], ud.shape[0])
+        C = np.full((ut.shape[0], ud.shape[0]), big)
+        which = np.full((ut.shape[0], ud.shape[0]), -1, np.int64)
+        for p in range(n_pairs):
+            k = idx[p]
+            C[t_index[track[k]], d_index[det[k]]] = cost[k]
+            which[t_index[track[k]], d_index[det[k]]] = k
+        L = min(ut.shape[0], ud.shape[0])
+        rows = np.empty(L, np.int64)
+        cols = np.empty(L, np.int64)
+        L = linear_sum_assignment(C, rows, cols)
+        for p in range(L):
+            w = which[rows[p], cols[p]]
+            if w >= 0:
+                chosen[q] = w
+                q += 1
+        s += n_pairs
+    return q
+
+
+@njit
+def _coverage(x: float, y: float, lo: float, hi: float, max_range: float) -> bool:
+    """``trackfw.tracker.in_coverage`` for one position."""
+    az = math.degrees(math.atan2(y, x))
+    rng = math.hypot(x, y)
+    inside = (lo <= az <= hi) or (lo <= az + 360.0 <= hi) or (lo <= az - 360.0 <= hi)
+    return inside and rng <= max_range
+
+
+@njit
+def _popcount(v: int) -> int:
+    c = 0
+    while v:
+        v &= v - 1
+        c += 1
+    return c
+
+
+@njit
+def _bit_length(v: int) -> int:
+    b = 0
+    while v:
+        v >>= 1
+        b += 1
+    return b
+
+
+@njit
+def _fw(ws: np.ndarray, off: np.ndarray, size: int) -> np.ndarray:
+    """``size`` floats of the workspace at the bump offset ``off[0]`` (allocated when the
+    workspace is too small; the offset still advances, so the caller learns the need)."""
+    o = off[0]
+    off[0] = o + size
+    if o + size <= ws.shape[0]:
+        return ws[o:o + size]
+    return np.empty(size)
+
+
+@njit
+def _iw(wi: np.ndarray, off: np.ndarray, size: int) -> np.ndarray:
+    """``size`` int64 of the int workspace (as :func:`_fw`)."""
+    o = off[0]
+    off[0] = o + size
+    if o + size <= wi.shape[0]:
+        return wi[o:o + size]
+    return np.empty(size, np.int64)
+
+
+@njit
+def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
+              z: np.ndarray, dt: float, t: float, speed: float, yaw: float, fov_lo: float,
+              fov_hi: float, max_range: float, next_id: int, ws: np.ndarray,
+              wi: np.ndarray) -> tuple[np.ndarray, np.ndarray, int, int, int]:
+    """One fusion cycle over the packed table ``Fin`` (N, float_width), ``Iin``
+    (N, INT_WIDTH) with the detections ``z`` (M, m) of a frame at ``t``.
+
+    ``ws`` and ``wi`` are the reusable float64 and int64 workspaces: every scratch
+    array of the cycle is carved from them (what does not fit is allocated). Returns
+    the packed table after the frame, the next track id, and the workspace sizes the
+    cycle needed (so that the caller can grow them for the next one).
+    """
+    n, m, N, M = ci[CI_N], ci[CI_M], Fin.shape[0], z.shape[0]
+    imm = ci[CI_MOTION] == MOTION_IMM
+    r = ci[CI_R]
+    R1 = max(r, 1)
+    nn = n * n
+    o_born = n + nn
+    o_mx = o_born + 2
+    o_mp = o_mx + r * n
+    o_mu = o_mp + r * nn
+    of = np.zeros(1, np.int64)   # bump offsets into the workspaces
+    oi = np.zeros(1, np.int64)
+    S = _fw(ws, of, 4 * 64).reshape(4, 8, 8)
+    W = _fw(ws, of, 5 * 64).reshape(5, 8, 8)
+    # -- prediction and ego compensation ----------------------------------------------
+    X = _fw(ws, of, N * n).reshape(N, n)
+    P = _fw(ws, of, N * nn).reshape(N, n, n)
+    MX = _fw(ws, of, N * R1 * n).reshape(N, R1, n)
+    MP = _fw(ws, of, N * R1 * nn).reshape(N, R1, n, n)
+    MU = _fw(ws, of, N * R1).reshape(N, R1)
+    C = _fw(ws, of, N * R1).reshape(N, R1)
+    X0 = _fw(ws, of, R1 * n).reshape(R1, n)
+    P0 = _fw(ws, of, R1 * nn).reshape(R1, n, n)
+    wmix = _fw(ws, of, R1 * R1).reshape(R1, R1)
+    Fm = _fw(ws, of, R1 * 64).reshape(R1, 8, 8)
+    Qm = _fw(ws, of, R1 * 64).reshape(R1, 8, 8)
+    for j in range(R1):
+        model_matrices(ci, cf, j, dt, Fm[j], Qm[j])
+    Te = _fw(ws, of, nn).reshape(n, n)
+    shift = _fw(ws, of, n)
+    has_ego = ego_map(ci, n, speed, yaw, dt, Te, shift)
+    unmodelled = cf[CF_UNMODELLED_VAR]
+    Pi = _fw(ws, of, R1 * R1).reshape(R1, R1)
+    for a in range(r):
+        for b in range(r):
+            Pi[a, b] = cf[CF_PI + a * r + b]
+    Q0 = Qm[0]
+    lone_cv = (not imm and ci[CI_MODELS] == MOTION_CV and n == 4 and ci[CI_MODELS + 3] == 0
+               and ci[CI_MODELS + 4] == 1 and ci[CI_MODELS + 5] == 2
+               and ci[CI_MODELS + 6] == 3)
+    for i in range(N):
+        if imm:
+            for j in range(r):
+                MU[i, j] = Fin[i, o_mu + j]
+                for a in range(n):
+                    MX[i, j, a] = Fin[i, o_mx + j * n + a]
+                    for b in range(n):
+                        MP[i, j, a, b] = Fin[i, o_mp + j * nn + a * n + b]
+            mix(MU, Pi, MX, MP, i, r, n, C, X0, P0, wmix)
+            for j in range(r):
+                predict_model(ci, j, dt, Fm[j], Qm[j], X0, P0, MX, MP, i, n, unmodelled,
+                              True, S)
+                if has_ego:
+                    apply_ego(Te, shift, MX, MP, i, j, n, S)
+            combine(C, i, MX, MP, i, r, n, X, P, i)
+        elif lone_cv:
+            predict_cv_packed(Fin, i, dt, Q0, X, P, S)
+            if has_ego:
+                for a in range(n):
+                    MX[i, 0, a] = X[i, a]
+                    for b in range(n):
+                        MP[i, 0, a, b] = P[i, a, b]
+                apply_ego(Te, shift, MX, MP, i, 0, n, S)
+                for a in range(n):
+                    X[i, a] = MX[i, 0, a]
+                    for b in range(n):
+                        P[i, a, b] = MP[i, 0, a, b]
+        else:
+            for a in range(n):
+                X0[0, a] = Fin[i, a]
+                for b in range(n):
+                    P0[0, a, b] = Fin[i, n + a * n + b]
+            predict_model(ci, 0, dt, Fm[0], Qm[0], X0, P0, MX, MP, i, n, unmodelled, False,
+                          S)
+            if has_ego:
+                apply_ego(Te, shift, MX, MP, i, 0, n, S)
+            for a in range(n):
+                X[i, a] = MX[i, 0, a]
+                for b in range(n):
+                    P[i, a, b] = MP[i, 0, a, b]
+    # -- measurement prediction --------------------------------------------------------
+    Hf = _fw(ws, of, m * n).reshape(m, n)
+    zc = _fw(ws, of, m)
+    sensor_map(ci, n, m, speed, yaw, Hf, zc)
+    R = _fw(ws, of, m * m).reshape(m, m)
+    R[:, :] = 0.0
+    Rd = _fw(ws, of, m)
+    for j in range(m):
+        R[j, j] = cf[CF_R + j]
+        Rd[j] = cf[CF_R + j]
+    zp = _fw(ws, of, N * m).reshape(N, m)
+    Pzz = _fw(ws, of, N * m * m).reshape(N, m, m)
+    Pxz = _fw(ws, of, N * n * m).reshape(N, n, m)
+    sel = _iw(wi, oi, m)
+    selected = selection(Hf, m, n, sel)
+    for i in range(N):
+        if selected:
+            measure_selected(sel, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+        else:
+            measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+    cost_cov, gate_cov = ci[CI_COST_COV], ci[CI_GATE_COV]
+    is_chi2 = ci[CI_GATE] == GATE_CHI2
+    need_pred = cost_cov != COV_INNOVATION or (is_chi2 and gate_cov != COV_INNOVATION)
+    need_innov = cost_cov == COV_INNOVATION or (is_chi2 and gate_cov == COV_INNOVATION)
+    Lp = _fw(ws, of, N * m * m).reshape(N, m, m)
+    Li = _fw(ws, of, N * m * m).reshape(N, m, m)
+    for i in range(N):
+        if need_pred:
+            _chol_at(Pzz, i, R, False, Lp, m)
+        if need_innov:
+            _chol_at(Pzz, i, R, True, Li, m)
+    Lc = Li if cost_cov == COV_INNOVATION else Lp
+    Lg = Li if gate_cov == COV_INNOVATION else Lp
+    nll = ci[CI_COST] == COST_NLL
+    logdet = _fw(ws, of, N)
+    if nll:
+        for i in range(N):
+            s = 0.0
+            for a in range(m):
+                s += math.log(Lc[i, a, a])
+            logdet[i] = 2.0 * s
+    # -- the gate's reach: the spatial pre-gate and a cheap test before d2 ----------------
+    px, py = ci[CI_POS_X], ci[CI_POS_Y]
+    gamma = cf[CF_GATE]
+    has_reach = px >= 0 and py >= 0
+    radius = _fw(ws, of, N)
+    if has_reach:
+        for i in range(N):
+            if is_chi2:
+                a, b, c = Pzz[i, px, px], Pzz[i, px, py], Pzz[i, py, py]
+                if gate_cov == COV_INNOVATION:
+                    a, b, c = a + R[px, px], b + R[px, py], c + R[py, py]
+                lam = 0.5 * (a + c) + math.sqrt(0.25 * (a - c) ** 2 + b * b)
+                radius[i] = math.sqrt(gamma * lam) * (1 + 1e-9)
+            else:
+                radius[i] = gamma * (1 + 1e-9)
+            if not math.isfinite(radius[i]):
+                has_reach = False
+    sparse = N * M > ci[CI_DENSE_LIMIT] and has_reach and N > 0 and M > 0
+    gnn = ci[CI_ASSOC] == ASSOC_GNN
+    every_pair = gnn and ci[CI_ORDER] == ORDER_AFTER   # the assignment sees every candidate
+    # -- cost, gate and association ------------------------------------------------------
+    chosen_t = _iw(wi, oi, min(N, M))
+    chosen_d = _iw(wi, oi, min(N, M))
+    L = 0
+    if every_pair and not sparse:
+        # the paper's full Hungarian over every pair, then the gate
+        Cm = _fw(ws, of, N * M).reshape(N, M)
+        for i in range(N):
+            for j in range(M):
+                d2 = _d2(z, j, zp, i, Lc, m)
+                Cm[i, j] = d2 + logdet[i] if nll else d2
+        rows = _iw(wi, oi, min(N, M))
+        cols = _iw(wi, oi, min(N, M))
+        q = linear_sum_assignment(Cm, rows, cols)
+        for p in range(q):
+            i, j = rows[p], cols[p]
+            if _admit(z, j, zp, i, Lg, m, is_chi2, gamma, px, py):
+                chosen_t[L] = i
+                chosen_d[L] = j
+                L += 1
+    else:
+        if sparse:
+            cand_t, cand_d = _grid_pairs(zp, z, px, py, radius)
+        else:
+            cand_t = np.empty(0, np.int64)
+            cand_d = np.empty(0, np.int64)
+        K = cand_t.shape[0] if sparse else N * M
+        pt = _iw(wi, oi, K)
+        pd = _iw(wi, oi, K)
+        pc = _fw(ws, of, K)
+        pa = _iw(wi, oi, K)
+        q = 0
+        i, j = 0, -1
+        for k in range(K):
+            if sparse:
+                i, j = cand_t[k], cand_d[k]
+            else:   # track major, without a division per pair
+                j += 1
+                if j == M:
+                    i, j = i + 1, 0
+            if not every_pair:
+                if has_reach:   # a cheap bound first: farther than the reach never passes
+                    dx, dy = z[j, px] - zp[i, px], z[j, py] - zp[i, py]
+                    if dx * dx + dy * dy > radius[i] * radius[i]:
+                        continue
+                if not _admit(z, j, zp, i, Lg, m, is_chi2, gamma, px, py):
+                    continue
+                pa[q] = 1
+            else:
+                pa[q] = 1 if _admit(z, j, zp, i, Lg, m, is_chi2, gamma, px, py) else 0
+            d2 = _d2(z, j, zp, i, Lc, m)
+            pc[q] = d2 + logdet[i] if nll else d2
+            pt[q] = i
+            pd[q] = j
+            q += 1
+        pick = _iw(wi, oi, max(q, 1))
+        if gnn:
+            n_pick = _cluster_assign(N, M, pt[:q], pd[:q], pc[:q], pick)
+        else:
+            n_pick = _nearest(N, M, pt, pd, pc, q, pick)
+        for p in range(n_pick):
+            k = pick[p]
+            if pa[k] != 0:
+                chosen_t[L] = pt[k]
+                chosen_d[L] = pd[k]
+                L += 1
+    # -- correction --------------------------------------------------------------------
+    hit = _iw(wi, oi, N)
+    hit[:] = 0
+    used = _iw(wi, oi, M)
+    used[:] = 0
+    XU = _fw(ws, of, L * n).reshape(L, n)
+    PU = _fw(ws, of, L * nn).reshape(L, n, n)
+    zq = _fw(ws, of, m).reshape(1, m)
+    Pzq = _fw(ws, of, m * m).reshape(1, m, m)
+    Pxq = _fw(ws, of, n * m).reshape(1, n, m)
+    xq = _fw(ws, of, n).reshape(1, n)
+    Pq = _fw(ws, of, nn).reshape(1, n, n)
+    yv = _fw(ws, of, m)
+    ll = _fw(ws, of, R1)
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        hit[i] = 1
+        used[j] = 1
+        if not imm:
+            for a in range(m):
+                yv[a] = z[j, a] - zp[i, a]
+            if selected:
+                _joseph_selected(X, P, i, yv, Pzz, Pxz, i, Rd, sel, n, m, XU, PU, p, W)
+            else:
+                _joseph(X, P, i, yv, Pzz, Pxz, i, R, Hf, n, m, XU, PU, p, W)
+            continue
+        mxi, mpi = MX[i], MP[i]
+        for q in range(r):
+            if selected:
+                measure_selected(sel, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            else:
+                measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            for a in range(m):
+                yv[a] = z[j, a] - zq[0, a]
+            if selected:
+                _joseph_selected(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, sel, n, m, xq, Pq, 0, W)
+            else:
+                _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, R, Hf, n, m, xq, Pq, 0, W)
+            d2 = 0.0
+            for a in range(m):    # whitening by the factor of S left in W[0]
+                s = 0.0
+                for b in range(a):
+                    s += W[0, a, b] * W[1, 7, b]
+                W[1, 7, a] = (yv[a] - s) / W[0, a, a]
+                d2 += W[1, 7, a] * W[1, 7, a]
+            logdet_s = 0.0
+            for a in range(m):
+                logdet_s += math.log(W[0, a, a])
+            ll[q] = -0.5 * (d2 + 2.0 * logdet_s + m * LOG_2PI)
+            for a in range(n):
+                MX[i, q, a] = xq[0, a]
+                for b in range(n):
+                    MP[i, q, a, b] = Pq[0, a, b]
+        top = -np.inf
+        for q in range(r):   # InteractingMultipleModel.posterior
+            ll[q] = math.log(max(C[i, q], 1e-300)) + ll[q]
+            top = max(top, ll[q])
+        tot = 0.0
+        for q in range(r):
+            ll[q] = math.exp(ll[q] - top)
+            tot += ll[q]
+        for q in range(r):
+            C[i, q] = ll[q] / tot
+        combine(C, i, MX, MP, i, r, n, XU, PU, p)
+    # -- births: the linear sensor's initiate, in the tracking frame -------------------
+    B = 0
+    for j in range(M):
+        if used[j] == 0:
+            B += 1
+    xb = _fw(ws, of, B * n).reshape(B, n)
+    xb[:, :] = 0.0
+    Pb = _fw(ws, of, nn).reshape(n, n)
+    Pb[:, :] = 0.0
+    Ps0 = _fw(ws, of, 16).reshape(4, 4)
+    Ps0[:, :] = 0.0
+    for k in range(4):
+        Ps0[k, k] = cf[CF_UNMEASURED_VAR]
+    for a in range(m):
+        Ps0[ci[CI_MEAS + a], ci[CI_MEAS + a]] = cf[CF_R + a]
+    A = _fw(ws, of, 16).reshape(4, 4)
+    A[:, :] = 0.0
+    for k in range(4):
+        A[k, k] = 1.0
+    bvec = _fw(ws, of, 4)
+    bvec[:] = 0.0
+    over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND
+    if over_ground:   # affine_to_over_ground
+        A[2, 1] = -yaw
+        A[3, 0] = yaw
+        bvec[2] = speed
+        Pt = _fw(ws, of, 16).reshape(4, 4)
+        P4 = _fw(ws, of, 16).reshape(4, 4)
+        P4[:, :] = Ps0
+        sandwich(A, P4, Ps0, Pt, 4, 4)
+    E = ci[CI_E:CI_E + 4]
+    in_e = _iw(wi, oi, n)
+    in_e[:] = 0
+    for a in range(4):
+        in_e[E[a]] = 1
+        for b in range(4):
+            Pb[E[a], E[b]] = Ps0[a, b]
+    for a in range(n):
+        if in_e[a] == 0:
+            Pb[a, a] = cf[CF_UNMEASURED_VAR]
+        if not math.isnan(cf[CF_BIRTH_VAR + a]):
+            Pb[a, a] = cf[CF_BIRTH_VAR + a]
+    s0 = _fw(ws, of, 4)
+    q = 0
+    for j in range(M):
+        if used[j] != 0:
+            continue
+        for k in range(4):
+            s0[k] = 0.0
+        for a in range(m):
+            s0[ci[CI_MEAS + a]] = z[j, a]
+        for a in range(4):
+            if over_ground:
+                acc = 0.0
+                for b in range(4):
+                    acc += s0[b] * A[a, b]
+                xb[q, E[a]] = acc + bvec[a]
+            else:
+                xb[q, E[a]] = s0[a]
+        q += 1
+    # -- track management ---------------------------------------------------------------
+    width = float_width(n, r)
+    if ci[CI_MANAGER] == MANAGER_PAPER:
+        n_keep = L
+        Fo = np.empty((L + B, width))
+        Io = np.empty((L + B, INT_WIDTH), np.int64)
+        for p in range(L):
+            i = chosen_t[p]
+            _write_row(Fo, p, n, r, XU, PU, p, Fin[i, o_born], t, MX, MP, C, i)
+            Io[p, I_ID] = Iin[i, I_ID]
+            Io[p, I_HITS] = Iin[i, I_HITS] + 1
+            Io[p, I_MISSES] = 0
+            Io[p, I_HISTORY] = (Iin[i, I_HISTORY] << 1) | 1
+            Io[p, I_STATUS] = Iin[i, I_STATUS]
+    else:
+        keep = _iw(wi, oi, N)
+        row_of = _iw(wi, oi, N)
+        row_of[:] = -1
+        for p in range(L):
+            row_of[chosen_t[p]] = p
+        window = ci[CI_CONFIRM_WINDOW]
+        confirm = ci[CI_CONFIRM_HITS]
+        max_coast = cf[CF_MAX_COAST_S]
+        hist = _iw(wi, oi, N)
+        miss = _iw(wi, oi, N)
+        last = _fw(ws, of, N)
+        stat = _iw(wi, oi, N)
+        n_keep = 0
+        for i in range(N):
+            h = hit[i] != 0
+            counted = h if M == 0 else (h or _coverage(X[i, 0], X[i, 1], fov_lo, fov_hi,
+                                                        max_range))
+            hv = Iin[i, I_HISTORY]
+            if counted:
+                hv = (hv << 1) | (1 if h else 0)
+            hv &= HISTORY_MASK
+            hist[i] = hv
+            miss[i] = 0 if h else Iin[i, I_MISSES] + (1 if counted else 0)
+            last[i] = t if h else Fin[i, o_born + 1]
+            recent = _popcount(hv & ((1 << window) - 1))
+            st = Iin[i, I_STATUS]
+            if st == TENTATIVE and recent >= confirm:
+                st = CONFIRMED
+            if st != TENTATIVE and h:
+                st = CONFIRMED
+            if st == CONFIRMED and not h and counted:
+                st = COASTING
+            stat[i] = st
+            seen = min(_bit_length(hv), window)
+            if st == TENTATIVE:
+                ok = (recent + (window - seen) >= confirm) and t - last[i] <= max_coast
+            else:
+                ok = miss[i] < ci[CI_MAX_MISSES] and t - last[i] <= max_coast
+            keep[i] = 1 if ok else 0
+            if ok:
+                n_keep += 1
+        Fo = np.empty((n_keep + B, width))
+        Io = np.empty((n_keep + B, INT_WIDTH), np.int64)
+        o = 0
+        for i in range(N):
+            if keep[i] == 0:
+                continue
+            p = row_of[i]
+            if p >= 0:
+                _write_row(Fo, o, n, r, XU, PU, p, Fin[i, o_born], last[i], MX, MP, C, i)
+            else:
+                _write_row(Fo, o, n, r, X, P, i, Fin[i, o_born], last[i], MX, MP, C, i)
+            Io[o, I_ID] = Iin[i, I_ID]
+            Io[o, I_HITS] = Iin[i, I_HITS] + hit[i]
+            Io[o, I_MISSES] = miss[i]
+            Io[o, I_HISTORY] = hist[i]
+            Io[o, I_STATUS] = stat[i]
+            o += 1
+    for b in range(B):
+        row = n_keep + b
+        for a in range(n):
+            Fo[row, a] = xb[b, a]
+            for c in range(n):
+                Fo[row, n + a * n + c] = Pb[a, c]
+        Fo[row, o_born] = t
+        Fo[row, o_born + 1] = t
+        for j in range(r):
+            for a in range(n):
+                Fo[row, o_mx + j * n + a] = xb[b, a]
+                for c in range(n):
+                    Fo[row, o_mp + j * nn + a * n + c] = Pb[a, c]
+            Fo[row, o_mu + j] = cf[CF_MU0 + j]
+        Io[row, I_ID] = next_id + b
+        Io[row, I_HITS] = 1
+        Io[row, I_MISSES] = 0
+        Io[row, I_HISTORY] = 1
+        Io[row, I_STATUS] = ci[CI_BIRTH_STATUS]
+    return Fo, Io, next_id + B, of[0], oi[0]

@@ -1,0 +1,93 @@
+"""numba, when it is there: the ``njit`` decorator of the compiled kernels and its cache.
+
+The kernels of :mod:`trackfw.fast` are plain Python functions of scalars and arrays,
+decorated with :func:`njit`. With numba installed they compile on first use
+(``cache=True``: the machine code is kept on disk and loaded in a fraction of a second
+by the next process); without numba, or with ``NUMBA_DISABLE_JIT=1``, :func:`njit`
+leaves them as Python functions, :func:`available` is false and the tracker runs its
+numpy path instead (the kernels still run, slowly, which the oracle tests use).
+
+The on-disk cache goes where numba puts it (``__pycache__`` beside this package) when
+that directory is writable; an installed, read-only package gets
+``$NUMBA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/trackfw/numba`` (default
+``~/.cache/trackfw/numba``). Set ``NUMBA_CACHE_DIR`` to choose the place yourself.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+_HERE = Path(__file__).resolve().parent
+
+
+def _writable(directory: Path) -> bool:
+    """Whether files can be created in ``directory`` (created if missing)."""
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=directory, prefix=".probe"):
+            pass
+    except OSError:
+        return False
+    return True
+
+
+def cache_dir() -> Path:
+    """Where the compiled kernels are cached (see the module docstring)."""
+    chosen = os.environ.get("NUMBA_CACHE_DIR")
+    if chosen:
+        return Path(chosen)
+    if _writable(_HERE / "__pycache__"):
+        return _HERE / "__pycache__"
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "trackfw" / "numba"
+
+
+def _setup_cache() -> None:
+    """Point numba at a writable cache directory before it compiles anything."""
+    if os.environ.get("NUMBA_CACHE_DIR") or _writable(_HERE / "__pycache__"):
+        return
+    target = cache_dir()
+    if _writable(target):
+        os.environ["NUMBA_CACHE_DIR"] = str(target)
+    else:   # nowhere to write: a per-process temporary directory (compiles every run)
+        os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="trackfw-numba-")
+
+
+_numba: Any = None     # the numba module and its configuration, when installed
+_config: Any = None
+try:
+    _setup_cache()
+    import numba as _numba_module
+    from numba.core import config as _numba_config
+
+    _numba, _config = _numba_module, _numba_config
+    if os.environ.get("NUMBA_CACHE_DIR"):   # numba read its config at import: keep in step
+        _config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
+except ImportError:   # pragma: no cover - exercised by the fallback test in a subprocess
+    pass
+
+
+def available() -> bool:
+    """Whether the kernels run compiled: numba is installed and not disabled
+    (``NUMBA_DISABLE_JIT=1``)."""
+    if _numba is None:
+        return False
+    return not bool(_config.DISABLE_JIT)
+
+
+def njit(fn: F | None = None, *, inline: str = "never") -> Any:
+    """``numba.njit(cache=True)`` when numba is installed, else the function itself.
+
+    ``inline="always"`` inlines the function into its callers at numba's level, so that
+    constant arguments (matrix sizes) reach its loops and the compiler unrolls them."""
+    def wrap(f: F) -> F:
+        if _numba is None:
+            return f
+        return _numba.njit(cache=True, nogil=True, inline=inline)(f)  # type: ignore[no-any-return]
+    return wrap if fn is None else wrap(fn)

@@ -1,0 +1,81 @@
+"""The compiled cycle's vocabulary: kernel ids and the layout of its parameter vectors
+and of the packed track table (plain constants, shared by the kernels and by the
+components that declare their compiled kernel).
+
+A component that has a compiled kernel returns a :class:`~trackfw.fast.spec.KernelSpec`
+naming one of the ids below and the parameters the kernel needs, taken from its
+validated fields; the tracker writes them at the offsets below into two vectors, ``ci``
+(int64) and ``cf`` (float64), built once per tracker, sensor and measurement columns.
+"""
+
+from __future__ import annotations
+
+# -- kernel ids, per family ---------------------------------------------------------------
+MOTION_CV, MOTION_CA, MOTION_CT, MOTION_IMM = 1, 2, 3, 9
+NOISE_SENSOR, NOISE_CONTINUOUS, NOISE_DISCRETE = 0, 1, 2
+EGO_NONE, EGO_PAPER, EGO_EXACT = 0, 1, 2
+SENSOR_LINEAR = 1
+COST_MAHALANOBIS, COST_NLL = 1, 2
+COV_PREDICTED, COV_INNOVATION = 0, 1
+GATE_CHI2, GATE_EUCLIDEAN = 1, 2
+ASSOC_GNN, ASSOC_NN = 1, 2
+ORDER_AFTER, ORDER_BEFORE = 0, 1
+MANAGER_PAPER, MANAGER_M_OF_N = 1, 2
+VELOCITY_OVER_GROUND, VELOCITY_RELATIVE_RATE = 0, 1
+
+#: largest state, measurement and number of models the kernels handle
+MAX_N, MAX_M, MAX_MODELS = 8, 4, 4
+
+# -- ci: int64 configuration vector -------------------------------------------------------
+CI_MOTION = 0        # MOTION_IMM, or the single model's kind
+CI_N = 1             # state dimension n
+CI_R = 2             # number of models of an IMM (0 for a single model)
+CI_EGO = 3
+CI_M = 4             # measurement dimension m
+CI_COST = 5
+CI_COST_COV = 6
+CI_GATE = 7
+CI_GATE_COV = 8
+CI_ASSOC = 9
+CI_ORDER = 10
+CI_MANAGER = 11
+CI_VELOCITY = 12
+CI_DENSE_LIMIT = 13
+CI_CONFIRM_HITS = 14
+CI_CONFIRM_WINDOW = 15
+CI_MAX_MISSES = 16
+CI_BIRTH_STATUS = 17
+CI_POS_X = 18        # measurement column of x (-1 if not measured)
+CI_POS_Y = 19
+CI_MEAS = 20         # MAX_M: index in s = [x, y, vx, vy] of each measurement column
+CI_E = 24            # 4: state index of x, y, vx, vy
+CI_PAIRS = 28        # 6: state indices of the planar pairs (x, y), (vx, vy), (ax, ay); -1
+CI_MODELS = 34       # MAX_MODELS blocks of MODEL_INTS: kind, noise, k, k state indices
+MODEL_INTS = 10
+CI_LEN = CI_MODELS + MAX_MODELS * MODEL_INTS
+
+# -- cf: float64 configuration vector -----------------------------------------------------
+CF_GATE = 0          # chi-square threshold gamma, or the Euclidean distance (m)
+CF_UNMEASURED_VAR = 1
+CF_MAX_COAST_S = 2
+CF_MIN_HIT_PROBABILITY = 3
+CF_UNMODELLED_VAR = 4
+CF_R = 8             # MAX_M: diagonal of the sensor noise
+CF_PS = 12           # MAX_N: diagonal of the sensor's P_S over the state
+CF_BIRTH_VAR = 20    # MAX_N: birth variance per state component (NaN: not set)
+CF_PI = 28           # MAX_MODELS^2: IMM transition matrix, row major
+CF_MU0 = 44          # MAX_MODELS: IMM initial probabilities
+CF_MODELS = 48       # MAX_MODELS blocks of MODEL_FLOATS: accel_noise_psd, turn_rate_noise_psd
+MODEL_FLOATS = 2
+CF_LEN = CF_MODELS + MAX_MODELS * MODEL_FLOATS
+
+# -- the packed track table: one float64 and one int64 row per track ----------------------
+# floats: x (n), P (n n), born_t, last_hit_t, mode_x (r n), mode_P (r n n), mode_prob (r)
+# ints:   track_id, hits, misses, history, status
+I_ID, I_HITS, I_MISSES, I_HISTORY, I_STATUS = 0, 1, 2, 3, 4
+INT_WIDTH = 5
+
+
+def float_width(n: int, r: int) -> int:
+    """Columns of the float part of the packed table for state ``n`` and ``r`` models."""
+    return n + n * n + 2 + r * (n + n * n + 1)

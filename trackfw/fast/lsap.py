@@ -1,0 +1,119 @@
+"""The rectangular linear sum assignment problem, compiled.
+
+A shortest-augmenting-path solver (Jonker & Volgenant 1987 in the rectangular form of
+Crouse, "On implementing 2D rectangular assignment algorithms", IEEE TAES 52(4), 2016):
+one Dijkstra search per row over reduced costs ``C_ij - u_i - v_j`` with dual updates,
+``O(n_r^2 n_c)``. It solves what ``scipy.optimize.linear_sum_assignment`` solves (every
+row of the smaller side assigned, minimum total cost), without a Python call per cluster,
+so that the tracker's compiled cycle can assign many small clusters in one kernel.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from trackfw.fast.jit import njit
+
+
+@njit
+def _solve_wide(C: np.ndarray, col4row: np.ndarray) -> bool:
+    """Assign every row of ``C`` (n_r, n_c), ``n_r <= n_c``, finite, to a distinct column:
+    ``col4row`` (n_r,) receives the columns. False if no complete assignment exists."""
+    nr, nc = C.shape
+    lo = np.inf
+    for i in range(nr):
+        for j in range(nc):
+            if C[i, j] < lo:
+                lo = C[i, j]
+    u = np.zeros(nr)
+    v = np.zeros(nc)
+    row4col = np.full(nc, -1, np.int64)
+    for i in range(nr):
+        col4row[i] = -1
+    shortest = np.empty(nc)
+    path = np.empty(nc, np.int64)
+    in_rows = np.zeros(nr, np.bool_)
+    in_cols = np.zeros(nc, np.bool_)
+    for cur in range(nr):
+        for j in range(nc):
+            shortest[j] = np.inf
+            path[j] = -1
+            in_cols[j] = False
+        for i in range(nr):
+            in_rows[i] = False
+        i = cur
+        reached = 0.0
+        sink = -1
+        while sink < 0:
+            in_rows[i] = True
+            best = np.inf
+            jbest = -1
+            for j in range(nc):
+                if in_cols[j]:
+                    continue
+                red = reached + (C[i, j] - lo) - u[i] - v[j]
+                if red < shortest[j]:
+                    path[j] = i
+                    shortest[j] = red
+                if shortest[j] < best or (shortest[j] == best and row4col[j] < 0):
+                    best = shortest[j]
+                    jbest = j
+            if jbest < 0 or best == np.inf:
+                return False
+            reached = best
+            in_cols[jbest] = True
+            if row4col[jbest] < 0:
+                sink = jbest
+            else:
+                i = row4col[jbest]
+        u[cur] += reached
+        for r in range(nr):
+            if in_rows[r] and r != cur:
+                u[r] += reached - shortest[col4row[r]]
+        for j in range(nc):
+            if in_cols[j]:
+                v[j] -= reached - shortest[j]
+        j = sink
+        while True:
+            r = path[j]
+            row4col[j] = r
+            nxt = col4row[r]
+            col4row[r] = j
+            j = nxt
+            if r == cur:
+                break
+    return True
+
+
+@njit
+def linear_sum_assignment(C: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> int:
+    """Minimum-cost assignment of the smaller side of ``C`` (n_r, n_c).
+
+    Writes ``min(n_r, n_c)`` pairs into ``rows`` and ``cols`` in increasing row order
+    (the order of ``scipy.optimize.linear_sum_assignment``) and returns their number,
+    or -1 when ``C`` admits no complete assignment (infinite entries).
+    """
+    nr, nc = C.shape
+    if nr == 0 or nc == 0:
+        return 0
+    if nr <= nc:
+        col4row = np.empty(nr, np.int64)
+        if not _solve_wide(C, col4row):
+            return -1
+        for i in range(nr):
+            rows[i] = i
+            cols[i] = col4row[i]
+        return nr
+    row4col = np.empty(nc, np.int64)
+    if not _solve_wide(np.ascontiguousarray(C.T), row4col):
+        return -1
+    taken = np.full(nr, -1, np.int64)
+    for j in range(nc):
+        taken[row4col[j]] = j
+    k = 0
+    for i in range(nr):
+        if taken[i] >= 0:
+            rows[k] = i
+            cols[k] = taken[i]
+            k += 1
+    return k

@@ -1,0 +1,131 @@
+"""What a component declares for the compiled path, and the tracker's assembly of it.
+
+A component that has a compiled kernel returns a :class:`KernelSpec` from its
+``kernel`` method: the id of the kernel (:mod:`trackfw.fast.layout`) and the parameters
+it reads, taken from the component's validated fields. The base classes return None,
+so a user's own component has none and the tracker runs the numpy path for it.
+:func:`assemble` writes the specs of one tracker's components into the ``ci`` and
+``cf`` vectors of :func:`trackfw.fast.cycle.run_cycle`, or says why it cannot.
+
+Parameters per family (``ints``, ``floats``):
+
+=================  ====================================  ==================================
+family             ints                                  floats
+=================  ====================================  ==================================
+motion (single)    noise kind, then its state indices    accel_noise_psd, turn_rate_noise_psd
+motion (IMM)       (its models in ``parts``)             unmodelled_var, Pi (r r), mu0 (r)
+ego                --                                    --
+sensor (linear)    s index of each measured column       R diagonal (m), unmeasured_var
+cost               covariance (0 predicted, 1 innov.)    --
+gate               covariance                            threshold (gamma, or metres)
+associator         gate order (GNN: 0 after, 1 before)   --
+manager            confirm_hits, window, max_misses      max_coast_s
+=================  ====================================  ==================================
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from trackfw.fast import layout as L
+
+
+@dataclass(frozen=True)
+class KernelSpec:
+    """A component's compiled kernel: its id and parameters (see the module table)."""
+
+    kernel: int
+    ints: tuple[int, ...] = ()
+    floats: tuple[float, ...] = ()
+    parts: tuple[KernelSpec, ...] = ()
+
+
+@dataclass(frozen=True)
+class Assembly:
+    """The vectors of one compiled configuration, or why there is none."""
+
+    ci: np.ndarray | None
+    cf: np.ndarray | None
+    reason: str = ""
+
+
+_PAIRS = (("x", "y"), ("vx", "vy"), ("ax", "ay"))
+
+
+def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
+             sensor: KernelSpec | None, cost: KernelSpec | None, gate: KernelSpec | None,
+             associator: KernelSpec | None, manager: KernelSpec | None,
+             state_names: tuple[str, ...], measures: tuple[str, ...],
+             process_noise_var: tuple[float, ...] | None, birth_var: dict[str, float],
+             over_ground: bool, dense_pair_limit: int) -> Assembly:
+    """``ci, cf`` for these components, or an :class:`Assembly` with a reason."""
+    specs = {"motion": motion, "ego": ego, "sensor": sensor, "cost": cost, "gate": gate,
+             "associator": associator, "manager": manager}
+    missing = [k for k, v in specs.items() if v is None]
+    if missing:
+        return Assembly(None, None, f"no compiled kernel for {', '.join(missing)}")
+    assert motion and ego and sensor and cost and gate and associator and manager
+    n, m = len(state_names), len(measures)
+    if n > L.MAX_N or m > L.MAX_M or m != len(sensor.ints):
+        return Assembly(None, None, f"state of {n} or {m} measured columns out of range")
+    ci = np.zeros(L.CI_LEN, np.int64)
+    cf = np.zeros(L.CF_LEN)
+    ci[L.CI_N], ci[L.CI_M] = n, m
+    models = motion.parts if motion.kernel == L.MOTION_IMM else (motion,)
+    if len(models) > L.MAX_MODELS:
+        return Assembly(None, None, f"{len(models)} models (at most {L.MAX_MODELS})")
+    ci[L.CI_MOTION] = motion.kernel
+    ci[L.CI_R] = len(models) if motion.kernel == L.MOTION_IMM else 0
+    for j, model in enumerate(models):
+        base = L.CI_MODELS + j * L.MODEL_INTS
+        if model.kernel not in (L.MOTION_CV, L.MOTION_CA, L.MOTION_CT):
+            return Assembly(None, None, f"motion kernel {model.kernel} is not compiled")
+        ci[base], ci[base + 1] = model.kernel, model.ints[0]
+        idx = model.ints[1:]
+        ci[base + 2] = len(idx)
+        ci[base + 3:base + 3 + len(idx)] = idx
+        cf[L.CF_MODELS + j * L.MODEL_FLOATS:L.CF_MODELS + (j + 1) * L.MODEL_FLOATS] = \
+            model.floats[:2]
+    if motion.kernel == L.MOTION_IMM:
+        r = len(models)
+        cf[L.CF_UNMODELLED_VAR] = motion.floats[0]
+        cf[L.CF_PI:L.CF_PI + r * r] = motion.floats[1:1 + r * r]
+        cf[L.CF_MU0:L.CF_MU0 + r] = motion.floats[1 + r * r:1 + r * r + r]
+    if any(model.ints[0] == L.NOISE_SENSOR for model in models):
+        if process_noise_var is None or len(process_noise_var) < n:
+            return Assembly(None, None, "the sensor's process_noise_var does not cover the state")
+        cf[L.CF_PS:L.CF_PS + n] = process_noise_var[:n]
+    ci[L.CI_EGO] = ego.kernel
+    for k, name in enumerate(("x", "y", "vx", "vy")):
+        ci[L.CI_E + k] = state_names.index(name)
+    for p, (a, b) in enumerate(_PAIRS):
+        ia = state_names.index(a) if a in state_names and b in state_names else -1
+        ib = state_names.index(b) if a in state_names and b in state_names else -1
+        ci[L.CI_PAIRS + 2 * p], ci[L.CI_PAIRS + 2 * p + 1] = ia, ib
+    ci[L.CI_MEAS:L.CI_MEAS + m] = sensor.ints
+    cf[L.CF_R:L.CF_R + m] = sensor.floats[:m]
+    cf[L.CF_UNMEASURED_VAR] = sensor.floats[m]
+    ci[L.CI_POS_X] = measures.index("x") if "x" in measures else -1
+    ci[L.CI_POS_Y] = measures.index("y") if "y" in measures else -1
+    cf[L.CF_BIRTH_VAR:L.CF_BIRTH_VAR + L.MAX_N] = math.nan
+    for name, var in birth_var.items():
+        cf[L.CF_BIRTH_VAR + state_names.index(name)] = var
+    ci[L.CI_COST], ci[L.CI_COST_COV] = cost.kernel, cost.ints[0]
+    ci[L.CI_GATE], ci[L.CI_GATE_COV] = gate.kernel, gate.ints[0] if gate.ints else 0
+    cf[L.CF_GATE] = gate.floats[0]
+    ci[L.CI_ASSOC] = associator.kernel
+    ci[L.CI_ORDER] = associator.ints[0] if associator.ints else 0
+    ci[L.CI_MANAGER] = manager.kernel
+    if manager.kernel == L.MANAGER_M_OF_N:
+        ci[L.CI_CONFIRM_HITS], ci[L.CI_CONFIRM_WINDOW], ci[L.CI_MAX_MISSES] = manager.ints[:3]
+        cf[L.CF_MAX_COAST_S] = manager.floats[0]
+        ci[L.CI_BIRTH_STATUS] = 1 if manager.ints[0] == 1 else 0
+    else:
+        ci[L.CI_BIRTH_STATUS] = 1
+    ci[L.CI_VELOCITY] = L.VELOCITY_OVER_GROUND if over_ground else L.VELOCITY_RELATIVE_RATE
+    ci[L.CI_DENSE_LIMIT] = dense_pair_limit
+    ci.flags.writeable = cf.flags.writeable = False
+    return Assembly(ci, cf)

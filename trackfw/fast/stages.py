@@ -1,0 +1,427 @@
+"""Compiled row kernels of the cycle's stages: motion models, ego compensation, the
+linear sensor's prediction, the IMM's mixing and combination. Each works on one
+track's arrays (or a block of them) in place; :mod:`trackfw.fast.cycle` drives them.
+
+They reproduce the numpy path's arithmetic (``trackfw.motion``, ``trackfw.ego``,
+``trackfw.sensors.linear``, ``trackfw.kalman``) operation for operation where the order
+matters, so the two paths agree to rounding (the oracle tests ask for 1e-9).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from trackfw.fast.jit import njit
+from trackfw.fast.layout import (
+    CF_MODELS,
+    CF_PS,
+    CI_E,
+    CI_EGO,
+    CI_MEAS,
+    CI_MODELS,
+    CI_PAIRS,
+    CI_VELOCITY,
+    EGO_NONE,
+    EGO_PAPER,
+    MODEL_FLOATS,
+    MODEL_INTS,
+    MOTION_CA,
+    MOTION_CT,
+    MOTION_CV,
+    NOISE_CONTINUOUS,
+    NOISE_SENSOR,
+    VELOCITY_OVER_GROUND,
+)
+
+_SERIES_BELOW = 0.1
+
+
+@njit
+def turn_coefficients(u: float) -> tuple[float, float, float, float]:
+    """``sin(u)/u``, ``(1 - cos u)/u`` and their derivatives (``trackfw.motion.ct``)."""
+    if abs(u) < _SERIES_BELOW:
+        u2 = u * u
+        sinc = 1 - u2 / 6 * (1 - u2 / 20 * (1 - u2 / 42 * (1 - u2 / 72)))
+        cosc = u / 2 * (1 - u2 / 12 * (1 - u2 / 30 * (1 - u2 / 56 * (1 - u2 / 90))))
+        dsinc = u * (-1 / 3 + u2 * (1 / 30 + u2 * (-1 / 840 + u2 * (
+            1 / 45360 - u2 / 3991680))))
+        dcosc = 0.5 + u2 * (-1 / 8 + u2 * (1 / 144 + u2 * (-1 / 5760 + u2 / 403200)))
+        return sinc, cosc, dsinc, dcosc
+    h = math.sin(u / 2)
+    return (math.sin(u) / u, 2 * h ** 2 / u, (u * math.cos(u) - math.sin(u)) / u ** 2,
+            (u * math.sin(u) - 2 * h ** 2) / u ** 2)
+
+
+@njit
+def _factorial(k: int) -> float:
+    f = 1.0
+    for i in range(2, k + 1):
+        f *= i
+    return f
+
+
+@njit
+def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.ndarray,
+                   Qm: np.ndarray) -> None:
+    """Transition ``Fm`` (linear models; the CT Jacobian is per row) and process noise
+    ``Qm`` of model block ``j`` in its own ``k`` components, for a step ``dt``."""
+    base = CI_MODELS + j * MODEL_INTS
+    kind, noise, k = ci[base], ci[base + 1], ci[base + 2]
+    psd = cf[CF_MODELS + j * MODEL_FLOATS]
+    turn_psd = cf[CF_MODELS + j * MODEL_FLOATS + 1]
+    for a in range(k):
+        for b in range(k):
+            Fm[a, b] = 1.0 if a == b else 0.0
+            Qm[a, b] = 0.0
+    if kind == MOTION_CV or kind == MOTION_CA:
+        Fm[0, 2] = dt
+        Fm[1, 3] = dt
+    if kind == MOTION_CA:
+        Fm[0, 4] = 0.5 * dt * dt
+        Fm[1, 5] = 0.5 * dt * dt
+        Fm[2, 4] = dt
+        Fm[3, 5] = dt
+    if noise == NOISE_SENSOR:
+        for a in range(k):
+            Qm[a, a] = cf[CF_PS + ci[base + 3 + a]]
+        return
+    order = 2 if kind == MOTION_CA else 1
+    G = np.empty(3)
+    G[0], G[1], G[2] = 0.5 * dt ** 2, dt, 1.0
+    for p in range(order + 1):
+        for q in range(order + 1):
+            if noise == NOISE_CONTINUOUS:
+                e = 2 * order + 1 - p - q
+                v = psd * math.pow(dt, e) / (_factorial(order - p) * _factorial(order - q) * e)
+            else:
+                v = psd * (G[p] * G[q])
+            for axis in range(2):
+                Qm[2 * p + axis, 2 * q + axis] = v
+    if kind == MOTION_CT:
+        Qm[4, 4] = turn_psd * (dt if noise == NOISE_CONTINUOUS else dt * dt)
+
+
+@njit
+def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndarray,
+                  X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
+                  n: int, unmodelled_var: float, embed: bool, S: np.ndarray) -> None:
+    """Predict ``X0[j], P0[j]`` (common state, n) with model block ``j`` into
+    ``MX[i, j], MP[i, j]`` (``S`` (4, 8, 8) scratch): ``x = F x`` (CT: ``f(x)`` and its
+    Jacobian), ``P = sym(F P F^T + Q)``.
+
+    ``embed`` (an IMM mode): the components the model lacks are reset to zero mean,
+    ``unmodelled_var`` and no correlation, as ``InteractingMultipleModel.predict``.
+    Products skip the zero entries of ``F`` (the same sums as the dense ones)."""
+    base = CI_MODELS + j * MODEL_INTS
+    kind, k = ci[base], ci[base + 2]
+    for a in range(k):
+        ia = ci[base + 3 + a]
+        S[3, 0, a] = X0[j, ia]
+        for b in range(k):
+            S[0, a, b] = P0[j, ia, ci[base + 3 + b]]
+    if kind == MOTION_CT:
+        vx, vy, w = S[3, 0, 2], S[3, 0, 3], S[3, 0, 4]
+        u = w * dt
+        sinc, cosc, dsinc, dcosc = turn_coefficients(u)
+        c, s = math.cos(u), math.sin(u)
+        Jc = Fm          # the model's scratch transition: the Jacobian at this state
+        for a in range(5):
+            for b in range(5):
+                Jc[a, b] = 0.0
+        Jc[0, 0] = Jc[1, 1] = Jc[4, 4] = 1.0
+        Jc[0, 2], Jc[0, 3] = dt * sinc, -dt * cosc
+        Jc[1, 2], Jc[1, 3] = dt * cosc, dt * sinc
+        Jc[2, 2], Jc[2, 3] = c, -s
+        Jc[3, 2], Jc[3, 3] = s, c
+        Jc[0, 4] = dt * dt * (dsinc * vx - dcosc * vy)
+        Jc[1, 4] = dt * dt * (dcosc * vx + dsinc * vy)
+        Jc[2, 4] = dt * (-s * vx - c * vy)
+        Jc[3, 4] = dt * (c * vx - s * vy)
+        S[3, 1, 0] = S[3, 0, 0] + dt * (sinc * vx - cosc * vy)
+        S[3, 1, 1] = S[3, 0, 1] + dt * (cosc * vx + sinc * vy)
+        S[3, 1, 2] = c * vx - s * vy
+        S[3, 1, 3] = s * vx + c * vy
+        S[3, 1, 4] = w
+        F = Fm
+    elif kind == MOTION_CV:   # closed form: F = [[I, dt I], [0, I]]
+        for a in range(2):
+            S[3, 1, a] = S[3, 0, a] + S[3, 0, a + 2] * dt
+            S[3, 1, a + 2] = S[3, 0, a + 2]
+        for c_ in range(4):     # F P
+            S[2, 0, c_] = S[0, 0, c_] + dt * S[0, 2, c_]
+            S[2, 1, c_] = S[0, 1, c_] + dt * S[0, 3, c_]
+            S[2, 2, c_] = S[0, 2, c_]
+            S[2, 3, c_] = S[0, 3, c_]
+        for a in range(4):      # (F P) F^T + Q
+            S[1, a, 0] = S[2, a, 0] + S[2, a, 2] * dt + Qm[a, 0]
+            S[1, a, 1] = S[2, a, 1] + S[2, a, 3] * dt + Qm[a, 1]
+            S[1, a, 2] = S[2, a, 2] + Qm[a, 2]
+            S[1, a, 3] = S[2, a, 3] + Qm[a, 3]
+        _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
+        return
+    else:
+        F = Fm
+        for a in range(k):
+            acc = 0.0
+            for b in range(k):
+                if F[a, b] != 0.0:
+                    acc += S[3, 0, b] * F[a, b]
+            S[3, 1, a] = acc
+    for a in range(k):          # F P
+        for b in range(k):
+            acc = 0.0
+            for c_ in range(k):
+                if F[a, c_] != 0.0:
+                    acc += F[a, c_] * S[0, c_, b]
+            S[2, a, b] = acc
+    for a in range(k):          # (F P) F^T + Q
+        for b in range(k):
+            acc = 0.0
+            for c_ in range(k):
+                if F[b, c_] != 0.0:
+                    acc += S[2, a, c_] * F[b, c_]
+            S[1, a, b] = acc + Qm[a, b]
+    _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
+
+
+@njit
+def _scatter(ci: np.ndarray, base: int, k: int, n: int, S: np.ndarray, MX: np.ndarray,
+             MP: np.ndarray, i: int, j: int, unmodelled_var: float, embed: bool) -> None:
+    """The predicted ``S[3, 1], S[1]`` (model components) into ``MX[i, j], MP[i, j]``,
+    symmetrised; with ``embed`` the other components reset."""
+    if embed:
+        for a in range(n):
+            MX[i, j, a] = 0.0
+            for b in range(n):
+                MP[i, j, a, b] = 0.0
+            MP[i, j, a, a] = unmodelled_var
+    for a in range(k):
+        ia = ci[base + 3 + a]
+        MX[i, j, ia] = S[3, 1, a]
+        for b in range(k):
+            MP[i, j, ia, ci[base + 3 + b]] = 0.5 * (S[1, a, b] + S[1, b, a])
+
+
+@njit
+def ego_map(ci: np.ndarray, n: int, speed: float, yaw: float, dt: float, T: np.ndarray,
+            shift: np.ndarray) -> bool:
+    """The ego compensation's ``x' = T (x - shift)`` (n); False for none."""
+    kind = ci[CI_EGO]
+    if kind == EGO_NONE or (yaw == 0.0 and speed == 0.0):
+        return False   # the identity (exactly: the map of a zero step is T = I, shift = 0)
+    theta = yaw * dt
+    d = speed * dt
+    for a in range(n):
+        shift[a] = 0.0
+        for b in range(n):
+            T[a, b] = 1.0 if a == b else 0.0
+    if kind == EGO_PAPER:
+        dx, dy = d * math.cos(theta), d * math.sin(theta)
+        angle = -theta
+    else:   # EGO_EXACT
+        if abs(theta) < 1e-6:
+            dx, dy = d * (1.0 - theta * theta / 6.0), d * theta / 2.0
+        else:
+            dx, dy = d * math.sin(theta) / theta, d * (1.0 - math.cos(theta)) / theta
+        angle = -yaw * dt
+    shift[ci[CI_E]] = dx
+    shift[ci[CI_E + 1]] = dy
+    c, s = math.cos(angle), math.sin(angle)
+    for p in range(3):
+        i, k = ci[CI_PAIRS + 2 * p], ci[CI_PAIRS + 2 * p + 1]
+        if i >= 0 and k >= 0:
+            T[i, i], T[i, k], T[k, i], T[k, k] = c, -s, s, c
+    return True
+
+
+@njit
+def apply_ego(T: np.ndarray, shift: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
+              j: int, n: int, S: np.ndarray) -> None:
+    """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``."""
+    for a in range(n):
+        acc = 0.0
+        for b in range(n):
+            if T[a, b] != 0.0:
+                acc += (MX[i, j, b] - shift[b]) * T[a, b]
+        S[3, 0, a] = acc
+    for a in range(n):
+        for b in range(n):
+            acc = 0.0
+            for c in range(n):
+                if T[a, c] != 0.0:
+                    acc += T[a, c] * MP[i, j, c, b]
+            S[2, a, b] = acc
+    for a in range(n):
+        MX[i, j, a] = S[3, 0, a]
+        for b in range(n):
+            acc = 0.0
+            for c in range(n):
+                if T[b, c] != 0.0:
+                    acc += S[2, a, c] * T[b, c]
+            S[0, a, b] = acc
+    for a in range(n):
+        for b in range(n):
+            MP[i, j, a, b] = 0.5 * (S[0, a, b] + S[0, b, a])
+
+
+@njit
+def sensor_map(ci: np.ndarray, n: int, m: int, speed: float, yaw: float, Hf: np.ndarray,
+               zc: np.ndarray) -> None:
+    """The linear sensor's ``z = Hf x + zc`` (m, n) for the tracking frame: the state's
+    ``x, y, vx, vy`` to the ``relative_rate`` quantities ``s`` (``Tracker.sensor_map``),
+    then the measured columns of ``s``."""
+    T = np.zeros((4, n))
+    c = np.zeros(4)
+    for k in range(4):
+        T[k, ci[CI_E + k]] = 1.0
+    if ci[CI_VELOCITY] == VELOCITY_OVER_GROUND:   # affine_to_relative_rate
+        T[2, ci[CI_E + 1]] += yaw
+        T[3, ci[CI_E]] -= yaw
+        c[2] = -speed
+    for j in range(m):
+        row = ci[CI_MEAS + j]
+        zc[j] = c[row]
+        for b in range(n):
+            Hf[j, b] = T[row, b]
+
+
+@njit
+def measure(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
+            zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int, m: int) -> None:
+    """``zp = Hf x + zc``, ``Pzz = Hf P Hf^T``, ``Pxz = P Hf^T`` of ``X[i], P[i]`` into
+    row ``o`` of the outputs (zero entries of ``Hf`` skipped)."""
+    for j in range(m):
+        acc = 0.0
+        for b in range(n):
+            if Hf[j, b] != 0.0:
+                acc += X[i, b] * Hf[j, b]
+        zp[o, j] = acc + zc[j]
+    for a in range(n):
+        for j in range(m):
+            acc = 0.0
+            for b in range(n):
+                if Hf[j, b] != 0.0:
+                    acc += P[i, a, b] * Hf[j, b]
+            Pxz[o, a, j] = acc
+    for a in range(m):
+        for j in range(m):
+            acc = 0.0
+            for b in range(n):
+                if Hf[a, b] != 0.0:
+                    acc += Hf[a, b] * Pxz[o, b, j]
+            Pzz[o, a, j] = acc
+
+
+@njit
+def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, r: int,
+        n: int, C: np.ndarray, X0: np.ndarray, P0: np.ndarray, w: np.ndarray) -> None:
+    """IMM mixing of track ``i`` (``InteractingMultipleModel.mix``): predicted model
+    probabilities ``C[i]`` (r) and mixed initial conditions ``X0`` (r, n), ``P0``;
+    ``w`` (r, r) scratch."""
+    for j in range(r):
+        acc = 0.0
+        for q in range(r):
+            acc += MU[i, q] * Pi[q, j]
+        C[i, j] = acc
+    for q in range(r):
+        for j in range(r):
+            w[q, j] = MU[i, q] * Pi[q, j] / max(C[i, j], 1e-300)
+    for j in range(r):
+        for a in range(n):
+            acc = 0.0
+            for q in range(r):
+                acc += w[q, j] * MX[i, q, a]
+            X0[j, a] = acc
+        for a in range(n):
+            for b in range(n):
+                s1 = 0.0
+                s2 = 0.0
+                for q in range(r):
+                    s1 += w[q, j] * MP[i, q, a, b]
+                    s2 += w[q, j] * (MX[i, q, a] - X0[j, a]) * (MX[i, q, b] - X0[j, b])
+                P0[j, a, b] = s1 + s2
+        for a in range(n):
+            for b in range(a + 1, n):
+                v = 0.5 * (P0[j, a, b] + P0[j, b, a])
+                P0[j, a, b] = v
+                P0[j, b, a] = v
+
+
+@njit
+def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
+            X: np.ndarray, P: np.ndarray, o: int) -> None:
+    """The moment-matched mixture ``X[o], P[o]`` of the modes ``MX[i], MP[i]`` with the
+    probabilities ``MU[iu]``."""
+    for a in range(n):
+        acc = 0.0
+        for j in range(r):
+            acc += MU[iu, j] * MX[i, j, a]
+        X[o, a] = acc
+    for a in range(n):
+        for b in range(n):
+            s1 = 0.0
+            s2 = 0.0
+            for j in range(r):
+                s1 += MU[iu, j] * MP[i, j, a, b]
+                s2 += MU[iu, j] * (MX[i, j, a] - X[o, a]) * (MX[i, j, b] - X[o, b])
+            P[o, a, b] = s1 + s2
+    for a in range(n):
+        for b in range(a + 1, n):
+            v = 0.5 * (P[o, a, b] + P[o, b, a])
+            P[o, a, b] = v
+            P[o, b, a] = v
+
+
+@njit
+def selection(Hf: np.ndarray, m: int, n: int, sel: np.ndarray) -> bool:
+    """Whether every row of ``Hf`` picks one state component (a single 1); ``sel`` (m)
+    receives them."""
+    for j in range(m):
+        sel[j] = -1
+        for b in range(n):
+            if Hf[j, b] != 0.0:
+                if Hf[j, b] != 1.0 or sel[j] >= 0:
+                    return False
+                sel[j] = b
+        if sel[j] < 0:
+            return False
+    return True
+
+
+@njit
+def measure_selected(sel: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
+                     zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int,
+                     m: int) -> None:
+    """:func:`measure` for a selection ``Hf`` (the same values: copies)."""
+    for j in range(m):
+        zp[o, j] = X[i, sel[j]] + zc[j]
+        for a in range(n):
+            Pxz[o, a, j] = P[i, a, sel[j]]
+        for a in range(m):
+            Pzz[o, a, j] = P[i, sel[a], sel[j]]
+
+
+@njit
+def predict_cv_packed(Fin: np.ndarray, i: int, dt: float, Qm: np.ndarray, X: np.ndarray,
+                      P: np.ndarray, S: np.ndarray) -> None:
+    """Constant velocity on ``[x, y, vx, vy]`` straight from the packed row ``Fin[i]``
+    into ``X[i], P[i]`` (the closed form of :func:`predict_model` for a lone CV)."""
+    for a in range(2):
+        X[i, a] = Fin[i, a] + Fin[i, a + 2] * dt
+        X[i, a + 2] = Fin[i, a + 2]
+    T, U = S[0], S[1]
+    for c in range(4):          # F P
+        T[0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
+        T[1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
+        T[2, c] = Fin[i, 12 + c]
+        T[3, c] = Fin[i, 16 + c]
+    for a in range(4):          # (F P) F^T + Q
+        U[a, 0] = T[a, 0] + T[a, 2] * dt + Qm[a, 0]
+        U[a, 1] = T[a, 1] + T[a, 3] * dt + Qm[a, 1]
+        U[a, 2] = T[a, 2] + Qm[a, 2]
+        U[a, 3] = T[a, 3] + Qm[a, 3]
+    for a in range(4):
+        for b in range(4):
+            P[i, a, b] = 0.5 * (U[a, b] + U[b, a])
