@@ -73,6 +73,7 @@ from trackfw.fast.stages import (
     apply_ego,
     combine,
     ego_map,
+    ego_rows,
     measure,
     measure_selected,
     mix,
@@ -129,84 +130,16 @@ def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) ->
     return d2
 
 
-@njit
-def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
-            Pxz: np.ndarray, io: int, R: np.ndarray, Hf: np.ndarray, n: int, m: int,
-            XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
-    """``kalman.gain_update`` with ``H`` for ``X[i], P[i]`` and the prediction row
-    ``io``: ``S = Pzz + R``, ``K = Pxz S^-1``, ``x + K y``,
-    ``(I - K H) P (I - K H)^T + K R K^T``, into ``XU[o], PU[o]``. Leaves the Cholesky
-    factor of ``S`` in ``W[0]`` (``W`` (5, 8, 8) scratch)."""
-    for a in range(m):          # S = L L^T
-        for b in range(a + 1):
-            s = Pzz[io, a, b] + R[a, b]
-            for c in range(b):
-                s -= W[0, a, c] * W[0, b, c]
-            if a == b:
-                W[0, a, a] = math.sqrt(s) if s > 0.0 else math.nan
-            else:
-                W[0, a, b] = s / W[0, b, b]
-    for r_ in range(n):         # K = Pxz S^-1: L w = Pxz^T, L^T k = w
-        for a in range(m):
-            s = Pxz[io, r_, a]
-            for b in range(a):
-                s -= W[0, a, b] * W[1, r_, b]
-            W[1, r_, a] = s / W[0, a, a]
-        for a in range(m - 1, -1, -1):
-            s = W[1, r_, a]
-            for b in range(a + 1, m):
-                s -= W[0, b, a] * W[1, r_, b]
-            W[1, r_, a] = s / W[0, a, a]
-    for a in range(n):
-        acc = 0.0
-        for j in range(m):
-            acc += W[1, a, j] * y[j]
-        XU[o, a] = X[i, a] + acc
-    for a in range(n):          # I - K H
-        for b in range(n):
-            acc = 0.0
-            for j in range(m):
-                if Hf[j, b] != 0.0:
-                    acc += W[1, a, j] * Hf[j, b]
-            W[2, a, b] = (1.0 if a == b else 0.0) - acc
-    for a in range(n):          # (I - K H) P
-        for b in range(n):
-            acc = 0.0
-            for c in range(n):
-                acc += W[2, a, c] * P[i, c, b]
-            W[3, a, b] = acc
-    for a in range(n):          # K R
-        for j in range(m):
-            acc = 0.0
-            for c in range(m):
-                if R[c, j] != 0.0:
-                    acc += W[1, a, c] * R[c, j]
-            W[4, a, j] = acc
-    for a in range(n):
-        for b in range(n):
-            acc = 0.0
-            for c in range(n):
-                acc += W[3, a, c] * W[2, b, c]
-            acc2 = 0.0
-            for j in range(m):
-                acc2 += W[4, a, j] * W[1, b, j]
-            PU[o, a, b] = acc + acc2
-    for a in range(n):
-        for b in range(a + 1, n):
-            v = 0.5 * (PU[o, a, b] + PU[o, b, a])
-            PU[o, a, b] = v
-            PU[o, b, a] = v
-
-
 @njit(inline="always")
-def _joseph_selected_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray,
-                          Pzz: np.ndarray, Pxz: np.ndarray, io: int, Rd: np.ndarray,
-                          sel: np.ndarray, n: int, m: int, XU: np.ndarray, PU: np.ndarray,
-                          o: int, W: np.ndarray) -> None:
-    """:func:`_joseph` for a selection ``H`` (``H[j, sel[j]] = 1``) and a diagonal ``R``
-    (``Rd``): with ``B = (I - K H) P``, ``B = P - K P[sel, :]`` and
-    ``(I - K H) P (I - K H)^T + K R K^T = B - (B[:, sel] - K R) K^T`` (the same matrix
-    in fewer products, symmetrised)."""
+def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+                 Pxz: np.ndarray, io: int, Rd: np.ndarray, Hf: np.ndarray, n: int, m: int,
+                 XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
+    """``kalman.gain_update`` with ``H``: ``S = Pzz + R`` (``R`` diagonal, ``Rd``),
+    ``K = Pxz S^-1``, ``x + K y`` and the Joseph form
+    ``(I - K H) P (I - K H)^T + K R K^T`` of ``X[i], P[i]`` (prediction row ``io``) into
+    ``XU[o], PU[o]``. In fewer products: with ``H P = Pxz^T``, ``B = P - K Pxz^T`` is
+    ``(I - K H) P``, and the Joseph form is ``B - (B H^T - K R) K^T``, symmetrised.
+    Leaves the Cholesky factor of ``S`` in ``W[0]`` (``W`` (5, 8, 8) scratch)."""
     for a in range(m):          # S = L L^T
         for b in range(a + 1):
             s = Pzz[io, a, b] + (Rd[a] if a == b else 0.0)
@@ -236,11 +169,15 @@ def _joseph_selected_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray,
         for c in range(n):
             acc = 0.0
             for j in range(m):
-                acc += W[1, a, j] * P[i, sel[j], c]
+                acc += W[1, a, j] * Pxz[io, c, j]
             W[2, a, c] = P[i, a, c] - acc
     for a in range(n):          # D = B H^T - K R
         for j in range(m):
-            W[3, a, j] = W[2, a, sel[j]] - W[1, a, j] * Rd[j]
+            acc = 0.0
+            for c in range(n):
+                if Hf[j, c] != 0.0:
+                    acc += W[2, a, c] * Hf[j, c]
+            W[3, a, j] = acc - W[1, a, j] * Rd[j]
     for a in range(n):
         for b in range(a, n):
             acc = 0.0
@@ -257,17 +194,17 @@ def _joseph_selected_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray,
 
 
 @njit
-def _joseph_selected(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
-                     Pxz: np.ndarray, io: int, Rd: np.ndarray, sel: np.ndarray, n: int,
-                     m: int, XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
-    """:func:`_joseph_selected_body`, with the loop bounds constant for the usual sizes
-    (4 or 5 states, 4 measured columns), which the compiler unrolls."""
+def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+            Pxz: np.ndarray, io: int, Rd: np.ndarray, Hf: np.ndarray, n: int, m: int,
+            XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
+    """:func:`_joseph_body`, with constant loop bounds for the usual sizes (4 or 5
+    states, 4 measured columns), which the compiler unrolls."""
     if n == 4 and m == 4:
-        _joseph_selected_body(X, P, i, y, Pzz, Pxz, io, Rd, sel, 4, 4, XU, PU, o, W)
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Hf, 4, 4, XU, PU, o, W)
     elif n == 5 and m == 4:
-        _joseph_selected_body(X, P, i, y, Pzz, Pxz, io, Rd, sel, 5, 4, XU, PU, o, W)
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Hf, 5, 4, XU, PU, o, W)
     else:
-        _joseph_selected_body(X, P, i, y, Pzz, Pxz, io, Rd, sel, n, m, XU, PU, o, W)
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Hf, n, m, XU, PU, o, W)
 
 
 @njit
@@ -585,6 +522,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Te = _fw(ws, of, nn).reshape(n, n)
     shift = _fw(ws, of, n)
     has_ego = ego_map(ci, n, speed, yaw, dt, Te, shift)
+    Tc = _iw(wi, oi, 2 * n).reshape(n, 2)
+    Tv = _fw(ws, of, 2 * n).reshape(n, 2)
+    if has_ego:
+        ego_rows(Te, n, Tc, Tv)
     unmodelled = cf[CF_UNMODELLED_VAR]
     Pi = _fw(ws, of, R1 * R1).reshape(R1, R1)
     for a in range(r):
@@ -607,7 +548,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 predict_model(ci, j, dt, Fm[j], Qm[j], X0, P0, MX, MP, i, n, unmodelled,
                               True, S)
                 if has_ego:
-                    apply_ego(Te, shift, MX, MP, i, j, n, S)
+                    apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
             combine(C, i, MX, MP, i, r, n, X, P, i)
         elif lone_cv:
             predict_cv_packed(Fin, i, dt, Q0, X, P, S)
@@ -616,7 +557,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                     MX[i, 0, a] = X[i, a]
                     for b in range(n):
                         MP[i, 0, a, b] = P[i, a, b]
-                apply_ego(Te, shift, MX, MP, i, 0, n, S)
+                apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
                 for a in range(n):
                     X[i, a] = MX[i, 0, a]
                     for b in range(n):
@@ -629,7 +570,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             predict_model(ci, 0, dt, Fm[0], Qm[0], X0, P0, MX, MP, i, n, unmodelled, False,
                           S)
             if has_ego:
-                apply_ego(Te, shift, MX, MP, i, 0, n, S)
+                apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
             for a in range(n):
                 X[i, a] = MX[i, 0, a]
                 for b in range(n):
@@ -782,10 +723,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         if not imm:
             for a in range(m):
                 yv[a] = z[j, a] - zp[i, a]
-            if selected:
-                _joseph_selected(X, P, i, yv, Pzz, Pxz, i, Rd, sel, n, m, XU, PU, p, W)
-            else:
-                _joseph(X, P, i, yv, Pzz, Pxz, i, R, Hf, n, m, XU, PU, p, W)
+            _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Hf, n, m, XU, PU, p, W)
             continue
         mxi, mpi = MX[i], MP[i]
         for q in range(r):
@@ -795,10 +733,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
             for a in range(m):
                 yv[a] = z[j, a] - zq[0, a]
-            if selected:
-                _joseph_selected(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, sel, n, m, xq, Pq, 0, W)
-            else:
-                _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, R, Hf, n, m, xq, Pq, 0, W)
+            _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Hf, n, m, xq, Pq, 0, W)
             d2 = 0.0
             for a in range(m):    # whitening by the factor of S left in W[0]
                 s = 0.0

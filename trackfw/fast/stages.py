@@ -107,6 +107,23 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
 def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndarray,
                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                   n: int, unmodelled_var: float, embed: bool, S: np.ndarray) -> None:
+    """:func:`_predict_body` with constant loop bounds for models of 4, 5 or 6
+    components (the compiler unrolls them)."""
+    k = ci[CI_MODELS + j * MODEL_INTS + 2]
+    if k == 4:
+        _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 4)
+    elif k == 5:
+        _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 5)
+    elif k == 6:
+        _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 6)
+    else:
+        _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, k)
+
+
+@njit(inline="always")
+def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndarray,
+                  X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
+                  n: int, unmodelled_var: float, embed: bool, S: np.ndarray, k: int) -> None:
     """Predict ``X0[j], P0[j]`` (common state, n) with model block ``j`` into
     ``MX[i, j], MP[i, j]`` (``S`` (4, 8, 8) scratch): ``x = F x`` (CT: ``f(x)`` and its
     Jacobian), ``P = sym(F P F^T + Q)``.
@@ -115,7 +132,7 @@ def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
     ``unmodelled_var`` and no correlation, as ``InteractingMultipleModel.predict``.
     Products skip the zero entries of ``F`` (the same sums as the dense ones)."""
     base = CI_MODELS + j * MODEL_INTS
-    kind, k = ci[base], ci[base + 2]
+    kind = ci[base]
     for a in range(k):
         ia = ci[base + 3 + a]
         S[3, 0, a] = X0[j, ia]
@@ -237,29 +254,42 @@ def ego_map(ci: np.ndarray, n: int, speed: float, yaw: float, dt: float, T: np.n
 
 
 @njit
-def apply_ego(T: np.ndarray, shift: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
-              j: int, n: int, S: np.ndarray) -> None:
-    """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``."""
+def ego_rows(T: np.ndarray, n: int, Tc: np.ndarray, Tv: np.ndarray) -> None:
+    """The non-zero entries of each row of the ego map ``T`` (at most two: a planar
+    rotation): columns ``Tc[a, :2]`` (-1 unused) and values ``Tv[a, :2]``."""
     for a in range(n):
-        acc = 0.0
+        q = 0
+        Tc[a, 0] = Tc[a, 1] = -1
+        Tv[a, 0] = Tv[a, 1] = 0.0
         for b in range(n):
             if T[a, b] != 0.0:
-                acc += (MX[i, j, b] - shift[b]) * T[a, b]
+                Tc[a, q] = b
+                Tv[a, q] = T[a, b]
+                q += 1
+
+
+@njit
+def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
+              MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
+    """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
+    with ``T`` as its row entries (:func:`ego_rows`)."""
+    for a in range(n):
+        acc = (MX[i, j, Tc[a, 0]] - shift[Tc[a, 0]]) * Tv[a, 0]
+        if Tc[a, 1] >= 0:
+            acc += (MX[i, j, Tc[a, 1]] - shift[Tc[a, 1]]) * Tv[a, 1]
         S[3, 0, a] = acc
-    for a in range(n):
+    for a in range(n):          # T P
         for b in range(n):
-            acc = 0.0
-            for c in range(n):
-                if T[a, c] != 0.0:
-                    acc += T[a, c] * MP[i, j, c, b]
+            acc = Tv[a, 0] * MP[i, j, Tc[a, 0], b]
+            if Tc[a, 1] >= 0:
+                acc += Tv[a, 1] * MP[i, j, Tc[a, 1], b]
             S[2, a, b] = acc
-    for a in range(n):
+    for a in range(n):          # (T P) T^T
         MX[i, j, a] = S[3, 0, a]
         for b in range(n):
-            acc = 0.0
-            for c in range(n):
-                if T[b, c] != 0.0:
-                    acc += S[2, a, c] * T[b, c]
+            acc = S[2, a, Tc[b, 0]] * Tv[b, 0]
+            if Tc[b, 1] >= 0:
+                acc += S[2, a, Tc[b, 1]] * Tv[b, 1]
             S[0, a, b] = acc
     for a in range(n):
         for b in range(n):
