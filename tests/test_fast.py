@@ -1,11 +1,12 @@
-"""The compiled kernels (trackfw.fast) against the numpy path, the oracle.
+"""The compiled cycle (trackfw.fast) against the numpy path, the oracle.
 
-The compiled cycle must give the same tracks (ids, hits, misses, status, history) and
-the same states and covariances within 1e-9 as ``Tracker.update`` on the numpy path,
-frame after frame, on simulated drives and on the dense benchmark scene (whose large
-sizes take the spatial pre-gate). No timing is asserted. Compilation: the driver is
-compiled once per machine (numba's cache); with numba absent or ``NUMBA_DISABLE_JIT=1``
-the kernels run as Python, which is slow, so the drives are short.
+``Tracker.update`` on the compiled path (``path="auto"``) must give the same tracks
+(ids, hits, misses, status, history) and the same states and covariances within 1e-9
+as the same tracker with ``path="numpy"``, frame after frame, on simulated drives and
+on the dense benchmark scene (whose large sizes take the spatial pre-gate). No timing
+is asserted. Compilation: the driver is compiled once per machine (numba's cache);
+with numba absent or ``NUMBA_DISABLE_JIT=1`` the tracker runs the numpy path and the
+kernels called directly run as Python, which is slow, so the drives are short.
 """
 
 from __future__ import annotations
@@ -15,14 +16,11 @@ import pytest
 from scipy.optimize import linear_sum_assignment as scipy_lsa
 
 import trackfw
-from trackfw.fast import layout as L
 from trackfw.fast.jit import available
 from trackfw.fast.lsap import linear_sum_assignment
-from trackfw.fast.path import compiled_update
-from trackfw.fast.spec import KernelSpec, assemble
 from trackfw.recording import iter_frames
 from trackfw.simulate import load_scenario, simulate
-from trackfw.tracker import Tracker, TrackerState
+from trackfw.tracker import Tracker
 from trackfw.tracks import TrackTable
 
 FIELDS = ("x", "P", "born_t", "last_hit_t", "mode_x", "mode_P", "mode_prob")
@@ -48,57 +46,6 @@ def test_lsap_infeasible() -> None:
     C = np.array([[np.inf, np.inf], [1.0, 2.0]])
     rows = np.empty(2, np.int64)
     assert linear_sum_assignment(C, rows, rows.copy()) == -1
-
-
-# -- the standard components' kernel specs (interim: until the components declare them) --
-_NOISE = {"sensor": L.NOISE_SENSOR, "continuous_white_noise": L.NOISE_CONTINUOUS,
-          "discrete_white_noise": L.NOISE_DISCRETE}
-_COV = {"predicted": L.COV_PREDICTED, "innovation": L.COV_INNOVATION}
-
-
-def _motion(model, names):  # type: ignore[no-untyped-def]
-    kind = type(model).__name__
-    if kind == "InteractingMultipleModel":
-        return KernelSpec(L.MOTION_IMM,
-                          floats=(model.unmodelled_var, *model.Pi.ravel(), *model.mu0),
-                          parts=tuple(_motion(m, names) for m in model.models))
-    ids = {"ConstantVelocity": L.MOTION_CV, "ConstantAcceleration": L.MOTION_CA,
-           "ConstantTurn": L.MOTION_CT}
-    return KernelSpec(ids[kind], ints=(_NOISE[model.process_noise],
-                                       *(names.index(c) for c in model.state_names)),
-                      floats=(model.accel_noise_psd or 0.0,
-                              getattr(model, "turn_rate_noise_psd", None) or 0.0))
-
-
-def interim_assembly(tracker: Tracker, sensor: str, measures: tuple[str, ...]):  # type: ignore[no-untyped-def]
-    s = tracker.sensors[sensor]
-    egos = {"PaperEgoCompensation": L.EGO_PAPER, "ExactEgoCompensation": L.EGO_EXACT,
-            "NoEgoCompensation": L.EGO_NONE}
-    g, a, mg = tracker.gate, tracker.associator, tracker.manager
-    gate = (KernelSpec(L.GATE_CHI2, ints=(_COV[g.covariance],),
-                       floats=(g.threshold(len(measures)),))
-            if type(g).__name__ == "ChiSquareGate" else
-            KernelSpec(L.GATE_EUCLIDEAN, floats=(g.max_distance_m,)))
-    assoc = (KernelSpec(L.ASSOC_GNN, ints=(int(a.gate == "before"),))
-             if type(a).__name__ == "GlobalNearestNeighbour" else KernelSpec(L.ASSOC_NN))
-    manager = (KernelSpec(L.MANAGER_PAPER) if type(mg).__name__ == "PaperManagement" else
-               KernelSpec(L.MANAGER_M_OF_N,
-                          ints=(mg.confirm_hits, mg.confirm_window, mg.max_misses),
-                          floats=(mg.max_coast_s,)))
-    costs = {"MahalanobisCost": L.COST_MAHALANOBIS, "NegLogLikelihoodCost": L.COST_NLL}
-    return assemble(
-        motion=_motion(tracker.motion, tracker.motion.state_names),
-        ego=KernelSpec(egos[type(tracker.ego).__name__]),
-        sensor=KernelSpec(L.SENSOR_LINEAR,
-                          ints=tuple(("x", "y", "vx", "vy").index(c) for c in measures),
-                          floats=(*s.measurement_noise_var, s.unmeasured_var)),
-        cost=KernelSpec(costs[type(tracker.cost).__name__],
-                        ints=(_COV[tracker.cost.covariance],)),
-        gate=gate, associator=assoc, manager=manager,
-        state_names=tracker.motion.state_names, measures=measures,
-        process_noise_var=s.process_noise_var, birth_var=tracker.motion.birth_var,
-        over_ground=tracker.velocity == "over_ground",
-        dense_pair_limit=tracker.dense_pair_limit)
 
 
 def composed_tracker(overrides: list[str]) -> Tracker:
@@ -130,23 +77,18 @@ def assert_same_tracks(ref: TrackTable, got: TrackTable, where: str) -> None:
 
 
 def compare_on_frames(tracker: Tracker, frames: list, where: str) -> int:  # type: ignore[type-arg]
-    """Run both paths frame by frame; returns the largest number of tracks seen."""
-    r = getattr(tracker.motion, "r", 0)
-    state = tracker.initial_state()
-    table, t_prev, cache, most = state.tracks, None, {}, 0
+    """Run ``tracker`` (compiled where it can) and its numpy twin frame by frame;
+    returns the largest number of tracks seen."""
+    numpy_twin = tracker.model_copy(update={"path": "numpy"})
+    expected = "compiled" if available() else "numpy"
+    ref, got, most = numpy_twin.initial_state(), tracker.initial_state(), 0
     for k, frame in enumerate(frames):
-        state = tracker.update(state, frame)
-        key = (frame.sensor, frame.measures)
-        if key not in cache:
-            cache[key] = interim_assembly(tracker, frame.sensor, frame.measures)
-        asm = cache[key]
-        dt = 0.0 if t_prev is None else frame.t - t_prev
-        table = compiled_update(asm.ci, asm.cf, r, table, frame.z, dt, frame.t,
-                                frame.speed_mps, frame.yaw_rate_rps, frame.fov_deg,
-                                frame.max_range_m)
-        t_prev = frame.t
-        assert_same_tracks(state.tracks, table, f"{where}, frame {k}")
-        most = max(most, table.N)
+        if k == 0:
+            assert tracker.path_for(frame.sensor, frame.kind, frame.measures).startswith(
+                expected)
+        ref, got = numpy_twin.update(ref, frame), tracker.update(got, frame)
+        assert_same_tracks(ref.tracks, got.tracks, f"{where}, frame {k}")
+        most = max(most, got.tracks.N)
     return most
 
 
@@ -195,10 +137,8 @@ def test_compiled_cycle_equals_numpy_with_the_spatial_pre_gate(gate_order: str) 
         "associator": GlobalNearestNeighbour(gate=gate_order), "dense_pair_limit": 64})
     scene = make_scene(300, 1, settings.process_noise_var, settings.measurement_noise_var)
     state, frame = impl.prepare(scene)
-    ref = tracker.update(state, frame).tracks
-    asm = interim_assembly(tracker, frame.sensor, frame.measures)
-    got = compiled_update(asm.ci, asm.cf, 0, state.tracks, frame.z, frame.t - scene.t_prev,
-                          frame.t, 0.0, 0.0, frame.fov_deg, frame.max_range_m)
+    ref = tracker.model_copy(update={"path": "numpy"}).update(state, frame).tracks
+    got = tracker.update(state, frame).tracks
     assert_same_tracks(ref, got, f"scene N=300, gate {gate_order}")
     assert 0 < (ref.hits > 1).sum() < ref.N       # updates and births both happen
 
@@ -218,19 +158,87 @@ def test_packed_table_round_trip() -> None:
     assert back.status.dtype == np.int8 and back.status.tolist() == t.status.tolist()
 
 
-def test_state_with_the_compiled_table_runs_on_the_numpy_path(drives: dict) -> None:  # type: ignore[type-arg]
-    """A table made of packed views is an ordinary TrackTable to the numpy path."""
+def test_compiled_tables_and_numpy_tables_mix(drives: dict) -> None:  # type: ignore[type-arg]
+    """A table of packed views is an ordinary TrackTable to the numpy path, and a numpy
+    table is packed for the compiled one: switching paths mid-drive changes nothing."""
     tracker = composed_tracker(["tracker=best"])
+    numpy_twin = tracker.model_copy(update={"path": "numpy"})
     frames = drives["highway"][:30]
-    asm = {f.sensor: interim_assembly(tracker, f.sensor, f.measures) for f in frames}
-    table, t_prev = tracker.initial_state().tracks, None
-    for f in frames[:20]:
-        a = asm[f.sensor]
-        table = compiled_update(a.ci, a.cf, 2, table, f.z, 0.0 if t_prev is None else
-                                f.t - t_prev, f.t, f.speed_mps, f.yaw_rate_rps, f.fov_deg,
-                                f.max_range_m)
-        t_prev = f.t
-    state = TrackerState(tracks=table, t=t_prev)
-    for f in frames[20:]:
-        state = tracker.update(state, f)
-    assert state.tracks.N > 0
+    ref, mixed = numpy_twin.initial_state(), tracker.initial_state()
+    for k, f in enumerate(frames):
+        ref = numpy_twin.update(ref, f)
+        mixed = (tracker if k % 3 else numpy_twin).update(mixed, f)
+        assert_same_tracks(ref.tracks, mixed.tracks, f"frame {k}")
+    assert ref.tracks.N > 0
+
+
+def test_a_users_own_component_takes_the_numpy_path() -> None:
+    """A subclass that overrides a verb has no kernel (the kernel would not do what it
+    does); a component without one (PDA) sends the tracker to the numpy path, which
+    says why."""
+    from trackfw.association import ProbabilisticDataAssociation
+    from trackfw.motion import ConstantVelocity
+
+    class SlowerVelocity(ConstantVelocity):
+        def predict(self, x, P, dt, Q):  # type: ignore[no-untyped-def]
+            return super().predict(x, P, 0.5 * dt, Q)
+
+    assert ConstantVelocity().kernel() is not None
+    assert SlowerVelocity().kernel() is None
+    paper = composed_tracker(["tracker=paper"])
+    own = paper.model_copy(update={"motion": SlowerVelocity()})
+    assert own.path_for("lidar", "lidar", ("x", "y", "vx", "vy")).startswith(
+        "numpy (no compiled kernel for the motion")
+    pda = paper.model_copy(update={"associator": ProbabilisticDataAssociation(
+        clutter_density=1e-3)})
+    assert "associator" in pda.path_for("lidar", "lidar", ("x", "y", "vx", "vy"))
+    forced = paper.model_copy(update={"path": "numpy"})
+    assert forced.path_for("lidar", "lidar", ("x", "y", "vx", "vy")) == "numpy (path='numpy')"
+
+
+@pytest.mark.parametrize("how", ["NUMBA_DISABLE_JIT=1", "numba missing"])
+def test_without_numba_the_tracker_runs_the_numpy_path(how: str, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """With numba disabled or not installed, the tracker says so and runs numpy."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        ("import sys; sys.modules['numba'] = None\n" if how == "numba missing" else "")
+        + "import numpy as np, trackfw\n"
+        "from trackfw.fast.jit import available\n"
+        "t = trackfw.build_tracker(trackfw.CONF_DIR + '/tracker/paper.yaml')\n"
+        "print(available(), t.path_for('lidar', 'lidar', ('x', 'y', 'vx', 'vy')))\n"
+        "f = trackfw.SensorFrame(t=0.0, sensor='lidar', frame=0, z=np.ones((2, 4)), "
+        "measures=('x', 'y', 'vx', 'vy'), object_id=np.full(2, -1), speed_mps=1.0, "
+        "yaw_rate_rps=0.0)\n"
+        "print(t.update(t.initial_state(), f).tracks.N)\n")
+    env = dict(os.environ)
+    if how == "NUMBA_DISABLE_JIT=1":
+        env["NUMBA_DISABLE_JIT"] = "1"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, timeout=120, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.split("\n")
+    assert lines[0].startswith("False numpy (numba is not installed or is disabled")
+    assert lines[1] == "2"
+
+
+def test_the_cache_directory_is_writable() -> None:
+    from trackfw.fast.jit import cache_dir
+    directory = cache_dir()
+    directory.mkdir(parents=True, exist_ok=True)
+    probe = directory / ".trackfw-probe"
+    probe.write_text("ok")
+    probe.unlink()
+
+
+def test_runtime_table_says_which_path(drives: dict) -> None:  # type: ignore[type-arg]
+    from trackfw.pipeline import tracker_paths
+    paper = composed_tracker(["tracker=paper"])
+    frames = drives["highway"][:5]
+    assert tracker_paths(paper, frames) == ("compiled" if available() else
+                                            "numpy (numba is not installed or is "
+                                            "disabled (NUMBA_DISABLE_JIT))")
+    forced = paper.model_copy(update={"path": "numpy"})
+    assert tracker_paths(forced, frames) == "numpy (path='numpy')"

@@ -144,6 +144,16 @@ def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
     return tracks, output_frames
 
 
+def tracker_paths(tracker: Tracker, frames: Sequence[SensorFrame]) -> str:
+    """The path (compiled or numpy) the tracker took for ``frames``: one word when all
+    sensors took the same, else ``sensor: path`` per sensor."""
+    by_sensor = {f.sensor: tracker.path_for(f.sensor, f.kind, f.measures)
+                 for f in {(f.sensor, f.kind, f.measures): f for f in frames}.values()}
+    if len(set(by_sensor.values())) <= 1:
+        return next(iter(by_sensor.values()), "")
+    return "; ".join(f"{s}: {p}" for s, p in sorted(by_sensor.items()))
+
+
 @dataclass
 class RunResult:
     """Outputs of :func:`track_and_score` over several runs (recordings).
@@ -163,16 +173,20 @@ class RunResult:
     runtime_s: dict[str, float] = field(default_factory=dict)
     frames: dict[str, int] = field(default_factory=dict)
     oosm: dict[str, SequenceCounts] = field(default_factory=dict)
+    paths: dict[str, str] = field(default_factory=dict)
 
     def runtime_table(self, scenario: str) -> pd.DataFrame:
-        """``scenario, run, frames, tracking_s, oosm_late, oosm_duplicate``: frames
-        tracked, wall-clock time of the tracker alone, frames the sequencer dropped."""
+        """``scenario, run, frames, tracking_s, oosm_late, oosm_duplicate, path``: frames
+        tracked, wall-clock time of the tracker alone, frames the sequencer dropped, and
+        the tracker's path (``compiled``, or ``numpy`` with the reason; per sensor when
+        they differ, :meth:`~trackfw.tracker.Tracker.path_for`)."""
         counts = [self.oosm.get(r, SequenceCounts()) for r in self.runtime_s]
         return pd.DataFrame({"scenario": scenario, "run": list(self.runtime_s),
                              "frames": [self.frames[r] for r in self.runtime_s],
                              "tracking_s": list(self.runtime_s.values()),
                              "oosm_late": [c.late for c in counts],
-                             "oosm_duplicate": [c.duplicate for c in counts]})
+                             "oosm_duplicate": [c.duplicate for c in counts],
+                             "path": [self.paths.get(r, "") for r in self.runtime_s]})
 
 
 def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario: str,
@@ -199,6 +213,7 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
     dropped: dict[str, SequenceCounts] = {}
     per_frame, tracks_all, gt_all = [], [], []
     runtime: dict[str, float] = {}
+    paths: dict[str, str] = {}
     n_frames: dict[str, int] = {}
     for rec in recordings:
         if not rec.has_ground_truth:
@@ -221,6 +236,7 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
         t0 = time.perf_counter()
         tracks, out_frames = run_tracker(tracker, frames, progress=progress)
         runtime[rec.name] = time.perf_counter() - t0
+        paths[rec.name] = tracker_paths(tracker, frames)
         n_frames[rec.name] = len(frames)
         objects = tracks.rename(columns={"output_frame": "frame_index"})
         target_ids = sorted(int(i) for i in rec.target_rtk["target_id"].unique())  # type: ignore[index]
@@ -241,4 +257,5 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
     return RunResult(per_frame=pf, metrics=mse_table(pf), availability=availability_table(pf),
                      tracks=pd.concat(tracks_all, ignore_index=True),
                      ground_truth=pd.concat(gt_all, ignore_index=True), runtime_s=runtime,
+                     paths=paths,
                      frames=n_frames, oosm=dropped)

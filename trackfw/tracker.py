@@ -14,6 +14,7 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 from functools import cached_property, lru_cache, partial
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -29,6 +30,7 @@ from trackfw.association import (
 from trackfw.components import Component
 from trackfw.ego import EgoCompensation, PaperEgoCompensation
 from trackfw.errors import ConfigError
+from trackfw.fast.spec import Assembly, assemble
 from trackfw.frames import SensorFrame
 from trackfw.gating import ChiSquareGate, Gate
 from trackfw.geometry import VelocityFrame, affine_to_over_ground, affine_to_relative_rate
@@ -49,6 +51,17 @@ class TrackerState:
 
     tracks: TrackTable
     t: float | None = None
+
+
+_COMPILED: list[Any] = []
+
+
+def _compiled_update(*args: Any) -> TrackTable:
+    """:func:`trackfw.fast.path.compiled_update`, imported (with numba) on first use."""
+    if not _COMPILED:
+        from trackfw.fast.path import compiled_update
+        _COMPILED.append(compiled_update)
+    return _COMPILED[0](*args)  # type: ignore[no-any-return]
 
 
 @lru_cache(maxsize=64)
@@ -94,6 +107,12 @@ class Tracker(Component):
     JPDA) gets it: :attr:`active_gate` is that gate, else ``gate``; the ego
     compensation declares the velocity frame it is for (``state_velocity``).
 
+    ``path="auto"`` runs the compiled cycle of :mod:`trackfw.fast` (numba) for a sensor
+    when every component declares a kernel (``kernel()``: the standard components do)
+    and numba is available, and the numpy path otherwise, for instance for a user's own
+    component; both give the same tracks (tests/test_fast.py). ``path="numpy"`` always
+    runs the numpy path. :meth:`path_for` says which one a sensor's frames take.
+
     Up to ``dense_pair_limit`` track/detection pairs, every pair is a candidate (the
     paper's full Hungarian). Beyond it, candidates come from a k-d tree pre-gate with the
     gate's own reach (:meth:`~trackfw.gating.Gate.search_radius`): exact for gate-first
@@ -110,6 +129,9 @@ class Tracker(Component):
     sensors: dict[str, SensorModel]
     velocity: VelocityFrame = "over_ground"
     dense_pair_limit: int = Field(default=4096, ge=0)
+    path: Literal["auto", "numpy"] = Field(
+        default="auto", description="auto: the compiled cycle (trackfw.fast) when every "
+        "component has a kernel and numba is available, else numpy; numpy: always numpy")
 
     @model_validator(mode="after")
     def _check_parts(self) -> Tracker:
@@ -164,6 +186,44 @@ class Tracker(Component):
         required = self.associator.required_gate()
         return self.gate if required is None else required
 
+    @cached_property
+    def _assemblies(self) -> dict[tuple[int, int, tuple[str, ...]], Assembly]:
+        """The compiled configuration per sensor model and measurement columns (keyed by
+        the tracker too: ``model_copy`` hands the cache to the copy)."""
+        return {}
+
+    def compiled_kernels(self, sensor: SensorModel, measures: tuple[str, ...]) -> Assembly:
+        """The compiled cycle's parameters for frames of ``sensor`` with columns
+        ``measures`` (built once from the components' ``kernel()`` declarations), or an
+        :class:`~trackfw.fast.spec.Assembly` without them saying why the numpy path runs."""
+        key = (id(self), id(sensor), measures)
+        found = self._assemblies.get(key)
+        if found is None:
+            found = self._assemblies[key] = self._assemble(sensor, measures)
+        return found
+
+    def _assemble(self, sensor: SensorModel, measures: tuple[str, ...]) -> Assembly:
+        if self.path == "numpy":
+            return Assembly(None, None, "path='numpy'")
+        from trackfw.fast.jit import available
+        if not available():
+            return Assembly(None, None, "numba is not installed or is disabled "
+                                        "(NUMBA_DISABLE_JIT)")
+        return assemble(
+            motion=self.motion.kernel(), ego=self.ego.kernel(),
+            sensor=sensor.kernel(measures), cost=self.cost.kernel(),
+            gate=self.active_gate.kernel(len(measures)), associator=self.associator.kernel(),
+            manager=self.manager.kernel(), state_names=self.motion.state_names,
+            measures=measures,
+            process_noise_var=sensor.process_noise_var if self.motion.uses_sensor_noise
+            else None, birth_var=self.motion.birth_var,
+            over_ground=self.velocity == "over_ground", dense_pair_limit=self.dense_pair_limit)
+
+    def path_for(self, sensor: str, kind: str, measures: tuple[str, ...]) -> str:
+        """``"compiled"`` or ``"numpy"`` with the reason: the path of this sensor's frames."""
+        found = self.compiled_kernels(self.sensor_model(sensor, kind), tuple(measures))
+        return "compiled" if found.ci is not None else f"numpy ({found.reason})"
+
     def initial_state(self) -> TrackerState:
         """An empty track list (the motion model's table)."""
         return TrackerState(tracks=self.motion.initial_tracks())
@@ -183,6 +243,12 @@ class Tracker(Component):
         if dt < 0:
             raise ConfigError(f"frames must be in time order: frame at t={frame.t} after "
                               f"t={state.t}")
+        compiled = self.compiled_kernels(sensor, frame.measures)
+        if compiled.ci is not None:
+            return TrackerState(tracks=_compiled_update(
+                compiled.ci, compiled.cf, compiled.r, tracks, frame.z, dt, frame.t,
+                frame.speed_mps, frame.yaw_rate_rps, frame.fov_deg, frame.max_range_m),
+                t=frame.t)
         tracks = self._predict(tracks, sensor, frame, dt)
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
         measure = partial(self._measurement, sensor, T, c, frame.measures)

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from trackfw.components import Component
+from trackfw.fast.spec import KernelSpec
 from trackfw.gating import Gate
 from trackfw.kalman import Array
 from trackfw.pairs import PairSet
@@ -64,6 +65,9 @@ class Cost(Component):
     def cost(self, pairs: PairSet) -> Array:
         """(K,) cost of each pair of ``pairs``."""
 
+    def kernel(self) -> KernelSpec | None:
+        """The compiled kernel of this cost (:mod:`trackfw.fast`), or None."""
+        return None
 
 class Associator(Component):
     """Chooses which detection updates which track.
@@ -89,3 +93,7 @@ class Associator(Component):
     @abstractmethod
     def associate(self, pairs: PairSet, cost: Array, admissible: NDArray[np.bool_]) -> Association:
         """The association from the pairs, their costs (K,) and the gate's mask (K,)."""
+
+    def kernel(self) -> KernelSpec | None:
+        """The compiled kernel of this associator (:mod:`trackfw.fast`), or None."""
+        return None

@@ -4,6 +4,8 @@ negative log-likelihood."""
 from __future__ import annotations
 
 from trackfw.association.base import Cost
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.pairs import CovarianceChoice, PairSet
 
@@ -22,6 +24,11 @@ class MahalanobisCost(Cost):
     def cost(self, pairs: PairSet) -> Array:
         return pairs.d2(self.covariance)
 
+    def kernel(self) -> KernelSpec | None:
+        if not unchanged_verbs(self, MahalanobisCost, ("cost",)):
+            return None
+        return KernelSpec(kernels.COST_MAHALANOBIS,
+                          ints=(kernels.COVARIANCE_KINDS[self.covariance],))
 
 class NegLogLikelihoodCost(Cost):
     """``d2_ij + log|C_i|``: twice the negative Gaussian log-likelihood of the pair, up
@@ -38,3 +45,8 @@ class NegLogLikelihoodCost(Cost):
 
     def cost(self, pairs: PairSet) -> Array:
         return pairs.d2(self.covariance) + pairs.log_det(self.covariance)[pairs.track]
+
+    def kernel(self) -> KernelSpec | None:
+        if not unchanged_verbs(self, NegLogLikelihoodCost, ("cost",)):
+            return None
+        return KernelSpec(kernels.COST_NLL, ints=(kernels.COVARIANCE_KINDS[self.covariance],))

@@ -9,6 +9,8 @@ from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
 
 from trackfw.association.base import Association, Associator
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array, all_pair_index
 from trackfw.pairs import PairSet
 
@@ -105,3 +107,10 @@ class GlobalNearestNeighbour(Associator):
                                         cost[use])]
         chosen = chosen[admissible[chosen]]
         return Association(pairs.track[chosen], pairs.det[chosen])
+
+    def kernel(self) -> KernelSpec | None:
+        """GNN in its gate order (the compiled path assigns cluster by cluster too)."""
+        if not unchanged_verbs(self, GlobalNearestNeighbour, ("associate", "required_gate")):
+            return None
+        order = kernels.ORDER_AFTER if self.gate == "after" else kernels.ORDER_BEFORE
+        return KernelSpec(kernels.ASSOC_GNN, ints=(order,))

@@ -6,6 +6,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from trackfw.association.base import Association, Associator
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.pairs import PairSet
 
@@ -34,3 +36,8 @@ class NearestNeighbour(Associator):
                 rows.append(i)
                 cols.append(j)
         return Association(np.array(rows, dtype=np.intp), np.array(cols, dtype=np.intp))
+
+    def kernel(self) -> KernelSpec | None:
+        if not unchanged_verbs(self, NearestNeighbour, ("associate", "required_gate")):
+            return None
+        return KernelSpec(kernels.ASSOC_NN)

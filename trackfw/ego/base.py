@@ -6,6 +6,7 @@ from abc import abstractmethod
 from typing import ClassVar
 
 from trackfw.components import Component
+from trackfw.fast.spec import KernelSpec
 from trackfw.geometry import VelocityFrame
 from trackfw.kalman import Array
 
@@ -41,3 +42,7 @@ class EgoCompensation(Component):
         dt : float
             Time elapsed since the previous frame, s.
         """
+
+    def kernel(self) -> KernelSpec | None:
+        """The compiled kernel of this compensation (:mod:`trackfw.fast`), or None."""
+        return None

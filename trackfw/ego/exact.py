@@ -6,6 +6,8 @@ import numpy as np
 
 from trackfw import kalman
 from trackfw.ego.base import EgoCompensation
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.geometry import frame_rotation
 from trackfw.kalman import Array
 
@@ -40,3 +42,8 @@ class ExactEgoCompensation(EgoCompensation):
         shift[state_names.index("y")] = dy
         T = frame_rotation(state_names, -yaw_rate_rps * dt)
         return (x - shift) @ T.T, kalman.symmetrize(kalman.right_matmul(T @ P, T.T))
+
+    def kernel(self) -> KernelSpec | None:
+        if not unchanged_verbs(self, ExactEgoCompensation, ("compensate",)):
+            return None
+        return KernelSpec(kernels.EGO_EXACT)

@@ -5,6 +5,8 @@ from __future__ import annotations
 from typing import ClassVar
 
 from trackfw.ego.base import EgoCompensation
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.geometry import VelocityFrame
 from trackfw.kalman import Array
 
@@ -19,3 +21,8 @@ class NoEgoCompensation(EgoCompensation):
     def compensate(self, x: Array, P: Array, state_names: tuple[str, ...], speed_mps: float,
                    yaw_rate_rps: float, dt: float) -> tuple[Array, Array]:
         return x, P
+
+    def kernel(self) -> KernelSpec | None:
+        if not unchanged_verbs(self, NoEgoCompensation, ("compensate",)):
+            return None
+        return KernelSpec(kernels.EGO_NONE)

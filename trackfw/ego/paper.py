@@ -8,6 +8,8 @@ import numpy as np
 
 from trackfw import kalman
 from trackfw.ego.base import EgoCompensation
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.geometry import frame_rotation
 from trackfw.kalman import Array
 
@@ -47,3 +49,8 @@ class PaperEgoCompensation(EgoCompensation):
         x_new = (x - shift) @ T.T
         P_new = kalman.symmetrize(kalman.right_matmul(T @ P, T.T))
         return x_new, P_new
+
+    def kernel(self) -> KernelSpec | None:
+        if not unchanged_verbs(self, PaperEgoCompensation, ("compensate",)):
+            return None
+        return KernelSpec(kernels.EGO_PAPER)

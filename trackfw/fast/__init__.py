@@ -6,9 +6,8 @@ A ground-floor package (it imports nothing above ``trackfw.tracks``): the kernel
 vocabulary the components use to declare their kernel (:mod:`~trackfw.fast.layout`,
 :mod:`~trackfw.fast.spec`), the packed track table (:mod:`~trackfw.fast.table`) and the
 call of one frame (:mod:`~trackfw.fast.path`). numba is optional at run time
-(:func:`available`); the numpy path is the reference the kernels are tested against.
+(:func:`trackfw.fast.jit.available`); the numpy path is the reference the kernels are
+tested against. Importing this package does not import numba: the components import
+:mod:`~trackfw.fast.spec` to declare their kernels, and numba is loaded on the first
+compiled frame.
 """
-
-from trackfw.fast.jit import available, cache_dir
-
-__all__ = ["available", "cache_dir"]

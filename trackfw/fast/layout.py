@@ -22,6 +22,10 @@ ASSOC_GNN, ASSOC_NN = 1, 2
 ORDER_AFTER, ORDER_BEFORE = 0, 1
 MANAGER_PAPER, MANAGER_M_OF_N = 1, 2
 VELOCITY_OVER_GROUND, VELOCITY_RELATIVE_RATE = 0, 1
+#: the motion models' ``process_noise`` and the covariance choices, by name
+NOISE_KINDS = {"sensor": NOISE_SENSOR, "continuous_white_noise": NOISE_CONTINUOUS,
+               "discrete_white_noise": NOISE_DISCRETE}
+COVARIANCE_KINDS = {"predicted": COV_PREDICTED, "innovation": COV_INNOVATION}
 
 #: largest state, measurement and number of models the kernels handle
 MAX_N, MAX_M, MAX_MODELS = 8, 4, 4

@@ -43,13 +43,21 @@ class KernelSpec:
     parts: tuple[KernelSpec, ...] = ()
 
 
+def unchanged_verbs(component: object, defined_by: type, verbs: tuple[str, ...]) -> bool:
+    """Whether ``component`` runs ``defined_by``'s own methods ``verbs``: a subclass that
+    overrides one of them does something the kernel does not, so it gets none."""
+    cls = type(component)
+    return all(getattr(cls, v) is getattr(defined_by, v) for v in verbs)
+
+
 @dataclass(frozen=True)
 class Assembly:
-    """The vectors of one compiled configuration, or why there is none."""
+    """The vectors of one compiled configuration (``r`` models), or why there is none."""
 
     ci: np.ndarray | None
     cf: np.ndarray | None
     reason: str = ""
+    r: int = 0
 
 
 _PAIRS = (("x", "y"), ("vx", "vy"), ("ax", "ay"))
@@ -66,7 +74,7 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
              "associator": associator, "manager": manager}
     missing = [k for k, v in specs.items() if v is None]
     if missing:
-        return Assembly(None, None, f"no compiled kernel for {', '.join(missing)}")
+        return Assembly(None, None, f"no compiled kernel for the {', '.join(missing)}")
     assert motion and ego and sensor and cost and gate and associator and manager
     n, m = len(state_names), len(measures)
     if n > L.MAX_N or m > L.MAX_M or m != len(sensor.ints):
@@ -128,4 +136,4 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     ci[L.CI_VELOCITY] = L.VELOCITY_OVER_GROUND if over_ground else L.VELOCITY_RELATIVE_RATE
     ci[L.CI_DENSE_LIMIT] = dense_pair_limit
     ci.flags.writeable = cf.flags.writeable = False
-    return Assembly(ci, cf)
+    return Assembly(ci, cf, r=int(ci[L.CI_R]))

@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from trackfw.components import Component
+from trackfw.fast.spec import KernelSpec
 from trackfw.kalman import Array
 from trackfw.pairs import PairSet
 
@@ -23,4 +24,9 @@ class Gate(Component):
         """(N,) position distance (m) beyond which no detection can pass the gate, or None
         if the gate cannot bound it. Used by the tracker's spatial pre-gate for large
         problems; a gate that returns None always gets every pair."""
+        return None
+
+    def kernel(self, m: int) -> KernelSpec | None:
+        """The compiled kernel of this gate for ``m`` measured columns
+        (:mod:`trackfw.fast`), or None."""
         return None

@@ -9,6 +9,8 @@ from numpy.typing import NDArray
 from pydantic import Field
 from scipy.stats import chi2
 
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.gating.base import Gate
 from trackfw.kalman import Array
 from trackfw.pairs import CovarianceChoice, PairSet
@@ -50,6 +52,12 @@ class ChiSquareGate(Gate):
         lam = 0.5 * (a + c) + np.sqrt(0.25 * (a - c) ** 2 + b * b)
         return np.sqrt(self.threshold(len(measures)) * lam) * (1 + 1e-9)
 
+    def kernel(self, m: int) -> KernelSpec | None:
+        """The covariance and the threshold ``gamma`` for ``m`` columns."""
+        if not unchanged_verbs(self, ChiSquareGate, ("admit", "search_radius", "threshold")):
+            return None
+        return KernelSpec(kernels.GATE_CHI2, ints=(kernels.COVARIANCE_KINDS[self.covariance],),
+                          floats=(self.threshold(m),))
 
 class EuclideanGate(Gate):
     """Admit a pair when the detection lies within ``max_distance_m`` of the predicted
@@ -68,3 +76,8 @@ class EuclideanGate(Gate):
             return np.ones(pairs.K, dtype=bool)
         distance = np.sqrt((pairs.y[:, cols] ** 2).sum(axis=1))
         return np.asarray(distance <= self.max_distance_m)
+
+    def kernel(self, m: int) -> KernelSpec | None:
+        if not unchanged_verbs(self, EuclideanGate, ("admit", "search_radius")):
+            return None
+        return KernelSpec(kernels.GATE_EUCLIDEAN, floats=(self.max_distance_m,))

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from trackfw.association.base import Association
 from trackfw.components import Component
+from trackfw.fast.spec import KernelSpec
 from trackfw.geometry import in_coverage
 from trackfw.kalman import Array
 from trackfw.tracks import TrackTable
@@ -66,3 +67,7 @@ class TrackManager(Component):
     @abstractmethod
     def manage(self, outcome: FrameOutcome) -> TrackTable:
         """The track table after this frame."""
+
+    def kernel(self) -> KernelSpec | None:
+        """The compiled kernel of this manager (:mod:`trackfw.fast`), or None."""
+        return None

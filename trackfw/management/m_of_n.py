@@ -7,6 +7,8 @@ from dataclasses import replace
 import numpy as np
 from pydantic import Field, model_validator
 
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.management.base import FrameOutcome, TrackManager
 from trackfw.tracks import COASTING, CONFIRMED, TENTATIVE, TrackTable
 
@@ -91,3 +93,13 @@ class MOfNManagement(TrackManager):
         # a birth is the track's first hit: with confirm_hits=1 it is confirmed already
         born = CONFIRMED if self.confirm_hits == 1 else TENTATIVE
         return new.append_new(outcome.x_birth, outcome.P_birth, outcome.t, status=born)
+
+    def kernel(self) -> KernelSpec | None:
+        """``confirm_hits, confirm_window, max_misses`` and ``max_coast_s`` (with a hard
+        association every updated track counts a hit, so ``min_hit_probability`` has no
+        part in the compiled cycle)."""
+        if not unchanged_verbs(self, MOfNManagement, ("manage",)):
+            return None
+        return KernelSpec(kernels.MANAGER_M_OF_N,
+                          ints=(self.confirm_hits, self.confirm_window, self.max_misses),
+                          floats=(self.max_coast_s,))

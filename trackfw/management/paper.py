@@ -6,6 +6,8 @@ from dataclasses import replace
 
 import numpy as np
 
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.management.base import FrameOutcome, TrackManager
 from trackfw.tracks import CONFIRMED, TrackTable
 
@@ -48,3 +50,8 @@ class PaperManagement(TrackManager):
             last_hit_t=np.full(kept.N, outcome.t),
         )
         return kept.append_new(outcome.x_birth, outcome.P_birth, outcome.t, status=CONFIRMED)
+
+    def kernel(self) -> KernelSpec | None:
+        if not unchanged_verbs(self, PaperManagement, ("manage",)):
+            return None
+        return KernelSpec(kernels.MANAGER_PAPER)

@@ -31,6 +31,8 @@ from pydantic import Field, model_validator
 from trackfw import kalman
 from trackfw.association.base import Association
 from trackfw.components import Component
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.tracks import TrackTable
 
@@ -262,3 +264,26 @@ class MotionModel(Component):
     def index(self, name: str) -> int:
         """Position of state component ``name`` (for example ``"vx"``)."""
         return self.state_names.index(name)
+
+    #: the verbs a compiled kernel of a model reproduces (a subclass that overrides one
+    #: of them runs on the numpy path)
+    _KERNEL_VERBS: ClassVar[tuple[str, ...]] = (
+        "predict", "transition", "noise", "initial_tracks", "predict_tracks",
+        "correct_tracks")
+
+    def kernel(self, state_names: tuple[str, ...] | None = None) -> KernelSpec | None:
+        """The compiled kernel of this model (:mod:`trackfw.fast`), or None, the default:
+        the tracker then runs the numpy path. ``state_names`` is the state the model
+        predicts in (an IMM's common state; by default its own)."""
+        return None
+
+    def _model_kernel(self, kind: int, defined_by: type, state_names: tuple[str, ...] | None,
+                      turn_rate_noise_psd: float = 0.0) -> KernelSpec | None:
+        """The spec of a standard model: noise kind and its state indices in
+        ``state_names``; ``accel_noise_psd`` and ``turn_rate_noise_psd``."""
+        if not unchanged_verbs(self, defined_by, self._KERNEL_VERBS):
+            return None
+        names = state_names or self.state_names
+        return KernelSpec(kind, ints=(kernels.NOISE_KINDS[self.process_noise],
+                                      *(names.index(c) for c in self.state_names)),
+                          floats=(self.accel_noise_psd or 0.0, turn_rate_noise_psd))

@@ -6,6 +6,8 @@ from typing import ClassVar
 
 import numpy as np
 
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec
 from trackfw.kalman import Array
 from trackfw.motion.base import MotionModel
 
@@ -25,3 +27,6 @@ class ConstantAcceleration(MotionModel):
     def transition(self, dt: float) -> Array:
         block = np.array([[1.0, dt, 0.5 * dt * dt], [0.0, 1.0, dt], [0.0, 0.0, 1.0]])
         return np.asarray(np.kron(block, np.eye(2)), float)
+
+    def kernel(self, state_names: tuple[str, ...] | None = None) -> KernelSpec | None:
+        return self._model_kernel(kernels.MOTION_CA, ConstantAcceleration, state_names)

@@ -8,6 +8,8 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from trackfw import kalman
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec
 from trackfw.kalman import Array
 from trackfw.motion.base import MotionModel, white_noise_block
 
@@ -161,3 +163,7 @@ class ConstantTurn(MotionModel):
         F = self.jacobian(x, dt)
         P_pred = F @ P @ np.swapaxes(F, -1, -2) + Qk
         return self.propagate(x, dt), kalman.symmetrize(P_pred)
+
+    def kernel(self, state_names: tuple[str, ...] | None = None) -> KernelSpec | None:
+        return self._model_kernel(kernels.MOTION_CT, ConstantTurn, state_names,
+                                  self.turn_rate_noise_psd or 0.0)

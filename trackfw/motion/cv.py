@@ -6,6 +6,8 @@ from typing import ClassVar
 
 import numpy as np
 
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec
 from trackfw.kalman import Array
 from trackfw.motion.base import MotionModel
 
@@ -23,3 +25,6 @@ class ConstantVelocity(MotionModel):
         F = np.eye(4)
         F[0, 2] = F[1, 3] = dt
         return F
+
+    def kernel(self, state_names: tuple[str, ...] | None = None) -> KernelSpec | None:
+        return self._model_kernel(kernels.MOTION_CV, ConstantVelocity, state_names)

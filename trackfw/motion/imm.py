@@ -12,6 +12,8 @@ from pydantic import Field, field_validator, model_validator
 
 from trackfw import kalman
 from trackfw.association.base import Association
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.motion.base import Compensate, Measure, MotionModel, PredictedMeasurement
 from trackfw.tracks import TrackTable
@@ -235,3 +237,16 @@ class InteractingMultipleModel(MotionModel):
         logw -= logw.max(axis=1, keepdims=True)
         w = np.exp(logw)
         return w / w.sum(axis=1, keepdims=True)
+
+    def kernel(self, state_names: tuple[str, ...] | None = None) -> KernelSpec | None:
+        """The compiled IMM cycle when every model has a kernel: ``unmodelled_var``,
+        the transition matrix and the initial probabilities; the models as parts."""
+        verbs = (*self._KERNEL_VERBS, "mix", "combine", "posterior")
+        if not unchanged_verbs(self, InteractingMultipleModel, verbs):
+            return None
+        parts = tuple(m.kernel(self.state_names) for m in self.models)
+        if any(p is None for p in parts):
+            return None
+        return KernelSpec(kernels.MOTION_IMM,
+                          floats=(self.unmodelled_var, *self.Pi.ravel(), *self.mu0),
+                          parts=tuple(p for p in parts if p is not None))

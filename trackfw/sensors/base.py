@@ -18,6 +18,7 @@ import numpy as np
 from pydantic import Field
 
 from trackfw.components import Component
+from trackfw.fast.spec import KernelSpec
 from trackfw.kalman import Array
 
 #: the quantities a sensor model works with, in this order
@@ -91,3 +92,8 @@ class SensorModel(Component):
         if self.process_noise_var is None:
             raise ValueError("this sensor has no process_noise_var (P_S)")
         return _diagonal(tuple(self.process_noise_var), n)
+
+    def kernel(self, measures: tuple[str, ...]) -> KernelSpec | None:
+        """The compiled kernel of this sensor model for frames with columns ``measures``
+        (:mod:`trackfw.fast`), or None."""
+        return None

@@ -9,6 +9,8 @@ from pydantic import Field, field_validator
 
 from trackfw import kalman
 from trackfw.errors import ConfigError
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.sensors.base import SENSOR_STATE, MeasurementPrediction, SensorModel
 
@@ -94,3 +96,16 @@ class LinearSensor(SensorModel):
         P0 = _birth_covariance(tuple(self.measurement_noise_var), self.unmeasured_var,
                                tuple(measures))
         return z @ H, np.repeat(P0[None], z.shape[0], axis=0)
+
+    def kernel(self, measures: tuple[str, ...]) -> KernelSpec | None:
+        """The measured columns' places in ``s = [x, y, vx, vy]``; the noise diagonal and
+        ``unmeasured_var``. Bad columns raise as :meth:`measure` does."""
+        if not unchanged_verbs(self, LinearSensor, ("measure", "initiate", "process_noise")):
+            return None
+        selection_matrix(measures)
+        self._R(measures)
+        if len(set(measures)) != len(measures):
+            return None
+        return KernelSpec(kernels.SENSOR_LINEAR,
+                          ints=tuple(SENSOR_STATE.index(c) for c in measures),
+                          floats=(*self.measurement_noise_var, self.unmeasured_var))
