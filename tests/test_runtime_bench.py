@@ -131,3 +131,15 @@ def test_csv_has_one_row_per_impl_and_size(tmp_path: Path) -> None:
         ("trackfw", "5"), ("filterpy_loop", "5"), ("trackfw", "12"), ("filterpy_loop", "12")]
     assert all(float(r["us_per_cycle"]) > 0 and float(r["peak_mem_mb"]) > 0 for r in rows)
     assert "python experiments/runtime/run.py --sizes 5 12" in md.read_text()
+
+
+@pytest.mark.parametrize("n", [10, 30])
+def test_best_cycle_compiled_equals_numpy(n: int) -> None:
+    """The benchmark's tracker=best cycle: compiled and numpy paths agree."""
+    scene = scene_for(n, 0, "predicted")
+    ref = run_impl("trackfw_best_numpy", scene, "predicted")
+    got = run_impl("trackfw_best", scene, "predicted")
+    assert compare(ref, got, atol=1e-9) is None
+    assert ref.n_continuing > 0 and ref.key.size > ref.n_continuing
+    assert compare(run_impl("trackfw_numpy", scene, "predicted"),
+                   run_impl("trackfw", scene, "predicted"), atol=1e-9) is None

@@ -1,5 +1,6 @@
-"""Whole simulated drives through the reference tracker: time against drive duration,
-and a one-hour drive in six-minute windows (per-frame time and memory must stay flat).
+"""Whole simulated drives through ``tracker=paper`` and ``tracker=best``: time against
+drive duration, and a one-hour drive in six-minute windows (per-frame time and memory
+must stay flat); the compiled path's cold compilation and cached start.
 
 Used by run.py (``--drives``); on its own: ``python experiments/runtime/drives.py``.
 """
@@ -15,31 +16,41 @@ import numpy as np
 import pandas as pd
 
 import trackfw
-from trackfw.pipeline import run_tracker
+from trackfw.pipeline import run_tracker, tracker_paths
 from trackfw.recording import iter_frames
 from trackfw.simulate import load_scenario, simulate
 
 
-def _tracker() -> trackfw.Tracker:
-    return trackfw.build_tracker(trackfw.CONF_DIR + "/tracker/paper.yaml")
+def _tracker(name: str = "paper") -> trackfw.Tracker:
+    """``tracker=NAME`` as trackfw-run composes it (every sensor)."""
+    from omegaconf import OmegaConf
+
+    from trackfw.cli.compose import compose
+
+    node = compose([f"tracker={name}"]).tracker
+    return trackfw.build_tracker(OmegaConf.to_container(node, resolve=True))
 
 
-def drive_times(seed: int = 0) -> pd.DataFrame:
-    """One row per drive of the highway and bend scenarios (7 each): duration, frames,
-    tracking time (frames already in memory), x real time."""
+def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best")) -> pd.DataFrame:
+    """One row per tracker and drive of the highway and bend scenarios (7 each):
+    duration, frames, tracking time (frames already in memory), x real time, path. The
+    trackers take each drive in turn (interleaved)."""
     rows = []
-    tracker = _tracker()
+    built = {name: _tracker(name) for name in trackers}
     for scenario in ("highway", "bend"):
         for rec in simulate(load_scenario(scenario), seed):
             frames = list(iter_frames(rec))
-            gc.collect()
-            t0 = time.perf_counter()
-            run_tracker(tracker, frames)
-            wall = time.perf_counter() - t0
-            rows.append({"scenario": scenario, "drive": rec.name,
-                         "duration_s": rec.duration_s, "frames": len(frames),
-                         "tracking_s": wall, "x_real_time": rec.duration_s / wall,
-                         "us_per_frame": 1e6 * wall / len(frames)})
+            for name, tracker in built.items():
+                run_tracker(tracker, frames[:50])   # first use: load the compiled cycle
+                gc.collect()
+                t0 = time.perf_counter()
+                run_tracker(tracker, frames)
+                wall = time.perf_counter() - t0
+                rows.append({"tracker": name, "scenario": scenario, "drive": rec.name,
+                             "duration_s": rec.duration_s, "frames": len(frames),
+                             "tracking_s": wall, "x_real_time": rec.duration_s / wall,
+                             "us_per_frame": 1e6 * wall / len(frames),
+                             "path": tracker_paths(tracker, frames)})
     return pd.DataFrame(rows)
 
 
@@ -71,6 +82,43 @@ def hour_drive(seed: int = 0, window_s: float = 360.0) -> pd.DataFrame:
             window += 1
     tracemalloc.stop()
     return pd.DataFrame(rows)
+
+
+_START = """
+import time
+t0 = time.perf_counter()
+import numpy as np, trackfw
+from trackfw.fast.cycle import run_cycle
+t = trackfw.build_tracker(trackfw.CONF_DIR + "/tracker/{name}.yaml")
+f = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
+                        measures=("x", "y", "vx", "vy"), object_id=np.full(2, -1),
+                        speed_mps=1.0, yaw_rate_rps=0.0)
+s = t.update(t.initial_state(), f)
+t1 = time.perf_counter()
+t.update(s, f)
+print(t1 - t0, time.perf_counter() - t1)
+"""
+
+
+def start_up_times() -> dict[str, float]:
+    """Seconds from a fresh interpreter to the first compiled frame done: with an empty
+    numba cache (cold compilation of the cycle) and again with the cache it left
+    (``NUMBA_CACHE_DIR`` a temporary directory), and the second frame's time."""
+    import os
+    import subprocess
+    import sys
+    import tempfile
+
+    out: dict[str, float] = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for label in ("cold", "cached"):
+            proc = subprocess.run([sys.executable, "-c", _START.format(name="paper")],
+                                  capture_output=True, text=True, env=env, check=True)
+            first, second = proc.stdout.split()
+            out[f"{label}_start_s"] = float(first)
+            out[f"{label}_second_frame_s"] = float(second)
+    return out
 
 
 if __name__ == "__main__":

@@ -164,6 +164,8 @@ class Implementation(ABC):
     """
 
     name: ClassVar[str]
+    #: implementations of one family compute the same cycle (checked equal before timing)
+    family: ClassVar[str] = "reference"
 
     def __init__(self, settings: Settings) -> None:
         self.settings = settings
@@ -390,5 +392,84 @@ class StoneSoupImpl(Implementation):
                                   [np.asarray(tr.covar) for tr in output])
 
 
+class TrackfwNumpyImpl(TrackfwImpl):
+    """The same tracker on its numpy path (``Tracker(path="numpy")``)."""
+
+    name = "trackfw_numpy"
+
+    def __init__(self, settings: Settings) -> None:
+        super().__init__(settings)
+        self.tracker = self.tracker.model_copy(update={"path": "numpy"})
+
+
+def best_tracker() -> Tracker:
+    """``tracker=best`` as ``trackfw-run`` composes it (IMM of CV and CT, exact ego,
+    gate-first GNN on S, M-of-N), lidar only."""
+    from omegaconf import OmegaConf
+
+    from trackfw.cli.compose import compose
+
+    node = compose(["tracker=best"]).tracker
+    tracker = build_tracker(OmegaConf.to_container(node, resolve=True))
+    assert isinstance(tracker, Tracker)
+    return tracker.model_copy(update={"sensors": {SENSOR: tracker.sensor_model(SENSOR)}})
+
+
+class TrackfwBestImpl(Implementation):
+    """A ``tracker=best`` cycle (IMM CV + CT, M-of-N, gate-first GNN, exact ego) on the
+    same scene: the tracks enter as confirmed IMM tracks (both models at the scene's
+    state, turn rate 0 with variance ``unmodelled_var``, five hits)."""
+
+    name = "trackfw_best"
+    family = "best"
+
+    def __init__(self, settings: Settings) -> None:
+        super().__init__(settings)
+        self.tracker = best_tracker()
+
+    def prepare(self, scene: Scene) -> tuple[TrackerState, SensorFrame]:
+        from dataclasses import replace
+
+        motion = self.tracker.motion
+        n = motion.n
+        x = np.zeros((scene.N, n))
+        x[:, :4] = scene.x
+        P = np.zeros((scene.N, n, n))
+        P[:, :4, :4] = scene.P
+        for k in range(4, n):
+            P[:, k, k] = getattr(motion, "unmodelled_var", 1.0)
+        tracks = self.tracker.initial_state().tracks.append_new(x, P, scene.t_prev,
+                                                                status=CONFIRMED)
+        tracks = replace(tracks, hits=tracks.hits + 4, history=tracks.history * 31)
+        frame = SensorFrame(
+            t=scene.t, sensor=SENSOR, frame=1, z=scene.z, measures=MEASURES,
+            object_id=np.full(scene.M, -1, dtype=np.int64), speed_mps=0.0,
+            yaw_rate_rps=0.0, kind=SENSOR)
+        return TrackerState(tracks=tracks, t=scene.t_prev), frame
+
+    def cycle(self, inputs: tuple[TrackerState, SensorFrame]) -> TrackerState:
+        state, frame = inputs
+        return self.tracker.update(state, frame)
+
+    def canonical(self, output: TrackerState, scene: Scene) -> CycleOutput:
+        tracks = output.tracks
+        born = tracks.track_id >= scene.N
+        key = tracks.track_id.copy()
+        row_of = {z.tobytes(): j for j, z in enumerate(scene.z)}
+        key[born] = [BIRTH_KEY + row_of[x[:4].tobytes()] for x in tracks.x[born]]
+        return CycleOutput.sorted(key, tracks.x[:, :4], tracks.P[:, :4, :4])
+
+
+class TrackfwBestNumpyImpl(TrackfwBestImpl):
+    """The ``tracker=best`` cycle on its numpy path."""
+
+    name = "trackfw_best_numpy"
+
+    def __init__(self, settings: Settings) -> None:
+        super().__init__(settings)
+        self.tracker = self.tracker.model_copy(update={"path": "numpy"})
+
+
 IMPLEMENTATIONS: dict[str, type[Implementation]] = {
-    cls.name: cls for cls in (TrackfwImpl, StoneSoupImpl, FilterpyLoopImpl)}
+    cls.name: cls for cls in (TrackfwImpl, TrackfwNumpyImpl, StoneSoupImpl, FilterpyLoopImpl,
+                              TrackfwBestImpl, TrackfwBestNumpyImpl)}

@@ -74,17 +74,20 @@ def _md(df: object) -> list[str]:
     return out
 
 
-def drives_section(drives: object, hour: object) -> list[str]:
+def drives_section(drives: object, hour: object, start_up: dict[str, float] | None = None
+                   ) -> list[str]:
     import pandas as pd
     assert isinstance(drives, pd.DataFrame) and isinstance(hour, pd.DataFrame)
-    per = drives.groupby("scenario")[["duration_s", "frames", "tracking_s"]].sum()
+    by = ["tracker", "scenario"] if "tracker" in drives.columns else ["scenario"]
+    per = drives.groupby(by)[["duration_s", "frames", "tracking_s"]].sum()
     per["x_real_time"] = per["duration_s"] / per["tracking_s"]
     per["us_per_frame"] = 1e6 * per["tracking_s"] / per["frames"]
-    return [
-        "## Whole drives (reference tracker, `tracker=paper`)",
+    lines = [
+        "## Whole drives (`tracker=paper` and `tracker=best`)",
         "",
-        "Each scenario's 7 simulated drives, frames in memory, the paper's tracker with all "
-        "its sensors (`drives.py: drive_times`):",
+        "Each scenario's 7 simulated drives, frames in memory, through `run_tracker` with "
+        "every sensor; the two trackers take each drive in turn (`drives.py: "
+        "drive_times`; `path`: which path the tracker took, compiled or numpy):",
         "",
         *_md(per.reset_index()),
         "",
@@ -92,13 +95,27 @@ def drives_section(drives: object, hour: object) -> list[str]:
         "",
         *_md(drives),
         "",
-        "A one-hour highway drive, in six-minute windows (`drives.py: hour_drive`): per-frame "
-        "time, live tracks, Python heap in use (tracemalloc) and the process's maximum RSS "
-        "(tracemalloc's own bookkeeping is included in the RSS):",
+        "A one-hour highway drive (`tracker=paper`), in six-minute windows (`drives.py: "
+        "hour_drive`): per-frame time, live tracks, Python heap in use (tracemalloc) and "
+        "the process's maximum RSS (tracemalloc's own bookkeeping is included in the RSS):",
         "",
         *_md(hour),
         "",
     ]
+    if start_up:
+        lines += [
+            "Start-up of the compiled path (`drives.py: start_up_times`: a fresh "
+            "interpreter importing trackfw, building `tracker=paper` and tracking one "
+            "frame, with an empty numba cache, then again with the cache it wrote):",
+            "",
+            "| numba cache | first frame done after (s) | second frame (s) |",
+            "|---|---|---|",
+            *[f"| {label} | {_fmt(start_up[f'{label}_start_s'])} | "
+              f"{_fmt(start_up[f'{label}_second_frame_s'])} |" for label in ("cold", "cached")
+              if f"{label}_start_s" in start_up],
+            "",
+        ]
+    return lines
 
 
 def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, object]],
@@ -108,7 +125,8 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
                                                       "min_reps")})
     covariance = "H P H^T" if args.covariance == "predicted" else "S = H P H^T + R"
     lines = [
-        "# Runtime of one fusion cycle: trackfw, Stone Soup, a filterpy loop",
+        "# Runtime of one fusion cycle: trackfw (compiled and numpy), Stone Soup, a "
+        "filterpy loop",
         "",
         "Written by `experiments/runtime/run.py`; regenerate with:",
         "",
@@ -138,7 +156,15 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
     lines += [
         "## The common configuration",
         "",
-        "What all three compute identically (see `impls.py`):",
+        "`trackfw` is `Tracker.update` on its compiled path (`trackfw.fast`, numba), "
+        "`trackfw_numpy` the same tracker with `path=\"numpy\"`. `trackfw_best` and "
+        "`trackfw_best_numpy` run a `tracker=best` cycle (IMM of CV and CT, exact ego "
+        "compensation, gate-first GNN on `S` with a 0.99 gate, M-of-N management; lidar "
+        "only) on the same scene, its tracks entering as confirmed IMM tracks (both models "
+        "at the scene's state, turn rate 0); the two are checked equal to each other, "
+        "not to the others (a different tracker). `x trackfw` divides by `trackfw`.",
+        "",
+        "What the reference implementations compute identically (see `impls.py`):",
         "",
         "- Constant velocity with `F(dt)`, `dt = 0.1 s`, and the constant process noise "
         "`Q = P_S` of the lidar of `conf/tracker/paper.yaml`; the ego is at rest (speed 0, "
@@ -206,7 +232,8 @@ def main(markdown: Path = HERE / "RESULTS.md") -> Path:
         lambda df: df.notna(), None).to_dict(orient="records")
     extra = None
     if (d / "drives.csv").exists() and (d / "hour.csv").exists():
-        extra = drives_section(pd.read_csv(d / "drives.csv"), pd.read_csv(d / "hour.csv"))
+        extra = drives_section(pd.read_csv(d / "drives.csv"), pd.read_csv(d / "hour.csv"),
+                               run.get("start_up"))
     write_markdown(markdown, run, cycles, extra)
     print(f"wrote {markdown}")
     return markdown

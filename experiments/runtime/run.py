@@ -56,8 +56,9 @@ DEFAULT_SIZES = (10, 50, 200, 1000, 10000)
 # The estimates are fitted on the two sizes of each implementation, large enough to be in
 # the regime of the large sizes (trackfw switches to its spatial pre-gate beyond
 # Tracker.dense_pair_limit pairs) and small enough to cost seconds.
-CALIBRATION_SIZES = {"trackfw": (1024, 2048), "filterpy_loop": (1024, 2048),
-                     "stonesoup": (96, 192)}
+CALIBRATION_SIZES = {"trackfw": (1024, 2048), "trackfw_numpy": (1024, 2048),
+                     "filterpy_loop": (1024, 2048), "stonesoup": (96, 192),
+                     "trackfw_best": (1024, 2048), "trackfw_best_numpy": (1024, 2048)}
 MEMORY_SAFETY = 1.5       # untraced native buffers (LAPACK, scipy's assignment), fragmentation
 TRACED_SLOWDOWN = 3.0     # a cycle under tracemalloc, for the run-time estimate
 MB = 1e6
@@ -268,22 +269,31 @@ def plan(args: argparse.Namespace, models: dict[str, tuple[CostModel, CostModel]
     return tasks
 
 
-def time_cycles(impl: Implementation, scene: Scene, args: argparse.Namespace,
-                warm_up: bool) -> list[float]:
-    """Timed cycles: ``prepare`` (not timed) then ``cycle`` (timed), until the budget."""
-    if warm_up:
-        impl.cycle(impl.prepare(scene))
-    times: list[float] = []
-    start = time.perf_counter()
-    while len(times) < args.max_reps:
-        if len(times) >= args.min_reps and time.perf_counter() - start >= args.budget_s:
-            break
-        inputs = impl.prepare(scene)
-        gc.collect()
-        t0 = time.perf_counter()
-        out = impl.cycle(inputs)
-        times.append(time.perf_counter() - t0)
-        del out, inputs
+def time_interleaved(impls: dict[str, Implementation], scene: Scene,
+                     args: argparse.Namespace, warm_up: dict[str, bool]
+                     ) -> dict[str, list[float]]:
+    """Timed cycles of every implementation in turn (one cycle each per round, so that
+    the machine's load falls on all alike), each until it has ``--min-reps`` cycles and
+    has run for ``--budget-s`` (or ``--max-reps``)."""
+    for name, impl in impls.items():
+        if warm_up.get(name, True):
+            impl.cycle(impl.prepare(scene))
+    times: dict[str, list[float]] = {name: [] for name in impls}
+    spent = dict.fromkeys(impls, 0.0)
+    active = list(impls)
+    while active:
+        for name in list(active):
+            inputs = impls[name].prepare(scene)
+            gc.collect()
+            t0 = time.perf_counter()
+            out = impls[name].cycle(inputs)
+            dt = time.perf_counter() - t0
+            del out, inputs
+            times[name].append(dt)
+            spent[name] += dt
+            n = len(times[name])
+            if n >= args.max_reps or (n >= args.min_reps and spent[name] >= args.budget_s):
+                active.remove(name)
     return times
 
 
@@ -316,10 +326,11 @@ def check_all(args: argparse.Namespace, settings: Settings, impls: dict[str, Imp
                 outputs[task.impl] = impls[task.impl].run(scene)
                 durations[N][task.impl] = time.perf_counter() - t0
                 basis[task.impl] = (N * scene.M, durations[N][task.impl])
-        if outputs:
-            ref_name = "trackfw" if "trackfw" in outputs else next(iter(outputs))
-            for name, out in outputs.items():
-                problem = compare(outputs[ref_name], out)
+        for family in {impls[name].family for name in outputs}:
+            members = [name for name in outputs if impls[name].family == family]
+            ref_name = members[0]
+            for name in members[1:]:
+                problem = compare(outputs[ref_name], outputs[name])
                 if problem is not None:
                     fail(f"N={N} seed={args.seed}: {name} disagrees with {ref_name}: "
                          f"{problem}", 1)
@@ -340,15 +351,16 @@ def run_benchmark(args: argparse.Namespace, settings: Settings,
     for N in args.sizes:
         scene = make_scene(N, args.seed, settings.process_noise_var,
                            settings.measurement_noise_var)
-        for task in (t for t in tasks if t.N == N):
+        size_tasks = [t for t in tasks if t.N == N]
+        bar.set_postfix_str(f"N={N}: timing, interleaved")
+        times = time_interleaved({t.impl: impls[t.impl] for t in size_tasks if t.skip is None},
+                                 scene, args, {k: v < 5.0 for k, v in check_s[N].items()})
+        for task in size_tasks:
             res = Result(task.impl, N, scene.M, skip=task.skip)
             if task.skip is None:
-                impl = impls[task.impl]
-                bar.set_postfix_str(f"N={N} {task.impl}: timing")
-                res.times_s = time_cycles(impl, scene, args,
-                                          warm_up=check_s[N][task.impl] < 5.0)
+                res.times_s = times[task.impl]
                 bar.set_postfix_str(f"N={N} {task.impl}: memory")
-                res.peak_bytes, res.input_bytes, _ = traced_cycle(impl, scene)
+                res.peak_bytes, res.input_bytes, _ = traced_cycle(impls[task.impl], scene)
             results.append(res)
             bar.update()
     bar.close()
@@ -456,11 +468,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.out is not None:
         write_csv(args.out, results)
     drives = hour = None
+    start_up: dict[str, float] = {}
     if args.drives:
-        from experiments.runtime.drives import drive_times, hour_drive
+        from experiments.runtime.drives import drive_times, hour_drive, start_up_times
         print("timing whole drives ...", file=sys.stderr)
         drives, hour = drive_times(args.seed), hour_drive(args.seed)
         print(drives.to_string(index=False), hour.to_string(index=False), sep="\n")
+        print("timing the compiled path's start-up ...", file=sys.stderr)
+        start_up = start_up_times()
+        print(start_up)
     if args.markdown is not None:
         import pandas as pd
 
@@ -475,7 +491,7 @@ def main(argv: list[str] | None = None) -> int:
         run = {"command": "python experiments/runtime/run.py " + shlex.join(argv),
                "environment": environment(), "seed": args.seed,
                "covariance": args.covariance, "budget_s": args.budget_s,
-               "min_reps": args.min_reps}
+               "min_reps": args.min_reps, "start_up": start_up}
         (tables / "run.json").write_text(json.dumps(run, indent=1) + "\n")
         report.main(args.markdown)
     return 0
