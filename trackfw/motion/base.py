@@ -22,6 +22,7 @@ from __future__ import annotations
 from abc import abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from math import factorial
 from typing import ClassVar, Literal
 
@@ -107,6 +108,15 @@ def white_noise_block(order: int, dt: float, psd: float, continuous: bool) -> Ar
     return Q
 
 
+@lru_cache(maxsize=64)
+def _planar_noise(order: int, dt: float, psd: float, continuous: bool) -> Array:
+    """``white_noise_block`` on both axes, ordered x, y, vx, vy, (ax, ay) (cached by
+    value: read only; an IMM asks for it every frame)."""
+    Q = np.asarray(np.kron(white_noise_block(order, dt, psd, continuous), np.eye(2)), float)
+    Q.flags.writeable = False
+    return Q
+
+
 class MotionModel(Component):
     """A motion model propagates track states over a time step in a fixed frame.
 
@@ -174,11 +184,11 @@ class MotionModel(Component):
         """The (n, n) transition matrix for a step of ``dt`` seconds."""
 
     def noise(self, dt: float) -> Array:
-        """The (n, n) white-noise process covariance of a step of ``dt`` seconds."""
+        """The (n, n) white-noise process covariance of a step of ``dt`` seconds (cached
+        by value: read only)."""
         assert self.accel_noise_psd is not None
-        block = white_noise_block(self.order, dt, self.accel_noise_psd,
-                                  self.process_noise == "continuous_white_noise")
-        return np.asarray(np.kron(block, np.eye(2)), float)   # order x, y, vx, vy, (ax, ay)
+        return _planar_noise(self.order, dt, self.accel_noise_psd,
+                             self.process_noise == "continuous_white_noise")
 
     def predict(self, x: Array, P: Array, dt: float, Q: Array | None) -> tuple[Array, Array]:
         """Propagate ``N`` states by ``dt`` seconds.

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -38,6 +39,56 @@ def turn_coefficients(u: Array) -> tuple[Array, Array, Array, Array]:
     dcosc = np.where(small, 0.5 + u2 * (-1 / 8 + u2 * (1 / 144 + u2 * (-1 / 5760 + u2 / 403200))),
                      (us * np.sin(us) - 2 * np.sin(us / 2) ** 2) / us ** 2)
     return sinc, cosc, dsinc, dcosc
+
+
+Terms = tuple[Array, Array, Array, Array, Array, Array]
+
+
+def _turn_terms(x: Array, dt: float) -> Terms:
+    """``sinc, cosc, dsinc, dcosc`` of ``u = omega dt`` and ``cos u, sin u``, per row."""
+    u = x[:, 4] * dt
+    sinc, cosc, dsinc, dcosc = turn_coefficients(u)
+    return sinc, cosc, dsinc, dcosc, np.cos(u), np.sin(u)
+
+
+def _propagate(x: Array, dt: float, sinc: Array, cosc: Array, dsinc: Array, dcosc: Array,
+               c: Array, s: Array) -> Array:
+    vx, vy = x[:, 2], x[:, 3]
+    out = x.copy()
+    out[:, 0] = x[:, 0] + dt * (sinc * vx - cosc * vy)
+    out[:, 1] = x[:, 1] + dt * (cosc * vx + sinc * vy)
+    out[:, 2] = c * vx - s * vy
+    out[:, 3] = s * vx + c * vy
+    return out
+
+
+def _jacobian(x: Array, dt: float, sinc: Array, cosc: Array, dsinc: Array, dcosc: Array,
+              c: Array, s: Array) -> Array:
+    N = x.shape[0]
+    vx, vy = x[:, 2], x[:, 3]
+    F = np.zeros((N, 5, 5))
+    F[:, 0, 0] = F[:, 1, 1] = F[:, 4, 4] = 1.0
+    F[:, 0, 2], F[:, 0, 3] = dt * sinc, -dt * cosc
+    F[:, 1, 2], F[:, 1, 3] = dt * cosc, dt * sinc
+    F[:, 2, 2], F[:, 2, 3] = c, -s
+    F[:, 3, 2], F[:, 3, 3] = s, c
+    # d/domega = dt * d/du
+    F[:, 0, 4] = dt * dt * (dsinc * vx - dcosc * vy)
+    F[:, 1, 4] = dt * dt * (dcosc * vx + dsinc * vy)
+    F[:, 2, 4] = dt * (-s * vx - c * vy)
+    F[:, 3, 4] = dt * (c * vx - s * vy)
+    return F
+
+
+@lru_cache(maxsize=64)
+def _turn_noise(dt: float, accel_psd: float, turn_psd: float, continuous: bool) -> Array:
+    """:meth:`ConstantTurn.noise` (cached by value: read only)."""
+    block = white_noise_block(1, dt, accel_psd, continuous)
+    Q = np.zeros((5, 5))
+    Q[:4, :4] = np.kron(block, np.eye(2))
+    Q[4, 4] = turn_psd * (dt if continuous else dt * dt)
+    Q.flags.writeable = False
+    return Q
 
 
 class ConstantTurn(MotionModel):
@@ -100,46 +151,18 @@ class ConstantTurn(MotionModel):
 
     def propagate(self, x: Array, dt: float) -> Array:
         """``f(x)``: the states ``x`` (N, 5) after ``dt`` seconds of coordinated turn."""
-        vx, vy, w = x[:, 2], x[:, 3], x[:, 4]
-        u = w * dt
-        sinc, cosc, _, _ = turn_coefficients(u)
-        c, s = np.cos(u), np.sin(u)
-        out = x.copy()
-        out[:, 0] = x[:, 0] + dt * (sinc * vx - cosc * vy)
-        out[:, 1] = x[:, 1] + dt * (cosc * vx + sinc * vy)
-        out[:, 2] = c * vx - s * vy
-        out[:, 3] = s * vx + c * vy
-        return out
+        return _propagate(x, dt, *_turn_terms(x, dt))
 
     def jacobian(self, x: Array, dt: float) -> Array:
         """``df/dx`` at ``x`` (N, 5), shape (N, 5, 5)."""
-        N = x.shape[0]
-        vx, vy, w = x[:, 2], x[:, 3], x[:, 4]
-        u = w * dt
-        sinc, cosc, dsinc, dcosc = turn_coefficients(u)
-        c, s = np.cos(u), np.sin(u)
-        F = np.zeros((N, 5, 5))
-        F[:, 0, 0] = F[:, 1, 1] = F[:, 4, 4] = 1.0
-        F[:, 0, 2], F[:, 0, 3] = dt * sinc, -dt * cosc
-        F[:, 1, 2], F[:, 1, 3] = dt * cosc, dt * sinc
-        F[:, 2, 2], F[:, 2, 3] = c, -s
-        F[:, 3, 2], F[:, 3, 3] = s, c
-        # d/domega = dt * d/du
-        F[:, 0, 4] = dt * dt * (dsinc * vx - dcosc * vy)
-        F[:, 1, 4] = dt * dt * (dcosc * vx + dsinc * vy)
-        F[:, 2, 4] = dt * (-s * vx - c * vy)
-        F[:, 3, 4] = dt * (c * vx - s * vy)
-        return F
+        return _jacobian(x, dt, *_turn_terms(x, dt))
 
     def noise(self, dt: float) -> Array:
-        """The (5, 5) white-noise process covariance of a step of ``dt`` seconds."""
+        """The (5, 5) white-noise process covariance of a step of ``dt`` seconds (cached
+        by value: read only)."""
         assert self.accel_noise_psd is not None and self.turn_rate_noise_psd is not None
-        continuous = self.process_noise == "continuous_white_noise"
-        block = white_noise_block(1, dt, self.accel_noise_psd, continuous)
-        Q = np.zeros((5, 5))
-        Q[:4, :4] = np.kron(block, np.eye(2))
-        Q[4, 4] = self.turn_rate_noise_psd * (dt if continuous else dt * dt)
-        return Q
+        return _turn_noise(dt, self.accel_noise_psd, self.turn_rate_noise_psd,
+                           self.process_noise == "continuous_white_noise")
 
     def predict(self, x: Array, P: Array, dt: float, Q: Array | None) -> tuple[Array, Array]:
         """EKF prediction of ``N`` states by ``dt`` seconds: ``x' = f(x)``,
@@ -160,9 +183,10 @@ class ConstantTurn(MotionModel):
             Qk = Q
         else:
             Qk = self.noise(dt)
-        F = self.jacobian(x, dt)
+        terms = _turn_terms(x, dt)      # the turn coefficients once, for f and F
+        F = _jacobian(x, dt, *terms)
         P_pred = F @ P @ np.swapaxes(F, -1, -2) + Qk
-        return self.propagate(x, dt), kalman.symmetrize(P_pred)
+        return _propagate(x, dt, *terms), kalman.symmetrize(P_pred)
 
     def kernel(self, state_names: tuple[str, ...] | None = None) -> KernelSpec | None:
         return self._model_kernel(kernels.MOTION_CT, ConstantTurn, state_names,
