@@ -194,9 +194,11 @@ class TrackfwImpl(Implementation):
         self.tracker = build_trackfw(settings)
 
     def prepare(self, scene: Scene) -> tuple[TrackerState, SensorFrame]:
-        # Through the public constructor: ids 0 .. N-1 (the scene's), next_id = N.
-        tracks = TrackTable.empty(4).append_new(scene.x, scene.P, scene.t_prev,
-                                                status=CONFIRMED)
+        # Through the public constructor: ids 0 .. N-1 (the scene's), next_id = N; in
+        # the representation the tracker's state has between its frames (packed
+        # buffers on the compiled path).
+        tracks = own_table(self.tracker, TrackTable.empty(4).append_new(
+            scene.x, scene.P, scene.t_prev, status=CONFIRMED))
         frame = SensorFrame(
             t=scene.t, sensor=SENSOR, frame=1, z=scene.z, measures=MEASURES,
             object_id=np.full(scene.M, -1, dtype=np.int64), speed_mps=0.0,
@@ -215,6 +217,15 @@ class TrackfwImpl(Implementation):
         row_of = {z.tobytes(): j for j, z in enumerate(scene.z)}
         key[born] = [BIRTH_KEY + row_of[x.tobytes()] for x in tracks.x[born]]
         return CycleOutput.sorted(key, tracks.x, tracks.P)
+
+
+def own_table(tracker: Tracker, tracks: TrackTable) -> TrackTable:
+    """``tracks`` as ``tracker`` keeps them between frames: packed views on its compiled
+    path (``trackfw.fast.table``), the arrays themselves on the numpy path."""
+    if not tracker.path_for(SENSOR, SENSOR, MEASURES).startswith("compiled"):
+        return tracks
+    from trackfw.fast.table import as_packed
+    return as_packed(tracks, getattr(tracker.motion, "r", 0))
 
 
 def build_trackfw(settings: Settings) -> Tracker:
@@ -440,7 +451,8 @@ class TrackfwBestImpl(Implementation):
             P[:, k, k] = getattr(motion, "unmodelled_var", 1.0)
         tracks = self.tracker.initial_state().tracks.append_new(x, P, scene.t_prev,
                                                                 status=CONFIRMED)
-        tracks = replace(tracks, hits=tracks.hits + 4, history=tracks.history * 31)
+        tracks = own_table(self.tracker, replace(tracks, hits=tracks.hits + 4,
+                                                 history=tracks.history * 31))
         frame = SensorFrame(
             t=scene.t, sensor=SENSOR, frame=1, z=scene.z, measures=MEASURES,
             object_id=np.full(scene.M, -1, dtype=np.int64), speed_mps=0.0,

@@ -207,7 +207,9 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
         "with the lidar's noise `N_S`, plus 5 % clutter, in random order.",
         "- Time: median wall time (`time.perf_counter`) of the cycle alone; building each "
         "implementation's inputs (track table, Stone Soup tracks, filterpy filters) is not "
-        "timed. Garbage collection stays on (collected before each repetition; the objects "
+        "timed; the compiled path's track table enters packed, as a tracker's state holds "
+        "it between two compiled frames. The implementations of a size are timed "
+        "interleaved (one cycle each per round). Garbage collection stays on (collected before each repetition; the objects "
         "alive before the timing phase are frozen out of it).",
         "- Memory: `tracemalloc` peak of building the inputs plus the cycle, in a separate "
         "pass (Python and numpy allocations; native buffers of LAPACK and of scipy's "

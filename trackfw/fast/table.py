@@ -81,3 +81,10 @@ def unpack(F: np.ndarray, I: np.ndarray, n: int, r: int, next_id: int,
     if _LITTLE:
         table.__dict__[_ATTR] = (F, I)
     return table
+
+
+def as_packed(tracks: TrackTable, r: int) -> TrackTable:
+    """``tracks`` as the compiled path keeps them (views of packed buffers): what a
+    tracker's state holds after a compiled frame, so that the next one packs nothing."""
+    F, I = pack(tracks, r)
+    return unpack(F, I, tracks.n, r, tracks.next_id, tracks.mode_prob_birth)
