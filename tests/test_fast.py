@@ -112,7 +112,7 @@ CONFIGS = [
     ["motion=ct"],
     ["motion=imm_cv_ca"],
     ["management=m_of_n", "ego=exact"],
-    ["frame=relative_rate"],
+    ["velocity=relative_rate"],
 ]
 
 
