@@ -117,6 +117,19 @@ def test_clear_mot_pooled_over_runs() -> None:
     mota = 1 - (res[OVERALL]["fp"] + res[OVERALL]["fn"] + res[OVERALL]["idsw"]) / \
         res[OVERALL]["n_gt"]
     assert res[OVERALL]["mota"] == pytest.approx(mota, abs=1e-12)
+    # motmetrics' own pooling (OVERALL of compute_many) gives the same values
+    import motmetrics as mm
+
+    from trackfw.evaluation.mot.clear import _accumulator
+
+    names = ["mota", "motp", "idf1", "idp", "idr", "num_switches", "mostly_tracked",
+             "num_fragmentations", "recall", "precision"]
+    ref = mm.metrics.create().compute_many([_accumulator(a, D), _accumulator(b, D)],
+                                           names=["a", "b"], metrics=names,
+                                           generate_overall=True).loc["OVERALL"]
+    for ours, theirs in zip(["mota", "motp_m", "idf1", "idp", "idr", "idsw", "mt", "frag",
+                             "recall", "precision"], names, strict=True):
+        assert res[OVERALL][ours] == pytest.approx(float(ref[theirs]), abs=1e-9), ours
 
 
 def test_clear_mot_hand_case() -> None:
@@ -154,18 +167,49 @@ def _trackeval_direct(scene: MotScene) -> dict[str, float]:
         data["gt_ids"].append(np.array([gmap[v] for v in scene.gt_id[g]], dtype=int))
         data["tracker_ids"].append(np.array([hmap[v] for v in scene.hyp_id[h]], dtype=int))
         data["similarity_scores"].append(np.clip(1 - d / D, 0, None))
-    res = HOTA().eval_sequence(data)
-    return {k.lower(): float(np.mean(res[k])) for k in ("HOTA", "DetA", "AssA", "LocA")}
+    return HOTA().eval_sequence(data)
+
+
+FIELDS = ("HOTA", "DetA", "AssA", "DetRe", "DetPr", "AssRe", "AssPr", "LocA", "HOTA_TP",
+          "HOTA_FN", "HOTA_FP")
 
 
 @pytest.mark.parametrize("seed", SEEDS)
 def test_hota_equals_trackeval(seed: int) -> None:
+    """Every HOTA array (19 alphas) of trackfw's sparse computation equals TrackEval's,
+    per sequence and pooled with TrackEval's combine_sequences."""
     pytest.importorskip("trackeval")
-    scene = make_scene(seed)
-    ours = hota({"r": scene}, D)["r"]
-    for k, v in _trackeval_direct(scene).items():
-        assert ours[k] == pytest.approx(v, abs=1e-9), k
-    assert 0 < ours["hota"] < 1
+    from trackeval.metrics import HOTA
+
+    from trackfw.evaluation.mot import hota_sequence
+
+    scenes = [make_scene(seed), make_scene(seed + 100, n_obj=3, n_false=6)]
+    ref = [_trackeval_direct(s) for s in scenes]
+    for scene, r in zip(scenes, ref, strict=True):
+        ours = hota_sequence(scene, D)
+        for k in FIELDS:
+            np.testing.assert_allclose(ours[k], r[k], atol=1e-9, err_msg=k)
+    pooled_ref = HOTA().combine_sequences({"a": ref[0], "b": ref[1]})
+    pooled = hota({"a": scenes[0], "b": scenes[1]}, D)[OVERALL]
+    assert pooled["hota"] == pytest.approx(float(np.mean(pooled_ref["HOTA"])), abs=1e-9)
+    assert pooled["assa"] == pytest.approx(float(np.mean(pooled_ref["AssA"])), abs=1e-9)
+    assert pooled["loca"] == pytest.approx(float(np.mean(pooled_ref["LocA"])), abs=1e-9)
+    assert 0 < pooled["hota"] < 1
+
+
+def test_hota_many_short_tracks_equals_trackeval() -> None:
+    """A tracker restarting its track every frame or two (the paper's list update on a
+    busy road): the sparse accumulators give TrackEval's values."""
+    pytest.importorskip("trackeval")
+    from trackfw.evaluation.mot import hota_sequence
+
+    s = make_scene(9, F=80, n_obj=8, n_false=5)
+    new_ids = s.hyp_id * 1000 + s.hyp_frame // 2       # every track restarts every 2 frames
+    short = MotScene.from_arrays(s.frame_t, s.gt_frame, s.gt_id, s.gt_xy, s.hyp_frame,
+                                 new_ids, s.hyp_xy)
+    ours, ref = hota_sequence(short, D), _trackeval_direct(short)
+    for k in FIELDS:
+        np.testing.assert_allclose(ours[k], ref[k], atol=1e-9, err_msg=k)
 
 
 def test_hota_hand_cases() -> None:

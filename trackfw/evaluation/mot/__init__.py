@@ -8,11 +8,18 @@ The matching and counting rules and every metric are defined in docs/evaluation.
     scene = scene_from_recording(rec, frame_t, hyp_frame, hyp_id, hyp_xy, ["lidar", "radar"])
     table, gospa = mot_metrics({rec.name: scene}, MotConfig())
 
-CLEAR MOT and IDF1 come from py-motmetrics, HOTA from TrackEval; GOSPA is computed here
-(tested equal to Stone Soup's ``GOSPAMetric``).
+CLEAR MOT comes from py-motmetrics; IDF1, HOTA and GOSPA are computed here with sparse
+accumulators (a tracker may start tens of thousands of tracks in a run) and tested equal
+to motmetrics, TrackEval and Stone Soup's ``GOSPAMetric``.
 """
 
-from trackfw.evaluation.mot.clear import CLEAR_METRICS, OVERALL, clear_mot
+from trackfw.evaluation.mot.clear import (
+    CLEAR_METRICS,
+    OVERALL,
+    candidate_pairs,
+    clear_mot,
+    identity_counts,
+)
 from trackfw.evaluation.mot.config import MotConfig
 from trackfw.evaluation.mot.gospa import (
     GOSPA_METRICS,
@@ -21,8 +28,9 @@ from trackfw.evaluation.mot.gospa import (
     gospa_frames,
     gospa_summary,
 )
-from trackfw.evaluation.mot.hota import HOTA_METRICS, hota, trackeval_data
+from trackfw.evaluation.mot.hota import ALPHAS, HOTA_METRICS, hota, hota_sequence, trackeval_data
 from trackfw.evaluation.mot.scene import MotScene, frame_slices, pair_distances, scored_scene
+from trackfw.evaluation.mot.sources import identified_sensors, sensor_scene, tracks_scene
 from trackfw.evaluation.mot.summary import (
     MOT_COLUMNS,
     SUMMARY_METRICS,
@@ -30,13 +38,16 @@ from trackfw.evaluation.mot.summary import (
     mot_metrics,
 )
 from trackfw.evaluation.mot.truth import (
+    TruthRows,
     in_coverage,
     rtk_gap_ok,
     scene_from_recording,
     target_ids,
+    truth_rows,
 )
 
 __all__ = [
+    "ALPHAS",
     "CLEAR_METRICS",
     "GOSPA_METRICS",
     "HOTA_METRICS",
@@ -44,8 +55,10 @@ __all__ = [
     "OVERALL",
     "SUMMARY_METRICS",
     "GospaFrames",
+    "TruthRows",
     "MotConfig",
     "MotScene",
+    "candidate_pairs",
     "clear_mot",
     "format_mot_table",
     "frame_slices",
@@ -53,12 +66,18 @@ __all__ = [
     "gospa_frames",
     "gospa_summary",
     "hota",
+    "hota_sequence",
+    "identified_sensors",
+    "identity_counts",
     "in_coverage",
     "mot_metrics",
     "pair_distances",
     "rtk_gap_ok",
     "scene_from_recording",
     "scored_scene",
+    "sensor_scene",
     "target_ids",
     "trackeval_data",
+    "tracks_scene",
+    "truth_rows",
 ]

@@ -4,6 +4,7 @@ rules of the multi-object evaluation (coverage, RTK gaps, moving objects)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -15,7 +16,8 @@ from trackfw.evaluation.mot.scene import MotScene
 from trackfw.recording import ground_truth
 from trackfw.recording.model import Recording, SensorInfo
 
-__all__ = ["in_coverage", "rtk_gap_ok", "scene_from_recording", "target_ids"]
+__all__ = ["TruthRows", "in_coverage", "rtk_gap_ok", "scene_from_recording", "target_ids",
+           "truth_rows"]
 
 
 def target_ids(recording: Recording) -> list[int]:
@@ -59,10 +61,22 @@ def rtk_gap_ok(rtk_t: NDArray[np.float64], t: NDArray[np.float64],
     return inside & (gap <= max_gap_s)
 
 
-def scene_from_recording(recording: Recording, frame_t: ArrayLike, hyp_frame: ArrayLike,
-                         hyp_id: ArrayLike, hyp_xy: ArrayLike, sensors: Sequence[str],
-                         config: MotConfig | None = None) -> MotScene:
-    """The :class:`MotScene` of one source on one recording.
+@dataclass(frozen=True)
+class TruthRows:
+    """Ground-truth rows of every target at a source's frames (see :func:`truth_rows`):
+    ``frame (G,)`` index into the frame times, ``target_id (G,)``, ``state (G, 4)``
+    ``x, y, vx, vy`` (ego frame, ``relative_rate``), ``scored (G,)``; in target order,
+    then frame order."""
+
+    frame: NDArray[np.int64]
+    target_id: NDArray[np.int64]
+    state: NDArray[np.float64]
+    scored: NDArray[np.bool_]
+
+
+def truth_rows(recording: Recording, frame_t: ArrayLike, sensors: Sequence[str],
+               config: MotConfig | None = None) -> TruthRows:
+    """Every target's ground truth at the frame times, with the counting rules.
 
     At each frame time every target of ``target_rtk`` with a ground truth
     (:func:`trackfw.recording.ground_truth`, NaN outside its RTK span) is a row; it is
@@ -71,19 +85,6 @@ def scene_from_recording(recording: Recording, frame_t: ArrayLike, hyp_frame: Ar
     the frame (:func:`rtk_gap_ok`) and, with ``moving_only``, its RTK over-ground speed is
     at least ``static_speed_mps``; otherwise it is ignored (see
     :func:`trackfw.evaluation.mot.scored_scene`).
-
-    Parameters
-    ----------
-    recording : Recording
-        The drive, with ``target_rtk``.
-    frame_t : array_like, shape (F,)
-        Every frame time of the source, s.
-    hyp_frame, hyp_id, hyp_xy : array_like, shapes (H,), (H,), (H, 2)
-        The source's objects: frame index, track (or object) id, ego-frame position.
-    sensors : sequence of str
-        The sensors whose coverage counts (the sensors the source saw).
-    config : MotConfig, optional
-        Counting rules; defaults to ``MotConfig()``.
 
     Raises
     ------
@@ -108,27 +109,54 @@ def scene_from_recording(recording: Recording, frame_t: ArrayLike, hyp_frame: Ar
     speed = np.hypot(tr["v_east"].to_numpy(dtype=np.float64),
                      tr["v_north"].to_numpy(dtype=np.float64))
     infos = [recording.sensors[s] for s in sensors]
-    frames, rows_id, xy, scored = [], [], [], []
+    frames, rows_id, states, scored = [], [], [], []
     for i in ids:
         sel = tid == i
         gt = ground_truth(recording, t, i)
         valid = np.flatnonzero(np.isfinite(gt[:, :2]).all(axis=1))
         if valid.size == 0:
             continue
-        p = gt[valid, :2]
-        ok = in_coverage(p, infos) & rtk_gap_ok(rtk_t[sel], t[valid], cfg.max_gt_gap_s)
+        ok = in_coverage(gt[valid, :2], infos) & rtk_gap_ok(rtk_t[sel], t[valid],
+                                                             cfg.max_gt_gap_s)
         if cfg.moving_only:
             ts, vs = rtk_t[sel], speed[sel]
             order = np.argsort(ts, kind="stable")
-            v = np.interp(t[valid], ts[order], vs[order])
-            ok &= v >= cfg.static_speed_mps
+            ok &= np.interp(t[valid], ts[order], vs[order]) >= cfg.static_speed_mps
         frames.append(valid)
         rows_id.append(np.full(valid.size, i, dtype=np.int64))
-        xy.append(p)
+        states.append(gt[valid])
         scored.append(ok)
-    return MotScene.from_arrays(t, _cat(frames, 0, np.int64), _cat(rows_id, 0, np.int64),
-                                _cat(xy, (0, 2), np.float64), hyp_frame, hyp_id, hyp_xy,
-                                _cat(scored, 0, np.bool_))
+    return TruthRows(_cat(frames, 0, np.int64), _cat(rows_id, 0, np.int64),
+                     _cat(states, (0, 4), np.float64), _cat(scored, 0, np.bool_))
+
+
+def scene_from_recording(recording: Recording, frame_t: ArrayLike, hyp_frame: ArrayLike,
+                         hyp_id: ArrayLike, hyp_xy: ArrayLike, sensors: Sequence[str],
+                         config: MotConfig | None = None) -> MotScene:
+    """The :class:`MotScene` of one source on one recording: the ground truth of
+    :func:`truth_rows` against the source's objects.
+
+    Parameters
+    ----------
+    recording : Recording
+        The drive, with ``target_rtk``.
+    frame_t : array_like, shape (F,)
+        Every frame time of the source, s.
+    hyp_frame, hyp_id, hyp_xy : array_like, shapes (H,), (H,), (H, 2)
+        The source's objects: frame index, track (or object) id, ego-frame position.
+    sensors : sequence of str
+        The sensors whose coverage counts (the sensors the source saw).
+    config : MotConfig, optional
+        Counting rules; defaults to ``MotConfig()``.
+
+    Raises
+    ------
+    TrackfwError
+        If a sensor is not in the recording or the recording has no ground truth.
+    """
+    rows = truth_rows(recording, frame_t, sensors, config)
+    return MotScene.from_arrays(frame_t, rows.frame, rows.target_id, rows.state[:, :2],
+                                hyp_frame, hyp_id, hyp_xy, rows.scored)
 
 
 def _cat(parts: list[NDArray], shape: int | tuple[int, int], dtype: type) -> NDArray:
