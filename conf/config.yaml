@@ -29,6 +29,13 @@ data:
 evaluation:
   gate_m: 4.0           # the target is the nearest non-static object within this distance of the truth
   static_speed_mps: 1.5 # objects slower than this over ground are static
+  mot:                  # multi-object metrics (mot_metrics.csv, consistency.csv): docs/evaluation.md
+    max_distance_m: 2.0   # a track matches an object at most this far (centre distance, ego plane)
+    max_gt_gap_s: 1.0     # an object is scored only where its RTK track has no longer gap
+    moving_only: false    # score only objects moving at >= static_speed_mps over ground
+    static_speed_mps: 1.5
+    gospa_c_m: 2.0        # GOSPA cut-off c (p = gospa_p, alpha = 2)
+    gospa_p: 2.0
 figures: true           # write the paper's figures for the first run
 progress: false         # tqdm progress bar per run
 skip_done: true         # a job whose output dir already holds its metrics.csv and config is skipped

@@ -48,12 +48,12 @@ def rec(base: Path, tmp_path: Path) -> Path:
 
 
 def run_cli(tmp_path: Path, *overrides: str,
-            capfd: pytest.CaptureFixture[str] | None = None,
+            capfd: pytest.CaptureFixture[str] | None = None, figures: bool = False,
             ) -> tuple[subprocess.CompletedProcess[str], Path]:
-    """``trackfw-run OVERRIDES hydra.run.dir=OUT figures=false``: in a subprocess, or,
-    given ``capfd``, in this process through ``trackfw.cli.run.main``."""
+    """``trackfw-run OVERRIDES hydra.run.dir=OUT figures=false`` (or true): in a
+    subprocess, or, given ``capfd``, in this process through ``trackfw.cli.run.main``."""
     out = tmp_path / "out"
-    argv = [*overrides, f"hydra.run.dir={out}", "figures=false"]
+    argv = [*overrides, f"hydra.run.dir={out}", f"figures={str(figures).lower()}"]
     if capfd is None:
         env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
         proc = subprocess.run([TRACKFW_RUN, *argv], capture_output=True, text=True,
@@ -296,7 +296,7 @@ def test_one_bad_recording_in_a_directory_stops_all(base: Path, tmp_path: Path,
     (["tracker.sensors.lidar.process_noise_var=[0.1,0.1]"], ("tracker", "process_noise_var"),
      False),
     (["tracker.sensors.lidar.measurement_noise_var=[0.1,0.1]"],
-     ("measurement_noise_var has 2 entries", "4 columns"), False),
+     ("sensor 'lidar'", "['x', 'y', 'vx', 'vy']", "measurement_noise_var"), False),
     (["evaluation.gate_m=-1"], ("evaluation.gate_m", "-1"), False),
     (["data.on_invalid_rows=maybe"], ("data.on_invalid_rows", "'maybe'"), False),
 ], ids=["gate probability 1.5", "negative noise", "process noise of the wrong size",

@@ -126,8 +126,9 @@ def test_recordings_valid_with_configured_rates(highway_short: list) -> None:
         t_rtk = rec.ego_rtk["t"].to_numpy()
         np.testing.assert_allclose(np.diff(t_rtk), 1.0 / cfg.sensors.rtk.rate_hz)
         assert t_rtk[0] == 0.0 and t_rtk[-1] == pytest.approx(cfg.duration_s)
-        np.testing.assert_array_equal(rec.target_rtk["t"], t_rtk)
-        assert (rec.target_rtk["target_id"] == 0).all()
+        target = rec.target_rtk[rec.target_rtk["target_id"] == 0]
+        np.testing.assert_array_equal(target["t"], t_rtk)
+        assert rec.extra_metadata["evaluation"] == {"target_id": 0}
         assert "yaw_rate" in rec.ego_rtk
         np.testing.assert_allclose(np.diff(rec.odometry["t"]), 1.0 / cfg.sensors.odometry.rate_hz)
         assert rec.duration_s == pytest.approx(cfg.duration_s, abs=0.05)
@@ -238,7 +239,7 @@ def test_simulated_detections_respect_fov_and_match_ground_truth() -> None:
 
 def test_highway_matches_the_paper_scenario() -> None:
     rec = simulate(load_scenario("highway", {"repetitions": 1}), seed=0)[0]
-    e, t = rec.ego_rtk, rec.target_rtk
+    e, t = rec.ego_rtk, rec.target_rtk[rec.target_rtk["target_id"] == 0].reset_index(drop=True)
     dist = np.hypot(t["east"] - e["east"], t["north"] - e["north"])
     assert 15.0 <= dist.min() and dist.max() <= 40.0
     speed = np.hypot(t["v_east"], t["v_north"]) * 3.6
@@ -249,6 +250,25 @@ def test_highway_matches_the_paper_scenario() -> None:
     assert set(sim["oncoming"]) & ids and set(sim["same_direction"]) & ids
     first, last = sim["static"]
     assert any(first <= i <= last for i in ids)  # roadside objects are detected too
+
+
+def test_every_reported_object_has_ground_truth() -> None:
+    """target_rtk holds every vehicle and roadside object the sensors report, under its
+    truth_id, around every time it is reported, and its ground truth is where the lidar
+    saw it."""
+    rec = simulate(load_scenario("highway", {"repetitions": 1, "duration_s": 20.0}), seed=3)[0]
+    det = rec.detections[rec.detections["truth_id"] >= 0]
+    rtk = rec.target_rtk
+    assert set(det["truth_id"]) <= set(rtk["target_id"])
+    roles = rec.extra_metadata["simulation"]["truth_ids"]
+    assert {1, *roles["oncoming"]} & set(rtk["target_id"])
+    lidar = det[det["sensor"] == "lidar"]
+    for tid, g in list(lidar.groupby("truth_id"))[:40]:
+        rows = rtk[rtk["target_id"] == tid]["t"].to_numpy()
+        t = g["t"].to_numpy()
+        assert rows.min() <= t.min() + 0.02 and t.max() - 0.02 <= rows.max()
+        err = g[["x", "y"]].to_numpy() - ground_truth(rec, t, int(tid))[:, :2]
+        assert np.median(np.hypot(err[:, 0], err[:, 1])) < 1.0, tid
 
 
 # --------------------------------------------------------------------------- trajectories

@@ -22,8 +22,19 @@ import pandas as pd
 
 from trackfw.errors import ConfigError, RecordingError
 from trackfw.evaluation import EvaluationConfig, availability_table, mse_table
+from trackfw.evaluation.consistency import COV_COLUMNS, consistency_table
+from trackfw.evaluation.mot import (
+    GospaFrames,
+    MotScene,
+    identified_sensors,
+    mot_metrics,
+    sensor_scene,
+    tracks_scene,
+)
 from trackfw.evaluation.source import evaluate_sensors, evaluate_source
+from trackfw.evaluation.target import evaluation_target
 from trackfw.frames import SensorFrame
+from trackfw.kalman import Array
 from trackfw.recording import (
     OnInvalidRows,
     Recording,
@@ -84,7 +95,7 @@ def _load_recordings(path: str | Path, on_invalid_rows: OnInvalidRows) -> list[R
 
 
 TRACK_COLUMNS = ("t", "sensor", "frame", "output_frame", "track_id", "x", "y", "vx", "vy",
-                 "var_x", "var_y", "var_vx", "var_vy", "hits", "status")
+                 *(name for name, _, _ in COV_COLUMNS), "hits", "status")
 
 
 def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
@@ -96,13 +107,23 @@ def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
     tracks : DataFrame
         One row per reported (confirmed or coasting) track per output frame: ``t, sensor,
         frame, output_frame, track_id, x, y, vx, vy`` (ego frame, ``relative_rate``
-        velocity), ``var_*`` (diagonal of the covariance), ``hits, status``; with an IMM
-        also ``p_mode<j>_<Model>``, the model probabilities.
+        velocity), ``var_*`` (diagonal of the covariance) and ``cov_*`` (its upper
+        off-diagonal terms, :data:`trackfw.evaluation.consistency.COV_COLUMNS`),
+        ``hits, status``; with an IMM also ``p_mode<j>_<Model>``, the model probabilities.
     output_frames : DataFrame
         One row per output frame (one per input frame, also when the list is empty):
         ``output_frame, t, sensor, frame``.
     """
+    tracks, output_frames, _ = _run_tracker(tracker, frames, progress)
+    return tracks, output_frames
+
+
+def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool = False,
+                 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """:func:`run_tracker`, and the NIS of every update (``TrackerState.nis``) as a table
+    ``output_frame, sensor, nis, dof``."""
     state = tracker.initial_state()
+    nis_parts: list[tuple[int, str, int, Array]] = []
     chunks: list[tuple[int, SensorFrame, TrackTable]] = []
     out_t: list[float] = []
     out_sensor: list[str] = []
@@ -113,6 +134,8 @@ def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
         iterator = tqdm(frames, desc="tracking", unit="frame", leave=False)
     for k, frame in enumerate(iterator):
         state = tracker.update(state, frame)
+        if state.nis.size:
+            nis_parts.append((k, frame.sensor, len(frame.measures), state.nis))
         out_t.append(frame.t)
         out_sensor.append(frame.sensor)
         out_frame.append(frame.frame)
@@ -121,12 +144,18 @@ def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
             chunks.append((k, frame, reported))
     output_frames = pd.DataFrame({"output_frame": np.arange(len(out_t)), "t": out_t,
                                   "sensor": out_sensor, "frame": out_frame})
+    sizes = [v.size for *_, v in nis_parts]
+    nis = pd.DataFrame({
+        "output_frame": np.repeat([k for k, *_ in nis_parts], sizes).astype(np.int64),
+        "sensor": np.repeat([s for _, s, *_ in nis_parts], sizes).astype(object),
+        "nis": np.concatenate([v for *_, v in nis_parts]) if nis_parts else np.zeros(0),
+        "dof": np.repeat([m for _, _, m, _ in nis_parts], sizes).astype(np.int64)})
     if not chunks:
-        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames
+        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis
     counts = np.array([tt.N for _, _, tt in chunks])
     reports = [tracker.report(tt, f) for _, f, tt in chunks]
     x = np.concatenate([xr for xr, _ in reports])
-    var = np.concatenate([np.diagonal(Pr, axis1=1, axis2=2) for _, Pr in reports])
+    P = np.concatenate([Pr for _, Pr in reports])
     tracks = pd.DataFrame({
         "t": np.repeat([f.t for _, f, _ in chunks], counts),
         "sensor": np.repeat([f.sensor for _, f, _ in chunks], counts),
@@ -134,14 +163,77 @@ def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
         "output_frame": np.repeat([k for k, _, _ in chunks], counts),
         "track_id": np.concatenate([tt.track_id for _, _, tt in chunks]),
         "x": x[:, 0], "y": x[:, 1], "vx": x[:, 2], "vy": x[:, 3],
-        "var_x": var[:, 0], "var_y": var[:, 1], "var_vx": var[:, 2], "var_vy": var[:, 3],
+        **{name: P[:, i, j] for name, i, j in COV_COLUMNS},
         "hits": np.concatenate([tt.hits for _, _, tt in chunks]),
         "status": np.concatenate([tt.status for _, _, tt in chunks]),
     })
     extra = [tracker.motion.track_columns(tt) for _, _, tt in chunks]
     for name in extra[0]:
         tracks[name] = np.concatenate([cols[name] for cols in extra])
-    return tracks, output_frames
+    return tracks, output_frames, nis
+
+
+DEFAULT_NOISE_VAR: dict[str, float] = {"x": 0.25, "y": 0.25, "vx": 1.0, "vy": 1.0}
+"""Measurement variances (m^2, (m/s)^2: 0.5 m and 1 m/s standard deviations) of a sensor
+model that :func:`fit_sensor_models` builds for a Cartesian sensor the tracker has no
+model for."""
+
+
+def fit_sensor_models(tracker: Tracker, recording: Recording) -> Tracker:
+    """The tracker with a sensor model fitting every sensor of the recording.
+
+    For each sensor of ``recording.yaml`` the tracker's model (by name, else by kind) is
+    asked for a version handling the sensor's ``measures``
+    (:meth:`~trackfw.sensors.SensorModel.adapted_to`; a :class:`~trackfw.sensors.LinearSensor`
+    with the four variances of ``x, y, vx, vy`` keeps those of the measured columns, so
+    the paper's lidar model serves a position-only lidar). A Cartesian sensor with no
+    model gets a ``LinearSensor`` with :data:`DEFAULT_NOISE_VAR` and the process noise of
+    the tracker's first model. Each change is logged as a warning.
+
+    Raises
+    ------
+    ConfigError
+        In one line naming the sensor and the fix, when no model can serve it (a polar
+        radar and no ``PolarRadar`` model, or a model whose noise does not fit).
+    """
+    from trackfw.sensors import LinearSensor
+
+    models = dict(tracker.sensors)
+    changed = False
+    for name, info in recording.sensors.items():
+        measures = tuple(info.measures)
+        model = tracker.sensors.get(name) or tracker.sensors.get(info.kind)
+        if model is None:
+            if not set(measures) <= set(DEFAULT_NOISE_VAR):
+                raise ConfigError(
+                    f"recording {recording.name}: sensor '{name}' (kind {info.kind}) measures "
+                    f"{list(measures)} and tracker.sensors has no model for it (configured: "
+                    f"{sorted(tracker.sensors)}); add a model named '{name}' (for polar "
+                    f"columns trackfw.sensors.PolarRadar, as in tracker=polar_radar)")
+            template = next(iter(tracker.sensors.values()))
+            models[name] = LinearSensor(
+                measurement_noise_var=tuple(DEFAULT_NOISE_VAR[c] for c in measures),
+                process_noise_var=template.process_noise_var)
+            log.warning("recording %s: no model for sensor '%s' (kind %s); using a "
+                        "LinearSensor with measurement variances %s", recording.name, name,
+                        info.kind, list(models[name].measurement_noise_var))  # type: ignore[attr-defined]
+            changed = True
+            continue
+        adapted = model.adapted_to(measures)
+        if adapted is None:
+            raise ConfigError(
+                f"recording {recording.name}: sensor '{name}' measures {list(measures)}, which "
+                f"its model {type(model).__name__} (tracker.sensors) cannot handle; give it a "
+                f"model for these columns (measurement_noise_var: one variance per column)")
+        if adapted is not model:
+            log.warning("recording %s: sensor '%s' measures %s; its model is restricted to "
+                        "them", recording.name, name, list(measures))
+            models[name] = adapted
+            changed = True
+    if not changed:
+        return tracker
+    fields = {k: getattr(tracker, k) for k in type(tracker).model_fields}
+    return type(tracker)(**{**fields, "sensors": models})
 
 
 def tracker_paths(tracker: Tracker, frames: Sequence[SensorFrame]) -> str:
@@ -159,10 +251,15 @@ class RunResult:
     """Outputs of :func:`track_and_score` over several runs (recordings).
 
     ``per_frame`` has one row per frame of every source (``radar``, ``lidar``, ...,
-    ``fusion``) with the matched target and its ground truth; ``metrics`` and
-    ``availability`` are the paper's tables; ``tracks`` and ``ground_truth`` are long
-    tables with a ``run`` column. ``oosm`` holds, per run, the frames the sequencer
-    dropped (:func:`trackfw.sequencing.sequence_frames`).
+    ``fusion``) with the evaluation target (:func:`trackfw.evaluation.evaluation_target`)
+    and its ground truth; ``metrics`` and ``availability`` are the paper's tables;
+    ``tracks`` and ``ground_truth`` are long tables with a ``run`` column. ``mot`` holds
+    the multi-object metrics of the fusion and of every raw sensor with object ids
+    (``source, run, metric, value``; :func:`trackfw.evaluation.mot.mot_metrics`),
+    ``gospa`` their per-frame GOSPA, ``consistency`` the NEES and NIS summaries
+    (:func:`trackfw.evaluation.consistency.consistency_table`), ``scenes`` the
+    :class:`~trackfw.evaluation.mot.MotScene` of every source and run. ``oosm`` holds, per run,
+    the frames the sequencer dropped (:func:`trackfw.sequencing.sequence_frames`).
     """
 
     per_frame: pd.DataFrame
@@ -170,6 +267,10 @@ class RunResult:
     availability: pd.DataFrame
     tracks: pd.DataFrame
     ground_truth: pd.DataFrame
+    mot: pd.DataFrame = field(default_factory=pd.DataFrame)
+    gospa: pd.DataFrame = field(default_factory=pd.DataFrame)
+    consistency: pd.DataFrame = field(default_factory=pd.DataFrame)
+    scenes: dict[str, dict[str, MotScene]] = field(default_factory=dict)
     runtime_s: dict[str, float] = field(default_factory=dict)
     frames: dict[str, int] = field(default_factory=dict)
     oosm: dict[str, SequenceCounts] = field(default_factory=dict)
@@ -212,6 +313,8 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
     oosm = oosm or OosmConfig()
     dropped: dict[str, SequenceCounts] = {}
     per_frame, tracks_all, gt_all = [], [], []
+    scenes: dict[str, dict[str, MotScene]] = {}
+    consistency = []
     runtime: dict[str, float] = {}
     paths: dict[str, str] = {}
     n_frames: dict[str, int] = {}
@@ -233,29 +336,67 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
             log.warning("%s: out-of-sequence policy %r dropped %d late and %d duplicate "
                         "frame(s)", rec.name, oosm.policy, dropped[rec.name].late,
                         dropped[rec.name].duplicate)
+        fitted = fit_sensor_models(tracker, rec)
         t0 = time.perf_counter()
-        tracks, out_frames = run_tracker(tracker, frames, progress=progress)
+        tracks, out_frames, innovations = _run_tracker(fitted, frames, progress=progress)
         runtime[rec.name] = time.perf_counter() - t0
-        paths[rec.name] = tracker_paths(tracker, frames)
+        paths[rec.name] = tracker_paths(fitted, frames)
         n_frames[rec.name] = len(frames)
         objects = tracks.rename(columns={"output_frame": "frame_index"})
-        target_ids = sorted(int(i) for i in rec.target_rtk["target_id"].unique())  # type: ignore[index]
-        for target_id in target_ids:
-            sens = evaluate_sensors(rec, config=evaluation, target_id=target_id)
-            fus = evaluate_source(FUSION, out_frames["t"].to_numpy(), objects, rec, evaluation,
-                                  target_id)
-            per_frame += [sens, fus]
+        target_id = evaluation_target(rec)
+        sens = evaluate_sensors(rec, config=evaluation, target_id=target_id)
+        fus = evaluate_source(FUSION, out_frames["t"].to_numpy(), objects, rec, evaluation,
+                              target_id)
+        per_frame += [sens, fus]
+        fed = list(sensors) if sensors is not None else list(rec.sensors)
+        frame_t = out_frames["t"].to_numpy(dtype=np.float64)
+        scenes.setdefault(FUSION, {})[rec.name] = tracks_scene(rec, frame_t, tracks, fed,
+                                                               evaluation.mot)
+        for name in identified_sensors(rec):
+            scenes.setdefault(name, {})[rec.name] = sensor_scene(rec, name, evaluation.mot)
+        consistency.append(consistency_table(rec, frame_t, tracks, innovations, fed,
+                                             evaluation.mot).assign(run=rec.name))
         tracks.insert(0, "run", rec.name)
         tracks_all.append(tracks)
-        gt = ground_truth_table(rec, np.unique(out_frames["t"].to_numpy()))
+        gt = ground_truth_table(rec, np.unique(out_frames["t"].to_numpy()), dropna=True)
         gt.insert(0, "run", rec.name)
         gt_all.append(gt)
         log.info("%s: %d frames, %d track rows, %.3f s tracking", rec.name, len(frames),
                  len(tracks), runtime[rec.name])
     pf = pd.concat(per_frame, ignore_index=True)
     pf["scenario"] = scenario
+    mot, gospa = _score_objects(scenes, evaluation)
     return RunResult(per_frame=pf, metrics=mse_table(pf), availability=availability_table(pf),
                      tracks=pd.concat(tracks_all, ignore_index=True),
-                     ground_truth=pd.concat(gt_all, ignore_index=True), runtime_s=runtime,
-                     paths=paths,
+                     ground_truth=pd.concat(gt_all, ignore_index=True),
+                     mot=mot.assign(scenario=scenario)[["scenario", *mot.columns]],
+                     gospa=gospa.assign(scenario=scenario)[["scenario", *gospa.columns]],
+                     consistency=_consistency(consistency, scenario), scenes=scenes,
+                     runtime_s=runtime, paths=paths,
                      frames=n_frames, oosm=dropped)
+
+
+def _score_objects(scenes: dict[str, dict[str, MotScene]], evaluation: EvaluationConfig,
+                   ) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """``mot_metrics`` of every source (fusion first, then the raw sensors), long tables
+    ``source, run, metric, value`` and the per-frame GOSPA ``source, run, t, ...``."""
+    tables, frames = [], []
+    for source in [FUSION, *(s for s in scenes if s != FUSION)]:
+        if source not in scenes:
+            continue
+        table, gospa = mot_metrics(scenes[source], evaluation.mot)
+        tables.append(table.assign(source=source)[["source", "run", "metric", "value"]])
+        frames += [_gospa_table(source, run, g) for run, g in gospa.items()]
+    return pd.concat(tables, ignore_index=True), pd.concat(frames, ignore_index=True)
+
+
+def _gospa_table(source: str, run: str, g: GospaFrames) -> pd.DataFrame:
+    return pd.DataFrame({"source": source, "run": run, "t": g.t, "gospa": g.distance,
+                         "localisation": g.loc, "missed": g.missed, "false": g.false,
+                         "n_missed": g.n_missed, "n_false": g.n_false})
+
+
+def _consistency(parts: list[pd.DataFrame], scenario: str) -> pd.DataFrame:
+    table = pd.concat(parts, ignore_index=True)
+    return table.assign(scenario=scenario)[["scenario", "run", "source", "quantity", "metric",
+                                            "value"]]

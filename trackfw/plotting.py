@@ -19,7 +19,8 @@ from matplotlib.figure import Figure
 from trackfw.evaluation.tables import COMPONENTS, order_sources
 from trackfw.recording.model import Recording
 
-__all__ = ["DEFAULT_OFFSETS", "SOURCE_COLOURS", "plot_components", "plot_ego_trajectory"]
+__all__ = ["DEFAULT_OFFSETS", "SOURCE_COLOURS", "plot_birds_eye", "plot_components",
+           "plot_ego_trajectory", "plot_track_identity"]
 
 DEFAULT_OFFSETS: dict[str, float] = {"x": 4.0, "y": 4.0, "vx": 4.0, "vy": 4.0}
 """Vertical offset between the curves of two sources, per component (paper: 4)."""
@@ -188,5 +189,158 @@ def plot_ego_trajectory(
     ax.set_title(f"ego trajectory: {recording.name}")
     ax.grid(True, linewidth=0.3)
     ax.legend(fontsize="small", loc="best")
+    fig.tight_layout()
+    return _save(fig, path, dpi)
+
+
+# --------------------------------------------------------------------------- every object
+
+
+_ID_PALETTE = tuple(i for i in range(20) if i not in (14, 15))   # tab20 without its greys
+
+
+def _id_colour(ids: np.ndarray) -> np.ndarray:
+    """A colour per track id (tab20 without its two greys, by id modulo 18)."""
+    from matplotlib import colormaps
+
+    idx = np.asarray(_ID_PALETTE)[np.asarray(ids, dtype=np.int64) % len(_ID_PALETTE)]
+    return colormaps["tab20"](idx)
+
+
+def plot_birds_eye(tracks: pd.DataFrame, truth: pd.DataFrame, path: str | Path,
+                   window_s: tuple[float, float] | None = None, max_range_m: float = 100.0,
+                   size_px: tuple[int, int] = (1200, 900), dpi: int = 100) -> Path:
+    """Bird's-eye view of the reported tracks against the ground truth of every object,
+    in the ego frame, over a time window of one run.
+
+    Each ground-truth object is a thick grey line (its ego-frame positions over the
+    window) with its id at its last position; each track a thin line of its own colour
+    (by track id) with a dot at its last position. The ego is at the origin, x forward
+    (to the right), y to the left (up). Axes clipped to ``max_range_m``.
+
+    Parameters
+    ----------
+    tracks : DataFrame
+        One run's reported tracks: ``t, track_id, x, y``.
+    truth : DataFrame
+        The run's ground truth: ``t, target_id, x, y`` (e.g. ``ground_truth.parquet``).
+    path : str or path-like
+        Output PNG.
+    window_s : (float, float), optional
+        Time window, s from the first track or truth time; default the first 3 s (on a
+        highway a static object crosses 25 m of the view per second).
+    max_range_m : float, default 100
+        Half-width of the drawn area, m.
+
+    Raises
+    ------
+    ValueError
+        If a table lacks a column, or nothing lies in the window.
+    """
+    for name, df, cols in (("tracks", tracks, ("t", "track_id", "x", "y")),
+                           ("truth", truth, ("t", "target_id", "x", "y"))):
+        missing = [c for c in cols if c not in df.columns]
+        if missing:
+            raise ValueError(f"plot_birds_eye: {name} lacks column(s) {missing}")
+    times = np.concatenate([tracks["t"].to_numpy(dtype=np.float64),
+                            truth["t"].to_numpy(dtype=np.float64)])
+    if times.size == 0:
+        raise ValueError("plot_birds_eye: no tracks and no ground truth")
+    t0 = float(np.min(times))
+    lo, hi = window_s if window_s is not None else (0.0, 3.0)
+    fig = Figure(figsize=(size_px[0] / dpi, size_px[1] / dpi), dpi=dpi)
+    ax = fig.add_subplot(1, 1, 1)
+    near = max_range_m
+
+    def in_window(df: pd.DataFrame) -> pd.DataFrame:
+        t = df["t"].to_numpy(dtype=np.float64) - t0
+        x, y = df["x"].to_numpy(dtype=np.float64), df["y"].to_numpy(dtype=np.float64)
+        keep = (t >= lo) & (t <= hi) & (np.abs(x) <= near) & (np.abs(y) <= near)
+        return df[keep].sort_values("t", kind="stable")
+
+    gt, tr = in_window(truth), in_window(tracks)
+    if gt.empty and tr.empty:
+        raise ValueError(f"plot_birds_eye: nothing within {near} m in the window "
+                         f"[{lo}, {hi}] s")
+    for tid, g in gt.groupby("target_id", sort=True):
+        ax.plot(g["x"], g["y"], color="0.6", linewidth=4, alpha=0.6, solid_capstyle="round")
+        ax.annotate(str(tid), (float(g["x"].iloc[-1]), float(g["y"].iloc[-1])), fontsize=7,
+                    color="0.3")
+    for tid, g in tr.groupby("track_id", sort=True):
+        c = _id_colour(np.array([tid]))[0]
+        ax.plot(g["x"], g["y"], color=c, linewidth=1.2)
+        ax.plot(float(g["x"].iloc[-1]), float(g["y"].iloc[-1]), "o", color=c, markersize=3)
+    ax.plot(0.0, 0.0, marker=">", color="black", markersize=9)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m, forward)")
+    ax.set_ylabel("y (m, left)")
+    ax.grid(True, alpha=0.3)
+    ax.set_title(f"tracks (colour per track id) vs ground truth (grey, object id), "
+                 f"t = {lo:g} to {hi:g} s; {tr['track_id'].nunique()} tracks, "
+                 f"{gt['target_id'].nunique()} objects")
+    fig.tight_layout()
+    return _save(fig, path, dpi)
+
+
+def plot_track_identity(gt_t: np.ndarray, gt_id: np.ndarray, track_id: np.ndarray,
+                        path: str | Path, max_objects: int = 40,
+                        size_px: tuple[int, int] = (1400, 900), dpi: int = 100) -> Path:
+    """Track-identity timeline: which track held which object, frame by frame.
+
+    One row per object (the ``max_objects`` objects with the most scored frames, ordered
+    by first appearance); at each of its scored frames a mark coloured by the id of the
+    track matched to it, light grey where none was; a black tick where the matched
+    track changed (an identity switch or a re-acquisition by a new track).
+
+    Parameters
+    ----------
+    gt_t, gt_id : ndarray, shape (G,)
+        Time (s) and object id of each scored ground-truth row.
+    track_id : ndarray of int, shape (G,)
+        The track matched to each row, -1 where none (e.g. from
+        :func:`trackfw.evaluation.consistency.match_pairs`).
+    path : str or path-like
+        Output PNG.
+
+    Raises
+    ------
+    ValueError
+        If the arrays differ in length or are empty.
+    """
+    t = np.asarray(gt_t, dtype=np.float64)
+    oid = np.asarray(gt_id, dtype=np.int64)
+    hid = np.asarray(track_id, dtype=np.int64)
+    if not (t.size == oid.size == hid.size):
+        raise ValueError("plot_track_identity: arrays differ in length")
+    if t.size == 0:
+        raise ValueError("plot_track_identity: no scored object")
+    t0 = float(t.min())
+    u, counts = np.unique(oid, return_counts=True)
+    chosen = u[np.argsort(-counts, kind="stable")[:max_objects]]
+    first = {o: float(t[oid == o].min()) for o in chosen}
+    rows = sorted(chosen, key=lambda o: first[o])
+    fig = Figure(figsize=(size_px[0] / dpi, size_px[1] / dpi), dpi=dpi)
+    ax = fig.add_subplot(1, 1, 1)
+    n_switch = 0
+    for r, o in enumerate(rows):
+        sel = np.flatnonzero(oid == o)
+        sel = sel[np.argsort(t[sel], kind="stable")]
+        tt, hh = t[sel] - t0, hid[sel]
+        miss = hh < 0
+        ax.scatter(tt[miss], np.full(miss.sum(), r), s=4, color="0.85", marker="s",
+                   linewidths=0)
+        ax.scatter(tt[~miss], np.full((~miss).sum(), r), s=6, c=_id_colour(hh[~miss]),
+                   marker="s", linewidths=0)
+        held = hh[~miss]
+        change = np.flatnonzero(held[1:] != held[:-1]) + 1
+        n_switch += change.size
+        ax.scatter(tt[~miss][change], np.full(change.size, r), s=40, color="black",
+                   marker="|", linewidths=1)
+    ax.set_yticks(range(len(rows)), [str(o) for o in rows], fontsize=6)
+    ax.set_ylim(-1, len(rows))
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("object id")
+    ax.set_title(f"which track held which object (colour: track id; grey: missed; "
+                 f"|: track changed, {n_switch} times) - {len(rows)} of {u.size} objects")
     fig.tight_layout()
     return _save(fig, path, dpi)

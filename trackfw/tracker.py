@@ -12,11 +12,12 @@ A :class:`Tracker` holds its components (configuration only); the run-time state
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property, lru_cache, partial
 from typing import Any, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from pydantic import Field, model_validator
 
 from trackfw import kalman
@@ -47,10 +48,17 @@ _CARTESIAN = ("x", "y", "vx", "vy")
 
 @dataclass(frozen=True)
 class TrackerState:
-    """Run-time state between two frames: the track table and the last frame time."""
+    """Run-time state between two frames: the track table and the last frame time.
+
+    ``nis`` (K,) holds a diagnostic of the last frame: the normalised innovation squared
+    ``y^T S^-1 y`` (``S = H P H^T + R``) of each track updated by that frame, with its
+    assigned detection (the most likely one of a soft association); its degrees of
+    freedom are the frame's number of measured columns.
+    """
 
     tracks: TrackTable
     t: float | None = None
+    nis: Array = field(default_factory=lambda: np.zeros(0))
 
 
 _COMPILED: list[Any] = []
@@ -257,6 +265,7 @@ class Tracker(Component):
         pairs = self._candidates(pred.z_pred, pred.Pzz, z, pred.R, frame.measures, pred.angular)
         assoc = self.associator.associate(pairs, self.cost.cost(pairs),
                                           self.active_gate.admit(pairs))
+        nis = self._nis(pred, z, assoc.track_index, assoc.detection_index)
         tracks, x_upd, P_upd = self.motion.correct_tracks(tracks, assoc, z, pred, measure)
         x_birth, P_birth = self._births(sensor, z[assoc.unassigned_detections(frame.M)],
                                         frame)
@@ -265,7 +274,17 @@ class Tracker(Component):
             P_updated=P_upd, x_birth=x_birth, P_birth=P_birth,
             fov_deg=frame.fov_deg, max_range_m=frame.max_range_m, n_detections=frame.M,
         )
-        return TrackerState(tracks=self.manager.manage(outcome), t=frame.t)
+        return TrackerState(tracks=self.manager.manage(outcome), t=frame.t, nis=nis)
+
+    @staticmethod
+    def _nis(pred: PredictedMeasurement, z: Array, ti: NDArray[np.intp],
+             di: NDArray[np.intp]) -> Array:
+        """``y^T S^-1 y`` of the pairs ``(ti, di)`` (see :class:`TrackerState`)."""
+        if not len(ti):
+            return np.zeros(0)
+        y = kalman.wrap_angles(z[di] - pred.z_pred[ti], pred.angular)
+        L = np.asarray(np.linalg.cholesky(pred.Pzz[ti] + pred.R), float)
+        return kalman.whitened_sq(y, L)
 
     def _predict(self, tracks: TrackTable, sensor: SensorModel, frame: SensorFrame,
                  dt: float) -> TrackTable:

@@ -1,9 +1,10 @@
 """``trackfw-run``: track recordings (or a simulated scenario) and score them as the paper.
 
 Writes into the Hydra run directory: ``metrics.csv``, ``availability.csv``,
-``tracks.parquet``, ``ground_truth.parquet`` and the figures ``components.png`` and
-``ego_trajectory.png``. Every file is written atomically, after all the work succeeded;
-``metrics.csv`` is written last.
+``mot_metrics.csv``, ``gospa.parquet``, ``consistency.csv``, ``runtime.csv``,
+``tracks.parquet``, ``ground_truth.parquet`` and the figures ``components.png``,
+``ego_trajectory.png``, ``birds_eye.png`` and ``track_identity.png``. Every file is
+written atomically, after all the work succeeded; ``metrics.csv`` is written last.
 """
 
 from __future__ import annotations
@@ -13,16 +14,18 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import hydra
+import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from trackfw.atomic import write_atomic
 from trackfw.builder import build, build_tracker
 from trackfw.cli.common import CONF_DIR, report_errors, run_hydra, write_csv, write_parquet
-from trackfw.errors import ConfigError
+from trackfw.errors import ConfigError, TrackfwError
 
 if TYPE_CHECKING:
     from trackfw.faults import RecordingFault, TransportFault
+    from trackfw.pipeline import RunResult
 
 log = logging.getLogger("trackfw.run")
 
@@ -73,6 +76,7 @@ def _faults(cfg: DictConfig) -> dict[str, RecordingFault | TransportFault]:
 
 def run(cfg: DictConfig) -> None:
     from trackfw.evaluation import EvaluationConfig, format_mse_table
+    from trackfw.evaluation.mot import format_mot_table
     from trackfw.pipeline import track_and_score
 
     out = Path(HydraConfig.get().runtime.output_dir)
@@ -99,26 +103,70 @@ def run(cfg: DictConfig) -> None:
     sensors = list(cfg.data.sensors) if cfg.data.get("sensors") else None
     result = track_and_score(tracker, recordings, scenario, evaluation, progress=cfg.progress,
                              sensors=sensors, oosm=oosm, transport=transport)
-    figures = []
-    if cfg.figures:
-        from trackfw.plotting import plot_components, plot_ego_trajectory
-
-        first = recordings[0].name
-        one = result.per_frame[result.per_frame["run"] == first]
-        figures.append(plot_components(one, path=out / "components.png"))
-        figures.append(plot_ego_trajectory(recordings[0], out / "ego_trajectory.png"))
     write_parquet(result.tracks, out / "tracks.parquet")
     write_parquet(result.ground_truth, out / "ground_truth.parquet")
     write_csv(result.availability, out / "availability.csv")
+    write_csv(result.mot, out / "mot_metrics.csv")
+    write_parquet(result.gospa, out / "gospa.parquet")
+    write_csv(result.consistency, out / "consistency.csv")
     write_csv(result.runtime_table(scenario), out / "runtime.csv")
     write_atomic(out / "config.yaml", lambda p: p.write_text(OmegaConf.to_yaml(cfg)))
+    if cfg.figures:
+        _figures(result, recordings, out, evaluation.mot.max_distance_m)
     write_csv(result.metrics, out / "metrics.csv")     # last: its presence means complete
     total_s = sum(r.duration_s for r in recordings)
     print(f"{scenario}: {len(recordings)} run(s), {total_s:.0f} s of drive, "
           f"tracking {sum(result.runtime_s.values()):.2f} s")
     print(format_mse_table(result.metrics))
     print(result.availability.to_string(index=False))
+    print("multi-object metrics (every scored object; mot_metrics.csv):")
+    print(format_mot_table(result.mot))
     print(f"outputs: {out}")
+
+
+def _figures(result: RunResult, recordings: list, out: Path,  # type: ignore[type-arg]
+             max_distance_m: float) -> list[Path]:
+    """The figures of the first run; a figure that cannot be drawn is reported in one
+    line and the others are still drawn."""
+    from trackfw.evaluation.consistency import match_pairs
+    from trackfw.evaluation.mot import scored_scene
+    from trackfw.pipeline import FUSION
+    from trackfw.plotting import (
+        plot_birds_eye,
+        plot_components,
+        plot_ego_trajectory,
+        plot_track_identity,
+    )
+
+    rec = recordings[0]
+    first = rec.name
+
+    def identity(path: Path) -> Path:
+        scene = scored_scene(result.scenes[FUSION][first], max_distance_m)
+        gi, hi = match_pairs(scene.gt_frame, scene.gt_xy, scene.hyp_frame, scene.hyp_xy,
+                             max_distance_m)
+        held = np.full(scene.gt_id.size, -1, dtype=np.int64)
+        held[gi] = scene.hyp_id[hi]
+        return plot_track_identity(scene.frame_t[scene.gt_frame], scene.gt_id, held, path)
+
+    max_range = max(s.max_range_m for s in rec.sensors.values())
+    steps = [
+        ("components.png", lambda p: plot_components(
+            result.per_frame[result.per_frame["run"] == first], path=p)),
+        ("ego_trajectory.png", lambda p: plot_ego_trajectory(rec, p)),
+        ("birds_eye.png", lambda p: plot_birds_eye(
+            result.tracks[result.tracks["run"] == first],
+            result.ground_truth[result.ground_truth["run"] == first], p,
+            max_range_m=min(max_range, 120.0))),
+        ("track_identity.png", identity),
+    ]
+    written = []
+    for name, draw in steps:
+        try:
+            written.append(draw(out / name))
+        except (ValueError, KeyError, TrackfwError) as err:
+            print(f"figure {name} not drawn: {err}")
+    return written
 
 
 def _already_done(out: Path, cfg: DictConfig) -> bool:

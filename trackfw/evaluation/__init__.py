@@ -26,6 +26,7 @@ from trackfw.evaluation.tables import (
     mse_table,
     order_sources,
 )
+from trackfw.evaluation.target import evaluation_target
 
 __all__ = [
     "COMPONENTS",
@@ -38,6 +39,7 @@ __all__ = [
     "cartesian_sensors",
     "evaluate_sensors",
     "evaluate_source",
+    "evaluation_target",
     "format_mse_table",
     "match_target",
     "mse_table",

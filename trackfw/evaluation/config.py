@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from trackfw.evaluation.mot.config import MotConfig
+
 __all__ = ["EvaluationConfig"]
 
 
@@ -18,6 +20,8 @@ class EvaluationConfig(BaseModel):
     static_speed_mps : float, default 1.5
         Objects whose over-ground speed is below this are static and never taken as the
         target, m/s. Must be >= 0 (0 keeps every object).
+    mot : MotConfig
+        Matching and counting rules of the multi-object metrics (``evaluation.mot``).
     """
 
     model_config = ConfigDict(frozen=True, extra="forbid")
@@ -26,3 +30,5 @@ class EvaluationConfig(BaseModel):
     static_speed_mps: float = Field(
         default=1.5, ge=0, description="over-ground speed under which an object is static, m/s"
     )
+    mot: MotConfig = Field(default_factory=MotConfig,
+                           description="multi-object matching and counting rules")

@@ -87,6 +87,12 @@ class SensorModel(Component):
         """``s`` (K, 4) and its covariance (K, 4, 4) of new tracks started from the
         detections ``z`` (K, m); unobserved components get ``unmeasured_var``."""
 
+    def adapted_to(self, measures: tuple[str, ...]) -> SensorModel | None:
+        """This model for a sensor whose frames report ``measures``: itself when it
+        handles them, a copy restricted to them, or None when it cannot (the recording is
+        then refused, naming the sensor). The default trusts the model: itself."""
+        return self
+
     def process_noise(self, n: int) -> Array:
         """``P_S`` as an (n, n) matrix (read only)."""
         if self.process_noise_var is None:

@@ -77,6 +77,21 @@ class LinearSensor(SensorModel):
         R.flags.writeable = False
         return R
 
+    def adapted_to(self, measures: tuple[str, ...]) -> LinearSensor | None:
+        """Itself when ``measurement_noise_var`` has one entry per column of ``measures``;
+        for a subset of ``x, y, vx, vy`` and a model with the four variances, a copy with
+        the variances of those columns; None for non-Cartesian columns or any other
+        count."""
+        m = tuple(measures)
+        if not m or not set(m) <= set(SENSOR_STATE):
+            return None
+        if len(self.measurement_noise_var) == len(m):
+            return self
+        if len(self.measurement_noise_var) == len(SENSOR_STATE):
+            var = tuple(self.measurement_noise_var[SENSOR_STATE.index(c)] for c in m)
+            return self.model_copy(update={"measurement_noise_var": var})
+        return None
+
     def _R(self, measures: tuple[str, ...]) -> Array:
         if len(self.measurement_noise_var) != len(measures):
             raise ConfigError(

@@ -174,6 +174,13 @@ class PolarRadar(SensorModel):
     min_range_m: float = Field(default=0.1, gt=0, description="range below which the "
                                "range-rate and Jacobian denominators are clamped, m")
 
+    def adapted_to(self, measures: tuple[str, ...]) -> PolarRadar | None:
+        """Itself for polar columns with one variance each, else None."""
+        m = tuple(measures)
+        if m and set(m) <= set(POLAR_COLUMNS) and len(self.measurement_noise_var) == len(m):
+            return self
+        return None
+
     @field_validator("measurement_noise_var")
     @classmethod
     def _positive(cls, v: tuple[float, ...]) -> tuple[float, ...]:

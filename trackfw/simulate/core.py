@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -80,7 +80,7 @@ def _to_polar(part: pd.DataFrame) -> pd.DataFrame:
     part[["x", "y", "vx", "vy"]] = np.nan
     return part
 _STREAMS = ("target", "ego", "followers", "same_direction", "oncoming", "lidar", "radar",
-            "rtk_ego", "rtk_target", "odometry")
+            "rtk_ego", "rtk_target", "odometry", "rtk_scene")
 
 
 # --------------------------------------------------------------------------- config files
@@ -376,6 +376,50 @@ def _rtk_table(t: FloatArray, samples: RtkSamples, with_yaw_rate: bool) -> pd.Da
     return pd.DataFrame(cols)
 
 
+def _scene_rtk(road: Road, t: FloatArray, ego_states: VehicleStates, others: list[_Vehicle],
+               statics: tuple[FloatArray, FloatArray], first_static_id: int, keep_r: float,
+               rtk: RtkModel, rng: np.random.Generator) -> pd.DataFrame:
+    """RTK tracks of every object but the target that the sensors can report.
+
+    Each other vehicle and each static roadside object gets the target's RTK error model,
+    with rows at the RTK sample times at which it exists and lies within ``keep_r`` of
+    the ego (the sensors' longest range plus 2 m, as for the detections); ``target_id``
+    is the object's ``detections.truth_id``.
+    """
+    parts = []
+    for veh in others:
+        st = vehicle_states(road, veh.motion, veh.lateral, t)
+        meas = rtk.measure(st, rng)
+        near = st.on_road & ego_states.on_road & (
+            np.hypot(st.east - ego_states.east, st.north - ego_states.north) <= keep_r)
+        if near.any():
+            parts.append(_rtk_table(t[near], _take(meas, near), False)
+                         .assign(target_id=np.int64(veh.truth_id)))
+    se, sn = statics
+    box = ((se >= ego_states.east.min() - keep_r) & (se <= ego_states.east.max() + keep_r)
+           & (sn >= ego_states.north.min() - keep_r) & (sn <= ego_states.north.max() + keep_r))
+    zero = np.zeros(t.size)
+    for j in np.flatnonzero(box):
+        st = VehicleStates(east=np.full(t.size, se[j]), north=np.full(t.size, sn[j]),
+                           v_east=zero, v_north=zero, heading=zero, yaw_rate=zero, speed=zero,
+                           on_road=np.ones(t.size, dtype=bool))
+        meas = rtk.measure(st, rng)
+        near = ego_states.on_road & (np.hypot(se[j] - ego_states.east,
+                                              sn[j] - ego_states.north) <= keep_r)
+        if near.any():
+            parts.append(_rtk_table(t[near], _take(meas, near), False)
+                         .assign(target_id=np.int64(first_static_id + j)))
+    if not parts:
+        return pd.DataFrame({c: np.zeros(0) for c in ("t", "east", "north", "v_east", "v_north",
+                                                       "heading")}).assign(
+            target_id=np.zeros(0, np.int64))
+    return pd.concat(parts, ignore_index=True)
+
+
+def _take(samples: RtkSamples, keep: NDArray[np.bool_]) -> RtkSamples:
+    return RtkSamples(**{f.name: getattr(samples, f.name)[keep] for f in fields(samples)})
+
+
 def _simulate_one(cfg: ScenarioConfig, road: Road, statics: tuple[FloatArray, FloatArray],
                   index: int, seq: np.random.SeedSequence, seed: int) -> Recording:
     streams = {name: np.random.default_rng(s)
@@ -394,6 +438,11 @@ def _simulate_one(cfg: ScenarioConfig, road: Road, statics: tuple[FloatArray, Fl
                                             cfg.ego.rtk_antenna_m), True)
     target_rtk = _rtk_table(t_rtk, rtk.measure(tgt_states, streams["rtk_target"]), False)
     target_rtk.insert(1, "target_id", np.zeros(len(t_rtk), np.int64))
+    keep_r = 2.0 + max([c.max_range_m for c in (sc.lidar, sc.radar) if c.enabled], default=0.0)
+    scene = _scene_rtk(road, t_rtk, ego_states, others, statics, len(movers), keep_r, rtk,
+                       streams["rtk_scene"])
+    target_rtk = pd.concat([target_rtk, scene[list(target_rtk.columns)]], ignore_index=True)
+    target_rtk = target_rtk.sort_values("t", kind="stable", ignore_index=True)
     odo = OdometryModel(sc.odometry)
     t_odo = odo.sample_times(duration)
     t_odo_meas = odo.measurement_times(t_odo, streams["odometry"])
@@ -457,7 +506,7 @@ def _simulate_one(cfg: ScenarioConfig, road: Road, statics: tuple[FloatArray, Fl
         target_rtk=target_rtk,
         rtk_antenna_m=cfg.ego.rtk_antenna_m,
         targets={0: TargetInfo(reference_offset_m=cfg.target.reference_offset_m)},
-        extra_metadata={"simulation": {
+        extra_metadata={"evaluation": {"target_id": 0}, "simulation": {
             "simulator": "trackfw.simulate",
             "scenario": cfg.name,
             "seed": int(seed),
