@@ -143,7 +143,8 @@ def test_udacity_option_is_the_tuned_setup() -> None:
 
     cfg = compose(["tracker=udacity"])
     tracker = trackfw.build(OmegaConf.to_container(cfg.tracker, resolve=True))
-    assert _same(tracker.model_dump(), ct_setup(CTParams()).tracker.model_dump())
+    assert _same(tracker.model_dump(serialize_as_any=True),
+                 ct_setup(CTParams()).tracker.model_dump(serialize_as_any=True))
     assert tracker.motion.birth_var == {"omega": CTParams().turn_rate_var}
 
 

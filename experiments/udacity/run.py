@@ -443,7 +443,8 @@ def cli_check(bench: Benchmark, best: Score, best_setup: Setup,
         tracks = pd.read_parquet(out / "tracks.parquet")
         import yaml
         composed = yaml.safe_load((out / "config.yaml").read_text())["tracker"]
-    same_config = _same(trackfw.build(composed).model_dump(), best_setup.tracker.model_dump())
+    same_config = _same(trackfw.build(composed).model_dump(serialize_as_any=True),
+                        best_setup.tracker.model_dump(serialize_as_any=True))
     if set(tracks.track_id) != {0}:
         raise RuntimeError(f"trackfw-run wrote tracks {sorted(set(tracks.track_id))}")
     k = tracks["output_frame"].to_numpy()
