@@ -7,14 +7,19 @@ by the next process); without numba, or with ``NUMBA_DISABLE_JIT=1``, :func:`nji
 leaves them as Python functions, :func:`available` is false and the tracker runs its
 numpy path instead (the kernels still run, slowly, which the oracle tests use).
 
-The on-disk cache goes where numba puts it (``__pycache__`` beside this package) when
-that directory is writable; an installed, read-only package gets
-``$NUMBA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/trackfw/numba`` (default
-``~/.cache/trackfw/numba``). Set ``NUMBA_CACHE_DIR`` to choose the place yourself.
+The on-disk cache: ``$NUMBA_CACHE_DIR`` if you set it; else ``numba-<stamp>`` in
+``__pycache__`` beside this package when that is writable, or in
+``$XDG_CACHE_HOME/trackfw`` (default ``~/.cache/trackfw``) for an installed, read-only
+package. ``<stamp>`` hashes the sources of this package: numba invalidates a cached
+function when its own file changes but not when a kernel it calls from another file
+does, so an edit of any kernel starts a fresh cache. (Without ``NUMBA_CACHE_DIR`` of
+your own, trackfw sets it for the process, so other numba code of the process caches
+there too.)
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 import tempfile
 from collections.abc import Callable
@@ -37,20 +42,31 @@ def _writable(directory: Path) -> bool:
     return True
 
 
+_USER_CACHE = os.environ.get("NUMBA_CACHE_DIR")
+
+
+def _source_stamp() -> str:
+    """A hash of this package's sources (the kernels and what they call)."""
+    h = hashlib.sha1()
+    for path in sorted(_HERE.glob("*.py")):
+        h.update(path.read_bytes())
+    return h.hexdigest()[:12]
+
+
 def cache_dir() -> Path:
     """Where the compiled kernels are cached (see the module docstring)."""
-    chosen = os.environ.get("NUMBA_CACHE_DIR")
-    if chosen:
-        return Path(chosen)
+    if _USER_CACHE:
+        return Path(_USER_CACHE)
+    stamp = f"numba-{_source_stamp()}"
     if _writable(_HERE / "__pycache__"):
-        return _HERE / "__pycache__"
+        return _HERE / "__pycache__" / stamp
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "trackfw" / "numba"
+    return Path(base) / "trackfw" / stamp
 
 
 def _setup_cache() -> None:
     """Point numba at a writable cache directory before it compiles anything."""
-    if os.environ.get("NUMBA_CACHE_DIR") or _writable(_HERE / "__pycache__"):
+    if _USER_CACHE:
         return
     target = cache_dir()
     if _writable(target):
