@@ -349,7 +349,7 @@ def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, 
         n: int, C: np.ndarray, X0: np.ndarray, P0: np.ndarray, w: np.ndarray) -> None:
     """IMM mixing of track ``i`` (``InteractingMultipleModel.mix``): predicted model
     probabilities ``C[i]`` (r) and mixed initial conditions ``X0`` (r, n), ``P0``;
-    ``w`` (r, r) scratch."""
+    ``w`` (r, r) scratch: ``w[j, q]``, the weight of model ``q`` in model ``j``'s mixture."""
     for j in range(r):
         acc = 0.0
         for q in range(r):
@@ -357,26 +357,9 @@ def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, 
         C[i, j] = acc
     for q in range(r):
         for j in range(r):
-            w[q, j] = MU[i, q] * Pi[q, j] / max(C[i, j], 1e-300)
+            w[j, q] = MU[i, q] * Pi[q, j] / max(C[i, j], 1e-300)
     for j in range(r):
-        for a in range(n):
-            acc = 0.0
-            for q in range(r):
-                acc += w[q, j] * MX[i, q, a]
-            X0[j, a] = acc
-        for a in range(n):
-            for b in range(n):
-                s1 = 0.0
-                s2 = 0.0
-                for q in range(r):
-                    s1 += w[q, j] * MP[i, q, a, b]
-                    s2 += w[q, j] * (MX[i, q, a] - X0[j, a]) * (MX[i, q, b] - X0[j, b])
-                P0[j, a, b] = s1 + s2
-        for a in range(n):
-            for b in range(a + 1, n):
-                v = 0.5 * (P0[j, a, b] + P0[j, b, a])
-                P0[j, a, b] = v
-                P0[j, b, a] = v
+        combine(w, j, MX, MP, i, r, n, X0, P0, j)
 
 
 @njit
