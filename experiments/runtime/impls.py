@@ -199,11 +199,7 @@ class TrackfwImpl(Implementation):
         # buffers on the compiled path).
         tracks = own_table(self.tracker, TrackTable.empty(4).append_new(
             scene.x, scene.P, scene.t_prev, status=CONFIRMED))
-        frame = SensorFrame(
-            t=scene.t, sensor=SENSOR, frame=1, z=scene.z, measures=MEASURES,
-            object_id=np.full(scene.M, -1, dtype=np.int64), speed_mps=0.0,
-            yaw_rate_rps=0.0, kind=SENSOR)
-        return TrackerState(tracks=tracks, t=scene.t_prev), frame
+        return TrackerState(tracks=tracks, t=scene.t_prev), scene_frame(scene)
 
     def cycle(self, inputs: tuple[TrackerState, SensorFrame]) -> TrackerState:
         state, frame = inputs
@@ -215,8 +211,15 @@ class TrackfwImpl(Implementation):
         key = tracks.track_id.copy()
         # A new track's state is its detection (H = I): find the detection's row.
         row_of = {z.tobytes(): j for j, z in enumerate(scene.z)}
-        key[born] = [BIRTH_KEY + row_of[x.tobytes()] for x in tracks.x[born]]
-        return CycleOutput.sorted(key, tracks.x, tracks.P)
+        key[born] = [BIRTH_KEY + row_of[x[:4].tobytes()] for x in tracks.x[born]]
+        return CycleOutput.sorted(key, tracks.x[:, :4], tracks.P[:, :4, :4])
+
+
+def scene_frame(scene: Scene) -> SensorFrame:
+    """The scene's detections as the one sensor frame of a benchmark cycle."""
+    return SensorFrame(t=scene.t, sensor=SENSOR, frame=1, z=scene.z, measures=MEASURES,
+                       object_id=np.full(scene.M, -1, dtype=np.int64), speed_mps=0.0,
+                       yaw_rate_rps=0.0, kind=SENSOR)
 
 
 def own_table(tracker: Tracker, tracks: TrackTable) -> TrackTable:
@@ -426,7 +429,7 @@ def best_tracker() -> Tracker:
     return tracker.model_copy(update={"sensors": {SENSOR: tracker.sensor_model(SENSOR)}})
 
 
-class TrackfwBestImpl(Implementation):
+class TrackfwBestImpl(TrackfwImpl):
     """A ``tracker=best`` cycle (IMM CV + CT, M-of-N, gate-first GNN, exact ego) on the
     same scene: the tracks enter as confirmed IMM tracks (both models at the scene's
     state, turn rate 0 with variance ``unmodelled_var``, five hits)."""
@@ -435,7 +438,7 @@ class TrackfwBestImpl(Implementation):
     family = "best"
 
     def __init__(self, settings: Settings) -> None:
-        super().__init__(settings)
+        Implementation.__init__(self, settings)
         self.tracker = best_tracker()
 
     def prepare(self, scene: Scene) -> tuple[TrackerState, SensorFrame]:
@@ -453,23 +456,7 @@ class TrackfwBestImpl(Implementation):
                                                                 status=CONFIRMED)
         tracks = own_table(self.tracker, replace(tracks, hits=tracks.hits + 4,
                                                  history=tracks.history * 31))
-        frame = SensorFrame(
-            t=scene.t, sensor=SENSOR, frame=1, z=scene.z, measures=MEASURES,
-            object_id=np.full(scene.M, -1, dtype=np.int64), speed_mps=0.0,
-            yaw_rate_rps=0.0, kind=SENSOR)
-        return TrackerState(tracks=tracks, t=scene.t_prev), frame
-
-    def cycle(self, inputs: tuple[TrackerState, SensorFrame]) -> TrackerState:
-        state, frame = inputs
-        return self.tracker.update(state, frame)
-
-    def canonical(self, output: TrackerState, scene: Scene) -> CycleOutput:
-        tracks = output.tracks
-        born = tracks.track_id >= scene.N
-        key = tracks.track_id.copy()
-        row_of = {z.tobytes(): j for j, z in enumerate(scene.z)}
-        key[born] = [BIRTH_KEY + row_of[x[:4].tobytes()] for x in tracks.x[born]]
-        return CycleOutput.sorted(key, tracks.x[:, :4], tracks.P[:, :4, :4])
+        return TrackerState(tracks=tracks, t=scene.t_prev), scene_frame(scene)
 
 
 class TrackfwBestNumpyImpl(TrackfwBestImpl):
