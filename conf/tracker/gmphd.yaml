@@ -1,0 +1,25 @@
+# The Gaussian-mixture PHD filter (Vo & Ma 2006; docs/rfs.md): a tracker family of its
+# own (trackfw.rfs), so the association, gating and management groups do not apply to it
+# (it refuses any but their defaults). Constant velocity with continuous white-noise
+# acceleration, the exact ego motion, the paper's calibrated sensor noise.
+#   trackfw-run tracker=gmphd
+#   trackfw-run tracker=gmphd tracker.detection_probability=0.95 tracker.merge_threshold=9
+defaults:
+  - paper
+  - _self_
+
+_target_: trackfw.rfs.GaussianMixturePHD
+detection_probability: 0.9     # p_D inside the frame's coverage (0 outside)
+survival_probability: 0.99     # p_S per prediction
+clutter_density: 1.0e-4        # kappa: false detections per m^2 (m/s)^2 of [x, y, vx, vy]
+birth_weight: 0.01             # each unexplained detection spawns a birth of this weight
+prune_threshold: 1.0e-5        # T (Vo & Ma, Table II)
+merge_threshold: 4.0           # U: squared Mahalanobis distance
+max_components: 1000           # J_max
+extraction_threshold: 0.5      # components with w > 0.5 are the estimates (Table III)
+ego:
+  _target_: trackfw.ego.ExactEgoCompensation
+motion:
+  _target_: trackfw.motion.ConstantVelocity
+  process_noise: continuous_white_noise
+  accel_noise_psd: 0.5

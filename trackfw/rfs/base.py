@@ -1,0 +1,101 @@
+"""The base of the random-finite-set trackers: what they share with :class:`Tracker`.
+
+A random-finite-set tracker (GM-PHD, PMBM) is a tracker family of its own, not an
+association strategy: it does not decide which detection updates which track and then
+hand a track table to a track manager. Its state is a density over sets of objects
+(an intensity, or a Poisson multi-Bernoulli mixture), every detection updates it, and
+birth, confirmation and deletion are part of the filter (birth intensity, weights or
+existence probabilities, pruning, extraction). So the hard/soft split of
+:class:`~trackfw.association.Associator` does not fit, and neither do the cost, gate and
+manager stages.
+
+What it does share with :class:`~trackfw.tracker.Tracker` is everything around the
+update: the motion model's prediction with the ego compensation bound to the frame, the
+sensor model's prediction (any sensor: linear, polar EKF/UKF), the velocity frame, the
+births from detections and the report in the recording's convention. A
+:class:`RandomFiniteSetTracker` is therefore a ``Tracker`` that overrides
+:meth:`~Tracker.initial_state` and :meth:`~Tracker.update` (the pipeline and the
+command line use it as any tracker) and refuses a cost, gate, associator or manager
+other than the defaults, which it would not use.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from trackfw.association import GlobalNearestNeighbour, MahalanobisCost
+from trackfw.errors import ConfigError
+from trackfw.frames import SensorFrame
+from trackfw.gating import ChiSquareGate
+from trackfw.geometry import in_coverage
+from trackfw.kalman import Array
+from trackfw.management import PaperManagement
+from trackfw.sensors import SensorModel
+from trackfw.tracker import Tracker, TrackerState
+
+#: the stages a random-finite-set tracker has no use for, and the command-line group
+#: that sets each
+_UNUSED_STAGES = {"cost": (MahalanobisCost(), "tracker.cost"),
+                  "gate": (ChiSquareGate(), "gating="),
+                  "associator": (GlobalNearestNeighbour(), "association="),
+                  "manager": (PaperManagement(), "management=")}
+
+
+class RandomFiniteSetTracker(Tracker):
+    """A :class:`~trackfw.tracker.Tracker` whose state is a multi-object density.
+
+    Parameters shared by the GM-PHD and the PMBM filters (textbook symbols in brackets):
+
+    - ``detection_probability`` (``p_D``): inside the reporting sensor's coverage
+      (``fov_deg``, ``max_range_m`` of the frame); 0 outside it;
+    - ``survival_probability`` (``p_S``): per prediction;
+    - ``clutter_density`` (``kappa``, ``lambda_c``): false detections per unit volume of
+      the measurement space, uniform;
+    - ``birth_weight``: the birth intensity is adaptive (measurement-driven, Ristic,
+      Clark & Vo 2012): each detection spawns a Gaussian at the sensor model's
+      ``initiate`` state with this weight, times the share of the detection that the
+      existing objects do not explain; it joins the density after the update, so it
+      is first corrected by the next frame.
+    """
+
+    detection_probability: float = Field(default=0.9, gt=0.0, lt=1.0)
+    survival_probability: float = Field(default=0.99, gt=0.0, le=1.0)
+    clutter_density: float = Field(default=1.0e-4, gt=0.0, description="false detections "
+                                   "per unit volume of measurement space")
+    birth_weight: float = Field(default=0.01, gt=0.0, le=1.0, description="weight of the "
+                                "birth component each unexplained detection spawns")
+
+    @model_validator(mode="after")
+    def _check_rfs(self) -> RandomFiniteSetTracker:
+        me = type(self).__name__
+        for name, (default, option) in _UNUSED_STAGES.items():
+            got = getattr(self, name)
+            if got != default:
+                raise ValueError(
+                    f"{name}: {me} has no {name} stage (its density does the work), got "
+                    f"{type(got).__name__}; drop {option} (or tracker.{name}) from the "
+                    f"command line")
+        if self.motion.initial_tracks().mode_prob is not None:
+            raise ValueError(f"motion: {me} needs a single motion model (its mixture "
+                             f"components are Gaussians), got "
+                             f"{type(self.motion).__name__}")
+        return self
+
+    def path_for(self, sensor: str, kind: str, measures: tuple[str, ...]) -> str:
+        return f"numpy ({type(self).__name__} has no compiled cycle)"
+
+    def _frame_dt(self, state: TrackerState, frame: SensorFrame) -> tuple[SensorModel, float]:
+        """The frame's sensor model and the time since the last frame."""
+        dt = 0.0 if state.t is None else frame.t - state.t
+        if dt < 0:
+            raise ConfigError(f"frames must be in time order: frame at t={frame.t} after "
+                              f"t={state.t}")
+        return self.sensor_model(frame.sensor, frame.kind), dt
+
+    def p_D(self, x: Array, frame: SensorFrame) -> Array:
+        """(J,) detection probability of states ``x`` (J, n): ``detection_probability``
+        inside the frame's coverage, 0 outside."""
+        idx = self._sensor_rows[1][:2]
+        inside = in_coverage(x[:, idx], frame.fov_deg, frame.max_range_m)
+        return np.where(inside, self.detection_probability, 0.0)
