@@ -173,7 +173,7 @@ def gain_update(x: Array, P: Array, y: Array, Pzz: Array, Pxz: Array, R: Array,
         Predicted measurement covariance without noise.
     Pxz : (N, n, m)
         State/measurement cross-covariance.
-    R : (m, m)
+    R : (m, m) or (N, m, m)
     """
     S = Pzz + R
     K = cast(Array, np.linalg.solve(S, Pxz.swapaxes(-1, -2)).swapaxes(-1, -2))   # (N, n, m)
@@ -181,7 +181,8 @@ def gain_update(x: Array, P: Array, y: Array, Pzz: Array, Pxz: Array, R: Array,
     Kt = K.swapaxes(-1, -2)
     if H is not None:
         IKH = _identity(x.shape[1]) - right_matmul(K, H)
-        P_upd = IKH @ P @ IKH.swapaxes(-1, -2) + right_matmul(K, R) @ Kt
+        KR = right_matmul(K, R) if R.ndim == 2 else K @ R
+        P_upd = IKH @ P @ IKH.swapaxes(-1, -2) + KR @ Kt
     else:
         P_upd = P - K @ S @ Kt
     return x_upd, symmetrize(P_upd)
@@ -197,7 +198,7 @@ def update_pda(x: Array, P: Array, nu_all: Array, Pzz: Array, Pxz: Array, R: Arr
         The predicted tracks to update.
     nu_all : (K, M, m)
         Innovations of every detection of the frame for each track (angles wrapped).
-    Pzz : (K, m, m), Pxz : (K, n, m), R : (m, m)
+    Pzz : (K, m, m), Pxz : (K, n, m), R : (m, m) or (K, m, m)
         The measurement prediction of each track.
     beta : (K, M)
         Association probabilities (zero outside each track's gate).

@@ -36,8 +36,9 @@ class PairSet:
     HPHt : ndarray, shape (N, m, m)
         Predicted covariances in measurement space, ``H P H^T`` (the paper's
         ``I^{k-1,t}`` for ``H = I_4``).
-    R : ndarray, shape (m, m)
-        Measurement noise ``N_S``.
+    R : ndarray, shape (m, m) or (N, m, m)
+        Measurement noise ``N_S``, shared by every track or one per track (a noise that
+        depends on the track's position).
     measures : tuple of str
         Names of the ``m`` measurement columns.
     """
@@ -57,7 +58,7 @@ class PairSet:
 
     @property
     def m(self) -> int:
-        return int(self.R.shape[0])
+        return int(self.R.shape[-1])
 
     def covariance(self, which: CovarianceChoice) -> Array:
         """(N, m, m): ``H P H^T`` (predicted) or ``S = H P H^T + R`` (innovation)."""

@@ -283,7 +283,7 @@ class Tracker(Component):
         if not len(ti):
             return np.zeros(0)
         y = kalman.wrap_angles(z[di] - pred.z_pred[ti], pred.angular)
-        L = np.asarray(np.linalg.cholesky(pred.Pzz[ti] + pred.R), float)
+        L = np.asarray(np.linalg.cholesky(pred.Pzz[ti] + pred.noise(ti)), float)
         return kalman.whitened_sq(y, L)
 
     def _predict(self, tracks: TrackTable, sensor: SensorModel, frame: SensorFrame,

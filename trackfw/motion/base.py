@@ -27,6 +27,7 @@ from math import factorial
 from typing import ClassVar, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from pydantic import Field, model_validator
 
 from trackfw import kalman
@@ -55,8 +56,9 @@ class PredictedMeasurement:
         Predicted measurements.
     Pzz : ndarray, shape (N, m, m)
         Their covariance without the measurement noise (``H P H^T`` for a linear sensor).
-    R : ndarray, shape (m, m)
-        Measurement noise covariance.
+    R : ndarray, shape (m, m) or (N, m, m)
+        Measurement noise covariance: one for every row, or one per row for a noise that
+        depends on the state (a radar's cross-range noise grows with range).
     Pxz : ndarray, shape (N, n, m)
         State/measurement cross-covariance.
     H : ndarray, shape (m, n), or None
@@ -72,6 +74,11 @@ class PredictedMeasurement:
     Pxz: Array
     H: Array | None
     angular: tuple[int, ...]
+
+    def noise(self, rows: NDArray[np.intp]) -> Array:
+        """The measurement noise of the rows ``rows``: ``R`` itself when it is shared,
+        (K, m, m) otherwise."""
+        return self.R if self.R.ndim == 2 else self.R[rows]
 
 
 #: The ego stage of one step, bound by the tracker to the frame's odometry and ``dt``:
@@ -258,11 +265,11 @@ class MotionModel(Component):
         x, P, pm = tracks.x[ti], tracks.P[ti], predicted
         if association.weights is not None and association.miss_weight is not None:
             nu_all = kalman.wrap_angles(z[None, :, :] - pm.z_pred[ti][:, None, :], pm.angular)
-            x, P = kalman.update_pda(x, P, nu_all, pm.Pzz[ti], pm.Pxz[ti], pm.R,
+            x, P = kalman.update_pda(x, P, nu_all, pm.Pzz[ti], pm.Pxz[ti], pm.noise(ti),
                                      association.weights, association.miss_weight)
         else:
             y = kalman.wrap_angles(z[di] - pm.z_pred[ti], pm.angular)
-            x, P = kalman.gain_update(x, P, y, pm.Pzz[ti], pm.Pxz[ti], pm.R, pm.H)
+            x, P = kalman.gain_update(x, P, y, pm.Pzz[ti], pm.Pxz[ti], pm.noise(ti), pm.H)
         return tracks, x, P
 
     def track_columns(self, tracks: TrackTable) -> dict[str, Array]:

@@ -37,8 +37,9 @@ class MeasurementPrediction:
         Their covariance without the sensor noise (``H P H^T`` for a linear sensor).
     Psz : (N, 4, m)
         Cross-covariance of ``s = [x, y, vx, vy]`` and the measurement.
-    R : (m, m)
-        Sensor noise.
+    R : (m, m) or (N, m, m)
+        Sensor noise, shared by the ``N`` tracks or one per track (a noise that depends
+        on where the object is).
     angular : tuple of int
         Columns holding angles (rad): their innovations are wrapped to [-pi, pi).
     H : (m, 4) or None

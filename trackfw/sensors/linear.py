@@ -47,10 +47,29 @@ class LinearSensor(SensorModel):
     ``measurement_noise_var`` holds one variance per column the sensor reports, in the
     order ``x, y, vx, vy`` restricted to those it measures (m^2, (m/s)^2), for the
     recording's ``relative_rate`` velocities.
+
+    ``azimuth_noise_var`` and ``azimuth_rate_noise_var`` add the cross-range noise of a
+    sensor that measures angles (a radar's azimuth noise ``sigma_theta``, its azimuth-rate
+    noise ``sigma_omega``), which grows with the range ``r`` of the object from the
+    sensor (at the ego origin). With ``u`` the unit vector across the line of sight,
+    the noise of track ``i`` is ``N_S + H G_i H^T``, where ``G_i`` holds
+    ``sigma_theta^2 r_i^2 u u^T`` on the position block and ``sigma_omega^2 r_i^2 u u^T``
+    on the velocity block (``r^2 u u^T = [[y^2, -x y], [-x y, x^2]]`` at the predicted
+    position). Both default to 0: the constant ``N_S`` of the paper. With either set,
+    the sensor must measure ``x`` and ``y``, and the tracker runs it on the numpy path
+    (the compiled path has no kernel for a per-track noise yet).
     """
 
     measurement_noise_var: tuple[float, ...] = Field(
         description="diagonal of N_S, one variance per measured column")
+    azimuth_noise_var: float = Field(
+        default=0.0, ge=0.0, allow_inf_nan=False,
+        description="cross-range position noise per squared range, rad^2 (a radar's "
+                    "azimuth variance); 0 = none")
+    azimuth_rate_noise_var: float = Field(
+        default=0.0, ge=0.0, allow_inf_nan=False,
+        description="cross-range velocity noise per squared range, (rad/s)^2 (a radar's "
+                    "azimuth-rate variance); 0 = none")
 
     @field_validator("measurement_noise_var", "process_noise_var")
     @classmethod
@@ -99,23 +118,57 @@ class LinearSensor(SensorModel):
                 f"sensor measures {len(measures)} columns {list(measures)}")
         return self._noise
 
+    @property
+    def range_dependent(self) -> bool:
+        """Whether the noise grows with range (``azimuth_noise_var`` or
+        ``azimuth_rate_noise_var`` set)."""
+        return self.azimuth_noise_var > 0 or self.azimuth_rate_noise_var > 0
+
+    def cross_range_noise(self, s: Array) -> Array:
+        """``G`` (N, 4, 4): the cross-range noise at the sensor quantities ``s`` (N, 4)
+        (see the class notes)."""
+        x, y = s[:, 0], s[:, 1]
+        G = np.zeros((s.shape[0], 4, 4))
+        block = np.stack([np.stack([y * y, -x * y], -1), np.stack([-x * y, x * x], -1)], -2)
+        G[:, :2, :2] = self.azimuth_noise_var * block
+        G[:, 2:, 2:] = self.azimuth_rate_noise_var * block
+        return G
+
+    def _noise_at(self, s: Array, measures: tuple[str, ...]) -> Array:
+        """The noise (m, m), or (N, m, m) when it depends on range."""
+        R = self._R(measures)
+        if not self.range_dependent:
+            return R
+        if "x" not in measures or "y" not in measures:
+            raise ConfigError(f"azimuth_noise_var / azimuth_rate_noise_var need a sensor that "
+                              f"measures x and y; this one measures {list(measures)}")
+        H = selection_matrix(measures)
+        return R + H @ self.cross_range_noise(s) @ H.T
+
     def measure(self, s: Array, Ps: Array, measures: tuple[str, ...]) -> MeasurementPrediction:
         H = selection_matrix(measures)
         PsHt = kalman.right_matmul(Ps, H.T)
-        return MeasurementPrediction(z_pred=s @ H.T, Pzz=H @ PsHt, Psz=PsHt, R=self._R(measures),
-                                     H=H)
+        return MeasurementPrediction(z_pred=s @ H.T, Pzz=H @ PsHt, Psz=PsHt,
+                                     R=self._noise_at(s, measures), H=H)
 
     def initiate(self, z: Array, measures: tuple[str, ...]) -> tuple[Array, Array]:
         self._R(measures)    # checks the number of columns
         H = selection_matrix(measures)
         P0 = _birth_covariance(tuple(self.measurement_noise_var), self.unmeasured_var,
                                tuple(measures))
-        return z @ H, np.repeat(P0[None], z.shape[0], axis=0)
+        s = z @ H
+        P = np.repeat(P0[None], z.shape[0], axis=0)
+        if self.range_dependent and z.shape[0]:
+            R = self._noise_at(s, measures)
+            P = P + H.T @ (R - self._R(measures)) @ H
+        return s, P
 
     def kernel(self, measures: tuple[str, ...]) -> KernelSpec | None:
         """The measured columns' places in ``s = [x, y, vx, vy]``; the noise diagonal and
         ``unmeasured_var``. Bad columns raise as :meth:`measure` does."""
         if not unchanged_verbs(self, LinearSensor, ("measure", "initiate", "process_noise")):
+            return None
+        if self.range_dependent:
             return None
         selection_matrix(measures)
         self._R(measures)
