@@ -40,8 +40,16 @@ def test_collect_turns_the_sweep_into_one_table(sweep: Path) -> None:
     summary = summary_table(tables)
     assert set(summary["config"]) == {"gating=chi2", "gating=chi2_innovation"}
     assert set(summary["scenario"]) == {"highway", "bend"}
-    for c in ("x", "y", "vx", "vy", "availability", "us_per_frame"):
+    for c in ("x", "y", "vx", "vy", "availability", "us_per_frame", "mota", "idf1", "hota",
+              "gospa", "fp_per_min", "idsw_per_min"):
         assert summary[c].notna().all()
+    # the pooled multi-object values are the jobs' own mot_metrics.csv rows
+    mot = tables["mot"]
+    row = summary.iloc[0]
+    job = mot[(mot["config"] == row["config"]) & (mot["scenario"] == row["scenario"])
+              & (mot["source"] == "fusion") & (mot["run"] == "all")].set_index("metric")["value"]
+    assert row["idf1"] == job["idf1"]
+    assert row["fp_per_min"] == 60.0 * job["fp"] / job["duration_s"]
     sensors = tables["metrics"][tables["metrics"]["source"] != "fusion"]
     md = write_results(summary, sensors, sweep.parent / "results")
     assert "## gating" in md.read_text()

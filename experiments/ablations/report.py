@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from experiments.tables import require  # noqa: E402
+from trackfw.cli.collect import MOT_SUMMARY  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 COMPONENTS = ("x", "y", "vx", "vy")
@@ -79,7 +80,10 @@ def write_results(summary: pd.DataFrame, sensors: pd.DataFrame, out_dir: Path) -
         "Each row is one configuration (the Hydra overrides from the reference `tracker=paper`),",
         "scored over the 7 runs of each scenario (seed 0). MSE columns are the fused target's;",
         "`best_sensor_*` is the better raw sensor; `beats_best_sensor` is true when fusion is",
-        "below it on all four components. `us_per_frame` is the tracker's wall time per frame",
+        "below it on all four components. `mota`, `idf1`, `hota`, `gospa` (m, c = 2 m, p = 2),",
+        "`fp_per_min` (false tracks) and `idsw_per_min` (identity switches) score the fused",
+        "output against every object of the scene, pooled over the 7 runs",
+        "(docs/evaluation.md). `us_per_frame` is the tracker's wall time per frame",
         "on this machine (2 cores, jobs run two at a time: indicative only).",
         "",
         "## Raw sensors (reference lines)",
@@ -90,7 +94,7 @@ def write_results(summary: pd.DataFrame, sensors: pd.DataFrame, out_dir: Path) -
         "",
     ]
     cols = ["config", "scenario", *COMPONENTS, "availability", "longest_outage_s",
-            "us_per_frame", "beats_best_sensor"]
+            *MOT_SUMMARY, "us_per_frame", "beats_best_sensor"]
     for exp in summary["experiment"].unique():
         sub = summary[summary["experiment"] == exp]
         fig = plot_experiment(summary, sensors, exp, out_dir / "figures" / f"{exp}.png")

@@ -64,12 +64,16 @@ def _read(path: Path, read):  # type: ignore[no-untyped-def]
 
 
 def collect(multiruns: Iterable[str | Path]) -> dict[str, pd.DataFrame]:
-    """``metrics``, ``availability`` and ``runtime`` tables of every finished job.
+    """``metrics``, ``availability``, ``runtime`` and ``mot`` (``mot_metrics.csv``) tables
+    of every finished job.
 
     Each table gains the columns ``experiment`` (the multirun directory's name),
     ``config`` (:func:`config_label`) and ``job`` (the job directory).
     """
-    parts: dict[str, list[pd.DataFrame]] = {"metrics": [], "availability": [], "runtime": []}
+    parts: dict[str, list[pd.DataFrame]] = {"metrics": [], "availability": [], "runtime": [],
+                                            "mot": []}
+    files = {"metrics": "metrics.csv", "availability": "availability.csv",
+             "runtime": "runtime.csv", "mot": "mot_metrics.csv"}
     for multirun in multiruns:
         for job in job_dirs(multirun):
             overrides_file = job / ".hydra" / "overrides.yaml"
@@ -77,7 +81,7 @@ def collect(multiruns: Iterable[str | Path]) -> dict[str, pd.DataFrame]:
                 if overrides_file.is_file() else []
             label = config_label(overrides or [])
             for name in parts:
-                f = job / f"{name}.csv"
+                f = job / files[name]
                 if not f.is_file():
                     continue
                 df = _read(f, pd.read_csv)
@@ -90,9 +94,15 @@ def collect(multiruns: Iterable[str | Path]) -> dict[str, pd.DataFrame]:
     return {k: pd.concat(v, ignore_index=True) if v else pd.DataFrame() for k, v in parts.items()}
 
 
+MOT_SUMMARY = ("mota", "idf1", "hota", "gospa", "fp_per_min", "idsw_per_min")
+"""The fused multi-object metrics of :func:`summary_table` (docs/evaluation.md)."""
+
+
 def summary_table(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
     """One row per (experiment, config, scenario): fused MSE per component, the better
-    single sensor's MSE, the fused availability and the tracker's time per frame."""
+    single sensor's MSE, the fused availability, the fused multi-object metrics over every
+    scored object (:data:`MOT_SUMMARY`, pooled over the runs) and the tracker's time per
+    frame."""
     m = tables["metrics"]
     fused = m[m["source"] == "fusion"].pivot_table(
         index=["experiment", "config", "scenario"], columns="component", values="mse")
@@ -106,6 +116,12 @@ def summary_table(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
     av = a[a["source"] == "fusion"].set_index(["experiment", "config", "scenario"])
     out = out.join(av[["availability", "longest_outage_s"]], on=["experiment", "config",
                                                                  "scenario"])
+    mot = tables.get("mot", pd.DataFrame())
+    if len(mot):
+        pooled = mot[(mot["source"] == "fusion") & (mot["run"] == "all")].pivot_table(
+            index=["experiment", "config", "scenario"], columns="metric", values="value")
+        pooled["fp_per_min"] = 60.0 * pooled["fp"] / pooled["duration_s"]
+        out = out.join(pooled[list(MOT_SUMMARY)], on=["experiment", "config", "scenario"])
     r = tables["runtime"]
     if len(r):
         rt = r.groupby(["experiment", "config", "scenario"])[["tracking_s", "frames"]].sum()
@@ -119,7 +135,7 @@ def summary_table(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
 
 PROG = "trackfw-collect"
 COLUMNS = ["experiment", "config", "scenario", "x", "y", "vx", "vy", "availability",
-           "longest_outage_s", "us_per_frame", "beats_best_sensor"]
+           "longest_outage_s", *MOT_SUMMARY, "us_per_frame", "beats_best_sensor"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -133,7 +149,7 @@ class _Parser(argparse.ArgumentParser):
 def main(argv: list[str] | None = None) -> int:
     """Console entry point (``trackfw-collect DIR [DIR ...] [--out CSV]``)."""
     ap = _Parser(prog=PROG, description="One table of the finished jobs of trackfw-run "
-                                        "multiruns (fused MSE, availability, time per frame).")
+                                        "multiruns (fused MSE, availability, multi-object metrics, time per frame).")
     ap.add_argument("multirun", nargs="+", type=Path,
                     help="multirun directories (hydra.sweep.dir of trackfw-run experiment=...)")
     ap.add_argument("--out", type=Path, default=None, help="also write the table as CSV")
