@@ -36,6 +36,7 @@ evaluation:
     static_speed_mps: 1.5
     gospa_c_m: 2.0        # GOSPA cut-off c (p = gospa_p, alpha = 2)
     gospa_p: 2.0
+    reentry_s: 1.0        # an identity switch after >= this long unscored (out of coverage) is a re-entry
 figures: true           # write the paper's figures for the first run
 progress: false         # tqdm progress bar per run
 skip_done: true         # a job whose output dir already holds its metrics.csv and config is skipped

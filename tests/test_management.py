@@ -104,3 +104,28 @@ def test_a_birth_is_the_first_hit() -> None:
     assert list(one.status) == [CONFIRMED, CONFIRMED]
     three = step(MOfNManagement(), TrackTable.empty(4), 0.0, False, births=2)
     assert list(three.status) == [TENTATIVE, TENTATIVE]
+
+
+def test_report_coast_s_hides_an_unseen_track_that_is_kept_and_found_again() -> None:
+    m = MOfNManagement(confirm_hits=1, confirm_window=1, max_misses=3, max_coast_s=10.0,
+                       report_coast_s=1.0)
+    tr = step(m, TrackTable.empty(4), 0.0, False, births=1)
+    tr = step(m, tr, 0.1, True)
+    assert m.reported(tr, 0.1).tolist() == [True]
+    for k in range(40):                               # out of every sensor's coverage, 4 s
+        tr = step(m, tr, 0.2 + 0.1 * k, False, covered=False)
+        assert m.reported(tr, 0.2 + 0.1 * k).tolist() == [0.1 + 0.1 * k <= 1.0 + 1e-12]
+    assert tr.N == 1 and tr.status.tolist() == [CONFIRMED]
+    tr = step(m, tr, 4.5, True)                       # seen again: the same track, reported
+    assert tr.N == 1 and tr.track_id.tolist() == [0] and m.reported(tr, 4.5).tolist() == [True]
+    assert MOfNManagement().reported(replace(tr, last_hit_t=np.array([-100.0])), 4.5).all()
+    m3 = MOfNManagement(confirm_hits=3, confirm_window=5, report_coast_s=1.0)
+    tentative = step(m3, TrackTable.empty(4), 0.0, False, births=1)
+    assert not m3.reported(tentative, 0.0).any()
+
+
+def test_report_coast_s_must_not_exceed_max_coast_s() -> None:
+    import pydantic
+    import pytest
+    with pytest.raises(pydantic.ValidationError, match="report_coast_s"):
+        MOfNManagement(max_coast_s=1.0, report_coast_s=2.0)

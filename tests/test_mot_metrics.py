@@ -434,3 +434,24 @@ def test_scene_from_recording_counting_rules() -> None:
     assert not moving.gt_scored[moving.gt_id == 1].any()
     # the hole is interpolated for the ignore rule: a row at every frame
     assert (lidar.gt_id == 1).sum() == t.size
+
+
+def test_reentry_switches_are_those_after_the_object_left_coverage() -> None:
+    """One object, three tracks: track 1 until t = 1 s; the object is then unscored
+    (outside coverage) for 2 s and comes back on track 2 (a re-entry); at t = 4 s track 3
+    takes over while the object stays in view (an in-view switch)."""
+    pytest.importorskip("motmetrics")
+    t = np.arange(0, 6.0, 0.1)
+    F = len(t)
+    frames = np.arange(F)
+    scored = (t < 1.0) | (t >= 3.0)
+    hyp_id = np.where(t < 1.0, 1, np.where(t < 4.0, 2, 3))
+    keep = scored
+    scene = MotScene.from_arrays(t, frames, np.zeros(F, np.int64), np.zeros((F, 2)), frames[keep],
+                                 hyp_id[keep], np.full((keep.sum(), 2), 0.1), gt_scored=scored)
+    for reentry_s, expected in ((1.0, 1), (2.5, 0)):
+        table, _ = mot_metrics({"a": scene}, MotConfig(reentry_s=reentry_s))
+        v = table.set_index("metric")["value"][table.set_index("metric")["run"] == "a"]
+        assert v["idsw"] == 2
+        assert v["idsw_reentry"] == expected and v["idsw_in_view"] == 2 - expected
+        assert v["idsw_in_view_per_min"] == pytest.approx((2 - expected) / (t[-1] / 60))

@@ -44,7 +44,7 @@ from trackfw.recording import (
 )
 from trackfw.sequencing import OosmConfig, SequenceCounts, sequence_frames
 from trackfw.tracker import Tracker
-from trackfw.tracks import TENTATIVE, TrackTable
+from trackfw.tracks import TrackTable
 
 log = logging.getLogger(__name__)
 
@@ -139,7 +139,7 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         out_t.append(frame.t)
         out_sensor.append(frame.sensor)
         out_frame.append(frame.frame)
-        reported = state.tracks.take(state.tracks.status != TENTATIVE)
+        reported = state.tracks.take(tracker.manager.reported(state.tracks, frame.t))
         if reported.N:
             chunks.append((k, frame, reported))
     output_frames = pd.DataFrame({"output_frame": np.arange(len(out_t)), "t": out_t,

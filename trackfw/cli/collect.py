@@ -149,7 +149,8 @@ class _Parser(argparse.ArgumentParser):
 def main(argv: list[str] | None = None) -> int:
     """Console entry point (``trackfw-collect DIR [DIR ...] [--out CSV]``)."""
     ap = _Parser(prog=PROG, description="One table of the finished jobs of trackfw-run "
-                                        "multiruns (fused MSE, availability, multi-object metrics, time per frame).")
+                                        "multiruns (fused MSE, availability, multi-object metrics, "
+                                        "time per frame).")
     ap.add_argument("multirun", nargs="+", type=Path,
                     help="multirun directories (hydra.sweep.dir of trackfw-run experiment=...)")
     ap.add_argument("--out", type=Path, default=None, help="also write the table as CSV")

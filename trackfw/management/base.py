@@ -13,7 +13,7 @@ from trackfw.components import Component
 from trackfw.fast.spec import KernelSpec
 from trackfw.geometry import in_coverage
 from trackfw.kalman import Array
-from trackfw.tracks import TrackTable
+from trackfw.tracks import TENTATIVE, TrackTable
 
 
 @dataclass(frozen=True)
@@ -67,6 +67,11 @@ class TrackManager(Component):
     @abstractmethod
     def manage(self, outcome: FrameOutcome) -> TrackTable:
         """The track table after this frame."""
+
+    def reported(self, tracks: TrackTable, t: float) -> NDArray[np.bool_]:
+        """(N,) which tracks the tracker outputs at time ``t`` (``run_tracker``'s table):
+        the confirmed and coasting ones, not the tentative ones."""
+        return tracks.status != TENTATIVE
 
     def kernel(self) -> KernelSpec | None:
         """The compiled kernel of this manager (:mod:`trackfw.fast`), or None."""

@@ -41,12 +41,23 @@ class MOfNManagement(TrackManager):
     last hit (outside every sensor's coverage its frames are never counted). A frame
     with no detection at all counts as a miss for no track: a blacked-out sensor reports
     empty frames. Track ids are stable.
+
+    A confirmed or coasting track is output (:meth:`reported`) while its last hit is at
+    most ``report_coast_s`` old; after that it is still kept, and can be hit again, until
+    ``max_misses`` or ``max_coast_s`` deletes it (a track outside every sensor's coverage
+    counts no miss and stays ``CONFIRMED``). With a long ``max_coast_s`` this keeps
+    the identity of an object that leaves every sensor's coverage for a while (outside
+    it no frame counts a miss) without outputting a prediction nobody checks.
     """
 
     confirm_hits: int = Field(default=3, ge=1, le=HISTORY_BITS)
     confirm_window: int = Field(default=5, ge=1, le=HISTORY_BITS)
     max_misses: int = Field(default=5, ge=1)
     max_coast_s: float = Field(default=1.0, gt=0)
+    report_coast_s: float | None = Field(
+        default=None, gt=0,
+        description="output a coasting track only while its last hit is at most this old, "
+                    "s; None: output every coasting track")
     min_hit_probability: float = Field(
         default=0.0, ge=0.0, le=1.0,
         description="soft association (PDA, JPDA): an updated track counts a hit only when "
@@ -58,7 +69,16 @@ class MOfNManagement(TrackManager):
         if self.confirm_hits > self.confirm_window:
             raise ValueError(f"confirm_hits ({self.confirm_hits}) must not exceed "
                              f"confirm_window ({self.confirm_window})")
+        if self.report_coast_s is not None and self.report_coast_s > self.max_coast_s:
+            raise ValueError(f"report_coast_s ({self.report_coast_s}) must not exceed "
+                             f"max_coast_s ({self.max_coast_s})")
         return self
+
+    def reported(self, tracks: TrackTable, t: float) -> np.ndarray:
+        out = tracks.status != TENTATIVE
+        if self.report_coast_s is not None:
+            out &= t - tracks.last_hit_t <= self.report_coast_s
+        return out
 
     def manage(self, outcome: FrameOutcome) -> TrackTable:
         tracks = outcome.predicted

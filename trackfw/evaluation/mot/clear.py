@@ -4,13 +4,18 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from trackfw.evaluation.mot.scene import MotScene, frame_slices, pair_distances
 
-__all__ = ["CLEAR_METRICS", "OVERALL", "candidate_pairs", "clear_mot", "identity_counts"]
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["CLEAR_METRICS", "OVERALL", "candidate_pairs", "clear_mot", "identity_counts",
+           "reentry_switches"]
 
 OVERALL = "all"
 """Key of the values pooled over every run."""
@@ -34,8 +39,46 @@ CLEAR_METRICS: dict[str, str] = {
 }
 """trackfw's CLEAR metric names and the motmetrics metrics they are."""
 
-_SUMMED = ("fp", "fn", "idsw", "frag", "mt", "pt", "ml", "n_gt", "n_gt_objects", "n_hyp",
-           "n_matches", "idtp", "idfp", "idfn")
+_SUMMED = ("fp", "fn", "idsw", "idsw_reentry", "frag", "mt", "pt", "ml", "n_gt",
+           "n_gt_objects", "n_hyp", "n_matches", "idtp", "idfp", "idfn")
+
+
+def reentry_switches(scene: MotScene, events: pd.DataFrame, reentry_s: float) -> int:
+    """How many of the identity switches in motmetrics' ``events`` are re-entries: the
+    object was not scored (outside every sensor's coverage, or absent) for at least
+    ``reentry_s`` seconds in a row between its previous match and the switch.
+
+    ``scene`` is the scored scene the events come from (its rows are the scored ones).
+    """
+    ev = events[events["Type"].isin(["MATCH", "SWITCH"])]
+    if not len(ev):
+        return 0
+    frame = ev.index.get_level_values("FrameId").to_numpy(dtype=np.int64)
+    oid = ev["OId"].to_numpy(dtype=np.int64)
+    switch = (ev["Type"] == "SWITCH").to_numpy()
+    order = np.lexsort((frame, oid))
+    frame, oid, switch = frame[order], oid[order], switch[order]
+    prev_frame = np.r_[-1, frame[:-1]]
+    same = np.r_[False, oid[1:] == oid[:-1]]
+    cand = np.nonzero(switch & same)[0]
+    if not len(cand):
+        return 0
+    # every scored row of each object, sorted by (object, frame): the longest unscored
+    # stretch between two matches is the largest time step between consecutive rows
+    g_order = np.lexsort((scene.gt_frame, scene.gt_id))
+    g_id, g_frame = scene.gt_id[g_order], scene.gt_frame[g_order]
+    t = scene.frame_t
+    n = 0
+    for k in cand:
+        o, f0, f1 = oid[k], prev_frame[k], frame[k]
+        lo = np.searchsorted(g_id, o, "left")
+        hi = np.searchsorted(g_id, o, "right")
+        fr = g_frame[lo:hi]
+        fr = fr[(fr >= f0) & (fr <= f1)]
+        times = t[np.r_[f0, fr, f1]]
+        if np.max(np.diff(times)) >= reentry_s:
+            n += 1
+    return n
 
 
 def candidate_pairs(scene: MotScene, max_distance_m: float) -> tuple[np.ndarray, np.ndarray]:
@@ -96,6 +139,7 @@ def _accumulator(scene: MotScene, max_distance_m: float):  # type: ignore[no-unt
 def _ratios(v: dict[str, float]) -> None:
     """The ratio metrics of a set of summed counts (in place)."""
     n_gt, n_hyp, m = v["n_gt"], v["n_hyp"], v["n_matches"]
+    v["idsw_in_view"] = v["idsw"] - v["idsw_reentry"]
     v["mota"] = 1.0 - (v["fn"] + v["fp"] + v["idsw"]) / n_gt if n_gt else np.nan
     v["recall"] = m / n_gt if n_gt else np.nan
     v["precision"] = m / n_hyp if n_hyp else np.nan
@@ -105,8 +149,8 @@ def _ratios(v: dict[str, float]) -> None:
     v["idr"] = tp / (tp + fn) if (tp + fn) else np.nan
 
 
-def clear_mot(scenes: Mapping[str, MotScene],
-              max_distance_m: float) -> dict[str, dict[str, float]]:
+def clear_mot(scenes: Mapping[str, MotScene], max_distance_m: float,
+              reentry_s: float = 1.0) -> dict[str, dict[str, float]]:
     """CLEAR MOT (Bernardin & Stiefelhagen 2008) and IDF1 (Ristani et al. 2016).
 
     CLEAR MOT: one ``motmetrics.MOTAccumulator`` per scene, fed frame by frame with the
@@ -114,7 +158,11 @@ def clear_mot(scenes: Mapping[str, MotScene],
     ``max_distance_m`` (no match). motmetrics keeps a previous frame's match while it
     stays within the distance and assigns the rest by minimum total distance. MOTP is
     therefore the mean centre distance of the matched pairs, in m (not its square).
-    Identity metrics: :func:`identity_counts`. Pooled over runs (ids of different runs
+    Identity metrics: :func:`identity_counts`. ``idsw_reentry`` counts the switches that
+    follow at least ``reentry_s`` s without the object being scored
+    (:func:`reentry_switches`: an object that left every sensor's coverage and came back;
+    a tracker without re-identification cannot keep those), ``idsw_in_view`` the others.
+    Pooled over runs (ids of different runs
     never meet): counts are summed and the ratios recomputed, MOTP weighted by the
     matches (motmetrics' ``OVERALL``).
 
@@ -144,6 +192,7 @@ def clear_mot(scenes: Mapping[str, MotScene],
         acc = _accumulator(scenes[name], max_distance_m)
         row = mh.compute(acc, metrics=list(CLEAR_METRICS.values()), name=name).loc[name]
         v = {ours: float(row[theirs]) for ours, theirs in CLEAR_METRICS.items()}
+        v["idsw_reentry"] = float(reentry_switches(scenes[name], acc.events, reentry_s))
         v["idtp"], v["idfp"], v["idfn"] = (float(c) for c in
                                            identity_counts(scenes[name], max_distance_m))
         _ratios(v)

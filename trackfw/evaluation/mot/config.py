@@ -29,6 +29,10 @@ class MotConfig(BaseModel):
         GOSPA cut-off distance ``c``, m (``p = gospa_p``, ``alpha = 2``).
     gospa_p : float, default 2.0
         GOSPA exponent ``p >= 1``.
+    reentry_s : float, default 1.0
+        An identity switch that follows at least this long without the object being
+        scored (it left every sensor's coverage) counts as a re-entry
+        (``idsw_reentry``); the others are ``idsw_in_view``, s.
     """
 
     model_config = ConfigDict(frozen=True, extra="forbid")
@@ -40,3 +44,6 @@ class MotConfig(BaseModel):
                                     description="over-ground speed under which static, m/s")
     gospa_c_m: float = Field(default=2.0, gt=0, description="GOSPA cut-off c, m")
     gospa_p: float = Field(default=2.0, ge=1, description="GOSPA exponent p")
+    reentry_s: float = Field(default=1.0, gt=0,
+                             description="unscored time before a switch that makes it a "
+                                         "re-entry, s")

@@ -19,7 +19,7 @@ MOT_COLUMNS: tuple[str, ...] = ("run", "metric", "value")
 """Columns of :func:`mot_metrics`' table (``trackfw-run`` adds ``scenario, source``)."""
 
 SUMMARY_METRICS: tuple[str, ...] = ("mota", "idf1", "hota", "gospa", "idsw_per_min",
-                                    "fp_per_frame")
+                                    "idsw_in_view_per_min", "fp_per_frame")
 """Metrics printed by :func:`format_mot_table`."""
 
 
@@ -31,7 +31,8 @@ def mot_metrics(scenes: Mapping[str, MotScene], config: MotConfig | None = None,
     removed), then scored by :func:`trackfw.evaluation.mot.clear_mot` (motmetrics),
     :func:`trackfw.evaluation.mot.hota` (TrackEval) and
     :func:`trackfw.evaluation.mot.gospa_frames`. Derived: ``idsw_per_min`` (identity
-    switches per minute of drive, the duration being first to last frame) and
+    switches per minute of drive, the duration being first to last frame; split into
+    ``idsw_in_view_per_min`` and ``idsw_reentry_per_min``) and
     ``fp_per_frame``; ``n_frames`` and ``duration_s``.
 
     Parameters
@@ -53,7 +54,7 @@ def mot_metrics(scenes: Mapping[str, MotScene], config: MotConfig | None = None,
     if OVERALL in scenes:
         raise ValueError(f"mot_metrics: a run may not be named {OVERALL!r}")
     scored = {k: scored_scene(s, cfg.max_distance_m) for k, s in scenes.items()}
-    clear = clear_mot(scored, cfg.max_distance_m)
+    clear = clear_mot(scored, cfg.max_distance_m, cfg.reentry_s)
     hot = hota(scored, cfg.max_distance_m)
     frames = {k: gospa_frames(s, cfg.gospa_c_m, cfg.gospa_p) for k, s in scored.items()}
     gos = gospa_summary(frames)
@@ -65,7 +66,8 @@ def mot_metrics(scenes: Mapping[str, MotScene], config: MotConfig | None = None,
     for run in [*scenes, OVERALL] if scenes else []:
         values = {**clear[run], **hot[run], **gos[run]}
         minutes = duration[run] / 60.0
-        values["idsw_per_min"] = values["idsw"] / minutes if minutes > 0 else np.nan
+        for key in ("idsw", "idsw_in_view", "idsw_reentry"):
+            values[f"{key}_per_min"] = values[key] / minutes if minutes > 0 else np.nan
         values["fp_per_frame"] = (values["fp"] / n_frames[run] if n_frames[run] else np.nan)
         values["n_frames"] = float(n_frames[run])
         values["duration_s"] = duration[run]
