@@ -158,6 +158,31 @@ def test_packed_table_round_trip() -> None:
     assert back.status.dtype == np.int8 and back.status.tolist() == t.status.tolist()
 
 
+def test_packed_table_is_a_table() -> None:
+    """The compiled path's table (views made on first read) behaves as any table:
+    concatenation (by buffers, or field by field when mixed), replace, pickle."""
+    import dataclasses
+    import pickle
+
+    from trackfw.fast.table import pack, unpack
+    rng = np.random.default_rng(2)
+    parts = []
+    for N in (2, 0, 3):
+        t = TrackTable.empty(5, np.array([0.3, 0.7])).append_new(
+            rng.normal(size=(N, 5)), np.broadcast_to(np.eye(5), (N, 5, 5)).copy(), 1.0)
+        parts.append((t, unpack(*pack(t, 2), 5, 2, t.next_id, t.mode_prob_birth)))
+    plain = TrackTable.concatenate([t for t, _ in parts])
+    assert plain.N == 5 and plain.mode_x is not None and plain.mode_x.shape == (5, 2, 5)
+    packed_ = [p for _, p in parts]
+    assert_same_tracks(plain, type(packed_[0]).concatenate(packed_), "by buffers")
+    assert_same_tracks(plain, type(packed_[0]).concatenate(
+        [parts[0][0], *packed_[1:]]), "mixed")
+    copy = dataclasses.replace(packed_[2], hits=packed_[2].hits + 1)
+    assert copy.N == 3 and copy.hits.tolist() == [2, 2, 2]
+    assert_same_tracks(parts[2][0], dataclasses.replace(copy, hits=parts[2][0].hits), "replace")
+    assert_same_tracks(parts[2][0], pickle.loads(pickle.dumps(packed_[2])), "pickle")
+
+
 def test_compiled_tables_and_numpy_tables_mix(drives: dict) -> None:  # type: ignore[type-arg]
     """A table of packed views is an ordinary TrackTable to the numpy path, and a numpy
     table is packed for the compiled one: switching paths mid-drive changes nothing."""

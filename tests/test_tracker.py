@@ -142,3 +142,46 @@ def test_deterministic() -> None:
     a = run_tracker(make_tracker(), straight_drive_frames(np.random.default_rng(1))[0])[0]
     b = run_tracker(make_tracker(), straight_drive_frames(np.random.default_rng(1))[0])[0]
     assert a.equals(b)
+
+
+def test_report_rows_is_report_bit_for_bit() -> None:
+    """The batched report (run_tracker's) gives report's values frame by frame, to the
+    bit, signed zeros included, for both velocity frames and a 5-dimensional state."""
+    import dataclasses
+
+    from trackfw.ego import NoEgoCompensation
+    from trackfw.motion import ConstantTurn
+    from trackfw.tracks import TrackTable
+
+    rng = np.random.default_rng(3)
+    base = make_tracker()
+    ct = ConstantTurn(process_noise="continuous_white_noise", accel_noise_psd=1.0,
+                      turn_rate_noise_psd=0.1)
+    trackers = [base, base.model_copy(update={"velocity": "relative_rate",
+                                              "ego": NoEgoCompensation()}),
+                Tracker(**{**dict(base), "motion": ct})]
+    for tracker in trackers:
+        n = tracker.motion.n
+        parts, speeds, yaws, refs_x, refs_P = [], [], [], [], []
+        for k in range(40):
+            N = int(rng.integers(0, 6))
+            A = rng.normal(size=(N, n, n))
+            P = A @ A.transpose(0, 2, 1)
+            if k % 3 == 0:
+                P = P * np.eye(n)          # diagonal: zero products of both signs
+            x = rng.normal(size=(N, n)) * 20
+            x[:, 0] *= -0.0 if k % 5 == 0 else 1.0
+            tt = TrackTable.empty(n).append_new(x, P, 0.0)
+            frame = dataclasses.replace(
+                straight_drive_frames(rng, 1)[0][0], speed_mps=float(rng.uniform(0, 30)) if k % 4
+                else 0.0, yaw_rate_rps=float(rng.normal() * 0.1) if k % 6 else -0.0)
+            rx, rP = tracker.report(tt, frame)
+            parts.append(tt)
+            speeds += [frame.speed_mps] * N
+            yaws += [frame.yaw_rate_rps] * N
+            refs_x.append(rx)
+            refs_P.append(rP)
+        x, P = tracker.report_rows(TrackTable.concatenate(parts), np.array(speeds),
+                                   np.array(yaws))
+        assert np.concatenate(refs_x).tobytes() == x.tobytes()
+        assert np.concatenate(refs_P).tobytes() == P.tobytes()

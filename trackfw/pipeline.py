@@ -124,10 +124,12 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     ``output_frame, sensor, nis, dof``."""
     state = tracker.initial_state()
     nis_parts: list[tuple[int, str, int, Array]] = []
-    chunks: list[tuple[int, SensorFrame, TrackTable]] = []
+    tables: list[TrackTable] = []     # the list after each frame (kept, not copied)
     out_t: list[float] = []
     out_sensor: list[str] = []
     out_frame: list[int] = []
+    speed: list[float] = []
+    yaw_rate: list[float] = []
     iterator: Iterable[SensorFrame] = frames
     if progress:
         from tqdm import tqdm
@@ -139,9 +141,9 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         out_t.append(frame.t)
         out_sensor.append(frame.sensor)
         out_frame.append(frame.frame)
-        reported = state.tracks.take(tracker.manager.reported(state.tracks, frame.t))
-        if reported.N:
-            chunks.append((k, frame, reported))
+        speed.append(frame.speed_mps)
+        yaw_rate.append(frame.yaw_rate_rps)
+        tables.append(state.tracks)
     output_frames = pd.DataFrame({"output_frame": np.arange(len(out_t)), "t": out_t,
                                   "sensor": out_sensor, "frame": out_frame})
     sizes = [v.size for *_, v in nis_parts]
@@ -150,26 +152,32 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         "sensor": np.repeat([s for _, s, *_ in nis_parts], sizes).astype(object),
         "nis": np.concatenate([v for *_, v in nis_parts]) if nis_parts else np.zeros(0),
         "dof": np.repeat([m for _, _, m, _ in nis_parts], sizes).astype(np.int64)})
-    if not chunks:
+    # Every frame's list at once: the rows the manager reports at each frame's time, at
+    # the frame's odometry (Tracker.report_rows: report's values, batched).
+    everything = type(tables[0]).concatenate(tables) if tables else None
+    if everything is None or not everything.N:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis
-    counts = np.array([tt.N for _, _, tt in chunks])
-    reports = [tracker.report(tt, f) for _, f, tt in chunks]
-    x = np.concatenate([xr for xr, _ in reports])
-    P = np.concatenate([Pr for _, Pr in reports])
+    k_all = np.repeat(np.arange(len(tables)), [t.N for t in tables])
+    shown = tracker.manager.reported(everything, np.asarray(out_t)[k_all])
+    k_row = k_all[shown]
+    if not k_row.size:
+        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis
+    reported = everything.take(shown)
+    x, P = tracker.report_rows(reported, np.asarray(speed)[k_row],
+                               np.asarray(yaw_rate)[k_row])
     tracks = pd.DataFrame({
-        "t": np.repeat([f.t for _, f, _ in chunks], counts),
-        "sensor": np.repeat([f.sensor for _, f, _ in chunks], counts),
-        "frame": np.repeat([f.frame for _, f, _ in chunks], counts),
-        "output_frame": np.repeat([k for k, _, _ in chunks], counts),
-        "track_id": np.concatenate([tt.track_id for _, _, tt in chunks]),
+        "t": np.asarray(out_t)[k_row],
+        "sensor": np.asarray(out_sensor)[k_row],
+        "frame": np.asarray(out_frame)[k_row],
+        "output_frame": k_row,
+        "track_id": reported.track_id,
         "x": x[:, 0], "y": x[:, 1], "vx": x[:, 2], "vy": x[:, 3],
         **{name: P[:, i, j] for name, i, j in COV_COLUMNS},
-        "hits": np.concatenate([tt.hits for _, _, tt in chunks]),
-        "status": np.concatenate([tt.status for _, _, tt in chunks]),
+        "hits": reported.hits,
+        "status": reported.status,
     })
-    extra = [tracker.motion.track_columns(tt) for _, _, tt in chunks]
-    for name in extra[0]:
-        tracks[name] = np.concatenate([cols[name] for cols in extra])
+    for name, column in tracker.motion.track_columns(reported).items():
+        tracks[name] = column
     return tracks, output_frames, nis
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache, partial
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -61,15 +61,17 @@ class TrackerState:
     nis: Array = field(default_factory=lambda: np.zeros(0))
 
 
-_COMPILED: list[Any] = []
+_NO_NIS = np.zeros(0)
+_NO_NIS.flags.writeable = False
 
 
-def _compiled_update(*args: Any) -> TrackTable:
+def _compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
+                     dt: float) -> TrackTable:
     """:func:`trackfw.fast.path.compiled_update`, imported (with numba) on first use."""
-    if not _COMPILED:
-        from trackfw.fast.path import compiled_update
-        _COMPILED.append(compiled_update)
-    return _COMPILED[0](*args)  # type: ignore[no-any-return]
+    global _compiled_update
+    from trackfw.fast.path import compiled_update
+    _compiled_update = compiled_update
+    return compiled_update(compiled, tracks, frame, dt)
 
 
 @lru_cache(maxsize=64)
@@ -232,6 +234,21 @@ class Tracker(Component):
         found = self.compiled_kernels(self.sensor_model(sensor, kind), tuple(measures))
         return "compiled" if found.ci is not None else f"numpy ({found.reason})"
 
+    @cached_property
+    def _lanes(self) -> dict[tuple[int, str, str, tuple[str, ...]],
+                             tuple[SensorModel, Assembly]]:
+        """Per sensor name, kind and measured columns of a frame: its sensor model and
+        compiled configuration (keyed by the tracker too, as :attr:`_assemblies`)."""
+        return {}
+
+    def _lane(self, frame: SensorFrame) -> tuple[SensorModel, Assembly]:
+        key = (id(self), frame.sensor, frame.kind, frame.measures)
+        found = self._lanes.get(key)
+        if found is None:
+            sensor = self.sensor_model(frame.sensor, frame.kind)
+            found = self._lanes[key] = (sensor, self.compiled_kernels(sensor, frame.measures))
+        return found
+
     def initial_state(self) -> TrackerState:
         """An empty track list (the motion model's table)."""
         return TrackerState(tracks=self.motion.initial_tracks())
@@ -245,18 +262,16 @@ class Tracker(Component):
         ``correct_tracks``) and track management. Frames must come in non-decreasing
         time order.
         """
-        sensor = self.sensor_model(frame.sensor, frame.kind)
+        found = self._lanes.get((id(self), frame.sensor, frame.kind, frame.measures))
+        sensor, compiled = self._lane(frame) if found is None else found
         tracks = state.tracks
         dt = 0.0 if state.t is None else frame.t - state.t
         if dt < 0:
             raise ConfigError(f"frames must be in time order: frame at t={frame.t} after "
                               f"t={state.t}")
-        compiled = self.compiled_kernels(sensor, frame.measures)
         if compiled.ci is not None:
-            return TrackerState(tracks=_compiled_update(
-                compiled.ci, compiled.cf, compiled.r, tracks, frame.z, dt, frame.t,
-                frame.speed_mps, frame.yaw_rate_rps, frame.fov_deg, frame.max_range_m),
-                t=frame.t)
+            return TrackerState(_compiled_update(compiled, tracks, frame, dt), frame.t,
+                                _NO_NIS)
         tracks = self._predict(tracks, sensor, frame, dt)
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
         measure = partial(self._measurement, sensor, T, c, frame.measures)
@@ -361,3 +376,33 @@ class Tracker(Component):
         ``relative_rate`` convention (the recording format's), at ``frame``'s odometry."""
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
         return tracks.x @ T.T + c, T @ tracks.P @ T.T
+
+    def report_rows(self, tracks: TrackTable, speed_mps: Array,
+                    yaw_rate_rps: Array) -> tuple[Array, Array]:
+        """:meth:`report` of many frames at once: row ``k`` of ``tracks`` at the odometry
+        ``speed_mps[k]``, ``yaw_rate_rps[k]`` (K,) of its frame. The same values, bit for
+        bit, as :meth:`report` frame by frame: the same ``T`` and ``c`` per row and
+        numpy's order of a matrix product (each sum from zero, term by term)."""
+        K, n = tracks.N, tracks.n
+        idx = self._sensor_rows[1]
+        T = np.zeros((K, 4, n))
+        T[:, np.arange(4), idx] = 1.0                  # E: x, y, vx, vy of the state
+        c = np.zeros((K, 4))
+        if self.velocity == "over_ground":             # A E, A of affine_to_relative_rate
+            w = np.asarray(yaw_rate_rps, float)
+            T[:, 2, idx[1]] = w + 0.0                  # 0 + w: no negative zero
+            T[:, 3, idx[0]] = -w + 0.0
+            c[:, 2] = -np.asarray(speed_mps, float)
+        Tt = T.transpose(0, 2, 1)
+        x = _products(tracks.x[:, None, :], Tt)[:, 0] + c
+        return x, _products(_products(T, tracks.P), Tt)
+
+
+def _products(A: Array, B: Array) -> Array:
+    """``A @ B`` for stacks (K, p, q) and (K, q, r), summed as numpy's matmul sums
+    (from zero, ``q`` ascending): the same bits as the products of
+    :meth:`Tracker.report`."""
+    out = np.zeros((A.shape[0], A.shape[1], B.shape[2]))
+    for j in range(A.shape[2]):
+        out = out + A[:, :, j, None] * B[:, None, j, :]
+    return out

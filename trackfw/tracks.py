@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -105,6 +107,23 @@ class TrackTable:
             None if self.mode_P is None else self.mode_P[index],
             None if self.mode_prob is None else self.mode_prob[index],
             self.mode_prob_birth, self.next_id)
+
+    @classmethod
+    def concatenate(cls, tables: Sequence[TrackTable]) -> TrackTable:
+        """The rows of ``tables`` (at least one; of one tracker: the same state and
+        models) in order; ``next_id`` and ``mode_prob_birth`` of the last."""
+        last = tables[-1]
+
+        def cat(name: str) -> Any:
+            parts = [getattr(t, name) for t in tables]
+            return None if parts[0] is None else np.concatenate(parts)
+
+        return TrackTable(
+            x=cat("x"), P=cat("P"), track_id=cat("track_id"), born_t=cat("born_t"),
+            hits=cat("hits"), misses=cat("misses"), status=cat("status"),
+            history=cat("history"), last_hit_t=cat("last_hit_t"), mode_x=cat("mode_x"),
+            mode_P=cat("mode_P"), mode_prob=cat("mode_prob"),
+            mode_prob_birth=last.mode_prob_birth, next_id=last.next_id)
 
     def append_new(self, x: NDArray[np.float64], P: NDArray[np.float64], t: float,
                    status: int = CONFIRMED) -> TrackTable:

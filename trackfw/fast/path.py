@@ -7,7 +7,9 @@ import threading
 import numpy as np
 
 from trackfw.fast.cycle import run_cycle
+from trackfw.fast.spec import Assembly
 from trackfw.fast.table import packed, unpack
+from trackfw.frames import SensorFrame
 from trackfw.tracks import TrackTable
 
 _WORK = threading.local()
@@ -21,18 +23,21 @@ def _workspaces() -> list[np.ndarray]:
     return ws  # type: ignore[no-any-return]
 
 
-def compiled_update(ci: np.ndarray, cf: np.ndarray, r: int, tracks: TrackTable,
-                    z: np.ndarray, dt: float, t: float, speed_mps: float, yaw_rate_rps: float,
-                    fov_deg: tuple[float, float], max_range_m: float) -> TrackTable:
-    """The track table after one frame, by :func:`~trackfw.fast.cycle.run_cycle`
-    (``ci``, ``cf`` from :func:`~trackfw.fast.spec.assemble`; ``r`` models)."""
+def compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
+                    dt: float) -> TrackTable:
+    """The track table after ``frame`` (``dt`` after the last one), by
+    :func:`~trackfw.fast.cycle.run_cycle` with the configuration ``compiled``
+    (:func:`~trackfw.fast.spec.assemble`)."""
+    r = compiled.r
     F, I = packed(tracks, r)
+    z = frame.z
     if not (z.flags.c_contiguous and z.flags.writeable):   # one compiled signature
         z = np.array(z, dtype=np.float64)
-    ws = _workspaces()
+    ws = getattr(_WORK, "arrays", None) or _workspaces()
+    fov = frame.fov_deg
     Fo, Io, next_id, need_f, need_i = run_cycle(
-        ci, cf, F, I, z, dt, t, speed_mps, yaw_rate_rps, fov_deg[0], fov_deg[1],
-        max_range_m, tracks.next_id, ws[0], ws[1])
+        compiled.ci, compiled.cf, F, I, z, dt, frame.t, frame.speed_mps,
+        frame.yaw_rate_rps, fov[0], fov[1], frame.max_range_m, tracks.next_id, ws[0], ws[1])
     if need_f > ws[0].shape[0]:
         ws[0] = np.empty(2 * need_f)
     if need_i > ws[1].shape[0]:

@@ -68,9 +68,11 @@ class TrackManager(Component):
     def manage(self, outcome: FrameOutcome) -> TrackTable:
         """The track table after this frame."""
 
-    def reported(self, tracks: TrackTable, t: float) -> NDArray[np.bool_]:
+    def reported(self, tracks: TrackTable, t: float | NDArray[np.float64]
+                 ) -> NDArray[np.bool_]:
         """(N,) which tracks the tracker outputs at time ``t`` (``run_tracker``'s table):
-        the confirmed and coasting ones, not the tentative ones."""
+        the confirmed and coasting ones, not the tentative ones. ``t`` may also be (N,),
+        the time of each row (``run_tracker`` asks once for the rows of every frame)."""
         return tracks.status != TENTATIVE
 
     def kernel(self) -> KernelSpec | None:

@@ -74,7 +74,7 @@ class MOfNManagement(TrackManager):
                              f"max_coast_s ({self.max_coast_s})")
         return self
 
-    def reported(self, tracks: TrackTable, t: float) -> np.ndarray:
+    def reported(self, tracks: TrackTable, t: float | np.ndarray) -> np.ndarray:
         out = tracks.status != TENTATIVE
         if self.report_coast_s is not None:
             out &= t - tracks.last_hit_t <= self.report_coast_s
