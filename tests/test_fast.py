@@ -177,6 +177,10 @@ def test_packed_table_is_a_table() -> None:
     assert_same_tracks(plain, type(packed_[0]).concatenate(packed_), "by buffers")
     assert_same_tracks(plain, type(packed_[0]).concatenate(
         [parts[0][0], *packed_[1:]]), "mixed")
+    both = type(packed_[0]).concatenate(packed_)
+    keep = np.array([True, False, False, True, True])
+    assert_same_tracks(plain.take(keep), both.take(keep), "take by buffers")
+    assert_same_tracks(plain.take(np.array([4, 0])), both.take(np.array([4, 0])), "take rows")
     copy = dataclasses.replace(packed_[2], hits=packed_[2].hits + 1)
     assert copy.N == 3 and copy.hits.tolist() == [2, 2, 2]
     assert_same_tracks(parts[2][0], dataclasses.replace(copy, hits=parts[2][0].hits), "replace")

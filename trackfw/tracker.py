@@ -381,28 +381,35 @@ class Tracker(Component):
                     yaw_rate_rps: Array) -> tuple[Array, Array]:
         """:meth:`report` of many frames at once: row ``k`` of ``tracks`` at the odometry
         ``speed_mps[k]``, ``yaw_rate_rps[k]`` (K,) of its frame. The same values, bit for
-        bit, as :meth:`report` frame by frame: the same ``T`` and ``c`` per row and
-        numpy's order of a matrix product (each sum from zero, term by term)."""
-        K, n = tracks.N, tracks.n
-        idx = self._sensor_rows[1]
-        T = np.zeros((K, 4, n))
-        T[:, np.arange(4), idx] = 1.0                  # E: x, y, vx, vy of the state
-        c = np.zeros((K, 4))
-        if self.velocity == "over_ground":             # A E, A of affine_to_relative_rate
-            w = np.asarray(yaw_rate_rps, float)
-            T[:, 2, idx[1]] = w + 0.0                  # 0 + w: no negative zero
-            T[:, 3, idx[0]] = -w + 0.0
-            c[:, 2] = -np.asarray(speed_mps, float)
-        Tt = T.transpose(0, 2, 1)
-        x = _products(tracks.x[:, None, :], Tt)[:, 0] + c
-        return x, _products(_products(T, tracks.P), Tt)
-
-
-def _products(A: Array, B: Array) -> Array:
-    """``A @ B`` for stacks (K, p, q) and (K, q, r), summed as numpy's matmul sums
-    (from zero, ``q`` ascending): the same bits as the products of
-    :meth:`Tracker.report`."""
-    out = np.zeros((A.shape[0], A.shape[1], B.shape[2]))
-    for j in range(A.shape[2]):
-        out = out + A[:, :, j, None] * B[:, None, j, :]
-    return out
+        bit, as :meth:`report` frame by frame: ``T`` selects ``x, y, vx, vy`` and, with
+        over-ground velocity, adds ``w y`` to ``vx`` and ``-w x`` to ``vy``; numpy's
+        products sum from zero over the columns, so each entry here is that sum of the
+        terms where ``T`` is not zero (the others add zeros: no change; at most two
+        terms, so their order does not matter)."""
+        i0, i1, i2, i3 = self._sensor_rows[1]
+        x, P = tracks.x, tracks.P
+        K = x.shape[0]
+        if self.velocity != "over_ground":
+            xo = np.stack([0.0 + x[:, i0], 0.0 + x[:, i1], 0.0 + x[:, i2], 0.0 + x[:, i3]],
+                          axis=1) + 0.0
+            TP = 0.0 + P[:, [i0, i1, i2, i3], :]
+            return xo, 0.0 + TP[:, :, [i0, i1, i2, i3]]
+        w = np.asarray(yaw_rate_rps, float).reshape(K, 1) + 0.0     # T's entries w, -w
+        v = -w + 0.0
+        s = -np.asarray(speed_mps, float)
+        xo = np.empty((K, 4))
+        xo[:, 0] = (0.0 + x[:, i0]) + 0.0
+        xo[:, 1] = (0.0 + x[:, i1]) + 0.0
+        xo[:, 2] = ((0.0 + x[:, i1] * w[:, 0]) + x[:, i2]) + s
+        xo[:, 3] = ((0.0 + x[:, i0] * v[:, 0]) + x[:, i3]) + 0.0
+        TP = np.empty((K, 4, P.shape[2]))                              # T P
+        TP[:, 0] = 0.0 + P[:, i0]
+        TP[:, 1] = 0.0 + P[:, i1]
+        TP[:, 2] = (0.0 + w * P[:, i1]) + P[:, i2]
+        TP[:, 3] = (0.0 + v * P[:, i0]) + P[:, i3]
+        Po = np.empty((K, 4, 4))                                       # (T P) T^T
+        Po[:, :, 0] = 0.0 + TP[:, :, i0]
+        Po[:, :, 1] = 0.0 + TP[:, :, i1]
+        Po[:, :, 2] = (0.0 + TP[:, :, i1] * w) + TP[:, :, i2]
+        Po[:, :, 3] = (0.0 + TP[:, :, i0] * v) + TP[:, :, i3]
+        return xo, Po

@@ -84,6 +84,50 @@ def hour_drive(seed: int = 0, window_s: float = 360.0) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+#: the KITTI configurations timed (those of experiments/kitti: the paper's lidar noise on
+#: x and y for the position-only lidar)
+KITTI_CONFIGS = {"paper": ["tracker=paper", "tracker.sensors.lidar.measurement_noise_var="
+                           "[0.8277,0.2111]"],
+                 "best": ["tracker=best", "tracker.sensors.lidar.measurement_noise_var="
+                          "[0.8277,0.2111]"]}
+
+
+def kitti_fps(root: str) -> pd.DataFrame:
+    """Frames per second of ``run_tracker`` on every KITTI tracking sequence of ``root``
+    (``label_02/NNNN.txt`` and ``poses/NNNN.txt``; the cars, a simulated position-only
+    lidar as in experiments/kitti, converted in memory, frames in memory): one row per
+    configuration of :data:`KITTI_CONFIGS` and sequence, the configurations in turn."""
+    from pathlib import Path
+
+    from omegaconf import OmegaConf
+
+    from trackfw.cli.compose import compose
+    from trackfw.convert.kitti import kitti_recording
+    from trackfw.pipeline import fit_sensor_models
+
+    base = Path(root)
+    built = {name: trackfw.build_tracker(OmegaConf.to_container(compose(over).tracker,
+                                                                 resolve=True))
+             for name, over in KITTI_CONFIGS.items()}
+    rows = []
+    for labels in sorted((base / "label_02").glob("*.txt")):
+        seq = labels.stem
+        rec = kitti_recording(labels, poses=base / "poses" / f"{seq}.txt", simulate="lidar",
+                              seed=int(seq))
+        frames = list(iter_frames(rec))
+        for name, tracker in built.items():
+            fitted = fit_sensor_models(tracker, rec)
+            run_tracker(fitted, frames[:20])   # first use: load the compiled cycle
+            gc.collect()
+            t0 = time.perf_counter()
+            run_tracker(fitted, frames)
+            wall = time.perf_counter() - t0
+            rows.append({"tracker": name, "sequence": seq, "frames": len(frames),
+                         "tracking_s": wall, "fps": len(frames) / wall,
+                         "path": tracker_paths(fitted, frames)})
+    return pd.DataFrame(rows)
+
+
 _START = """
 import time
 t0 = time.perf_counter()

@@ -118,6 +118,29 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
     return lines
 
 
+def kitti_section(kitti: pd.DataFrame) -> list[str]:
+    """Frames per second on KITTI (``drives.py: kitti_fps``): per configuration over
+    every sequence, then per sequence."""
+    per = kitti.groupby("tracker")[["frames", "tracking_s"]].sum()
+    per["fps"] = per["frames"] / per["tracking_s"]
+    return [
+        "## Frames per second on KITTI",
+        "",
+        "Every KITTI tracking sequence (`--kitti` / `$TRACKFW_KITTI`: its cars, with the "
+        "simulated position-only lidar of experiments/kitti, converted in memory), frames "
+        "in memory, through `run_tracker` (`drives.py: kitti_fps`; the configurations of "
+        "experiments/kitti: `tracker=paper` and `tracker=best` with the paper's lidar "
+        "noise on x and y). All sequences:",
+        "",
+        *_md(per.reset_index()),
+        "",
+        "Per sequence:",
+        "",
+        *_md(kitti),
+        "",
+    ]
+
+
 def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, object]],
                    extra: list[str] | None = None) -> None:
     cmd = run["command"]
@@ -236,6 +259,8 @@ def main(markdown: Path = HERE / "RESULTS.md") -> Path:
     if (d / "drives.csv").exists() and (d / "hour.csv").exists():
         extra = drives_section(pd.read_csv(d / "drives.csv"), pd.read_csv(d / "hour.csv"),
                                run.get("start_up"))
+        if (d / "kitti.csv").exists():
+            extra += kitti_section(pd.read_csv(d / "kitti.csv", dtype={"sequence": str}))
     write_markdown(markdown, run, cycles, extra)
     print(f"wrote {markdown}")
     return markdown

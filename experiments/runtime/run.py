@@ -141,6 +141,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                         "(report.py)")
     p.add_argument("--drives", action="store_true",
                    help="also time the 14 simulated drives and a one-hour drive (drives.py)")
+    p.add_argument("--kitti", default=os.environ.get("TRACKFW_KITTI"), metavar="PATH",
+                   help="with --drives, also the frames per second on the KITTI tracking "
+                        "sequences of PATH (label_02/, poses/; default $TRACKFW_KITTI)")
     p.add_argument("--impls", nargs="+", choices=list(IMPLEMENTATIONS),
                    default=list(IMPLEMENTATIONS), help="implementations to run")
     p.add_argument("--covariance", choices=("predicted", "innovation"), default="predicted",
@@ -467,13 +470,17 @@ def main(argv: list[str] | None = None) -> int:
     print_table(results)
     if args.out is not None:
         write_csv(args.out, results)
-    drives = hour = None
+    drives = hour = kitti = None
     start_up: dict[str, float] = {}
     if args.drives:
-        from experiments.runtime.drives import drive_times, hour_drive, start_up_times
+        from experiments.runtime.drives import drive_times, hour_drive, kitti_fps, start_up_times
         print("timing whole drives ...", file=sys.stderr)
         drives, hour = drive_times(args.seed), hour_drive(args.seed)
         print(drives.to_string(index=False), hour.to_string(index=False), sep="\n")
+        if args.kitti:
+            print("timing KITTI ...", file=sys.stderr)
+            kitti = kitti_fps(args.kitti)
+            print(kitti.to_string(index=False))
         print("timing the compiled path's start-up ...", file=sys.stderr)
         start_up = start_up_times()
         print(start_up)
@@ -483,7 +490,7 @@ def main(argv: list[str] | None = None) -> int:
         tables = args.markdown.parent
         tables.mkdir(parents=True, exist_ok=True)
         pd.DataFrame(cycle_rows(results)).to_csv(tables / "cycles.csv", index=False)
-        for name, df in (("drives", drives), ("hour", hour)):
+        for name, df in (("drives", drives), ("hour", hour), ("kitti", kitti)):
             if df is not None:
                 df.to_csv(tables / f"{name}.csv", index=False)
             elif (tables / f"{name}.csv").exists():

@@ -112,6 +112,36 @@ def _chol_at(A: np.ndarray, i: int, R: np.ndarray, add_noise: bool, L: np.ndarra
 
 
 @njit
+def _chol4(A: np.ndarray, i: int, R: np.ndarray, add_noise: bool, L: np.ndarray) -> None:
+    """:func:`_chol_at` for ``m = 4``, the entries in scalars (the same operations in
+    the same order)."""
+    a00, a10, a11 = A[i, 0, 0], A[i, 1, 0], A[i, 1, 1]
+    a20, a21, a22 = A[i, 2, 0], A[i, 2, 1], A[i, 2, 2]
+    a30, a31, a32, a33 = A[i, 3, 0], A[i, 3, 1], A[i, 3, 2], A[i, 3, 3]
+    if add_noise:
+        a00, a10, a11 = a00 + R[0, 0], a10 + R[1, 0], a11 + R[1, 1]
+        a20, a21, a22 = a20 + R[2, 0], a21 + R[2, 1], a22 + R[2, 2]
+        a30, a31, a32, a33 = a30 + R[3, 0], a31 + R[3, 1], a32 + R[3, 2], a33 + R[3, 3]
+    l00 = math.sqrt(a00) if a00 > 0.0 else math.nan
+    l10 = a10 / l00
+    s = a11 - l10 * l10
+    l11 = math.sqrt(s) if s > 0.0 else math.nan
+    l20 = a20 / l00
+    l21 = (a21 - l20 * l10) / l11
+    s = (a22 - l20 * l20) - l21 * l21
+    l22 = math.sqrt(s) if s > 0.0 else math.nan
+    l30 = a30 / l00
+    l31 = (a31 - l30 * l10) / l11
+    l32 = ((a32 - l30 * l20) - l31 * l21) / l22
+    s = ((a33 - l30 * l30) - l31 * l31) - l32 * l32
+    l33 = math.sqrt(s) if s > 0.0 else math.nan
+    L[i, 0, 0], L[i, 0, 1], L[i, 0, 2], L[i, 0, 3] = l00, 0.0, 0.0, 0.0
+    L[i, 1, 0], L[i, 1, 1], L[i, 1, 2], L[i, 1, 3] = l10, l11, 0.0, 0.0
+    L[i, 2, 0], L[i, 2, 1], L[i, 2, 2], L[i, 2, 3] = l20, l21, l22, 0.0
+    L[i, 3, 0], L[i, 3, 1], L[i, 3, 2], L[i, 3, 3] = l30, l31, l32, l33
+
+
+@njit
 def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
     """``y^T C^-1 y`` of ``y = z[j] - zp[i]`` with ``C = L[i] L[i]^T``: forward
     substitution in scalars, in the order of ``kalman.whitened_sq``."""
@@ -128,6 +158,84 @@ def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) ->
                                               + L[i, 3, 2] * w2)) / L[i, 3, 3]
                 d2 += w3 * w3
     return d2
+
+
+@njit(inline="always")
+def _d2_4(y0: float, y1: float, y2: float, y3: float, l00: float, l10: float, l11: float,
+          l20: float, l21: float, l22: float, l30: float, l31: float, l32: float,
+          l33: float) -> float:
+    """:func:`_d2` for four measured columns, of the residual ``y`` and the factor's
+    entries held in scalars (the same operations in the same order)."""
+    w0 = y0 / l00
+    d2 = w0 * w0
+    w1 = (y1 - l10 * w0) / l11
+    d2 += w1 * w1
+    w2 = (y2 - (l20 * w0 + l21 * w1)) / l22
+    d2 += w2 * w2
+    w3 = (y3 - (l30 * w0 + l31 * w1 + l32 * w2)) / l33
+    d2 += w3 * w3
+    return d2
+
+
+@njit
+def _cost_row(z: np.ndarray, zp: np.ndarray, L: np.ndarray, i: int, M: int, m: int,
+              out: np.ndarray, k0: int, add: float, nll: bool) -> None:
+    """``out[k0 + j]``: ``d2`` of track ``i`` and every detection ``j`` (plus ``add``
+    with ``nll``); with four columns the track's quantities stay in registers."""
+    if m != 4:
+        for j in range(M):
+            d2 = _d2(z, j, zp, i, L, m)
+            out[k0 + j] = d2 + add if nll else d2
+        return
+    p0, p1, p2, p3 = zp[i, 0], zp[i, 1], zp[i, 2], zp[i, 3]
+    l00, l10, l11, l20, l21 = L[i, 0, 0], L[i, 1, 0], L[i, 1, 1], L[i, 2, 0], L[i, 2, 1]
+    l22, l30, l31, l32, l33 = L[i, 2, 2], L[i, 3, 0], L[i, 3, 1], L[i, 3, 2], L[i, 3, 3]
+    for j in range(M):
+        d2 = _d2_4(z[j, 0] - p0, z[j, 1] - p1, z[j, 2] - p2, z[j, 3] - p3, l00, l10, l11,
+                   l20, l21, l22, l30, l31, l32, l33)
+        out[k0 + j] = d2 + add if nll else d2
+
+
+@njit
+def _gate_first_dense4(z: np.ndarray, zp: np.ndarray, Lg: np.ndarray, Lc: np.ndarray,
+                       same: bool, logdet: np.ndarray, nll: bool, radius: np.ndarray,
+                       has_reach: bool, px: int, py: int, gamma: float, N: int, M: int,
+                       pt: np.ndarray, pd: np.ndarray, pc: np.ndarray,
+                       pa: np.ndarray) -> int:
+    """The gate-first candidates of every pair, four measured columns and the
+    chi-square gate: the reach's bound, then ``d2 < gamma`` on ``Lg``, then the cost on
+    ``Lc`` (the gate's ``d2`` itself when ``same``), as the general loop of
+    :func:`run_cycle` but with each track's quantities in registers. Returns their
+    number."""
+    q = 0
+    for i in range(N):
+        p0, p1, p2, p3 = zp[i, 0], zp[i, 1], zp[i, 2], zp[i, 3]
+        g00, g10, g11, g20, g21 = Lg[i, 0, 0], Lg[i, 1, 0], Lg[i, 1, 1], Lg[i, 2, 0], \
+            Lg[i, 2, 1]
+        g22, g30, g31, g32, g33 = Lg[i, 2, 2], Lg[i, 3, 0], Lg[i, 3, 1], Lg[i, 3, 2], \
+            Lg[i, 3, 3]
+        c00, c10, c11, c20, c21 = Lc[i, 0, 0], Lc[i, 1, 0], Lc[i, 1, 1], Lc[i, 2, 0], \
+            Lc[i, 2, 1]
+        c22, c30, c31, c32, c33 = Lc[i, 2, 2], Lc[i, 3, 0], Lc[i, 3, 1], Lc[i, 3, 2], \
+            Lc[i, 3, 3]
+        rx, ry, r2, add = zp[i, px], zp[i, py], radius[i] * radius[i], logdet[i]
+        for j in range(M):
+            if has_reach:
+                dx, dy = z[j, px] - rx, z[j, py] - ry
+                if dx * dx + dy * dy > r2:
+                    continue
+            y0, y1, y2, y3 = z[j, 0] - p0, z[j, 1] - p1, z[j, 2] - p2, z[j, 3] - p3
+            dg = _d2_4(y0, y1, y2, y3, g00, g10, g11, g20, g21, g22, g30, g31, g32, g33)
+            if not dg < gamma:
+                continue
+            d2 = dg if same else _d2_4(y0, y1, y2, y3, c00, c10, c11, c20, c21, c22, c30,
+                                      c31, c32, c33)
+            pa[q] = 1
+            pc[q] = d2 + add if nll else d2
+            pt[q] = i
+            pd[q] = j
+            q += 1
+    return q
 
 
 @njit(inline="always")
@@ -602,6 +710,12 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Lp = _fw(ws, of, N * m * m).reshape(N, m, m)
     Li = _fw(ws, of, N * m * m).reshape(N, m, m)
     for i in range(N):
+        if m == 4:
+            if need_pred:
+                _chol4(Pzz, i, R, False, Lp)
+            if need_innov:
+                _chol4(Pzz, i, R, True, Li)
+            continue
         if need_pred:
             _chol_at(Pzz, i, R, False, Lp, m)
         if need_innov:
@@ -642,11 +756,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     L = 0
     if every_pair and not sparse:
         # the paper's full Hungarian over every pair, then the gate
-        Cm = _fw(ws, of, N * M).reshape(N, M)
+        Cf = _fw(ws, of, N * M)
         for i in range(N):
-            for j in range(M):
-                d2 = _d2(z, j, zp, i, Lc, m)
-                Cm[i, j] = d2 + logdet[i] if nll else d2
+            _cost_row(z, zp, Lc, i, M, m, Cf, i * M, logdet[i], nll)
+        Cm = Cf.reshape(N, M)
         rows = _iw(wi, oi, min(N, M))
         cols = _iw(wi, oi, min(N, M))
         q = linear_sum_assignment(Cm, rows, cols)
@@ -669,6 +782,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         pa = _iw(wi, oi, K)
         q = 0
         i, j = 0, -1
+        if not sparse and not every_pair and m == 4 and is_chi2:
+            K = 0     # every pair, by the loop with registers
+            q = _gate_first_dense4(z, zp, Lg, Lc, gate_cov == cost_cov, logdet, nll, radius,
+                                   has_reach, px, py, gamma, N, M, pt, pd, pc, pa)
         for k in range(K):
             if sparse:
                 i, j = cand_t[k], cand_d[k]

@@ -136,6 +136,15 @@ class PackedTrackTable(TrackTable):
         return unpack(np.concatenate([F for F, _ in bufs]), np.concatenate([I for _, I in bufs]),
                       layout[0], layout[1], last.next_id, last.mode_prob_birth)
 
+    def take(self, index: np.ndarray) -> TrackTable:
+        """:meth:`TrackTable.take`, by taking rows of the buffers (one copy each)."""
+        bufs = self.__dict__.get(_ATTR)
+        if bufs is None:
+            return super().take(index)
+        n, r = self.__dict__["_nr"]
+        return unpack(bufs[0][index], bufs[1][index], n, r, self.next_id,
+                      self.mode_prob_birth)
+
     @property
     def N(self) -> int:
         bufs = self.__dict__.get(_ATTR)
