@@ -268,11 +268,10 @@ def ego_rows(T: np.ndarray, n: int, Tc: np.ndarray, Tv: np.ndarray) -> None:
                 q += 1
 
 
-@njit
-def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
+@njit(inline="always")
+def _apply_ego_body(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
               MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
-    """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
-    with ``T`` as its row entries (:func:`ego_rows`)."""
+    """:func:`apply_ego`'s arithmetic."""
     for a in range(n):
         acc = (MX[i, j, Tc[a, 0]] - shift[Tc[a, 0]]) * Tv[a, 0]
         if Tc[a, 1] >= 0:
@@ -294,6 +293,20 @@ def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
     for a in range(n):
         for b in range(n):
             MP[i, j, a, b] = 0.5 * (S[0, a, b] + S[0, b, a])
+
+
+@njit
+def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
+              MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
+    """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
+    with ``T`` as its row entries (:func:`ego_rows`); constant loop bounds for states of
+    4 and 5 components (the compiler unrolls them)."""
+    if n == 4:
+        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 4, S)
+    elif n == 5:
+        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 5, S)
+    else:
+        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, n, S)
 
 
 @njit
@@ -362,11 +375,10 @@ def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, 
         combine(w, j, MX, MP, i, r, n, X0, P0, j)
 
 
-@njit
-def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
+@njit(inline="always")
+def _combine_body(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
             X: np.ndarray, P: np.ndarray, o: int) -> None:
-    """The moment-matched mixture ``X[o], P[o]`` of the modes ``MX[i], MP[i]`` with the
-    probabilities ``MU[iu]``."""
+    """:func:`combine`'s arithmetic."""
     for a in range(n):
         acc = 0.0
         for j in range(r):
@@ -385,6 +397,19 @@ def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: 
             v = 0.5 * (P[o, a, b] + P[o, b, a])
             P[o, a, b] = v
             P[o, b, a] = v
+
+
+@njit
+def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
+            X: np.ndarray, P: np.ndarray, o: int) -> None:
+    """The moment-matched mixture ``X[o], P[o]`` of the modes ``MX[i], MP[i]`` with the
+    probabilities ``MU[iu]`` (constant loop bounds for two models of 5 or 4 components)."""
+    if r == 2 and n == 5:
+        _combine_body(MU, iu, MX, MP, i, 2, 5, X, P, o)
+    elif r == 2 and n == 4:
+        _combine_body(MU, iu, MX, MP, i, 2, 4, X, P, o)
+    else:
+        _combine_body(MU, iu, MX, MP, i, r, n, X, P, o)
 
 
 @njit
