@@ -7,9 +7,11 @@ objects instead of a track table; :mod:`trackfw.rfs.base` says why they are not
 association components.
 """
 
-from trackfw.rfs.base import RandomFiniteSetTracker
+from trackfw.rfs.base import DeferredDecisionTracker, RandomFiniteSetTracker
 from trackfw.rfs.gmphd import GaussianMixturePHD, PHDState, phd_update, prune_and_merge
+from trackfw.rfs.mht import MHTState, TrackOrientedMHT
 from trackfw.rfs.pmbm import PMBMState, PoissonMultiBernoulliMixture, k_best_assignments
 
-__all__ = ["GaussianMixturePHD", "PHDState", "PMBMState", "PoissonMultiBernoulliMixture",
-           "RandomFiniteSetTracker", "k_best_assignments", "phd_update", "prune_and_merge"]
+__all__ = ["DeferredDecisionTracker", "GaussianMixturePHD", "MHTState", "PHDState", "PMBMState",
+           "PoissonMultiBernoulliMixture", "RandomFiniteSetTracker", "TrackOrientedMHT",
+           "k_best_assignments", "phd_update", "prune_and_merge"]

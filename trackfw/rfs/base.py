@@ -42,43 +42,34 @@ _UNUSED_STAGES = {"cost": (MahalanobisCost(), "tracker.cost"),
                   "manager": (PaperManagement(), "management=")}
 
 
-class RandomFiniteSetTracker(Tracker):
-    """A :class:`~trackfw.tracker.Tracker` whose state is a multi-object density.
+class DeferredDecisionTracker(Tracker):
+    """A :class:`~trackfw.tracker.Tracker` that owns association and track management and
+    keeps several association hypotheses over frames (the random-finite-set trackers and
+    the track-oriented MHT, :mod:`trackfw.rfs.mht`).
 
-    Parameters shared by the GM-PHD and the PMBM filters (textbook symbols in brackets):
-
-    - ``detection_probability`` (``p_D``): inside the reporting sensor's coverage
-      (``fov_deg``, ``max_range_m`` of the frame); 0 outside it;
-    - ``survival_probability`` (``p_S``): per prediction;
-    - ``clutter_density`` (``kappa``, ``lambda_c``): false detections per unit volume of
-      the measurement space, uniform;
-    - ``birth_weight``: the birth intensity is adaptive (measurement-driven, Ristic,
-      Clark & Vo 2012): each detection spawns a Gaussian at the sensor model's
-      ``initiate`` state with this weight, times the share of the detection that the
-      existing objects do not explain; it joins the density after the update, so it
-      is first corrected by the next frame.
+    ``detection_probability`` (``p_D``) applies inside the reporting sensor's coverage
+    (``fov_deg``, ``max_range_m`` of the frame), 0 outside it; ``clutter_density``
+    (``kappa``, ``lambda_c``, ``beta_FA``) is the density of false detections per unit
+    volume of the measurement space, uniform.
     """
 
     detection_probability: float = Field(default=0.9, gt=0.0, lt=1.0)
-    survival_probability: float = Field(default=0.99, gt=0.0, le=1.0)
     clutter_density: float = Field(default=1.0e-4, gt=0.0, description="false detections "
                                    "per unit volume of measurement space")
-    birth_weight: float = Field(default=0.01, gt=0.0, le=1.0, description="weight of the "
-                                "birth component each unexplained detection spawns")
 
     @model_validator(mode="after")
-    def _check_rfs(self) -> RandomFiniteSetTracker:
+    def _check_rfs(self) -> DeferredDecisionTracker:
         me = type(self).__name__
         for name, (default, option) in _UNUSED_STAGES.items():
             got = getattr(self, name)
             if got != default:
                 raise ValueError(
-                    f"{name}: {me} has no {name} stage (its density does the work), got "
-                    f"{type(got).__name__}; drop {option} (or tracker.{name}) from the "
-                    f"command line")
+                    f"{name}: {me} has no {name} stage (it associates and manages its "
+                    f"tracks itself), got {type(got).__name__}; drop {option} (or "
+                    f"tracker.{name}) from the command line")
         if self.motion.initial_tracks().mode_prob is not None:
-            raise ValueError(f"motion: {me} needs a single motion model (its mixture "
-                             f"components are Gaussians), got "
+            raise ValueError(f"motion: {me} needs a single motion model (its "
+                             f"hypotheses are single Gaussians), got "
                              f"{type(self.motion).__name__}")
         return self
 
@@ -99,3 +90,19 @@ class RandomFiniteSetTracker(Tracker):
         idx = self._sensor_rows[1][:2]
         inside = in_coverage(x[:, idx], frame.fov_deg, frame.max_range_m)
         return np.where(inside, self.detection_probability, 0.0)
+
+
+class RandomFiniteSetTracker(DeferredDecisionTracker):
+    """A tracker whose state is a multi-object density (GM-PHD, PMBM).
+
+    Besides ``p_D`` and the clutter density: ``survival_probability`` (``p_S``) per
+    prediction, and ``birth_weight``: the birth intensity is adaptive
+    (measurement-driven, Ristic, Clark & Vo 2012): each detection spawns a Gaussian at
+    the sensor model's ``initiate`` state with this weight, times the share of the
+    detection that the existing objects do not explain; it joins the density after the
+    update, so it is first corrected by the next frame.
+    """
+
+    survival_probability: float = Field(default=0.99, gt=0.0, le=1.0)
+    birth_weight: float = Field(default=0.01, gt=0.0, le=1.0, description="weight of the "
+                                "birth component each unexplained detection spawns")

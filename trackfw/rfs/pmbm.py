@@ -192,6 +192,99 @@ def k_best_assignments(n_t: int, M: int, ti: NDArray[np.intp], dj: NDArray[np.in
     return assign, total
 
 
+def expand_hypotheses(A: NDArray[np.intp], log_w: Array, n_best: int, gated: NDArray[np.bool_],
+                      l_miss: Array, l_det: Array, l_new: Array, pair_of: NDArray[np.intp],
+                      ) -> tuple[NDArray[np.intp], Array, NDArray[np.bool_]]:
+    """The global hypotheses after one frame's data association.
+
+    Each global hypothesis ``a`` (row of ``A``, (G, n_T): the single-target hypothesis
+    row of each track, -1 absent) spawns its ``ceil(n_best w^a)`` best assignments
+    (:func:`k_best_assignments`) of the ``M`` detections to its tracks or to new tracks.
+    ``l_miss`` (H,), ``l_det`` (H, M) and ``l_new`` (M,) are the log factors of a missed
+    child, a detected child (gated pairs ``gated`` (H, M)) and a new track; ``pair_of``
+    (H, M) numbers the gated pairs (-1 elsewhere).
+
+    Returns
+    -------
+    A : (G', n_T + M) intp
+        Rows into the stacked children: missed children ``0..H-1`` (the parent's row),
+        detected children ``H + pair``, new tracks ``H + n_pairs + j``; -1 absent.
+    log_w : (G',)
+        ``log w^a`` plus the log factors of the assignment (not normalised).
+    assigned : (G', M) bool
+        Whether each detection went to an existing track.
+    """
+    H, M = gated.shape
+    n_T, n_pairs = A.shape[1], int(np.count_nonzero(pair_of >= 0))
+    new_A, new_log_w, new_assign = [], [], []
+    for a in range(A.shape[0]):
+        cols = np.flatnonzero(A[a] >= 0)
+        h = A[a, cols]
+        ti, dj = np.nonzero(gated[h])
+        cost = -(l_det[h[ti], dj] - l_miss[h[ti]] - l_new[dj])
+        k = max(1, math.ceil(n_best * math.exp(min(float(log_w[a]), 0.0))))
+        assign, total = k_best_assignments(cols.size, M, ti.astype(np.intp),
+                                           dj.astype(np.intp), cost, k)
+        base = float(l_miss[h].sum() + l_new.sum())
+        for s in range(assign.shape[0]):
+            row = np.full(n_T + M, -1, dtype=np.intp)
+            row[cols] = h                                  # missed children: rows 0..H-1
+            det = np.flatnonzero(assign[s] >= 0)
+            tr = assign[s, det]
+            row[cols[tr]] = H + pair_of[h[tr], det]        # detected children
+            newborn = np.flatnonzero(assign[s] < 0)
+            row[n_T + newborn] = H + n_pairs + newborn     # new tracks
+            new_A.append(row)
+            new_log_w.append(float(log_w[a]) + base - float(total[s]))
+            new_assign.append(assign[s] >= 0)
+    G = len(new_A)
+    return (np.array(new_A, dtype=np.intp).reshape(G, n_T + M), np.array(new_log_w),
+            np.array(new_assign, dtype=bool).reshape(G, M))
+
+
+def reduce_hypotheses(A: NDArray[np.intp], log_w: Array, alive: NDArray[np.bool_],
+                      ids: NDArray[np.int64], extra: NDArray[np.bool_], threshold: float,
+                      n_max: int, merge: str = "sum",
+                      ) -> tuple[NDArray[np.intp], Array, NDArray[np.intp], NDArray[np.int64],
+                                 NDArray[np.bool_]]:
+    """Global hypotheses pruned and the rows they use re-indexed.
+
+    The normalised weights below ``threshold`` and beyond the ``n_max`` heaviest are
+    dropped (the best is always kept); rows not ``alive`` become "the track does not
+    exist"; equal hypotheses are merged (``merge="sum"``: their weights added, as for
+    probabilities; ``"max"``: the best kept); tracks that exist in no hypothesis and
+    rows no hypothesis uses are dropped. ``extra`` (G, ...) follows the hypotheses.
+
+    Returns ``A`` (G', n_T') re-indexed, ``log_w`` normalised and sorted (the best
+    first), the kept rows (into the input rows), the kept track ids and ``extra``.
+    """
+    log_w = log_w - logsumexp(log_w)
+    keep = np.flatnonzero(log_w >= np.log(max(threshold, 1e-300)))
+    if keep.size == 0:
+        keep = np.array([int(np.argmax(log_w))])
+    keep = keep[np.argsort(-log_w[keep], kind="stable")][:n_max]
+    A, log_w, extra = A[keep], log_w[keep], extra[keep]
+    A = np.where((A >= 0) & alive[np.maximum(A, 0)], A, -1)
+    A, inverse = np.unique(A, axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    merged = np.full(A.shape[0], -np.inf)
+    if merge == "sum":
+        np.logaddexp.at(merged, inverse, log_w)
+    else:
+        np.maximum.at(merged, inverse, log_w)
+    first = np.zeros(A.shape[0], dtype=np.intp)
+    first[inverse[::-1]] = np.arange(inverse.size)[::-1]
+    extra = extra[first]
+    log_w = merged - logsumexp(merged)
+    order = np.argsort(-log_w, kind="stable")
+    A, log_w, extra = A[order], log_w[order], extra[order]
+    exists = (A >= 0).any(axis=0)
+    A, ids = A[:, exists], ids[exists]
+    rows = np.unique(A[A >= 0])
+    A = np.where(A >= 0, np.searchsorted(rows, np.maximum(A, 0)), -1).astype(np.intp)
+    return A, log_w, rows.astype(np.intp), ids, extra
+
+
 class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
     """The track-oriented PMBM filter as a tracker (``tracker=pmbm``; docs/rfs.md).
 
@@ -264,29 +357,9 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
         w_u = w_u * (1.0 - self.p_D(und.x, frame))
 
         # 4. data association for each global hypothesis
-        H, n_T, n_pairs = hyp.N, state.track_ids.size, pair_h.size
-        new_A, new_log_w, new_assign = [], [], []
-        for a in range(state.A.shape[0]):
-            cols = np.flatnonzero(state.A[a] >= 0)
-            h = state.A[a, cols]
-            sub = gated[h]
-            ti, dj = np.nonzero(sub)
-            cost = -(l_det[h[ti], dj] - l_miss[h[ti]] - l_new[dj])
-            k = max(1, math.ceil(self.max_hypotheses * math.exp(state.log_w[a])))
-            assign, total = k_best_assignments(cols.size, M, ti.astype(np.intp),
-                                               dj.astype(np.intp), cost, k)
-            base = float(l_miss[h].sum() + l_new.sum())
-            for s in range(assign.shape[0]):
-                row = np.full(n_T + M, -1, dtype=np.intp)
-                row[cols] = h                                  # missed children: rows 0..H-1
-                det = np.flatnonzero(assign[s] >= 0)
-                tr = assign[s, det]
-                row[cols[tr]] = H + pair_of[h[tr], det]        # detected children
-                newborn = np.flatnonzero(assign[s] < 0)
-                row[n_T + newborn] = H + n_pairs + newborn     # new tracks
-                new_A.append(row)
-                new_log_w.append(float(state.log_w[a]) + base - float(total[s]))
-                new_assign.append(assign[s] >= 0)
+        n_pairs = pair_h.size
+        A, log_w, used_by_old = expand_hypotheses(
+            state.A, state.log_w, self.max_hypotheses, gated, l_miss, l_det, l_new, pair_of)
 
         # the children, stacked: missed (H), detected (n_pairs), new (M)
         missed = replace(hyp, misses=hyp.misses + 1, history=hyp.history << 1)
@@ -297,22 +370,21 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
                            last_hit_t=np.full(n_pairs, frame.t))
         born = missed.take(np.zeros(0, np.intp)).append_new(x_new, P_new, frame.t,
                                                             status=TENTATIVE)
-        children = _concat([missed, detected, born], next_id=born.next_id)
+        children = concat_tables([missed, detected, born], next_id=born.next_id)
         r_all = np.concatenate([r_miss, np.ones(n_pairs), r_new])
         ids = np.concatenate([state.track_ids, born.track_id])
-        A = np.array(new_A, dtype=np.intp).reshape(len(new_A), n_T + M)
-        log_w = np.array(new_log_w)
-        used_by_old = np.array(new_assign, dtype=bool).reshape(len(new_A), M)
 
         # 5. pruning
-        A, log_w, keep_rows, ids, used_by_old = self._prune(A, log_w, r_all, ids, used_by_old)
+        alive = r_all >= self.existence_threshold
+        A, log_w, keep_rows, ids, used_by_old = reduce_hypotheses(
+            A, log_w, alive, ids, used_by_old, self.hypothesis_threshold, self.max_hypotheses)
         children, r_all = children.take(keep_rows), r_all[keep_rows]
 
         # 6. births into the PPP
         p_old = np.exp(log_w) @ used_by_old if M else np.zeros(0)
         x_b, P_b = self._births(sensor, z, frame)
         w_b = self.birth_weight * np.clip(1.0 - p_old, 0.0, 1.0)
-        und = _concat([und, und.take(np.zeros(0, np.intp)).append_new(x_b, P_b, frame.t)],
+        und = concat_tables([und, und.take(np.zeros(0, np.intp)).append_new(x_b, P_b, frame.t)],
                       next_id=0)
         w_all = np.concatenate([w_u, w_b])
         w_u, m_u, P_u, lead = prune_and_merge(w_all, und.x, und.P, self.prune_threshold,
@@ -349,35 +421,6 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
             P0 = np.where(has[:, None, None], kalman.symmetrize(P_mix), P0)
         return x0, P0, e / (e + lam), np.log(e + lam)
 
-    def _prune(self, A: NDArray[np.intp], log_w: Array, r: Array, ids: NDArray[np.int64],
-               used_by_old: NDArray[np.bool_],
-               ) -> tuple[NDArray[np.intp], Array, NDArray[np.intp], NDArray[np.int64],
-                          NDArray[np.bool_]]:
-        """Prune by weight, number and existence, merge equal global hypotheses, drop
-        tracks that exist in none and rows no hypothesis uses; rows re-indexed."""
-        log_w = log_w - logsumexp(log_w)
-        keep = np.flatnonzero(log_w >= np.log(max(self.hypothesis_threshold, 1e-300)))
-        if keep.size == 0:
-            keep = np.array([int(np.argmax(log_w))])
-        keep = keep[np.argsort(-log_w[keep], kind="stable")][:self.max_hypotheses]
-        A, log_w, used_by_old = A[keep], log_w[keep], used_by_old[keep]
-        A = np.where((A >= 0) & (r[np.maximum(A, 0)] >= self.existence_threshold), A, -1)
-        A, inverse = np.unique(A, axis=0, return_inverse=True)
-        inverse = inverse.ravel()
-        merged = np.full(A.shape[0], -np.inf)
-        np.logaddexp.at(merged, inverse, log_w)
-        first = np.zeros(A.shape[0], dtype=np.intp)
-        first[inverse[::-1]] = np.arange(inverse.size)[::-1]
-        used_by_old = used_by_old[first]
-        log_w = merged - logsumexp(merged)
-        order = np.argsort(-log_w, kind="stable")
-        A, log_w, used_by_old = A[order], log_w[order], used_by_old[order]
-        alive = (A >= 0).any(axis=0)
-        A, ids = A[:, alive], ids[alive]
-        rows = np.unique(A[A >= 0])
-        A = np.where(A >= 0, np.searchsorted(rows, np.maximum(A, 0)), -1).astype(np.intp)
-        return A, log_w, rows.astype(np.intp), ids, used_by_old
-
     def estimate(self, state: PMBMState) -> TrackTable:
         """The Bernoullis of the most likely global hypothesis with existence above
         ``estimation_threshold``, as confirmed tracks (their track's id)."""
@@ -390,7 +433,7 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
         return replace(out, status=np.full(out.N, CONFIRMED, dtype=np.int8))
 
 
-def _concat(tables: list[TrackTable], next_id: int) -> TrackTable:
+def concat_tables(tables: list[TrackTable], next_id: int) -> TrackTable:
     """The rows of ``tables`` stacked (single-model tables)."""
     t0 = tables[0]
     return TrackTable(

@@ -1,0 +1,219 @@
+"""Track-oriented multiple hypothesis tracking (TOMHT).
+
+Blackman, "Multiple hypothesis tracking for multiple target tracking", IEEE AES
+Magazine 19(1), 2004; Blackman & Popoli, *Design and Analysis of Modern Tracking
+Systems*, Artech House 1999, ch. 16; Reid, "An algorithm for tracking multiple targets",
+IEEE Trans. AC 24(6), 1979 (the hypothesis-oriented original). Every track keeps a tree
+of *track hypotheses*; its leaves are stacked in one track table with their
+log-likelihood-ratio *score* ``L`` (the hypothesis "this is a target" against "these
+are false alarms"), with ``beta_FA`` the false-alarm density (``clutter_density``) and
+``beta_NT`` the new-target density per unit measurement volume and frame:
+
+- a new track from detection ``z``: ``L = log(p_D beta_NT / beta_FA)``;
+- a miss: ``dL = log(1 - p_D)`` (``p_D = 0`` outside the sensor's coverage);
+- a detection: ``dL = log(p_D N(z; eta, S) / beta_FA)``.
+
+A *global hypothesis* takes at most one leaf per track, no two sharing a detection; its
+score is the sum of its leaves' scores (its probability is proportional to ``exp`` of
+it). Each frame, each global hypothesis spawns its ``ceil(N_h p)`` best assignments by
+Murty's algorithm, cluster by cluster (:func:`~trackfw.rfs.pmbm.expand_hypotheses`, the
+PMBM's machinery; Williams 2015 derives the TOMHT's hypothesis structure as the PMBM's
+multi-Bernoulli mixture). Then:
+
+- **N-scan pruning**: the decisions older than ``n_scan`` frames are those of the best
+  global hypothesis: every global hypothesis whose tracks disagree with it about their
+  ancestor ``n_scan`` frames back is dropped (the branches of every tree are cut back
+  to the best one's);
+- **deletion** of a leaf (the track does not exist in the hypotheses using it) when its
+  score falls ``delete_score_drop`` below the best its line reached (Blackman's score
+  drop; a new track's line starts at its initial score) or after ``max_coast_s``
+  without a detection;
+- **confirmation**: a leaf whose score reaches ``confirm_score`` is confirmed, and so are
+  its descendants (the sequential probability ratio test, Blackman & Popoli sec. 6.2);
+- the global hypotheses below ``hypothesis_threshold`` or beyond ``max_hypotheses`` are
+  dropped, equal ones merged.
+
+The output is the confirmed leaves of the best global hypothesis, with their track ids.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field
+from scipy.stats import chi2
+
+from trackfw.errors import ConfigError
+from trackfw.frames import SensorFrame
+from trackfw.kalman import Array
+from trackfw.rfs.base import DeferredDecisionTracker
+from trackfw.rfs.pmbm import (
+    concat_tables,
+    expand_hypotheses,
+    gains,
+    innovations,
+    reduce_hypotheses,
+)
+from trackfw.tracker import TrackerState
+from trackfw.tracks import CONFIRMED, TENTATIVE, TrackTable
+
+
+@dataclass(frozen=True)
+class MHTState(TrackerState):
+    """The hypothesis trees. ``tracks`` holds the reported tracks.
+
+    Attributes
+    ----------
+    leaves : TrackTable
+        The leaves of every track's tree, stacked (``H`` rows; ``track_id``: their
+        track's id; ``status`` confirmed or tentative).
+    score, max_score : (H,)
+        Each leaf's score ``L`` and the largest score along its line.
+    ancestry : (H, n_scan + 1) int64
+        ``ancestry[h, s]``: the node id of leaf ``h``'s ancestor ``s`` frames back (column
+        0 the leaf itself), -1 before its track began.
+    track_ids, A, log_w
+        The tracks' ids (the columns of ``A``), the global hypotheses ``A[a, i]`` (the leaf
+        of track ``i`` in hypothesis ``a``, -1: absent) and their normalised log
+        probabilities, the best first.
+    next_node : int
+        The next node id.
+    """
+
+    leaves: TrackTable | None = None
+    score: Array = field(default_factory=lambda: np.zeros(0))
+    max_score: Array = field(default_factory=lambda: np.zeros(0))
+    ancestry: NDArray[np.int64] = field(default_factory=lambda: np.zeros((0, 1), np.int64))
+    track_ids: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, np.int64))
+    A: NDArray[np.intp] = field(default_factory=lambda: np.zeros((1, 0), np.intp))
+    log_w: Array = field(default_factory=lambda: np.zeros(1))
+    next_node: int = 0
+
+
+def n_scan_consistent(A: NDArray[np.intp], ancestry: NDArray[np.int64],
+                      best: int) -> NDArray[np.bool_]:
+    """(G,) whether each global hypothesis agrees with hypothesis ``best`` about every
+    track's ancestor ``n_scan`` frames back (the last column of ``ancestry``): a track of
+    ``best`` with such an ancestor must exist, with that ancestor, in the hypothesis."""
+    if A.shape[1] == 0:
+        return np.ones(A.shape[0], dtype=bool)
+    old = np.where(A >= 0, ancestry[np.maximum(A, 0), -1], -1)         # (G, n_T)
+    anchor = old[best]
+    committed = anchor >= 0
+    return np.asarray(((old[:, committed] == anchor[committed][None, :])).all(axis=1))
+
+
+class TrackOrientedMHT(DeferredDecisionTracker):
+    """Track-oriented MHT (Blackman 2004) as a tracker (``tracker=mht``; docs/association.md).
+
+    Parameters (besides ``p_D`` and ``clutter_density`` ``beta_FA``):
+    ``new_target_density`` ``beta_NT``, ``gate_probability``, ``n_scan``,
+    ``max_hypotheses`` ``N_h``, ``hypothesis_threshold``, ``confirm_score``,
+    ``delete_score_drop`` and ``max_coast_s`` (see
+    :mod:`trackfw.rfs.mht`).
+    """
+
+    new_target_density: float = Field(default=1.0e-6, gt=0.0, description="new targets "
+                                      "per unit volume of measurement space per frame")
+    gate_probability: float = Field(default=0.999, gt=0.0, lt=1.0)
+    n_scan: int = Field(default=5, ge=0)
+    max_hypotheses: int = Field(default=20, ge=1)
+    hypothesis_threshold: float = Field(default=1.0e-3, ge=0.0, lt=1.0)
+    confirm_score: float = Field(default=6.9, description="score at which a track is "
+                                 "confirmed: log((1 - beta) / alpha), 6.9 for alpha 1e-3")
+    delete_score_drop: float = Field(default=6.0, gt=0.0, description="a track whose score "
+                                     "falls this far below its best is deleted")
+    max_coast_s: float = Field(default=1.0, gt=0.0, description="a track without a "
+                               "detection for longer is deleted, s")
+
+    def initial_state(self) -> MHTState:
+        empty = self.motion.initial_tracks()
+        return MHTState(tracks=empty, leaves=empty,
+                        ancestry=np.zeros((0, self.n_scan + 1), np.int64))
+
+    def update(self, state: TrackerState, frame: SensorFrame) -> MHTState:
+        """One TOMHT cycle: prediction, the children of every leaf, the k best
+        assignments of every global hypothesis, N-scan pruning, deletion, confirmation
+        (:mod:`trackfw.rfs.mht`)."""
+        if not isinstance(state, MHTState) or state.leaves is None:
+            raise ConfigError(f"{type(self).__name__}.update needs the state its "
+                              f"initial_state() returns, got {type(state).__name__}")
+        sensor, dt = self._frame_dt(state, frame)
+        leaves = state.leaves
+        if leaves.N:
+            leaves = self._predict(leaves, sensor, frame, dt)
+        z, M = frame.z, frame.M
+        T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
+        pred = self._measurement(sensor, T, c, frame.measures, leaves.x, leaves.P)
+
+        # the children of every leaf and their score increments
+        y, logq, d2 = innovations(z, pred)
+        gated = d2 < chi2.ppf(self.gate_probability, z.shape[1])
+        pD = self.p_D(leaves.x, frame)
+        log_fa = np.log(self.clutter_density)
+        with np.errstate(divide="ignore"):
+            dL_miss = np.log1p(-pD)
+            dL_det = np.where(gated, np.log(pD)[:, None] + logq - log_fa, -np.inf)
+        gated &= np.isfinite(dL_det)
+        L_new = np.full(M, np.log(self.detection_probability * self.new_target_density)
+                        - log_fa)
+        pair_h, pair_j = np.nonzero(gated)
+        n_pairs = pair_h.size
+        pair_of = np.full(gated.shape, -1, dtype=np.intp)
+        pair_of[pair_h, pair_j] = np.arange(n_pairs)
+        A, _, _ = expand_hypotheses(state.A, state.log_w, self.max_hypotheses, gated,
+                                    dL_miss, dL_det, L_new, pair_of)
+
+        K, P_upd = gains(pred, leaves.x, leaves.P)
+        det_rows = leaves.take(pair_h)
+        detected = replace(
+            det_rows.with_state(leaves.x[pair_h] + np.einsum(
+                "pnm,pm->pn", K[pair_h], y[pair_h, pair_j]), P_upd[pair_h]),
+            hits=det_rows.hits + 1, misses=np.zeros(n_pairs, np.int64),
+            history=(det_rows.history << 1) | 1, last_hit_t=np.full(n_pairs, frame.t))
+        missed = replace(leaves, misses=leaves.misses + 1, history=leaves.history << 1)
+        x_b, P_b = self._births(sensor, z, frame)
+        born = leaves.take(np.zeros(0, np.intp)).append_new(x_b, P_b, frame.t,
+                                                            status=TENTATIVE)
+        children = concat_tables([missed, detected, born], next_id=born.next_id)
+        score = np.concatenate([state.score + dL_miss,
+                                state.score[pair_h] + dL_det[pair_h, pair_j], L_new])
+        max_score = np.maximum(np.concatenate([state.max_score, state.max_score[pair_h],
+                                               np.full(M, -np.inf)]), score)
+        parent_anc = np.concatenate([state.ancestry, state.ancestry[pair_h],
+                                     np.full((M, self.n_scan + 1), -1, np.int64)])
+        n_child = children.N
+        nodes = state.next_node + np.arange(n_child, dtype=np.int64)
+        ancestry = np.concatenate([nodes[:, None], parent_anc[:, :-1]], axis=1)
+        status = np.where((children.status == CONFIRMED) | (score >= self.confirm_score),
+                          CONFIRMED, TENTATIVE).astype(np.int8)
+        children = replace(children, status=status)
+        ids = np.concatenate([state.track_ids, born.track_id])
+
+        # deletion, the global hypotheses' scores, N-scan pruning, reduction
+        dead = (score < max_score - self.delete_score_drop) | (
+            frame.t - children.last_hit_t > self.max_coast_s)
+        A = np.where((A >= 0) & ~dead[np.maximum(A, 0)], A, -1)
+        log_w = np.where(A >= 0, score[np.maximum(A, 0)], 0.0).sum(axis=1)
+        if self.n_scan and A.shape[0] > 1:
+            A = A[n_scan_consistent(A, ancestry, int(np.argmax(log_w)))]
+            log_w = np.where(A >= 0, score[np.maximum(A, 0)], 0.0).sum(axis=1)
+        A, log_w, rows, ids, _ = reduce_hypotheses(
+            A, log_w, np.ones(n_child, dtype=bool), ids, np.zeros((A.shape[0], 0), bool),
+            self.hypothesis_threshold, self.max_hypotheses, merge="max")
+        new = MHTState(tracks=children.take(np.zeros(0, np.intp)), t=frame.t,
+                       leaves=children.take(rows), score=score[rows],
+                       max_score=max_score[rows], ancestry=ancestry[rows], track_ids=ids,
+                       A=A, log_w=log_w, next_node=state.next_node + n_child)
+        return replace(new, tracks=self.estimate(new))
+
+    def estimate(self, state: MHTState) -> TrackTable:
+        """The confirmed leaves of the best global hypothesis."""
+        assert state.leaves is not None
+        if state.A.shape[0] == 0 or state.A.shape[1] == 0:
+            return state.leaves.take(np.zeros(0, np.intp))
+        rows = state.A[0][state.A[0] >= 0]
+        rows = rows[state.leaves.status[rows] == CONFIRMED]
+        return state.leaves.take(np.sort(rows))
