@@ -136,7 +136,7 @@ def test_confirmation_and_deletion_by_score() -> None:
     """A target detected every frame is confirmed once its score passes confirm_score;
     when it disappears, its score drops by log(1 - p_D) a frame and the track is deleted
     once it has fallen delete_score_drop below its best."""
-    trk = small_mht()
+    trk = small_mht(delete_score_drop=6.0)
     state = trk.initial_state()
     confirmed_at, gone_at = None, None
     for k in range(40):
@@ -177,6 +177,6 @@ def test_config_builds_and_refuses_association() -> None:
 
     tracker = build_tracker(compose(["tracker=mht"]).tracker)
     assert isinstance(tracker, TrackOrientedMHT)
-    assert tracker.n_scan == 5
+    assert tracker.n_scan == 25
     with pytest.raises(ConfigError, match="associator: TrackOrientedMHT has no associator"):
         build_tracker(compose(["tracker=mht", "association=jpda"]).tracker)

@@ -5,7 +5,7 @@
 # velocity with continuous white-noise acceleration, the exact ego motion, the paper's
 # calibrated sensor noise.
 #   trackfw-run tracker=mht
-#   trackfw-run tracker=mht tracker.n_scan=10 tracker.max_hypotheses=50
+#   trackfw-run tracker=mht tracker.n_scan=50 tracker.max_hypotheses=100
 defaults:
   - paper
   - _self_
@@ -15,11 +15,11 @@ detection_probability: 0.9     # p_D inside the frame's coverage (0 outside)
 clutter_density: 1.0e-4        # beta_FA: false detections per m^2 (m/s)^2 of [x, y, vx, vy]
 new_target_density: 1.0e-6     # beta_NT: new targets per m^2 (m/s)^2 per frame
 gate_probability: 0.999        # chi-square gate of the track hypotheses on S
-n_scan: 5                      # decisions older than this many frames are the best hypothesis'
-max_hypotheses: 20             # N_h global hypotheses; hypothesis a spawns ceil(N_h p_a) (Murty)
+n_scan: 25                     # decisions older than this many frames are the best hypothesis'
+max_hypotheses: 50             # N_h global hypotheses; hypothesis a spawns ceil(N_h p_a) (Murty)
 hypothesis_threshold: 1.0e-3   # smallest global hypothesis probability kept
 confirm_score: 6.9             # a track is confirmed at this log-likelihood ratio
-delete_score_drop: 6.0         # ... and deleted when its score falls this far below its best
+delete_score_drop: 14.0        # ... and deleted when its score falls this far below its best
 max_coast_s: 1.0               # ... or after this long without a detection, s
 ego:
   _target_: trackfw.ego.ExactEgoCompensation

@@ -118,12 +118,12 @@ class TrackOrientedMHT(DeferredDecisionTracker):
     new_target_density: float = Field(default=1.0e-6, gt=0.0, description="new targets "
                                       "per unit volume of measurement space per frame")
     gate_probability: float = Field(default=0.999, gt=0.0, lt=1.0)
-    n_scan: int = Field(default=5, ge=0)
-    max_hypotheses: int = Field(default=20, ge=1)
+    n_scan: int = Field(default=25, ge=0)
+    max_hypotheses: int = Field(default=50, ge=1)
     hypothesis_threshold: float = Field(default=1.0e-3, ge=0.0, lt=1.0)
     confirm_score: float = Field(default=6.9, description="score at which a track is "
                                  "confirmed: log((1 - beta) / alpha), 6.9 for alpha 1e-3")
-    delete_score_drop: float = Field(default=6.0, gt=0.0, description="a track whose score "
+    delete_score_drop: float = Field(default=14.0, gt=0.0, description="a track whose score "
                                      "falls this far below its best is deleted")
     max_coast_s: float = Field(default=1.0, gt=0.0, description="a track without a "
                                "detection for longer is deleted, s")
