@@ -29,6 +29,10 @@ SUMMARY = {  # column -> (heading, kind): "rate" runs with the event, "share", "
     "principal_lost": ("principal track lost", "rate"),
     "pos_err_m": ("position error (m)", "value"),
     "n_track_ids": ("track ids / run", "value"),
+    "mota": ("MOTA", "value"),
+    "idf1": ("IDF1", "value"),
+    "hota": ("HOTA", "value"),
+    "gospa": ("GOSPA (m)", "value"),
 }
 
 
@@ -68,7 +72,7 @@ def write_markdown(path: Path, run: dict[str, Any], df: pd.DataFrame) -> None:
     """RESULTS.md from the per-run table and ``run.json``."""
     scns, fig_name = run["scenarios"], run["figure"]
     lines = [
-        "# Two close targets: GNN swaps, JPDA and PDA coalescence",
+        "# Two close targets: GNN swaps, JPDA and PDA coalescence, deferred decisions",
         "",
         "Written by `experiments/crossing/run.py` (results.csv, this file and "
         f"`{fig_name}`); regenerate with:",
@@ -87,7 +91,7 @@ def write_markdown(path: Path, run: dict[str, Any], df: pd.DataFrame) -> None:
         f"- Ego straight along x. Lidar-like detections of positions `(x, y)` in the ego "
         f"frame at {run['rate_hz']:g} Hz, Gaussian noise, Poisson clutter uniform over x in "
         f"{run['fov_x']} m, y in {run['fov_y']} m, built as `SensorFrame`s from a seeded "
-        "Generator; the three methods see the same detections.",
+        "Generator; every method sees the same detections.",
         "- Tracker: `trackfw.Tracker` with constant velocity and continuous white-noise "
         f"acceleration (`accel_noise_psd` {run['q']:g} m^2/s^3), Mahalanobis cost and "
         "chi-square gate on the innovation covariance, `MOfNManagement` (3 of 5, delete after "
@@ -101,6 +105,14 @@ def write_markdown(path: Path, run: dict[str, Any], df: pd.DataFrame) -> None:
         ">= 0.5` (`MOfNManagement(min_hit_probability=0.5)`, "
         "`tracker.manager.min_hit_probability=0.5`; every updated track keeps its "
         "correction).",
+        "- Three trackers that defer or avoid the single-frame decision, with the same "
+        "motion and sensor models and the condition's P_D, clutter density and gate (they "
+        "have no associator and no manager, docs/association.md, docs/rfs.md): `mht`, "
+        "`trackfw.rfs.TrackOrientedMHT` (`tracker=mht`'s defaults: N-scan 25 frames, 50 "
+        "global hypotheses, new-target density 1e-6), `gmphd`, "
+        "`trackfw.rfs.GaussianMixturePHD`, and `pmbm`, "
+        "`trackfw.rfs.PoissonMultiBernoulliMixture` (20 global hypotheses), each with its "
+        "shipped defaults otherwise.",
         f"- {run['seeds']} Monte Carlo runs (seeds 0-{run['seeds'] - 1}) per condition, scenario "
         "and method.",
         "",
@@ -142,6 +154,9 @@ def write_markdown(path: Path, run: dict[str, Any], df: pd.DataFrame) -> None:
         "- **frames with a duplicate**: a second track follows a truth that a principal "
         "track follows; **principal track lost**: a principal deleted before the end; "
         "**position error**: mean distance of the principal tracks to their own truths.",
+        "- **MOTA, IDF1, HOTA, GOSPA**: the multi-object metrics of every `trackfw-run` "
+        "(`trackfw.evaluation.mot.mot_metrics`, docs/evaluation.md: 2 m matching, GOSPA "
+        "c = 2 m, p = 2), both truths and every reported track scored, means over runs.",
         "",
         "Rates are runs with the event, with a 95 % Wilson interval; the other columns are "
         "means over runs. Per-run values: `results.csv`.",
@@ -215,6 +230,31 @@ def findings(df: pd.DataFrame, conditions: list[str]) -> list[str]:
             f"{rate(c, 'crossing', 'gnn_nll', 'principal_swapped')} crossing runs.",
             "",
         ]
+    deferred = [m for m in ("mht", "pmbm", "gmphd") if (conditions[0], "crossing", m) in g.groups]
+    for c in conditions:
+        if not deferred:
+            break
+        parts = []
+        for m in deferred:
+            parts.append(
+                f"`{m}` swaps in {rate(c, 'side_by_side', m, 'principal_swapped')} side by "
+                f"side and {rate(c, 'crossing', m, 'principal_swapped')} crossing runs, has a "
+                f"duplicate in {mean(c, 'side_by_side', m, 'duplicate_frac', True)} and "
+                f"{mean(c, 'crossing', m, 'duplicate_frac', True)} of the frames, both tracks "
+                f"on one target in {rate(c, 'side_by_side', m, 'principal_merged')} and "
+                f"{rate(c, 'crossing', m, 'principal_merged')} runs, loses a principal track "
+                f"in {rate(c, 'side_by_side', m, 'principal_lost')} and "
+                f"{rate(c, 'crossing', m, 'principal_lost')}; HOTA "
+                f"{mean(c, 'side_by_side', m, 'hota')} and {mean(c, 'crossing', m, 'hota')}, "
+                f"GOSPA {mean(c, 'side_by_side', m, 'gospa')} and "
+                f"{mean(c, 'crossing', m, 'gospa')} m")
+        out += [f"**{c}, deferred decisions.** " + "; ".join(parts) + ". (JPDA with the "
+                f"soft-hit manager: HOTA {mean(c, 'side_by_side', 'jpda_hit', 'hota')} and "
+                f"{mean(c, 'crossing', 'jpda_hit', 'hota')}, GOSPA "
+                f"{mean(c, 'side_by_side', 'jpda_hit', 'gospa')} and "
+                f"{mean(c, 'crossing', 'jpda_hit', 'gospa')} m; gate-first GNN: HOTA "
+                f"{mean(c, 'side_by_side', 'gnn_gate_first', 'hota')} and "
+                f"{mean(c, 'crossing', 'gnn_gate_first', 'hota')}.)", ""]
     out += [
         "What the runs show (from the per-run tables and figures of this experiment):",
         "",
@@ -237,6 +277,20 @@ def findings(df: pd.DataFrame, conditions: list[str]) -> list[str]:
         "to a target's detections than the established track; GNN on `d2` gives it the "
         "detection and the established track starves and is deleted (a replacement, not a "
         "swap). The likelihood cost `d2 + log|S|` makes this rarer.",
+        "- **Deferred decisions** (`mht`, `pmbm`): an ambiguous frame is not decided; its "
+        "best assignments live on as global hypotheses and later frames reweigh them, and "
+        "both trackers start, confirm and delete tracks by their own scores or existence "
+        "probabilities, which keeps the duplicates of soft association away. A swap that "
+        "remains is the association the motion model prefers over the whole ambiguity "
+        "among the hypotheses kept (N-scan window, number of global hypotheses): with "
+        "the noisy condition's 1.2 m along-track noise the two tracks' along-track "
+        "velocities are uncertain enough for a swapped history to score higher than the "
+        "true one.",
+        "- **GM-PHD** (`gmphd`) keeps no memory of a missed object: a miss drops its "
+        "weight to about `(1 - P_D) w`, below the extraction threshold, so its estimates "
+        "drop out in missed frames (principal tracks count as lost when the last frame "
+        "is one), and its labels follow the mixture's components, which two close "
+        "targets can exchange.",
         "",
     ]
     return out

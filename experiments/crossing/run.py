@@ -14,6 +14,12 @@ came out of this experiment (GNN on the likelihood cost,
     A car overtakes another and changes lanes through it: it crosses the other's lane
     just ahead of it (``--crossing-offset`` m at mid-change), left lane to right lane.
 
+Three more trackers defer or avoid the single-frame decision (``mht``,
+:class:`trackfw.rfs.TrackOrientedMHT`; ``gmphd``, :class:`trackfw.rfs.GaussianMixturePHD`;
+``pmbm``, :class:`trackfw.rfs.PoissonMultiBernoulliMixture`), with the same motion and
+sensor models. Every run is also scored with the multi-object metrics of ``trackfw-run``
+(MOTA, IDF1, HOTA, GOSPA: :func:`multi_object_metrics`).
+
 Detections are lidar-like: Cartesian positions ``(x, y)`` with Gaussian noise, 25 Hz,
 with a detection probability and Poisson clutter uniform over the field of view; frames
 are built directly as :class:`trackfw.SensorFrame` from a seeded ``numpy`` Generator, the
@@ -28,7 +34,7 @@ those files -> ``RESULTS.md``). Regenerate everything with::
 
     python experiments/crossing/run.py --seeds 20
 
-(about 2 to 5 min on two shared cores). ``--seeds 2 --conditions lidar --out /tmp/crossing`` is
+(about 40 min on two shared cores). ``--seeds 2 --conditions lidar --out /tmp/crossing`` is
 a quick check.
 """
 
@@ -58,17 +64,19 @@ from trackfw.association import (
     NegLogLikelihoodCost,
     ProbabilisticDataAssociation,
 )
+from trackfw.evaluation.mot import MotScene, mot_metrics
 from trackfw.gating import ChiSquareGate
 from trackfw.management import MOfNManagement
 from trackfw.motion import ConstantVelocity
 from trackfw.pipeline import run_tracker
+from trackfw.rfs import GaussianMixturePHD, PoissonMultiBernoulliMixture, TrackOrientedMHT
 from trackfw.sensors import LinearSensor
 
 HERE = Path(__file__).resolve().parent
 
 log = logging.getLogger("crossing")
 
-METHODS = ("gnn_gate_first", "jpda", "pda", "gnn_nll", "jpda_hit")
+METHODS = ("gnn_gate_first", "jpda", "pda", "gnn_nll", "jpda_hit", "mht", "gmphd", "pmbm")
 SCENARIOS = ("side_by_side", "crossing")
 RATE_HZ = 25.0
 FOV_X = (0.0, 80.0)            # clutter region, ego frame, m
@@ -207,10 +215,27 @@ def make_frames(scn: Scenario, cond: Condition,
 
 
 def make_tracker(method: str, cond: Condition, accel_noise_psd: float) -> Tracker:
-    """The same tracker for every method but the associator."""
+    """The same tracker for every method but the associator (the random-finite-set
+    trackers, which have no associator and no manager, get the same motion and sensor
+    models and the condition's P_D, clutter density and gate)."""
     pg = cond.gate_probability
     assoc: Associator
     pd_, lam = cond.detection_probability, cond.clutter_density
+    sensor = LinearSensor(measurement_noise_var=(cond.sigma_x_m ** 2, cond.sigma_y_m ** 2),
+                          unmeasured_var=25.0)
+    motion = ConstantVelocity(process_noise="continuous_white_noise",
+                              accel_noise_psd=accel_noise_psd)
+    if method == "gmphd":
+        return GaussianMixturePHD(motion=motion, sensors={"lidar": sensor},
+                                  detection_probability=pd_, clutter_density=lam)
+    if method == "mht":
+        return TrackOrientedMHT(motion=motion, sensors={"lidar": sensor},
+                                detection_probability=pd_, clutter_density=lam,
+                                gate_probability=pg)
+    if method == "pmbm":
+        return PoissonMultiBernoulliMixture(motion=motion, sensors={"lidar": sensor},
+                                            detection_probability=pd_, clutter_density=lam,
+                                            gate_probability=pg)
     if method in ("gnn_gate_first", "gnn_nll"):
         assoc = GlobalNearestNeighbour(gate="before")
     elif method in ("jpda", "jpda_hit"):
@@ -221,11 +246,8 @@ def make_tracker(method: str, cond: Condition, accel_noise_psd: float) -> Tracke
                                              clutter_density=lam)
     else:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    sensor = LinearSensor(measurement_noise_var=(cond.sigma_x_m ** 2, cond.sigma_y_m ** 2),
-                          unmeasured_var=25.0)
     return Tracker(
-        motion=ConstantVelocity(process_noise="continuous_white_noise",
-                                accel_noise_psd=accel_noise_psd),
+        motion=motion,
         cost=NegLogLikelihoodCost() if method == "gnn_nll" else MahalanobisCost(
             covariance="innovation"),
         gate=ChiSquareGate(covariance="innovation", probability=pg),
@@ -365,13 +387,33 @@ def run_metrics(tracks: pd.DataFrame, truth: np.ndarray, close_m: float, gate_m:
 # ---------------------------------------------------------------- experiment
 
 
+MOT_SUMMARY = ("mota", "idf1", "hota", "gospa")
+
+
+def multi_object_metrics(tracks: pd.DataFrame, truth: np.ndarray) -> dict[str, float]:
+    """MOTA, IDF1, HOTA and GOSPA of the run, both truths and every reported track
+    scored (:func:`trackfw.evaluation.mot.mot_metrics` with its default matching: 2 m,
+    GOSPA c = 2 m, p = 2), as every ``trackfw-run`` scores a drive."""
+    T = truth.shape[0]
+    scene = MotScene.from_arrays(
+        frame_t=np.arange(T) / RATE_HZ, gt_frame=np.repeat(np.arange(T), 2),
+        gt_id=np.tile([0, 1], T), gt_xy=truth[:, :, :2].reshape(-1, 2),
+        hyp_frame=tracks["output_frame"].to_numpy(np.int64),
+        hyp_id=tracks["track_id"].to_numpy(np.int64),
+        hyp_xy=tracks[["x", "y"]].to_numpy(np.float64))
+    table, _ = mot_metrics({"run": scene})
+    values = table[table["run"] == "run"].set_index("metric")["value"]
+    return {name: float(values[name]) for name in MOT_SUMMARY}
+
+
 def run_one(scn: Scenario, cond: Condition, method: str, seed: int,
             q: float) -> tuple[dict[str, float], pd.DataFrame, np.ndarray]:
     """One Monte Carlo run; the detections depend on the seed and scenario only."""
     rng = np.random.default_rng([seed, SCENARIOS.index(scn.name)])
     frames, truth = make_frames(scn, cond, rng)
     tracks, _ = run_tracker(make_tracker(method, cond, q), frames)
-    return run_metrics(tracks, truth, scn.close_m), tracks, truth
+    return ({**run_metrics(tracks, truth, scn.close_m), **multi_object_metrics(tracks, truth)},
+            tracks, truth)
 
 
 def figure(path: Path, runs: dict[tuple[str, str], tuple[pd.DataFrame, np.ndarray]],
