@@ -1,7 +1,10 @@
 # The configuration that beats the paper (experiments/ablations/RESULTS.md, "best"): the
 # paper's calibrated sensor noise, with M-of-N management and coasting, gate-first GNN on
 # the innovation covariance, the exact ego motion, and an IMM of constant velocity and
-# coordinated turn (process noise tuned on seed-1 drives: experiments/best/tune.py).
+# coordinated turn; the radar's noise grows with range (its azimuth and azimuth-rate
+# noise), and tracks out of every sensor's coverage are kept 14.6 s (output only within
+# 0.89 s of a hit). Tuned on seed-1 drives for identity and MSE together (conf/tune/best.yaml,
+# experiments/best/RESULTS.md).
 # It states its stages itself (tracker comes after the stage groups in conf/config.yaml),
 # so change them here or with tracker.<field>=... overrides.
 defaults:
@@ -22,15 +25,22 @@ manager:
   _target_: trackfw.management.MOfNManagement
   confirm_hits: 3
   confirm_window: 5
-  max_misses: 5
-  max_coast_s: 1.0
+  max_misses: 37          # consecutive misses inside the reporting sensor's coverage
+  max_coast_s: 14.6       # without a hit (outside every coverage no frame counts a miss)
+  report_coast_s: 0.89    # output a track only within this long of its last hit
 ego:
   _target_: trackfw.ego.ExactEgoCompensation
 sensors:
   lidar:
-    # the calibrated N_S with the velocity variances x3 (its held, jumping velocities):
-    # the best of the grid in experiments/best/tune.csv (seed-1 drives)
+    # the calibrated N_S with the velocity variances x3 (its held, jumping velocities),
+    # chosen on seed-1 drives by the grid this search replaced (git: experiments/best/tune.py)
     measurement_noise_var: [0.8277, 0.2111, 1.3401, 1.2942]
+  radar:
+    # the calibrated N_S plus the cross-range noise of an angle-measuring sensor, r^2 times:
+    # the values of the trial experiments/best picks from the sweep of conf/tune/best.yaml
+    azimuth_noise_var: 0.00035        # rad^2: (1.07 deg)^2 (the simulated radar's: 0.7 deg)
+    azimuth_rate_noise_var: 0.00075   # (rad/s)^2: (1.57 deg/s)^2 (the simulated radar's
+                                      # 0.7 deg/s, a slowly varying error: averages out less)
 motion:
   _target_: trackfw.motion.InteractingMultipleModel
   models:

@@ -1,0 +1,171 @@
+"""The report step of experiments/best: trials.csv and scores.csv -> RESULTS.md.
+
+    python experiments/best/report.py      # or: python -m experiments.best.report
+
+keeps the hand-written analysis after the ``<!-- analysis -->`` marker.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from experiments.tables import require
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+COMPONENTS = ("x", "y", "vx", "vy")
+IDSW_WEIGHT = 0.01
+"""The pick: the trial with the least ``objective + IDSW_WEIGHT * idsw_per_min``."""
+MOT_SHOWN = ("mota", "idf1", "hota", "gospa", "fp_per_min", "idsw_per_min",
+             "idsw_in_view_per_min", "idsw_reentry_per_min")
+
+
+def _fmt(v: object) -> str:
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def markdown_table(df: pd.DataFrame) -> str:
+    cols = list(df.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, row in df.iterrows():
+        lines.append("| " + " | ".join(_fmt(row[c]) for c in cols) + " |")
+    return "\n".join(lines)
+
+
+def mse_table(scores: pd.DataFrame) -> tuple[pd.DataFrame, int, int]:
+    """Fused MSE of each tracker beside the better raw sensor's; how many of the 8
+    components tracker=best has below it."""
+    mse = scores[scores["metric"].str.startswith("mse_")].assign(
+        component=lambda d: d["metric"].str[4:])
+    rows, wins = [], 0
+    for (tracker, scen), sub in mse.groupby(["tracker", "scenario"], sort=False):
+        row: dict[str, object] = {"tracker": tracker, "scenario": scen}
+        for comp in COMPONENTS:
+            c = sub[sub["component"] == comp].set_index("source")["value"]
+            sensors = c.drop("fusion")
+            better = float(sensors.min())
+            row[comp] = float(c["fusion"])
+            row[f"better_sensor_{comp}"] = f"{better:.4g} ({sensors.idxmin()})"
+            if tracker == "best" and c["fusion"] < better:
+                wins += 1
+        rows.append(row)
+    return pd.DataFrame(rows), wins, 4 * mse["scenario"].nunique()
+
+
+def mot_table(scores: pd.DataFrame) -> pd.DataFrame:
+    mot = scores[scores["source"].eq("fusion") & ~scores["metric"].str.startswith("mse_")]
+    wide = mot.pivot_table(index=["tracker", "scenario"], columns="metric", values="value",
+                           sort=False)
+    wide["fp_per_min"] = 60.0 * wide["fp"] / wide["duration_s"]
+    return wide[list(MOT_SHOWN)].reset_index()
+
+
+def search_section(trials: pd.DataFrame | None) -> list[str]:
+    spec = yaml.safe_load((ROOT / "conf" / "tune" / "best.yaml").read_text())
+    sweeper = spec["hydra"]["sweeper"]
+    lines = ["## The search", "",
+             "Calibration drives: 2 highway and 2 bend recordings simulated with seed 1 "
+             "(`multirun/tune/best_drives`), pooled into one objective per trial. "
+             f"Optuna's TPE sampler (seed {sweeper['sampler']['seed']}), "
+             f"{sweeper['n_trials']} trials, through Hydra's Optuna sweeper "
+             "(`conf/tune/best.yaml`). Objective, minimised: `(1 - IDF1)` over every scored "
+             "object plus the mean over x, y, vx, vy of fused MSE / the better raw sensor's "
+             "MSE (docs/tuning.md). Searched:", ""]
+    lines += [f"- `{k}`: `{v}`" for k, v in sweeper["params"].items()]
+    lines.append("")
+    if trials is None or not len(trials):
+        lines += ["No sweep has run (`trials.csv` missing): the shipped values are not "
+                  "the result of this search.", ""]
+        return lines
+    trials = trials.assign(pick=trials["objective"] + IDSW_WEIGHT * trials["idsw_per_min"])
+    best = trials.sort_values("pick").iloc[0]
+    top = trials.sort_values("objective").iloc[0]
+    shipped = yaml.safe_load((ROOT / "conf" / "tracker" / "best.yaml").read_text())
+    ship = {"tracker.sensors.radar.azimuth_noise_var":
+            shipped["sensors"]["radar"]["azimuth_noise_var"],
+            "tracker.sensors.radar.azimuth_rate_noise_var":
+            shipped["sensors"]["radar"]["azimuth_rate_noise_var"],
+            "tracker.manager.max_misses": shipped["manager"]["max_misses"],
+            "tracker.manager.max_coast_s": shipped["manager"]["max_coast_s"],
+            "tracker.manager.report_coast_s": shipped["manager"]["report_coast_s"]}
+    same = all(k in best and abs(float(best[k]) - float(v)) <= 0.02 * abs(float(v))
+               for k, v in ship.items())
+    lines += [f"{len(trials)} trials finished; the sweep's best is trial {int(top['trial'])} "
+              f"(objective {top['objective']:.4g}). IDF1 hardly separates the trials while "
+              "their identity switches per minute differ threefold, so the pick is the trial "
+              f"with the least objective + {IDSW_WEIGHT} x identity switches per minute "
+              f"(`pick`): trial {int(best['trial'])} (objective {best['objective']:.4g}, "
+              f"pick {best['pick']:.4g}). conf/tracker/best.yaml ships "
+              + ("its values (to 2 %)." if same else
+                 "values that are NOT this trial's: " + ", ".join(
+                     f"`{k.split('.')[-1]}` {v}" for k, v in ship.items())), "",
+              "The ten best trials by `pick`:", "",
+              markdown_table(trials.sort_values("pick").head(10)), ""]
+    return lines
+
+
+def write_results(directory: Path) -> Path:
+    scores = pd.read_csv(directory / "scores.csv")
+    trials_path = directory / "trials.csv"
+    trials = pd.read_csv(trials_path) if trials_path.is_file() else None
+    mse, wins, total = mse_table(scores)
+    mot = mot_table(scores)
+    best = mot[mot["tracker"] == "best"].set_index("scenario")
+    lines = [
+        "# tracker=best: tuned by search for identity and MSE, scored on other drives",
+        "",
+        "Regenerate (the calibration drives, the Optuna sweep, the seed-0 scoring, this "
+        "file):",
+        "",
+        "    python experiments/best/run.py",
+        "",
+        *search_section(trials),
+        "## Scored on the seed-0 drives (7 runs per scenario)",
+        "",
+        "Fused MSE of the target (the paper's score) beside the better raw sensor:",
+        "",
+        markdown_table(mse),
+        "",
+        f"tracker=best is below the better raw sensor on {wins} of {total} components.",
+        "",
+        "Every scored object (docs/evaluation.md; `idsw_reentry_per_min`: switches after "
+        "the object left every sensor's coverage for at least 1 s, `idsw_in_view_per_min`: "
+        "the others):",
+        "",
+        markdown_table(mot),
+        "",
+        "Against issue 11's targets for tracker=best (IDF1 >= 0.90, at most 1 identity "
+        "switch per minute, MSE below the better sensor on at least 7 of 8 components):",
+        "",
+    ]
+    for scen, row in best.iterrows():
+        lines.append(f"- {scen}: IDF1 {row['idf1']:.4g} "
+                     f"({'met' if row['idf1'] >= 0.90 else 'missed'}); identity switches "
+                     f"{row['idsw_per_min']:.4g} per minute "
+                     f"({'met' if row['idsw_per_min'] <= 1.0 else 'missed'}), of which "
+                     f"{row['idsw_in_view_per_min']:.4g} in view.")
+    lines += [f"- MSE: {wins} of {total} components "
+              f"({'met' if wins >= total - 1 else 'missed'}).", ""]
+    out = directory / "RESULTS.md"
+    text = "\n".join(lines) + "\n"
+    marker = "<!-- analysis -->"
+    if out.is_file() and marker in out.read_text():
+        text += out.read_text().split(marker, 1)[1].join([marker, ""])
+    out.write_text(text)
+    return out
+
+
+def main(directory: Path = HERE) -> Path:
+    require(directory, ("scores.csv",), "python experiments/best/run.py")
+    out = write_results(directory)
+    print(f"wrote {out}")
+    return out
+
+
+if __name__ == "__main__":
+    main()
