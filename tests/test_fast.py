@@ -93,12 +93,17 @@ def compare_on_frames(tracker: Tracker, frames: list, where: str) -> int:  # typ
 
 
 @pytest.fixture(scope="module")
-def drives() -> dict[str, list]:  # type: ignore[type-arg]
+def whole_drives() -> dict[str, list]:  # type: ignore[type-arg]
     out = {}
     for scenario in ("highway", "bend"):
         rec = simulate(load_scenario(scenario, {"repetitions": 1, "duration_s": 20.0}), 3)[0]
-        out[scenario] = list(iter_frames(rec))[:FRAMES]
+        out[scenario] = list(iter_frames(rec))
     return out
+
+
+@pytest.fixture(scope="module")
+def drives(whole_drives: dict) -> dict[str, list]:  # type: ignore[type-arg]
+    return {scenario: frames[:FRAMES] for scenario, frames in whole_drives.items()}
 
 
 CONFIGS = [
@@ -123,6 +128,42 @@ def test_compiled_cycle_equals_numpy_on_drives(overrides: list[str], drives: dic
         assert compare_on_frames(tracker, frames, f"{overrides} {scenario}") > 0
 
 
+#: the radar's range-dependent cross-range noise (LinearSensor.azimuth_noise_var and
+#: azimuth_rate_noise_var): one R_i per track, on the compiled path too
+RANGE_NOISE = ["+tracker.sensors.radar.azimuth_noise_var=0.000149",
+               "+tracker.sensors.radar.azimuth_rate_noise_var=0.0015"]
+RANGE_CONFIGS = [
+    ["tracker=best"],      # IMM CV + CT, M-of-N, gate-first GNN on S, exact ego
+    ["tracker=paper"],     # CV, the paper's ego, assign then gate on H P H^T
+    ["motion=ca", "association=gnn_gate_first", "gating=chi2_innovation"],
+    ["motion=ct", "management=m_of_n", "ego=exact", "association=gnn_nll"],
+    ["motion=imm_cv_ca", "gating=chi2_innovation"],
+    ["velocity=relative_rate", "gating=chi2_innovation",
+     "+tracker.sensors.lidar.azimuth_noise_var=0.0003"],
+]
+
+
+def paths_of(tracker: Tracker, frames: list) -> set[str]:  # type: ignore[type-arg]
+    return {tracker.path_for(f.sensor, f.kind, f.measures) for f in frames}
+
+
+@pytest.mark.parametrize("overrides", RANGE_CONFIGS, ids=lambda o: " ".join(o))
+def test_compiled_cycle_equals_numpy_with_range_dependent_noise(
+        overrides: list[str], drives: dict, whole_drives: dict) -> None:  # type: ignore[type-arg]
+    """The radar's R_i (association at the predicted state, each IMM mode's correction
+    at the mode's state, births at the detection) on both paths: same tracks; for
+    tracker=best over the whole drives."""
+    if overrides == ["tracker=best"] and available():
+        drives = whole_drives
+    tracker = composed_tracker(overrides + RANGE_NOISE)
+    assert tracker.sensors["radar"].range_dependent
+    assert paths_of(tracker, drives["highway"]) == {"compiled" if available() else
+                                                    "numpy (numba is not installed or is "
+                                                    "disabled (NUMBA_DISABLE_JIT))"}
+    for scenario, frames in drives.items():
+        assert compare_on_frames(tracker, frames, f"{overrides} {scenario}") > 0
+
+
 @pytest.mark.parametrize("gate_order", ["after", "before"])
 def test_compiled_cycle_equals_numpy_with_the_spatial_pre_gate(gate_order: str) -> None:
     """The benchmark's dense traffic, beyond dense_pair_limit: the grid pre-gate equals
@@ -141,6 +182,37 @@ def test_compiled_cycle_equals_numpy_with_the_spatial_pre_gate(gate_order: str) 
     got = tracker.update(state, frame).tracks
     assert_same_tracks(ref, got, f"scene N=300, gate {gate_order}")
     assert 0 < (ref.hits > 1).sum() < ref.N       # updates and births both happen
+
+
+@pytest.mark.parametrize("gate_order", ["after", "before"])
+def test_range_dependent_noise_with_the_spatial_pre_gate(gate_order: str) -> None:
+    """The dense scene with R_i and the gate and cost on S = H P H^T + R_i: the grid
+    pre-gate's reach holds R_i, and the updates and births use it, as the numpy path's."""
+    from experiments.runtime.impls import TrackfwImpl, paper_settings
+    from experiments.runtime.scene import make_scene
+    from trackfw.association import GlobalNearestNeighbour, MahalanobisCost
+    from trackfw.gating import ChiSquareGate
+    from trackfw.sensors import LinearSensor
+
+    settings = paper_settings()
+    impl = TrackfwImpl(settings)
+    sensors = {name: LinearSensor(**{**model.model_dump(), "azimuth_noise_var": 3e-4,
+                                     "azimuth_rate_noise_var": 2e-3})
+               for name, model in impl.tracker.sensors.items()}
+    tracker = impl.tracker.model_copy(update={
+        "associator": GlobalNearestNeighbour(gate=gate_order), "dense_pair_limit": 64,
+        "sensors": sensors, "cost": MahalanobisCost(covariance="innovation"),
+        "gate": ChiSquareGate(probability=0.99, covariance="innovation")})
+    scene = make_scene(300, 1, settings.process_noise_var, settings.measurement_noise_var)
+    state, frame = impl.prepare(scene)
+    assert tracker.path_for(frame.sensor, frame.kind, frame.measures) == (
+        "compiled" if available() else "numpy (numba is not installed or is disabled "
+                                       "(NUMBA_DISABLE_JIT))")
+    numpy_twin = tracker.model_copy(update={"path": "numpy"})
+    ref = numpy_twin.update(state, frame).tracks
+    got = tracker.update(state, frame).tracks
+    assert_same_tracks(ref, got, f"scene N=300 with R_i, gate {gate_order}")
+    assert 0 < (ref.hits > 1).sum() < ref.N
 
 
 def test_packed_table_round_trip() -> None:
@@ -216,11 +288,12 @@ def test_a_users_own_component_takes_the_numpy_path() -> None:
     assert SlowerVelocity().kernel() is None
     paper = composed_tracker(["tracker=paper"])
     own = paper.model_copy(update={"motion": SlowerVelocity()})
-    assert own.path_for("lidar", "lidar", ("x", "y", "vx", "vy")).startswith(
-        "numpy (no compiled kernel for the motion")
     pda = paper.model_copy(update={"associator": ProbabilisticDataAssociation(
         clutter_density=1e-3)})
-    assert "associator" in pda.path_for("lidar", "lidar", ("x", "y", "vx", "vy"))
+    if available():   # without numba, that is the reason the tracker gives first
+        assert own.path_for("lidar", "lidar", ("x", "y", "vx", "vy")).startswith(
+            "numpy (no compiled kernel for the motion")
+        assert "associator" in pda.path_for("lidar", "lidar", ("x", "y", "vx", "vy"))
     forced = paper.model_copy(update={"path": "numpy"})
     assert forced.path_for("lidar", "lidar", ("x", "y", "vx", "vy")) == "numpy (path='numpy')"
 

@@ -1,5 +1,6 @@
 """LinearSensor's range-dependent cross-range noise (azimuth_noise_var,
-azimuth_rate_noise_var): the per-track R against filterpy run per track."""
+azimuth_rate_noise_var): the per-track R against filterpy run per track, on both paths;
+the compiled kernel's R_i against the sensor's (tests/test_fast.py runs whole drives)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from filterpy.kalman import KalmanFilter
 
 from trackfw import SensorFrame, Tracker
 from trackfw.errors import ConfigError
+from trackfw.fast.jit import available
 from trackfw.geometry import affine_to_over_ground, affine_to_relative_rate, frame_rotation
 from trackfw.sensors import LinearSensor
 
@@ -39,21 +41,60 @@ def test_cross_range_noise_lies_across_the_line_of_sight() -> None:
     np.testing.assert_allclose(R - np.diag(NS), G, atol=1e-15)
 
 
-def test_zero_azimuth_noise_is_the_constant_noise_and_keeps_the_compiled_kernel() -> None:
+def test_zero_azimuth_noise_is_the_constant_noise_and_both_have_a_compiled_kernel() -> None:
     plain = LinearSensor(measurement_noise_var=NS)
     same = radar(az=0.0, azr=0.0)
     s = np.array([[80.0, 3.0, 1.0, 0.0]])
-    assert same.measure(s, np.eye(4)[None], ("x", "y", "vx", "vy")).R.shape == (4, 4)
-    assert same.kernel(("x", "y", "vx", "vy")) == plain.kernel(("x", "y", "vx", "vy"))
-    assert radar().kernel(("x", "y", "vx", "vy")) is None
+    cols = ("x", "y", "vx", "vy")
+    assert same.measure(s, np.eye(4)[None], cols).R.shape == (4, 4)
+    assert same.kernel(cols) == plain.kernel(cols)
+    spec = radar().kernel(cols)
+    assert spec is not None and spec.floats[-2:] == (SIG_TH2, SIG_W2)
     tracker = Tracker(sensors={"radar": radar()})
-    assert tracker.path_for("radar", "cartesian", ("x", "y", "vx", "vy")).startswith("numpy")
+    assert tracker.path_for("radar", "cartesian", cols) == (
+        "compiled" if available() else "numpy (numba is not installed or is disabled "
+                                       "(NUMBA_DISABLE_JIT))")
+
+
+@pytest.mark.parametrize("measures", [("x", "y", "vx", "vy"), ("vy", "x", "y"), ("y", "x")])
+def test_compiled_noise_is_the_sensors_bit_for_bit(measures: tuple[str, ...]) -> None:
+    """The compiled kernel's R_i (trackfw.fast.stages.noise_at, from the parameters the
+    sensor declares) equals LinearSensor.measure's R, entry for entry."""
+    from trackfw.fast import layout
+    from trackfw.fast.spec import assemble
+    from trackfw.fast.stages import noise_at
+
+    var = {"x": 0.3, "y": 0.2, "vx": 0.4, "vy": 0.5}
+    sensor = LinearSensor(measurement_noise_var=tuple(var[c] for c in measures),
+                          process_noise_var=(0.1,) * 4, azimuth_noise_var=SIG_TH2,
+                          azimuth_rate_noise_var=SIG_W2)
+    t = Tracker(sensors={"radar": sensor})
+    asm = assemble(motion=t.motion.kernel(), ego=t.ego.kernel(), sensor=sensor.kernel(measures),
+                   cost=t.cost.kernel(), gate=t.gate.kernel(len(measures)),
+                   associator=t.associator.kernel(), manager=t.manager.kernel(),
+                   state_names=t.motion.state_names, measures=measures,
+                   process_noise_var=sensor.process_noise_var, birth_var={},
+                   over_ground=True, dense_pair_limit=100)
+    assert asm.ci is not None and asm.cf is not None
+    rng = np.random.default_rng(5)
+    s = rng.normal(scale=80.0, size=(30, 4))
+    s[0, :2] = 0.0
+    H = np.eye(4)[[("x", "y", "vx", "vy").index(c) for c in measures]]
+    want = sensor.measure(s, np.repeat(np.eye(4)[None], 30, 0), measures).R
+    got = np.empty_like(want)
+    m, px, py = len(measures), asm.ci[layout.CI_POS_X], asm.ci[layout.CI_POS_Y]
+    z = s @ H.T
+    for i in range(30):
+        noise_at(asm.ci, asm.cf, m, z[i, px], z[i, py], got, i)
+    np.testing.assert_array_equal(got, want)
 
 
 def test_needs_position_columns() -> None:
     velocity_only = LinearSensor(measurement_noise_var=(0.4, 0.4), azimuth_noise_var=SIG_TH2)
     with pytest.raises(ConfigError, match="measures x and y"):
         velocity_only.measure(np.zeros((1, 4)), np.eye(4)[None], ("vx", "vy"))
+    with pytest.raises(ConfigError, match="measures x and y"):
+        velocity_only.kernel(("vx", "vy"))
 
 
 def test_birth_covariance_holds_the_cross_range_noise() -> None:
@@ -63,13 +104,15 @@ def test_birth_covariance_holds_the_cross_range_noise() -> None:
     np.testing.assert_allclose(P[0], np.diag(NS) + radar().cross_range_noise(z)[0], atol=1e-12)
 
 
-def test_tracker_cycle_matches_filterpy_with_per_track_noise() -> None:
-    """One fusion cycle with the range-dependent R; filterpy gets, per track, R_i built
-    from that track's predicted sensor quantities (relative_rate), mapped to the
-    over-ground tracking frame."""
+@pytest.mark.parametrize("path", ["auto", "numpy"])
+def test_tracker_cycle_matches_filterpy_with_per_track_noise(path: str) -> None:
+    """One fusion cycle with the range-dependent R, on the compiled path (where numba
+    runs) and on the numpy path; filterpy gets, per track, R_i built from that track's
+    predicted sensor quantities (relative_rate), mapped to the over-ground tracking
+    frame."""
     rng = np.random.default_rng(3)
     sensor = radar()
-    tracker = Tracker(sensors={"radar": sensor})
+    tracker = Tracker(sensors={"radar": sensor}, path=path)
     n = 6
     truth = np.column_stack([np.linspace(20, 180, n), rng.uniform(-12, 12, n),
                              rng.uniform(15, 25, n), rng.uniform(-1, 1, n)])

@@ -2,7 +2,8 @@
 
 :func:`run_cycle` is what ``Tracker.update`` calls when every component of the tracker
 has a compiled kernel: prediction (a single model or an IMM's mixing, mode-matched
-prediction and combination), ego compensation, the linear sensor's prediction, the
+prediction and combination), ego compensation, the linear sensor's prediction (its
+diagonal noise, or a range-dependent ``R_i`` per track and IMM mode), the
 candidate pairs (all of them, or a spatial grid pre-gate with the gate's reach beyond
 ``dense_pair_limit`` pairs, as ``PairSet.near_pairs``), cost, gate, association (GNN in
 either gate order, cluster by cluster with the compiled assignment solver, or NN),
@@ -78,8 +79,10 @@ from trackfw.fast.stages import (
     measure_selected,
     mix,
     model_matrices,
+    noise_at,
     predict_cv_packed,
     predict_model,
+    range_noise,
     selection,
     sensor_map,
 )
@@ -95,12 +98,13 @@ def float_width(n: int, r: int) -> int:
 
 
 @njit
-def _chol_at(A: np.ndarray, i: int, R: np.ndarray, add_noise: bool, L: np.ndarray,
+def _chol_at(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool, L: np.ndarray,
              m: int) -> None:
-    """Lower Cholesky factor ``L[i]`` of ``A[i]`` (plus ``R`` with ``add_noise``)."""
+    """Lower Cholesky factor ``L[i]`` of ``A[i]`` (plus the noise ``Rn[ir]`` with
+    ``add_noise``)."""
     for a in range(m):
         for b in range(a + 1):
-            s = A[i, a, b] + R[a, b] if add_noise else A[i, a, b]
+            s = A[i, a, b] + Rn[ir, a, b] if add_noise else A[i, a, b]
             for c in range(b):
                 s -= L[i, a, c] * L[i, b, c]
             if a == b:
@@ -240,17 +244,21 @@ def _gate_first_dense4(z: np.ndarray, zp: np.ndarray, Lg: np.ndarray, Lc: np.nda
 
 @njit(inline="always")
 def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
-                 Pxz: np.ndarray, io: int, Rd: np.ndarray, Hf: np.ndarray, n: int, m: int,
-                 XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
-    """``kalman.gain_update`` with ``H``: ``S = Pzz + R`` (``R`` diagonal, ``Rd``),
-    ``K = Pxz S^-1``, ``x + K y`` and the Joseph form
+                 Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
+                 full: bool, Hf: np.ndarray, n: int, m: int, XU: np.ndarray, PU: np.ndarray,
+                 o: int, W: np.ndarray) -> None:
+    """``kalman.gain_update`` with ``H``: ``S = Pzz + R`` (``R`` the diagonal ``Rd``, or
+    with ``full`` the matrix ``Rn[ir]``), ``K = Pxz S^-1``, ``x + K y`` and the Joseph form
     ``(I - K H) P (I - K H)^T + K R K^T`` of ``X[i], P[i]`` (prediction row ``io``) into
     ``XU[o], PU[o]``. In fewer products: with ``H P = Pxz^T``, ``B = P - K Pxz^T`` is
     ``(I - K H) P``, and the Joseph form is ``B - (B H^T - K R) K^T``, symmetrised.
     Leaves the Cholesky factor of ``S`` in ``W[0]`` (``W`` (5, 8, 8) scratch)."""
     for a in range(m):          # S = L L^T
         for b in range(a + 1):
-            s = Pzz[io, a, b] + (Rd[a] if a == b else 0.0)
+            if full:
+                s = Pzz[io, a, b] + Rn[ir, a, b]
+            else:
+                s = Pzz[io, a, b] + (Rd[a] if a == b else 0.0)
             for c in range(b):
                 s -= W[0, a, c] * W[0, b, c]
             if a == b:
@@ -285,7 +293,13 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
             for c in range(n):
                 if Hf[j, c] != 0.0:
                     acc += W[2, a, c] * Hf[j, c]
-            W[3, a, j] = acc - W[1, a, j] * Rd[j]
+            if full:
+                kr = 0.0
+                for c in range(m):
+                    kr += W[1, a, c] * Rn[ir, c, j]
+                W[3, a, j] = acc - kr
+            else:
+                W[3, a, j] = acc - W[1, a, j] * Rd[j]
     for a in range(n):
         for b in range(a, n):
             acc = 0.0
@@ -303,16 +317,25 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
 
 @njit
 def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
-            Pxz: np.ndarray, io: int, Rd: np.ndarray, Hf: np.ndarray, n: int, m: int,
-            XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
-    """:func:`_joseph_body`, with constant loop bounds for the usual sizes (4 or 5
-    states, 4 measured columns), which the compiler unrolls."""
-    if n == 4 and m == 4:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Hf, 4, 4, XU, PU, o, W)
+            Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int, full: bool,
+            Hf: np.ndarray, n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
+            W: np.ndarray) -> None:
+    """:func:`_joseph_body` with the diagonal noise ``Rd`` or (``full``, a range-dependent
+    sensor noise) the matrix ``Rn[ir]``, with constant loop bounds for the usual sizes
+    (4 or 5 states, 4 measured columns), which the compiler unrolls."""
+    if full:
+        if n == 4 and m == 4:
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, 4, 4, XU, PU, o, W)
+        elif n == 5 and m == 4:
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, 5, 4, XU, PU, o, W)
+        else:
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, n, m, XU, PU, o, W)
+    elif n == 4 and m == 4:
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, 4, 4, XU, PU, o, W)
     elif n == 5 and m == 4:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Hf, 5, 4, XU, PU, o, W)
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, 5, 4, XU, PU, o, W)
     else:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Hf, n, m, XU, PU, o, W)
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, n, m, XU, PU, o, W)
 
 
 @njit
@@ -540,6 +563,32 @@ def _cluster_assign(N: int, M: int, track: np.ndarray, det: np.ndarray, cost: np
 
 
 @njit
+def _birth_covariance(ci: np.ndarray, cf: np.ndarray, Ps: np.ndarray, A: np.ndarray,
+                      over_ground: bool, n: int, Pb: np.ndarray, k: int, Pt: np.ndarray,
+                      Pg: np.ndarray) -> None:
+    """``Tracker._births``' covariance ``Pb[k]`` (n, n) from the sensor's ``Ps`` (4, 4):
+    ``A Ps A^T`` in the over-ground frame, placed at the state's ``x, y, vx, vy``, the
+    other components ``unmeasured_var`` (or the model's birth variance); ``Pt``, ``Pg``
+    (4, 4) scratch."""
+    if over_ground:
+        sandwich(A, Ps, Pg, Pt, 4, 4)
+    else:
+        Pg[:, :] = Ps
+    E = ci[CI_E:CI_E + 4]
+    for a in range(4):
+        for b in range(4):
+            Pb[k, E[a], E[b]] = Pg[a, b]
+    for a in range(n):
+        in_e = False
+        for b in range(4):
+            in_e = in_e or E[b] == a
+        if not in_e:
+            Pb[k, a, a] = cf[CF_UNMEASURED_VAR]
+        if not math.isnan(cf[CF_BIRTH_VAR + a]):
+            Pb[k, a, a] = cf[CF_BIRTH_VAR + a]
+
+
+@njit
 def _coverage(x: float, y: float, lo: float, hi: float, max_range: float) -> bool:
     """``trackfw.tracker.in_coverage`` for one position."""
     az = math.degrees(math.atan2(y, x))
@@ -687,11 +736,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Hf = _fw(ws, of, m * n).reshape(m, n)
     zc = _fw(ws, of, m)
     sensor_map(ci, n, m, speed, yaw, Hf, zc)
-    R = _fw(ws, of, m * m).reshape(m, m)
-    R[:, :] = 0.0
     Rd = _fw(ws, of, m)
     for j in range(m):
-        R[j, j] = cf[CF_R + j]
         Rd[j] = cf[CF_R + j]
     zp = _fw(ws, of, N * m).reshape(N, m)
     Pzz = _fw(ws, of, N * m * m).reshape(N, m, m)
@@ -703,6 +749,17 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             measure_selected(sel, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
         else:
             measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+    # the sensor noise: N_S shared (Rn[0]), or R_i per track at its predicted position
+    px, py = ci[CI_POS_X], ci[CI_POS_Y]
+    per_track = range_noise(cf)
+    Rn = _fw(ws, of, (N if per_track else 1) * m * m).reshape(N if per_track else 1, m, m)
+    if per_track:
+        for i in range(N):
+            noise_at(ci, cf, m, zp[i, px], zp[i, py], Rn, i)
+    else:
+        Rn[0, :, :] = 0.0
+        for j in range(m):
+            Rn[0, j, j] = Rd[j]
     cost_cov, gate_cov = ci[CI_COST_COV], ci[CI_GATE_COV]
     is_chi2 = ci[CI_GATE] == GATE_CHI2
     need_pred = cost_cov != COV_INNOVATION or (is_chi2 and gate_cov != COV_INNOVATION)
@@ -717,9 +774,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 _chol4(Pzz, i, R, True, Li)
             continue
         if need_pred:
-            _chol_at(Pzz, i, R, False, Lp, m)
+            _chol_at(Pzz, i, Rn, 0, False, Lp, m)
         if need_innov:
-            _chol_at(Pzz, i, R, True, Li, m)
+            _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
     Lc = Li if cost_cov == COV_INNOVATION else Lp
     Lg = Li if gate_cov == COV_INNOVATION else Lp
     nll = ci[CI_COST] == COST_NLL
@@ -731,7 +788,6 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 s += math.log(Lc[i, a, a])
             logdet[i] = 2.0 * s
     # -- the gate's reach: the spatial pre-gate and a cheap test before d2 ----------------
-    px, py = ci[CI_POS_X], ci[CI_POS_Y]
     gamma = cf[CF_GATE]
     has_reach = px >= 0 and py >= 0
     radius = _fw(ws, of, N)
@@ -740,7 +796,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             if is_chi2:
                 a, b, c = Pzz[i, px, px], Pzz[i, px, py], Pzz[i, py, py]
                 if gate_cov == COV_INNOVATION:
-                    a, b, c = a + R[px, px], b + R[px, py], c + R[py, py]
+                    ir = i if per_track else 0
+                    a, b, c = a + Rn[ir, px, px], b + Rn[ir, px, py], c + Rn[ir, py, py]
                 lam = 0.5 * (a + c) + math.sqrt(0.25 * (a - c) ** 2 + b * b)
                 radius[i] = math.sqrt(gamma * lam) * (1 + 1e-9)
             else:
@@ -833,6 +890,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Pq = _fw(ws, of, nn).reshape(1, n, n)
     yv = _fw(ws, of, m)
     ll = _fw(ws, of, R1)
+    Rq = _fw(ws, of, m * m).reshape(1, m, m)
     for p in range(L):
         i, j = chosen_t[p], chosen_d[p]
         hit[i] = 1
@@ -840,7 +898,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         if not imm:
             for a in range(m):
                 yv[a] = z[j, a] - zp[i, a]
-            _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Hf, n, m, XU, PU, p, W)
+            _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track, Hf,
+                    n, m, XU, PU, p, W)
             continue
         mxi, mpi = MX[i], MP[i]
         for q in range(r):
@@ -850,7 +909,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
             for a in range(m):
                 yv[a] = z[j, a] - zq[0, a]
-            _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Hf, n, m, xq, Pq, 0, W)
+            if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
+                noise_at(ci, cf, m, zq[0, px], zq[0, py], Rq, 0)
+            _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0, per_track,
+                    Hf, n, m, xq, Pq, 0, W)
             d2 = 0.0
             for a in range(m):    # whitening by the factor of S left in W[0]
                 s = 0.0
@@ -884,8 +946,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             B += 1
     xb = _fw(ws, of, B * n).reshape(B, n)
     xb[:, :] = 0.0
-    Pb = _fw(ws, of, nn).reshape(n, n)
-    Pb[:, :] = 0.0
+    nb = B if per_track else 1    # one birth covariance, or one per detection with R_i
+    Pb = _fw(ws, of, nb * nn).reshape(nb, n, n)
+    Pb[:, :, :] = 0.0
     Ps0 = _fw(ws, of, 16).reshape(4, 4)
     Ps0[:, :] = 0.0
     for k in range(4):
@@ -903,22 +966,12 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         A[2, 1] = -yaw
         A[3, 0] = yaw
         bvec[2] = speed
-        Pt = _fw(ws, of, 16).reshape(4, 4)
-        P4 = _fw(ws, of, 16).reshape(4, 4)
-        P4[:, :] = Ps0
-        sandwich(A, P4, Ps0, Pt, 4, 4)
+    Pt = _fw(ws, of, 16).reshape(4, 4)
+    P4 = _fw(ws, of, 16).reshape(4, 4)
+    Ps = _fw(ws, of, 16).reshape(4, 4)
     E = ci[CI_E:CI_E + 4]
-    in_e = _iw(wi, oi, n)
-    in_e[:] = 0
-    for a in range(4):
-        in_e[E[a]] = 1
-        for b in range(4):
-            Pb[E[a], E[b]] = Ps0[a, b]
-    for a in range(n):
-        if in_e[a] == 0:
-            Pb[a, a] = cf[CF_UNMEASURED_VAR]
-        if not math.isnan(cf[CF_BIRTH_VAR + a]):
-            Pb[a, a] = cf[CF_BIRTH_VAR + a]
+    if not per_track:
+        _birth_covariance(ci, cf, Ps0, A, over_ground, n, Pb, 0, Pt, Ps)
     s0 = _fw(ws, of, 4)
     q = 0
     for j in range(M):
@@ -928,6 +981,15 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             s0[k] = 0.0
         for a in range(m):
             s0[ci[CI_MEAS + a]] = z[j, a]
+        if per_track:   # initiate: P0 + H^T (R_i - N_S) H, R_i at the detection
+            noise_at(ci, cf, m, z[j, px], z[j, py], Rq, 0)
+            P4[:, :] = Ps0
+            for a in range(m):
+                for b in range(m):
+                    ns = cf[CF_R + a] if a == b else 0.0
+                    P4[ci[CI_MEAS + a], ci[CI_MEAS + b]] = (Ps0[ci[CI_MEAS + a], ci[CI_MEAS + b]]
+                                                            + (Rq[0, a, b] - ns))
+            _birth_covariance(ci, cf, P4, A, over_ground, n, Pb, q, Pt, Ps)
         for a in range(4):
             if over_ground:
                 acc = 0.0
@@ -1012,17 +1074,18 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             o += 1
     for b in range(B):
         row = n_keep + b
+        kb = b if per_track else 0
         for a in range(n):
             Fo[row, a] = xb[b, a]
             for c in range(n):
-                Fo[row, n + a * n + c] = Pb[a, c]
+                Fo[row, n + a * n + c] = Pb[kb, a, c]
         Fo[row, o_born] = t
         Fo[row, o_born + 1] = t
         for j in range(r):
             for a in range(n):
                 Fo[row, o_mx + j * n + a] = xb[b, a]
                 for c in range(n):
-                    Fo[row, o_mp + j * nn + a * n + c] = Pb[a, c]
+                    Fo[row, o_mp + j * nn + a * n + c] = Pb[kb, a, c]
             Fo[row, o_mu + j] = cf[CF_MU0 + j]
         Io[row, I_ID] = next_id + b
         Io[row, I_HITS] = 1

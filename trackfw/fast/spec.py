@@ -15,7 +15,9 @@ family             ints                                  floats
 motion (single)    noise kind, then its state indices    accel_noise_psd, turn_rate_noise_psd
 motion (IMM)       (its models in ``parts``)             unmodelled_var, Pi (r r), mu0 (r)
 ego                --                                    --
-sensor (linear)    s index of each measured column       R diagonal (m), unmeasured_var
+sensor (linear)    s index of each measured column       R diagonal (m), unmeasured_var,
+                                                         azimuth_noise_var,
+                                                         azimuth_rate_noise_var
 cost               covariance (0 predicted, 1 innov.)    --
 gate               covariance                            threshold (gamma, or metres)
 associator         gate order (GNN: 0 after, 1 before)   --
@@ -116,8 +118,12 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     ci[L.CI_MEAS:L.CI_MEAS + m] = sensor.ints
     cf[L.CF_R:L.CF_R + m] = sensor.floats[:m]
     cf[L.CF_UNMEASURED_VAR] = sensor.floats[m]
+    cf[L.CF_AZIMUTH_VAR], cf[L.CF_AZIMUTH_RATE_VAR] = sensor.floats[m + 1:m + 3]
     ci[L.CI_POS_X] = measures.index("x") if "x" in measures else -1
     ci[L.CI_POS_Y] = measures.index("y") if "y" in measures else -1
+    if (cf[L.CF_AZIMUTH_VAR] > 0 or cf[L.CF_AZIMUTH_RATE_VAR] > 0) and min(
+            ci[L.CI_POS_X], ci[L.CI_POS_Y]) < 0:
+        return Assembly(None, None, "a range-dependent sensor noise needs the x and y columns")
     cf[L.CF_BIRTH_VAR:L.CF_BIRTH_VAR + L.MAX_N] = math.nan
     for name, var in birth_var.items():
         cf[L.CF_BIRTH_VAR + state_names.index(name)] = var

@@ -1,5 +1,6 @@
 """Compiled row kernels of the cycle's stages: motion models, ego compensation, the
-linear sensor's prediction, the IMM's mixing and combination. Each works on one
+linear sensor's prediction and its range-dependent noise, the IMM's mixing and
+combination. Each works on one
 track's arrays (or a block of them) in place; :mod:`trackfw.fast.cycle` drives them.
 
 They reproduce the numpy path's arithmetic (``trackfw.motion``, ``trackfw.ego``,
@@ -15,8 +16,11 @@ import numpy as np
 
 from trackfw.fast.jit import njit
 from trackfw.fast.layout import (
+    CF_AZIMUTH_RATE_VAR,
+    CF_AZIMUTH_VAR,
     CF_MODELS,
     CF_PS,
+    CF_R,
     CI_E,
     CI_EGO,
     CI_MEAS,
@@ -463,3 +467,39 @@ def predict_cv_packed(Fin: np.ndarray, i: int, dt: float, Qm: np.ndarray, X: np.
     for a in range(4):
         for b in range(4):
             P[i, a, b] = 0.5 * (U[a, b] + U[b, a])
+
+
+@njit
+def range_noise(cf: np.ndarray) -> bool:
+    """Whether the linear sensor's noise depends on range (``azimuth_noise_var`` or
+    ``azimuth_rate_noise_var`` set): one ``R_i`` per track instead of the diagonal."""
+    return cf[CF_AZIMUTH_VAR] > 0.0 or cf[CF_AZIMUTH_RATE_VAR] > 0.0
+
+
+@njit
+def cross_range(ci: np.ndarray, cf: np.ndarray, a: int, b: int, x: float, y: float) -> float:
+    """Entry ``(a, b)`` of the measured columns' ``H G H^T`` at the position ``x, y``
+    (``LinearSensor.cross_range_noise``: ``r^2 u u^T = [[y^2, -x y], [-x y, x^2]]`` times
+    ``azimuth_noise_var`` on the position block, ``azimuth_rate_noise_var`` on the
+    velocity block, nothing across them)."""
+    sa, sb = ci[CI_MEAS + a], ci[CI_MEAS + b]
+    if sa < 2 and sb < 2:
+        var = cf[CF_AZIMUTH_VAR]
+    elif sa >= 2 and sb >= 2:
+        var = cf[CF_AZIMUTH_RATE_VAR]
+        sa, sb = sa - 2, sb - 2
+    else:
+        return 0.0
+    if sa != sb:
+        return var * (-x * y)
+    return var * (y * y if sa == 0 else x * x)
+
+
+@njit
+def noise_at(ci: np.ndarray, cf: np.ndarray, m: int, x: float, y: float, Rn: np.ndarray,
+             k: int) -> None:
+    """``Rn[k] = N_S + H G H^T`` (m, m) at the position ``x, y`` (``LinearSensor.
+    _noise_at``: the same sums)."""
+    for a in range(m):
+        for b in range(m):
+            Rn[k, a, b] = (cf[CF_R + a] if a == b else 0.0) + cross_range(ci, cf, a, b, x, y)

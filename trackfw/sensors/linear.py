@@ -56,8 +56,8 @@ class LinearSensor(SensorModel):
     ``sigma_theta^2 r_i^2 u u^T`` on the position block and ``sigma_omega^2 r_i^2 u u^T``
     on the velocity block (``r^2 u u^T = [[y^2, -x y], [-x y, x^2]]`` at the predicted
     position). Both default to 0: the constant ``N_S`` of the paper. With either set,
-    the sensor must measure ``x`` and ``y``, and the tracker runs it on the numpy path
-    (the compiled path has no kernel for a per-track noise yet).
+    the sensor must measure ``x`` and ``y``; the compiled path (:mod:`trackfw.fast`)
+    builds the same ``R_i`` from each track's predicted sensor quantities.
     """
 
     measurement_noise_var: tuple[float, ...] = Field(
@@ -134,14 +134,17 @@ class LinearSensor(SensorModel):
         G[:, 2:, 2:] = self.azimuth_rate_noise_var * block
         return G
 
+    def _check_range_columns(self, measures: tuple[str, ...]) -> None:
+        if self.range_dependent and ("x" not in measures or "y" not in measures):
+            raise ConfigError(f"azimuth_noise_var / azimuth_rate_noise_var need a sensor that "
+                              f"measures x and y; this one measures {list(measures)}")
+
     def _noise_at(self, s: Array, measures: tuple[str, ...]) -> Array:
         """The noise (m, m), or (N, m, m) when it depends on range."""
         R = self._R(measures)
         if not self.range_dependent:
             return R
-        if "x" not in measures or "y" not in measures:
-            raise ConfigError(f"azimuth_noise_var / azimuth_rate_noise_var need a sensor that "
-                              f"measures x and y; this one measures {list(measures)}")
+        self._check_range_columns(measures)
         H = selection_matrix(measures)
         return R + H @ self.cross_range_noise(s) @ H.T
 
@@ -164,16 +167,19 @@ class LinearSensor(SensorModel):
         return s, P
 
     def kernel(self, measures: tuple[str, ...]) -> KernelSpec | None:
-        """The measured columns' places in ``s = [x, y, vx, vy]``; the noise diagonal and
-        ``unmeasured_var``. Bad columns raise as :meth:`measure` does."""
-        if not unchanged_verbs(self, LinearSensor, ("measure", "initiate", "process_noise")):
-            return None
-        if self.range_dependent:
+        """The measured columns' places in ``s = [x, y, vx, vy]``; the noise diagonal,
+        ``unmeasured_var``, ``azimuth_noise_var`` and ``azimuth_rate_noise_var`` (the
+        compiled cycle builds ``R_i`` as :meth:`measure` and :meth:`initiate` do). Bad
+        columns raise as :meth:`measure` does."""
+        if not unchanged_verbs(self, LinearSensor, ("measure", "initiate", "process_noise",
+                                                    "cross_range_noise")):
             return None
         selection_matrix(measures)
         self._R(measures)
+        self._check_range_columns(measures)
         if len(set(measures)) != len(measures):
             return None
         return KernelSpec(kernels.SENSOR_LINEAR,
                           ints=tuple(SENSOR_STATE.index(c) for c in measures),
-                          floats=(*self.measurement_noise_var, self.unmeasured_var))
+                          floats=(*self.measurement_noise_var, self.unmeasured_var,
+                                  self.azimuth_noise_var, self.azimuth_rate_noise_var))
