@@ -62,7 +62,8 @@ def composed_tracker(overrides: list[str]) -> Tracker:
 
 
 def assert_same_tracks(ref: TrackTable, got: TrackTable, where: str) -> None:
-    """Same ids (any row order), same counters, states within 1e-9."""
+    """Same ids (any row order), same counters, states within 1e-9 (plus 1e-12 of the
+    value: a track coasting for seconds out of coverage has covariances of 1e5)."""
     a, b = np.argsort(ref.track_id), np.argsort(got.track_id)
     np.testing.assert_array_equal(ref.track_id[a], got.track_id[b], err_msg=where)
     assert ref.next_id == got.next_id, where
@@ -72,7 +73,7 @@ def assert_same_tracks(ref: TrackTable, got: TrackTable, where: str) -> None:
     for name in FIELDS:
         va = getattr(ref, name)
         if va is not None:
-            np.testing.assert_allclose(getattr(got, name)[b], va[a], rtol=0, atol=1e-9,
+            np.testing.assert_allclose(getattr(got, name)[b], va[a], rtol=1e-12, atol=1e-9,
                                        err_msg=f"{where}: {name}")
 
 
@@ -130,8 +131,8 @@ def test_compiled_cycle_equals_numpy_on_drives(overrides: list[str], drives: dic
 
 #: the radar's range-dependent cross-range noise (LinearSensor.azimuth_noise_var and
 #: azimuth_rate_noise_var): one R_i per track, on the compiled path too
-RANGE_NOISE = ["+tracker.sensors.radar.azimuth_noise_var=0.000149",
-               "+tracker.sensors.radar.azimuth_rate_noise_var=0.0015"]
+RANGE_NOISE = ["++tracker.sensors.radar.azimuth_noise_var=0.000149",
+               "++tracker.sensors.radar.azimuth_rate_noise_var=0.0015"]
 RANGE_CONFIGS = [
     ["tracker=best"],      # IMM CV + CT, M-of-N, gate-first GNN on S, exact ego
     ["tracker=paper"],     # CV, the paper's ego, assign then gate on H P H^T
@@ -139,7 +140,7 @@ RANGE_CONFIGS = [
     ["motion=ct", "management=m_of_n", "ego=exact", "association=gnn_nll"],
     ["motion=imm_cv_ca", "gating=chi2_innovation"],
     ["velocity=relative_rate", "gating=chi2_innovation",
-     "+tracker.sensors.lidar.azimuth_noise_var=0.0003"],
+     "++tracker.sensors.lidar.azimuth_noise_var=0.0003"],
 ]
 
 

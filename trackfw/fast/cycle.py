@@ -769,9 +769,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     for i in range(N):
         if m == 4:
             if need_pred:
-                _chol4(Pzz, i, R, False, Lp)
+                _chol4(Pzz, i, Rn[0], False, Lp)
             if need_innov:
-                _chol4(Pzz, i, R, True, Li)
+                _chol4(Pzz, i, Rn[i if per_track else 0], True, Li)
             continue
         if need_pred:
             _chol_at(Pzz, i, Rn, 0, False, Lp, m)
