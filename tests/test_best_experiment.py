@@ -18,7 +18,8 @@ def _scores() -> pd.DataFrame:
     for (tracker, scen), f in fused.items():
         for source, values in {**mse, "fusion": f}.items():
             rows += [{"tracker": tracker, "scenario": scen, "source": source,
-                      "metric": f"mse_{c}", "value": v} for c, v in zip("x y vx vy".split(), values)]
+                      "metric": f"mse_{c}", "value": v}
+                     for c, v in zip(("x", "y", "vx", "vy"), values, strict=True)]
         mot = {"mota": 0.9, "idf1": 0.95 if tracker == "best" else 0.2, "hota": 0.7,
                "gospa": 3.0, "fp": 60.0, "duration_s": 120.0, "idsw_per_min": 0.5,
                "idsw_in_view_per_min": 0.5, "idsw_reentry_per_min": 0.0}
