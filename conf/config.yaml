@@ -26,6 +26,16 @@ data:
     policy: drop        # drop: skip a frame older than the last one processed, with a count;
                         # reorder: buffer latency_s, release in time order, drop what comes later
     latency_s: 0.1      # reorder window, s (the output lags the newest frame by this much)
+  strict: false         # true: every warning of the loader policy (a skipped drive, no detections,
+                        # ground truth outside the frames, frames the tracker dropped) is an error
+  limits:               # the loader's bounds; null = the default of trackfw.recording.LoaderLimits,
+                        # sized for a 10-hour drive (docs/reliability.md)
+    max_table_rows: null  # rows of one table (30,000,000)
+    max_table_bytes: null # bytes of one table's file (4 GiB)
+    max_expansion: null   # Parquet: rows x columns x 8 bytes over the file's size (1000)
+    max_yaml_bytes: null  # recording.yaml: bytes (1,000,000), nesting depth (32) and nodes with
+    max_yaml_depth: null  # every alias expanded (100,000)
+    max_yaml_nodes: null
 evaluation:
   gate_m: 4.0           # the target is the nearest non-static object within this distance of the truth
   static_speed_mps: 1.5 # objects slower than this over ground are static

@@ -16,7 +16,7 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from trackfw.errors import ConfigError
+from trackfw.errors import ConfigError, clip
 
 
 def _import(path: str, where: str) -> Any:
@@ -41,7 +41,7 @@ def _format_validation(err: ValidationError, where: str) -> str:
         loc = ".".join(str(p) for p in e["loc"])
         field = f"{where}.{loc}" if loc else where
         value = e.get("input")
-        shown = "" if isinstance(value, Mapping) else f" (got {value!r})"
+        shown = "" if isinstance(value, Mapping) else f" (got {clip(value)})"
         msg = str(e["msg"]).removeprefix("Value error, ")
         parts.append(f"{field}: {msg}{shown}")
     return "; ".join(parts)

@@ -6,15 +6,24 @@ consumed by :meth:`trackfw.Tracker.update`.
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from trackfw.errors import FrameError, clip
+
 
 @dataclass(frozen=True)
 class SensorFrame:
-    """One frame of one sensor.
+    """One frame of one sensor, validated at construction.
+
+    ``z`` and ``object_id`` are taken as float64 and int64 arrays (converted if given
+    otherwise); a wrong shape, a non-finite value in ``z``, ``t``, ``speed_mps`` or
+    ``yaw_rate_rps``, or a bad coverage raises :class:`~trackfw.errors.FrameError` in
+    one line naming the field. A frame that gets through is one the tracker can process.
 
     Attributes
     ----------
@@ -54,6 +63,48 @@ class SensorFrame:
     kind: str = "other"
     fov_deg: tuple[float, float] = (-180.0, 180.0)
     max_range_m: float = float("inf")
+
+    def __post_init__(self) -> None:
+        where = f"SensorFrame(sensor {clip(self.sensor)}, frame {clip(self.frame)})"
+        z, oid = self.z, self.object_id
+        if not (isinstance(z, np.ndarray) and z.dtype == np.float64):
+            try:
+                z = np.asarray(z, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise FrameError(f"{where}.z: expected an (M, m) array of numbers, got "
+                                 f"{clip(self.z)}") from None
+            object.__setattr__(self, "z", z)
+        m = len(self.measures)
+        if z.ndim != 2 or z.shape[1] != m:
+            raise FrameError(f"{where}.z: expected shape (M, {m}) for measures "
+                             f"{clip(list(self.measures))}, got {z.shape}")
+        if not np.isfinite(z).all():
+            i, j = np.argwhere(~np.isfinite(z))[0]
+            raise FrameError(f"{where}.z: non-finite value {z[i, j]} at row {i}, column "
+                             f"{clip(self.measures[j])}")
+        if not (isinstance(oid, np.ndarray) and oid.dtype == np.int64):
+            try:
+                oid = np.asarray(oid)
+                if oid.size and not np.issubdtype(oid.dtype, np.integer):
+                    raise TypeError
+                oid = oid.astype(np.int64)
+            except (TypeError, ValueError):
+                raise FrameError(f"{where}.object_id: expected an (M,) array of integers, "
+                                 f"got {clip(self.object_id)}") from None
+            object.__setattr__(self, "object_id", oid)
+        if oid.shape != (z.shape[0],):
+            raise FrameError(f"{where}.object_id: expected shape ({z.shape[0]},), got "
+                             f"{oid.shape}")
+        for name in ("t", "speed_mps", "yaw_rate_rps"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+                    or not math.isfinite(value):
+                raise FrameError(f"{where}.{name}: expected a finite number, got {clip(value)}")
+        lo, hi = self.fov_deg
+        if not (-360.0 <= lo < hi <= 360.0) or not self.max_range_m > 0:
+            raise FrameError(f"{where}.fov_deg: expected lo < hi within [-360, 360] and "
+                             f"max_range_m > 0, got {clip(self.fov_deg)}, "
+                             f"{clip(self.max_range_m)}")
 
     @property
     def M(self) -> int:

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from trackfw.errors import ConfigError, RecordingError
+from trackfw.errors import ConfigError, RecordingError, announce, clip
 from trackfw.evaluation import EvaluationConfig, availability_table, mse_table
 from trackfw.evaluation.consistency import COV_COLUMNS, consistency_table
 from trackfw.evaluation.mot import (
@@ -35,7 +35,9 @@ from trackfw.evaluation.source import evaluate_sensors, evaluate_source
 from trackfw.evaluation.target import evaluation_target
 from trackfw.frames import SensorFrame
 from trackfw.kalman import Array
+from trackfw.physical import MAX_RANGE_M, MAX_SPEED_MPS, MAX_VARIANCE
 from trackfw.recording import (
+    LoaderLimits,
     OnInvalidRows,
     Recording,
     ground_truth_table,
@@ -43,7 +45,7 @@ from trackfw.recording import (
     load_recording,
 )
 from trackfw.sequencing import OosmConfig, SequenceCounts, sequence_frames
-from trackfw.tracker import Tracker
+from trackfw.tracker import Tracker, TrackerState
 from trackfw.tracks import TrackTable
 
 log = logging.getLogger(__name__)
@@ -52,15 +54,20 @@ FUSION = "fusion"
 
 
 def load_recordings(path: str | Path, *, on_invalid_rows: OnInvalidRows = "error",
-                    min_score: float | None = None) -> list[Recording]:
+                    min_score: float | None = None, limits: LoaderLimits | None = None,
+                    strict: bool = False) -> list[Recording]:
     """One recording (a directory with ``recording.yaml``) or every recording directly
     under ``path`` (sorted by name).
 
-    ``on_invalid_rows`` is passed to :func:`trackfw.recording.load_recording`:
-    ``"error"`` (raise at the first invalid row) or ``"drop"`` (drop them, with a warning).
-    ``min_score``, when given, drops the detections below it (:func:`drop_low_scores`).
+    ``on_invalid_rows`` and ``limits`` are passed to
+    :func:`trackfw.recording.load_recording`: ``"error"`` (raise at the first invalid
+    row) or ``"drop"`` (drop them, with a warning). ``min_score``, when given, drops the
+    detections below it (:func:`drop_low_scores`). In a directory of recordings, a
+    subdirectory without ``recording.yaml`` is skipped with a warning (an error with
+    ``strict``; hidden ones, ``.name``, silently), and two recordings with the same
+    ``name`` are refused (the name keys every output table).
     """
-    recs = _load_recordings(path, on_invalid_rows)
+    recs = _load_recordings(path, on_invalid_rows, limits, strict)
     if min_score is None:
         return recs
     return [drop_low_scores(r, min_score) for r in recs]
@@ -79,19 +86,38 @@ def drop_low_scores(rec: Recording, min_score: float) -> Recording:
     return replace(rec, detections=det[keep].reset_index(drop=True))
 
 
-def _load_recordings(path: str | Path, on_invalid_rows: OnInvalidRows) -> list[Recording]:
+def _load_recordings(path: str | Path, on_invalid_rows: OnInvalidRows,
+                     limits: LoaderLimits | None, strict: bool) -> list[Recording]:
     p = Path(path)
     if not p.exists():
         raise RecordingError(str(p), "no such recording directory")
     if (p / "recording.yaml").exists():
-        return [load_recording(p, on_invalid_rows=on_invalid_rows)]
+        return [load_recording(p, on_invalid_rows=on_invalid_rows, limits=limits)]
     if not p.is_dir():
         raise RecordingError(str(p), "not a directory")
-    subdirs = sorted(d for d in p.iterdir() if (d / "recording.yaml").is_file())
+    try:
+        entries = sorted(p.iterdir())
+    except OSError as exc:
+        raise RecordingError(str(p), f"cannot list the directory ({exc.strerror})") from None
+    subdirs = [d for d in entries if d.is_dir() and (d / "recording.yaml").is_file()]
     if not subdirs:
         raise RecordingError(str(p), "neither a recording (no recording.yaml) nor a directory "
                                      "of recordings")
-    return [load_recording(d, on_invalid_rows=on_invalid_rows) for d in subdirs]
+    skipped = [d.name for d in entries if d.is_dir() and d not in subdirs
+               and not d.name.startswith(".")]
+    if skipped:
+        announce(log, RecordingError(
+            str(p), f"skipped {len(skipped)} of {len(skipped) + len(subdirs)} subdirectories "
+                    f"without a usable recording.yaml: {clip(skipped)}"), strict)
+    recs = [load_recording(d, on_invalid_rows=on_invalid_rows, limits=limits) for d in subdirs]
+    seen: dict[str, Path] = {}
+    for d, rec in zip(subdirs, recs, strict=True):
+        if rec.name in seen:
+            raise RecordingError(str(d / "recording.yaml"), f"name: {clip(rec.name)} is also "
+                                 f"the name of {seen[rec.name].name}; the recordings of one "
+                                 "directory need distinct names (a name keys every output)")
+        seen[rec.name] = d
+    return recs
 
 
 TRACK_COLUMNS = ("t", "sensor", "frame", "output_frame", "track_id", "x", "y", "vx", "vy",
@@ -114,15 +140,37 @@ def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
         One row per output frame (one per input frame, also when the list is empty):
         ``output_frame, t, sensor, frame``.
     """
-    tracks, output_frames, _ = _run_tracker(tracker, frames, progress)
+    tracks, output_frames, _, dropped = _run_tracker(tracker, frames, progress)
+    if dropped.count:
+        log.warning("the tracker dropped %d frame(s) it could not process (first: %s)",
+                    dropped.count, dropped.first)
     return tracks, output_frames
 
 
+@dataclass(frozen=True)
+class DroppedFrames:
+    """Frames the tracker could not process (:func:`run_tracker`): finite but absurd
+    input made its update raise; the frame was skipped, the state kept."""
+
+    count: int = 0
+    first: str = ""      # the first one: sensor, frame, t and the error
+
+
 def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool = False,
-                 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
-    """:func:`run_tracker`, and the NIS of every update (``TrackerState.nis``) as a table
-    ``output_frame, sensor, nis, dof``."""
+                 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, DroppedFrames]:
+    """:func:`run_tracker`, the NIS of every update (``TrackerState.nis``) as a table
+    ``output_frame, sensor, nis, dof``, and the frames dropped.
+
+    A frame whose update raises ``ValueError`` or ``ArithmeticError`` (a scipy or
+    numpy failure on finite but absurd values: an overflow, a covariance no longer
+    positive definite) is dropped: the state stays as it was, the frame has no output
+    frame, and it is counted (``runtime.csv: dropped_frames``); the tracks that cannot
+    be processed any more (non-finite, or beyond :mod:`trackfw.physical`'s limits: born
+    from an absurd detection) are removed then. The guard is a ``try`` around the
+    update: nothing on the hot path."""
     state = tracker.initial_state()
+    bad = 0
+    first_bad = ""
     nis_parts: list[tuple[int, str, int, Array]] = []
     tables: list[TrackTable] = []     # the list after each frame (kept, not copied)
     out_t: list[float] = []
@@ -134,8 +182,17 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     if progress:
         from tqdm import tqdm
         iterator = tqdm(frames, desc="tracking", unit="frame", leave=False)
-    for k, frame in enumerate(iterator):
-        state = tracker.update(state, frame)
+    for frame in iterator:
+        try:
+            state = tracker.update(state, frame)
+        except (ValueError, ArithmeticError) as err:
+            state = _pruned(state)
+            if not bad:
+                first_bad = (f"sensor {clip(frame.sensor)} frame {frame.frame} at t = "
+                             f"{frame.t!r}: {type(err).__name__}: {clip(str(err), 80)}")
+            bad += 1
+            continue
+        k = len(out_t)
         if state.nis.size:
             nis_parts.append((k, frame.sensor, len(frame.measures), state.nis))
         out_t.append(frame.t)
@@ -152,16 +209,17 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         "sensor": np.repeat([s for _, s, *_ in nis_parts], sizes).astype(object),
         "nis": np.concatenate([v for *_, v in nis_parts]) if nis_parts else np.zeros(0),
         "dof": np.repeat([m for _, _, m, _ in nis_parts], sizes).astype(np.int64)})
+    dropped = DroppedFrames(bad, first_bad)
     # Every frame's list at once: the rows the manager reports at each frame's time, at
     # the frame's odometry (Tracker.report_rows: report's values, batched).
     everything = type(tables[0]).concatenate(tables) if tables else None
     if everything is None or not everything.N:
-        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis
+        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
     k_all = np.repeat(np.arange(len(tables)), [t.N for t in tables])
     shown = tracker.manager.reported(everything, np.asarray(out_t)[k_all])
     k_row = k_all[shown]
     if not k_row.size:
-        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis
+        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
     reported = everything.take(shown)
     x, P = tracker.report_rows(reported, np.asarray(speed)[k_row],
                                np.asarray(yaw_rate)[k_row])
@@ -178,7 +236,23 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     })
     for name, column in tracker.motion.track_columns(reported).items():
         tracks[name] = column
-    return tracks, output_frames, nis
+    return tracks, output_frames, nis, dropped
+
+
+def _pruned(state: TrackerState) -> TrackerState:
+    """``state`` without the tracks that cannot be processed any more: a non-finite state
+    or covariance, or a position or velocity beyond the physical limits (a track born
+    from an absurd detection makes every later frame fail). Only called after a frame
+    failed."""
+    tt = state.tracks
+    x, P = tt.x, tt.P
+    with np.errstate(invalid="ignore", over="ignore"):
+        ok = np.isfinite(x).all(axis=1) & np.isfinite(P).all(axis=(1, 2))
+        ok &= (np.abs(x[:, :2]) <= MAX_RANGE_M).all(axis=1)
+        ok &= (np.abs(x[:, 2:4]) <= MAX_SPEED_MPS).all(axis=1)
+        ok &= (np.abs(np.diagonal(P, axis1=1, axis2=2)) <= MAX_VARIANCE).all(axis=1)
+    keep = np.asarray(ok, dtype=bool)
+    return state if keep.all() else replace(state, tracks=tt.take(keep))
 
 
 DEFAULT_NOISE_VAR: dict[str, float] = {"x": 0.25, "y": 0.25, "vx": 1.0, "vy": 1.0}
@@ -283,19 +357,23 @@ class RunResult:
     frames: dict[str, int] = field(default_factory=dict)
     oosm: dict[str, SequenceCounts] = field(default_factory=dict)
     paths: dict[str, str] = field(default_factory=dict)
+    dropped_frames: dict[str, int] = field(default_factory=dict)
 
     def runtime_table(self, scenario: str) -> pd.DataFrame:
-        """``scenario, run, frames, tracking_s, oosm_late, oosm_duplicate, path``: frames
-        tracked, wall-clock time of the tracker alone, frames the sequencer dropped, and
-        the tracker's path (``compiled``, or ``numpy`` with the reason; per sensor when
-        they differ, :meth:`~trackfw.tracker.Tracker.path_for`)."""
+        """``scenario, run, frames, tracking_s, oosm_late, oosm_duplicate, path,
+        dropped_frames``: frames tracked, wall-clock time of the tracker alone, frames the
+        sequencer dropped, the tracker's path (``compiled``, or ``numpy`` with the reason;
+        per sensor when they differ, :meth:`~trackfw.tracker.Tracker.path_for`), and the
+        frames the tracker could not process (:func:`run_tracker`)."""
         counts = [self.oosm.get(r, SequenceCounts()) for r in self.runtime_s]
         return pd.DataFrame({"scenario": scenario, "run": list(self.runtime_s),
                              "frames": [self.frames[r] for r in self.runtime_s],
                              "tracking_s": list(self.runtime_s.values()),
                              "oosm_late": [c.late for c in counts],
                              "oosm_duplicate": [c.duplicate for c in counts],
-                             "path": [self.paths.get(r, "") for r in self.runtime_s]})
+                             "path": [self.paths.get(r, "") for r in self.runtime_s],
+                             "dropped_frames": [self.dropped_frames.get(r, 0)
+                                                for r in self.runtime_s]})
 
 
 def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario: str,
@@ -304,7 +382,7 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
                     sensors: Sequence[str] | None = None,
                     oosm: OosmConfig | None = None,
                     transport: Callable[[list[SensorFrame]], list[SensorFrame]] | None = None,
-                    ) -> RunResult:
+                    strict: bool = False) -> RunResult:
     """Run ``tracker`` on every recording and score raw sensors and fusion alike.
 
     ``sensors`` restricts the frames the tracker sees (say ``["lidar"]`` for a
@@ -316,6 +394,10 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
     out-of-sequence policy ``oosm`` (default ``OosmConfig()``: drop late frames), which
     also drops exact duplicates (:func:`trackfw.sequencing.sequence_frames`); what it drops
     is logged and counted in ``RunResult.oosm``.
+
+    A recording without detections, one whose ground truth does not overlap its frames
+    in time, and frames the tracker dropped are announced as warnings (errors with
+    ``strict``): each leaves metrics that are NaN or short, not wrong.
     """
     evaluation = evaluation or EvaluationConfig()
     oosm = oosm or OosmConfig()
@@ -326,6 +408,7 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
     runtime: dict[str, float] = {}
     paths: dict[str, str] = {}
     n_frames: dict[str, int] = {}
+    bad_frames: dict[str, int] = {}
     for rec in recordings:
         if not rec.has_ground_truth:
             raise RecordingError(str(rec.path or rec.name),
@@ -344,10 +427,16 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
             log.warning("%s: out-of-sequence policy %r dropped %d late and %d duplicate "
                         "frame(s)", rec.name, oosm.policy, dropped[rec.name].late,
                         dropped[rec.name].duplicate)
+        _announce_empty(rec, strict)
         fitted = fit_sensor_models(tracker, rec)
         t0 = time.perf_counter()
-        tracks, out_frames, innovations = _run_tracker(fitted, frames, progress=progress)
+        tracks, out_frames, innovations, bad = _run_tracker(fitted, frames, progress=progress)
         runtime[rec.name] = time.perf_counter() - t0
+        bad_frames[rec.name] = bad.count
+        if bad.count:
+            announce(log, RecordingError(str(rec.path or rec.name), f"the tracker dropped "
+                                         f"{bad.count} frame(s) it could not process (first: "
+                                         f"{bad.first})"), strict)
         paths[rec.name] = tracker_paths(fitted, frames)
         n_frames[rec.name] = len(frames)
         objects = tracks.rename(columns={"output_frame": "frame_index"})
@@ -381,7 +470,25 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
                      gospa=gospa.assign(scenario=scenario)[["scenario", *gospa.columns]],
                      consistency=_consistency(consistency, scenario), scenes=scenes,
                      runtime_s=runtime, paths=paths,
-                     frames=n_frames, oosm=dropped)
+                     frames=n_frames, oosm=dropped, dropped_frames=bad_frames)
+
+
+def _announce_empty(rec: Recording, strict: bool) -> None:
+    """Warn (or with ``strict`` refuse) a recording that can only score NaN."""
+    where = str(rec.path or rec.name)
+    if len(rec.detections) == 0:
+        announce(log, RecordingError(where, "has no detections: every metric of the sensors "
+                                            "and of the fusion will be NaN"), strict)
+    gt = rec.target_rtk
+    if gt is None or not len(gt) or not len(rec.frames):
+        return
+    t_gt = gt["t"].to_numpy(dtype=np.float64)
+    t_fr = rec.frames["t"].to_numpy(dtype=np.float64)
+    if t_gt.max() < t_fr.min() or t_gt.min() > t_fr.max():
+        announce(log, RecordingError(where, f"the ground truth (target_rtk, t {t_gt.min():.6g} "
+                                            f"to {t_gt.max():.6g}) does not overlap the frames "
+                                            f"(t {t_fr.min():.6g} to {t_fr.max():.6g}): every "
+                                            "metric will be NaN"), strict)
 
 
 def _score_objects(scenes: dict[str, dict[str, MotScene]], evaluation: EvaluationConfig,

@@ -16,6 +16,7 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from trackfw.atomic import write_atomic
 from trackfw.evaluation.tables import COMPONENTS, order_sources
 from trackfw.recording.model import Recording
 
@@ -34,9 +35,8 @@ _UNITS = {"x": "m", "y": "m", "vx": "m/s", "vy": "m/s"}
 
 def _save(fig: Figure, path: str | Path, dpi: int) -> Path:
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
     FigureCanvasAgg(fig)
-    fig.savefig(out, dpi=dpi, format="png")
+    write_atomic(out, lambda p: fig.savefig(p, dpi=dpi, format="png"))   # atomic, as every output
     return out
 
 

@@ -12,7 +12,7 @@ import pandas as pd
 
 import trackfw
 from trackfw.atomic import write_atomic
-from trackfw.errors import TrackfwError
+from trackfw.errors import TrackfwError, clip, one_line
 
 CONF_DIR = trackfw.CONF_DIR
 
@@ -59,21 +59,47 @@ def run_hydra(prog: str, hydra_main: Callable[[], Any], argv: list[str] | None =
     except (HydraException, OmegaConfBaseException, yaml.YAMLError) as err:
         if full:
             raise
-        print(f"{prog}: error: {hydra_message(err)}", file=sys.stderr)
+        print(f"{prog}: error: {one_line(hydra_message(err))}", file=sys.stderr)
         sys.exit(2)
+    except OSError as err:       # Hydra creating the run directory (a file there, no rights)
+        if full:
+            raise
+        print(f"{prog}: error: {os_message(err)}", file=sys.stderr)
+        sys.exit(2)
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        sys.exit(130)
     finally:
         sys.argv = saved_argv
         if not full:
             os.environ.pop("HYDRA_FULL_ERROR", None)
 
 
+def os_message(err: OSError) -> str:
+    """An ``OSError`` of the file system (a file where a directory goes, no permission,
+    a full disk) as one line naming the path."""
+    where = f"{clip(str(err.filename))}: " if err.filename is not None else ""
+    return one_line(f"{where}{err.strerror or type(err).__name__}")
+
+
 def report_errors(prog: str, fn: Callable[[], Any]) -> Any:
-    """Run ``fn``; a :class:`TrackfwError` becomes one line on stderr and exit status 2."""
+    """Run ``fn``: the message policy of the command-line apps (docs/reliability.md).
+
+    A :class:`TrackfwError` or an ``OSError`` (the file system: an output directory that
+    is a file, a directory that cannot be read or written) becomes one line on stderr
+    and exit status 2; Ctrl-C one line and exit status 130. No traceback.
+    """
     try:
         return fn()
     except TrackfwError as err:
         print(f"{prog}: error: {err}", file=sys.stderr)
         sys.exit(2)
+    except OSError as err:
+        print(f"{prog}: error: {os_message(err)}", file=sys.stderr)
+        sys.exit(2)
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        sys.exit(130)
 
 
 def write_csv(df: pd.DataFrame, path: Path) -> None:

@@ -4,7 +4,9 @@ Writes into the Hydra run directory: ``metrics.csv``, ``availability.csv``,
 ``mot_metrics.csv``, ``gospa.parquet``, ``consistency.csv``, ``runtime.csv``,
 ``tracks.parquet``, ``ground_truth.parquet`` and the figures ``components.png``,
 ``ego_trajectory.png``, ``birds_eye.png`` and ``track_identity.png``. Every file is
-written atomically, after all the work succeeded; ``metrics.csv`` is written last.
+written atomically, after all the work succeeded, and ``manifest.json`` last: the
+output policy of :mod:`trackfw.manifest` (an earlier run's manifest and ``metrics.csv``
+are removed first; ``skip_done`` trusts only a manifest of the same config and input).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from trackfw.atomic import write_atomic
 from trackfw.builder import build, build_tracker
 from trackfw.cli.common import CONF_DIR, report_errors, run_hydra, write_csv, write_parquet
 from trackfw.errors import ConfigError, TrackfwError
+from trackfw.manifest import input_digest, invalidate, verify, write_manifest
 
 if TYPE_CHECKING:
     from trackfw.faults import RecordingFault, TransportFault
@@ -42,7 +45,15 @@ def _recordings(cfg: DictConfig) -> tuple[str, list]:  # type: ignore[type-arg]
         if min_score is not None and (isinstance(min_score, bool)
                                       or not isinstance(min_score, int | float)):
             raise ConfigError(f"data.min_score: expected a number or null, got {min_score!r}")
-        recs = load_recordings(path, on_invalid_rows=policy, min_score=min_score)
+        node = cfg.data.get("limits")
+        bounds = {} if node is None else (OmegaConf.to_container(node, resolve=True)
+                                          if OmegaConf.is_config(node) else node)
+        if not isinstance(bounds, dict):
+            raise ConfigError(f"data.limits: expected a mapping, got {bounds!r}")
+        limits = build({"_target_": "trackfw.recording.LoaderLimits",
+                        **{k: v for k, v in bounds.items() if v is not None}}, "data.limits")
+        recs = load_recordings(path, on_invalid_rows=policy, min_score=min_score,
+                               limits=limits, strict=_strict(cfg))
         return path.resolve().name, recs
     from trackfw.simulate import scenario_from_config, simulate
 
@@ -52,6 +63,20 @@ def _recordings(cfg: DictConfig) -> tuple[str, list]:  # type: ignore[type-arg]
     scenario = scenario_from_config({str(k): v for k, v in node.items()})
     name = HydraConfig.get().runtime.choices.get("scenario", "scenario")
     return str(name), simulate(scenario, _seed(cfg))
+
+
+def _strict(cfg: DictConfig) -> bool:
+    strict = cfg.data.get("strict", False)
+    if not isinstance(strict, bool):
+        raise ConfigError(f"data.strict: expected true or false, got {strict!r}")
+    return strict
+
+
+def _sensors(cfg: DictConfig) -> list[str] | None:
+    node = cfg.data.get("sensors")
+    if not node:
+        return None
+    return [str(node)] if isinstance(node, str | int) else [str(s) for s in node]
 
 
 def _seed(cfg: DictConfig) -> int:
@@ -80,9 +105,13 @@ def run(cfg: DictConfig) -> None:
     from trackfw.pipeline import track_and_score
 
     out = Path(HydraConfig.get().runtime.output_dir)
-    if cfg.skip_done and _already_done(out, cfg):
+    config_text = OmegaConf.to_yaml(cfg)
+    input_sha = input_digest(str(cfg.data.path) if cfg.data.path else None)
+    if cfg.skip_done and verify(out, config_text, input_sha):
         print(f"already done (skip_done=true): {out}")
         return
+    _preflight(out)
+    invalidate(out, OUTPUTS)
     tracker = build_tracker(cfg.tracker)
     evaluation = build({"_target_": "trackfw.evaluation.EvaluationConfig",
                         **OmegaConf.to_container(cfg.evaluation, resolve=True)},  # type: ignore[dict-item]
@@ -100,9 +129,9 @@ def run(cfg: DictConfig) -> None:
 
         recordings, transport = inject(recordings, plan, seed=_seed(cfg))
         print(f"faults injected: {', '.join(plan)}")
-    sensors = list(cfg.data.sensors) if cfg.data.get("sensors") else None
     result = track_and_score(tracker, recordings, scenario, evaluation, progress=cfg.progress,
-                             sensors=sensors, oosm=oosm, transport=transport)
+                             sensors=_sensors(cfg), oosm=oosm, transport=transport,
+                             strict=_strict(cfg))
     write_parquet(result.tracks, out / "tracks.parquet")
     write_parquet(result.ground_truth, out / "ground_truth.parquet")
     write_csv(result.availability, out / "availability.csv")
@@ -110,10 +139,12 @@ def run(cfg: DictConfig) -> None:
     write_parquet(result.gospa, out / "gospa.parquet")
     write_csv(result.consistency, out / "consistency.csv")
     write_csv(result.runtime_table(scenario), out / "runtime.csv")
-    write_atomic(out / "config.yaml", lambda p: p.write_text(OmegaConf.to_yaml(cfg)))
-    if cfg.figures:
-        _figures(result, recordings, out, evaluation.mot.max_distance_m)
-    write_csv(result.metrics, out / "metrics.csv")     # last: its presence means complete
+    write_atomic(out / "config.yaml", lambda p: p.write_text(config_text))
+    figures = (_figures(result, recordings, out, evaluation.mot.max_distance_m)
+               if cfg.figures else [])
+    write_csv(result.metrics, out / "metrics.csv")
+    write_manifest(out, [*DATA_OUTPUTS, *(p.name for p in figures), "metrics.csv"],
+                   config_text, input_sha)         # last: a complete run (trackfw.manifest)
     total_s = sum(r.duration_s for r in recordings)
     print(f"{scenario}: {len(recordings)} run(s), {total_s:.0f} s of drive, "
           f"tracking {sum(result.runtime_s.values()):.2f} s")
@@ -169,11 +200,24 @@ def _figures(result: RunResult, recordings: list, out: Path,  # type: ignore[typ
     return written
 
 
-def _already_done(out: Path, cfg: DictConfig) -> bool:
-    """A finished job: ``metrics.csv`` (written last, atomically) beside the same config."""
-    done = out / "config.yaml"
-    return (out / "metrics.csv").is_file() and done.is_file() and \
-        done.read_text() == OmegaConf.to_yaml(cfg)
+DATA_OUTPUTS = ("tracks.parquet", "ground_truth.parquet", "availability.csv",
+                "mot_metrics.csv", "gospa.parquet", "consistency.csv", "runtime.csv",
+                "config.yaml")
+FIGURES = ("components.png", "ego_trajectory.png", "birds_eye.png", "track_identity.png")
+OUTPUTS = (*DATA_OUTPUTS, *FIGURES, "metrics.csv")
+"""Every file a run may write, but its manifest."""
+
+
+def _preflight(out: Path) -> None:
+    """Refuse, before any work, a run directory where an output cannot be written: a
+    directory (or anything but a file) in place of an output file."""
+    if out.exists() and not out.is_dir():
+        raise TrackfwError(f"{out}: the run directory is not a directory")
+    for name in (*OUTPUTS, "manifest.json"):
+        p = out / name
+        if p.exists() and not p.is_file():
+            raise TrackfwError(f"{p}: an output of the run, but not a regular file there "
+                               "(remove it or choose another hydra.run.dir)")
 
 
 @hydra.main(version_base=None, config_path=CONF_DIR, config_name="config")

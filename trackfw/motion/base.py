@@ -36,6 +36,7 @@ from trackfw.components import Component
 from trackfw.fast import layout as kernels
 from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
+from trackfw.physical import MAX_VARIANCE
 from trackfw.tracks import TrackTable
 
 ProcessNoiseChoice = Literal["sensor", "continuous_white_noise", "discrete_white_noise"]
@@ -152,7 +153,7 @@ class MotionModel(Component):
     accepts_soft_association: ClassVar[bool] = True
 
     process_noise: ProcessNoiseChoice = "sensor"
-    accel_noise_psd: float | None = Field(default=None, gt=0)
+    accel_noise_psd: float | None = Field(default=None, gt=0, le=MAX_VARIANCE)
     birth_var: dict[str, float] = Field(
         default_factory=dict,
         description="variance at birth of state components that no sensor initialises, by "
@@ -173,8 +174,9 @@ class MotionModel(Component):
                 raise ValueError(f"birth_var: '{name}' is not a state component the sensors "
                                  f"leave unset; {type(self).__name__} has {free or 'none'} "
                                  f"(x, y, vx, vy come from the sensor's initiate)")
-            if not (np.isfinite(var) and var > 0):
-                raise ValueError(f"birth_var['{name}'] must be a finite variance > 0, got {var}")
+            if not (0 < var <= MAX_VARIANCE):
+                raise ValueError(f"birth_var['{name}'] must be a finite variance > 0 (at most "
+                                 f"{MAX_VARIANCE:g}), got {var}")
         return self
 
     @property

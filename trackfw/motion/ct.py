@@ -13,6 +13,7 @@ from trackfw.fast import layout as kernels
 from trackfw.fast.spec import KernelSpec
 from trackfw.kalman import Array
 from trackfw.motion.base import MotionModel, white_noise_block
+from trackfw.physical import MAX_VARIANCE
 
 #: below this |omega dt| the turn coefficients come from their Taylor series
 _SERIES_BELOW = 0.1
@@ -132,7 +133,7 @@ class ConstantTurn(MotionModel):
     order: ClassVar[int] = 1
 
     turn_rate_noise_psd: float | None = Field(
-        default=None, ge=0,
+        default=None, ge=0, le=MAX_VARIANCE,
         description="turn-rate noise: spectral density, (rad/s^2)^2/Hz "
                     "(continuous_white_noise), or per-step variance of the turn-rate "
                     "acceleration, (rad/s^2)^2 (discrete_white_noise)")

@@ -16,6 +16,7 @@ from trackfw.fast import layout as kernels
 from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.motion.base import Compensate, Measure, MotionModel, PredictedMeasurement
+from trackfw.physical import MAX_VARIANCE
 from trackfw.tracks import TrackTable
 
 _REQUIRED = ("x", "y", "vx", "vy")
@@ -60,7 +61,7 @@ class InteractingMultipleModel(MotionModel):
     models: list[MotionModel]
     transition_matrix: list[list[float]]
     initial_probabilities: list[float] | None = None
-    unmodelled_var: float = Field(default=1.0, gt=0)
+    unmodelled_var: float = Field(default=1.0, gt=0, le=MAX_VARIANCE)
 
     @field_validator("models")
     @classmethod

@@ -11,7 +11,8 @@
 Rooms: ``model`` (the in-memory :class:`Recording`, its sensor and target entries),
 ``schema`` (format constants, ``recording.yaml`` read and written), ``columns`` (one
 table under validation: conversions, raise or drop), ``validation`` (the rules of each
-table; :func:`validate_recording`), ``load`` and ``write`` (the directory on disk;
+table; :func:`validate_recording`), ``reading`` (the loader policy: bounds, stored
+types, paths; :class:`LoaderLimits`), ``load`` and ``write`` (the directory on disk;
 atomic through :func:`trackfw.atomic.write_atomic`), ``frames`` (iteration, odometry),
 ``ground_truth``, ``velocity`` (the velocity conventions of detection columns).
 """
@@ -28,6 +29,7 @@ from trackfw.recording.model import (
     TargetInfo,
     VelocityConvention,
 )
+from trackfw.recording.reading import LoaderLimits
 from trackfw.recording.schema import FORMAT_NAME, FORMAT_VERSION, OnInvalidRows
 from trackfw.recording.validation import validate_recording
 from trackfw.recording.velocity import (
@@ -41,6 +43,7 @@ __all__ = [
     "CARTESIAN_COLUMNS",
     "FORMAT_NAME",
     "FORMAT_VERSION",
+    "LoaderLimits",
     "MEASUREMENT_COLUMNS",
     "OnInvalidRows",
     "POLAR_COLUMNS",

@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from trackfw.errors import RecordingError
+from trackfw.errors import RecordingError, clip
 from trackfw.recording.model import SensorInfo
 from trackfw.recording.schema import OnInvalidRows
 
@@ -27,8 +27,9 @@ __all__ = ["DroppedRows", "Table", "first_true", "nonfinite", "show"]
 
 
 def show(value: object) -> str:
-    """repr of a cell value, numpy scalars shown as plain Python numbers."""
-    return repr(value.item() if isinstance(value, np.generic) else value)
+    """repr of a cell value, numpy scalars shown as plain Python numbers, bounded
+    (:func:`trackfw.errors.clip`)."""
+    return clip(value.item() if isinstance(value, np.generic) else value)
 
 
 def first_true(mask: NDArray[np.bool_]) -> int | None:
@@ -237,9 +238,19 @@ class Table:
         self.reject(~keep, "t", "t out of order (the fewest rows whose removal leaves t "
                                 "non-decreasing)", message)
 
+    def bounded(self, col: str, limit: float, unit: str) -> None:
+        """Every finite value of ``col`` is within ``[-limit, limit]`` (the numerical guards
+        of :mod:`trackfw.physical`); a value beyond makes its row invalid."""
+        v = self.col(col).astype(np.float64)
+        with np.errstate(invalid="ignore"):
+            mask = np.isfinite(v) & (np.abs(v) > limit)   # non-finite: the finite check's
+        self.reject(mask, col, f"value beyond the physical limit in column '{col}'",
+                    lambda i: f"value {show(v[i])} beyond the physical limit |{col}| <= "
+                              f"{limit:g} {unit}")
+
     def declared_sensor(self, sensors: Mapping[str, SensorInfo]) -> None:
         sensor = self.col("sensor")
         known = np.isin(sensor, np.asarray(list(sensors), dtype=object))
         self.reject(~known, "sensor", "sensor not declared in recording.yaml",
-                    lambda i: f"sensor '{sensor[i]}' is not declared in recording.yaml "
-                              f"(declared: {list(sensors)})")
+                    lambda i: f"sensor {show(sensor[i])} is not declared in recording.yaml "
+                              f"(declared: {show(list(sensors))})")

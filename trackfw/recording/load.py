@@ -15,15 +15,13 @@ from __future__ import annotations
 import logging
 import os
 from pathlib import Path
-from typing import Any
 
 import pandas as pd
-import pyarrow.parquet as pq
-import yaml
 
 from trackfw.errors import RecordingError
 from trackfw.recording.columns import DroppedRows
 from trackfw.recording.model import Recording
+from trackfw.recording.reading import LoaderLimits, inside, read_metadata_file, read_table
 from trackfw.recording.schema import (
     EXTENSIONS,
     METADATA_FILE,
@@ -39,12 +37,6 @@ __all__ = ["load_recording"]
 
 logger = logging.getLogger(__name__)
 
-# pandas >= 3 parses CSV floats exactly by default and deprecates the option.
-CSV_READ_KW: dict[str, Any] = (
-    {"float_precision": "round_trip"} if int(pd.__version__.split(".")[0]) < 3 else {}
-)
-
-
 def _find_table(root: Path, table: str) -> Path | None:
     found = [root / f"{table}.{ext}" for ext in EXTENSIONS if (root / f"{table}.{ext}").exists()]
     if len(found) > 1:
@@ -57,30 +49,13 @@ def _find_table(root: Path, table: str) -> Path | None:
         return None
     if not found[0].is_file():
         raise RecordingError(str(found[0]), "is not a regular file")
+    inside(root, found[0])
     return found[0]
 
 
-def _read_table(path: Path) -> pd.DataFrame:
-    try:
-        if path.suffix == ".parquet":
-            df = pq.read_table(path).to_pandas()
-        else:
-            df = pd.read_csv(path, dtype={"sensor": str}, low_memory=False, **CSV_READ_KW)
-    except pd.errors.EmptyDataError:
-        raise RecordingError(str(path), "the file is empty (a CSV table needs at least its "
-                                        "header row)") from None
-    except Exception as exc:  # pyarrow and the CSV parser raise many types
-        kind = "Parquet" if path.suffix == ".parquet" else "CSV"
-        raise RecordingError(str(path), f"cannot read the {kind} file "
-                                        f"({type(exc).__name__}: {exc})") from None
-    if not isinstance(df.index, pd.RangeIndex):  # a pandas index stored in the Parquet file
-        df = df.reset_index(drop=all(n is None for n in df.index.names))
-    df.columns = [str(c) for c in df.columns]
-    return df
-
-
 def load_recording(path: str | os.PathLike[str], *,
-                   on_invalid_rows: OnInvalidRows = "error") -> Recording:
+                   on_invalid_rows: OnInvalidRows = "error",
+                   limits: LoaderLimits | None = None) -> Recording:
     """Read and validate a recording directory.
 
     Parameters
@@ -103,6 +78,9 @@ def load_recording(path: str | os.PathLike[str], *,
         unreadable file, ``recording.yaml`` errors, a missing column, a column of
         booleans, a required table left without rows, a declared sensor left
         without frames.
+    limits : LoaderLimits, optional
+        The bounds of what is read (default ``LoaderLimits()``: sized for a 10-hour
+        drive); see :mod:`trackfw.recording.reading`, the loader policy.
 
     Returns
     -------
@@ -126,16 +104,15 @@ def load_recording(path: str | os.PathLike[str], *,
     if not root.is_dir():
         raise RecordingError(str(root), "recording directory not found" if not root.exists()
                              else "is not a directory (a recording is a directory)")
+    limits = limits or LoaderLimits()
     meta_path = root / METADATA_FILE
     if not meta_path.is_file():
         raise RecordingError(str(meta_path), "missing required file")
+    inside(root, meta_path)
     try:
-        data = yaml.safe_load(meta_path.read_text(encoding="utf-8"))
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise RecordingError(str(meta_path), "not valid YAML: " + " ".join(str(exc).split())
-                             ) from None
+        data = read_metadata_file(meta_path, limits)
     except OSError as exc:
-        raise RecordingError(str(meta_path), f"cannot read the file ({exc})") from None
+        raise RecordingError(str(meta_path), f"cannot read the file ({exc.strerror})") from None
     meta = parse_metadata(data, str(meta_path))
 
     tables: dict[str, pd.DataFrame | None] = {}
@@ -143,7 +120,10 @@ def load_recording(path: str | os.PathLike[str], *,
     for table in TABLES:
         found = _find_table(root, table)
         files[table] = str(found) if found is not None else str(root / f"{table}.parquet")
-        tables[table] = _read_table(found) if found is not None else None
+        try:
+            tables[table] = read_table(found, limits) if found is not None else None
+        except OSError as exc:
+            raise RecordingError(str(found), f"cannot read the file ({exc.strerror})") from None
     dropped: list[DroppedRows] = []
     checked = validate_tables(meta, tables, files, on_invalid_rows, dropped)
     for d in dropped:

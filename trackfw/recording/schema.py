@@ -17,7 +17,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from trackfw.errors import RecordingError
+from trackfw.errors import RecordingError, clip, one_line
 from trackfw.recording.model import Recording, SensorInfo, TargetInfo
 from trackfw.recording.velocity import conversion_requirements
 
@@ -77,7 +77,7 @@ def pydantic_message(prefix: str, exc: ValidationError, model: type[BaseModel]) 
         loc = ".".join([prefix, *(str(p) for p in err["loc"])])
         msg = str(err["msg"]).removeprefix("Value error, ")
         if err["loc"]:
-            parts.append(f"{loc}: {msg}, got {err.get('input')!r}")
+            parts.append(f"{loc}: {one_line(msg, 120)}, got {clip(err.get('input'))}")
         else:
             # A model-level check; its message starts with the field it is about and
             # already names the value ("fov_deg must be ..., got [28.0, -28.0]").
@@ -85,6 +85,8 @@ def pydantic_message(prefix: str, exc: ValidationError, model: type[BaseModel]) 
             if field in model.model_fields:
                 loc = f"{loc}.{field}"
             parts.append(f"{loc}: {msg}")
+        if len(parts) == 3:        # the first few; the message is one line
+            break
     return "; ".join(parts)
 
 
@@ -99,31 +101,31 @@ def parse_metadata(data: object, file: str) -> Metadata:
         raise RecordingError(file, f"must be a mapping (key: value), got {type(data).__name__}")
     fmt = data.get("format")
     if fmt != FORMAT_NAME:
-        raise RecordingError(file, f"format: expected '{FORMAT_NAME}', got {fmt!r}")
+        raise RecordingError(file, f"format: expected '{FORMAT_NAME}', got {clip(fmt)}")
     version = data.get("version")
     if isinstance(version, bool) or version != FORMAT_VERSION:
-        raise RecordingError(file, f"version: unsupported version {version!r} "
+        raise RecordingError(file, f"version: unsupported version {clip(version)} "
                                    f"(this trackfw reads version {FORMAT_VERSION})")
     name = data.get("name")
     if name is None or isinstance(name, bool) or not isinstance(name, str | int | float):
-        raise RecordingError(file, f"name: required free text, got {name!r}")
+        raise RecordingError(file, f"name: required free text, got {clip(name)}")
     description = data.get("description")
     if description is None:
         description = ""
     elif not isinstance(description, str):
-        raise RecordingError(file, f"description: must be text, got {description!r}")
+        raise RecordingError(file, f"description: must be text, got {clip(description)}")
 
     raw_sensors = data.get("sensors")
     if not isinstance(raw_sensors, Mapping) or not raw_sensors:
         raise RecordingError(file, "sensors: must be a mapping with one entry per sensor, "
-                                   f"got {raw_sensors!r}")
+                                   f"got {clip(raw_sensors)}")
     sensors: dict[str, SensorInfo] = {}
     for key, value in raw_sensors.items():
         if isinstance(key, bool) or not isinstance(key, str | int) or str(key) == "":
-            raise RecordingError(file, f"sensors: sensor names must be text, got {key!r}")
+            raise RecordingError(file, f"sensors: sensor names must be text, got {clip(key)}")
         sname = str(key)
         if sname in sensors:
-            raise RecordingError(file, f"sensors: sensor '{sname}' is declared twice")
+            raise RecordingError(file, f"sensors: sensor {clip(sname)} is declared twice")
         try:
             info = SensorInfo.model_validate(value)
         except ValidationError as exc:
@@ -148,7 +150,7 @@ def parse_metadata(data: object, file: str) -> Metadata:
     if raw_targets is not None:
         if not isinstance(raw_targets, Mapping):
             raise RecordingError(file, f"targets: must be a mapping keyed by target_id, "
-                                       f"got {raw_targets!r}")
+                                       f"got {clip(raw_targets)}")
         for key, value in raw_targets.items():
             try:
                 if isinstance(key, bool) or isinstance(key, float):
@@ -156,7 +158,7 @@ def parse_metadata(data: object, file: str) -> Metadata:
                 tid = int(key)
             except (TypeError, ValueError):
                 raise RecordingError(file, f"targets: keys are integer target ids, "
-                                           f"got {key!r}") from None
+                                           f"got {clip(key)}") from None
             try:
                 tinfo = TargetInfo.model_validate({} if value is None else value)
             except ValidationError as exc:

@@ -29,6 +29,13 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from trackfw.physical import (
+    MAX_POSITION_M,
+    MAX_RANGE_M,
+    MAX_SPEED_MPS,
+    MAX_TIME_S,
+    MAX_YAW_RATE_RPS,
+)
 from trackfw.recording.columns import (
     DroppedRows,
     Table,
@@ -49,6 +56,23 @@ from trackfw.recording.schema import (
 
 __all__ = ["build_recording", "validate_recording", "validate_tables"]
 
+#: The numerical guards (:mod:`trackfw.physical`): column -> (limit, unit).
+LIMITS: dict[str, tuple[float, str]] = {
+    "t": (MAX_TIME_S, "s"), "east": (MAX_POSITION_M, "m"), "north": (MAX_POSITION_M, "m"),
+    "v_east": (MAX_SPEED_MPS, "m/s"), "v_north": (MAX_SPEED_MPS, "m/s"),
+    "speed": (MAX_SPEED_MPS, "m/s"), "yaw_rate": (MAX_YAW_RATE_RPS, "rad/s"),
+    "x": (MAX_RANGE_M, "m"), "y": (MAX_RANGE_M, "m"), "range": (MAX_RANGE_M, "m"),
+    "vx": (MAX_SPEED_MPS, "m/s"), "vy": (MAX_SPEED_MPS, "m/s"),
+    "range_rate": (MAX_SPEED_MPS, "m/s"),
+}
+
+
+def _guard(tab: Table, cols: tuple[str, ...] | list[str]) -> None:
+    """The physical limits of the columns ``cols`` that have one (and are present)."""
+    for col in cols:
+        if col in LIMITS and col in tab.df.columns:
+            tab.bounded(col, *LIMITS[col])
+
 
 def _validate_ego_rtk(tab: Table) -> pd.DataFrame:
     cols = ("t", "east", "north", "v_east", "v_north", "heading")
@@ -62,6 +86,7 @@ def _validate_ego_rtk(tab: Table) -> pd.DataFrame:
             # an entirely empty optional column counts as absent
             tab.finite("yaw_rate", " (yaw_rate is optional, but when given it must be given "
                                    "in every row)")
+    _guard(tab, (*cols, "yaw_rate"))
     tab.sorted_t()
     tab.require_rows()
     return tab.df
@@ -77,6 +102,7 @@ def _validate_target_rtk(tab: Table, targets: Mapping[int, TargetInfo]) -> pd.Da
         tab.to_int("target_id")
     else:
         tab.df["target_id"] = np.zeros(len(tab), dtype=np.int64)
+    _guard(tab, cols)
     has_heading = "heading" in tab.df.columns
     if has_heading:
         tab.to_float("heading")
@@ -105,6 +131,7 @@ def _validate_odometry(tab: Table) -> pd.DataFrame:
     for col in cols:
         tab.to_float(col)
         tab.finite(col)
+    _guard(tab, cols)
     tab.sorted_t()
     tab.require_rows()
     tab.require_rows()
@@ -115,6 +142,7 @@ def _validate_frames(tab: Table, sensors: Mapping[str, SensorInfo]) -> pd.DataFr
     tab.require_columns(("t", "sensor", "frame"))
     tab.to_float("t")
     tab.finite("t")
+    _guard(tab, ("t",))
     tab.to_text("sensor")
     tab.to_int("frame")
     tab.sorted_t()
@@ -123,7 +151,7 @@ def _validate_frames(tab: Table, sensors: Mapping[str, SensorInfo]) -> pd.DataFr
     sensor, frame = tab.col("sensor"), tab.col("frame")
     dup = pd.MultiIndex.from_arrays([sensor, frame]).duplicated()
     tab.reject(np.asarray(dup, dtype=bool), "frame", "a (sensor, frame) pair already listed",
-               lambda i: f"frame {frame[i]} of sensor '{sensor[i]}' appears twice (one row "
+               lambda i: f"frame {frame[i]} of sensor {show(sensor[i])} appears twice (one row "
                          "per frame)")
     tab.require_rows()
     present = set(tab.col("sensor").tolist())
@@ -146,6 +174,7 @@ def _validate_detections(tab: Table, sensors: Mapping[str, SensorInfo],
     measured = [col for col in MEASUREMENT_COLUMNS if col in tab.df.columns]
     for col in measured:
         tab.to_float(col)
+    _guard(tab, ["t", *measured])
     if "object_id" in tab.df.columns:
         tab.to_int("object_id", fill=-1)
     if not tab.drop:
@@ -162,7 +191,7 @@ def _validate_detections(tab: Table, sensors: Mapping[str, SensorInfo],
                              f"{list(info.measures)}", column=col)
     def nan_message(v: NDArray[np.float64], sensor: NDArray[Any]) -> Callable[[int], str]:
         return lambda i: (f"{nonfinite(v[i])} value in a required numeric column (sensor "
-                          f"'{sensor[i]}' measures {list(sensors[str(sensor[i])].measures)})")
+                          f"{show(sensor[i])} measures {list(sensors[str(sensor[i])].measures)})")
 
     first_bad: tuple[int, int, str] | None = None  # (row, position in measures, column)
     for col in measured:
@@ -196,20 +225,20 @@ def _validate_detections(tab: Table, sensors: Mapping[str, SensorInfo],
 
     sensor, frame, t, pos = positions()
     tab.reject(pos < 0, "frame", f"(sensor, frame) pair missing from {frames_name}",
-               lambda i: f"frame {frame[i]} of sensor '{sensor[i]}' is missing from "
+               lambda i: f"frame {frame[i]} of sensor {show(sensor[i])} is missing from "
                          f"{frames_name}")
     if tab.drop:
         sensor, frame, t, pos = positions()
     if not tab.drop:  # when dropping, frames.t alone decides which rows are wrong
         first_t = pd.Series(t).groupby(pos, sort=False).transform("first").to_numpy()
         tab.reject(first_t != t, "t", "",
-                   lambda i: f"rows of frame {frame[i]} of sensor '{sensor[i]}' have "
+                   lambda i: f"rows of frame {frame[i]} of sensor {show(sensor[i])} have "
                              f"different t ({show(t[i])} here, {show(first_t[i])} in the "
                              "frame's first row)")
     frame_t = frames["t"].to_numpy(dtype=np.float64)[pos]
     tab.reject(frame_t != t, "t", f"t differs from the t of its frame in {frames_name}",
                lambda i: f"t = {show(t[i])} differs from t = {show(frame_t[i])} of frame "
-                         f"{frame[i]} of sensor '{sensor[i]}' in {frames_name} "
+                         f"{frame[i]} of sensor {show(sensor[i])} in {frames_name} "
                          f"(row {int(pos[i])})")
     if tab.drop:
         tab.sorted_t()

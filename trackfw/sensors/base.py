@@ -20,6 +20,7 @@ from pydantic import Field
 from trackfw.components import Component
 from trackfw.fast.spec import KernelSpec
 from trackfw.kalman import Array
+from trackfw.physical import MAX_VARIANCE
 
 #: the quantities a sensor model works with, in this order
 SENSOR_STATE = ("x", "y", "vx", "vy")
@@ -75,7 +76,7 @@ class SensorModel(Component):
         description="diagonal of P_S, one variance per state component (needed when the "
                     "motion model uses process_noise='sensor', the paper's)")
     unmeasured_var: float = Field(
-        default=100.0, gt=0,
+        default=100.0, gt=0, le=MAX_VARIANCE,
         description="variance given at birth to state components the sensor does not measure")
 
     @abstractmethod

@@ -12,6 +12,7 @@ from trackfw.errors import ConfigError
 from trackfw.fast import layout as kernels
 from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
+from trackfw.physical import MAX_VARIANCE
 from trackfw.sensors.base import SENSOR_STATE, MeasurementPrediction, SensorModel
 
 
@@ -78,9 +79,10 @@ class LinearSensor(SensorModel):
             return v
         if not v:
             raise ValueError("must not be empty")
-        bad = [x for x in v if not (x >= 0 and np.isfinite(x))]
+        bad = [x for x in v if not (0 <= x <= MAX_VARIANCE)]
         if bad:
-            raise ValueError(f"variances must be finite and >= 0, got {bad[0]}")
+            raise ValueError(f"variances must be finite and >= 0 (at most {MAX_VARIANCE:g}), "
+                             f"got {bad[0]}")
         return v
 
     @field_validator("measurement_noise_var")

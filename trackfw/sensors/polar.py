@@ -25,6 +25,7 @@ from pydantic import Field, field_validator
 from trackfw.errors import ConfigError
 from trackfw.geometry import POLAR_COLUMNS
 from trackfw.kalman import Array
+from trackfw.physical import MAX_VARIANCE
 from trackfw.sensors.base import MeasurementPrediction, SensorModel
 
 
@@ -186,9 +187,10 @@ class PolarRadar(SensorModel):
     def _positive(cls, v: tuple[float, ...]) -> tuple[float, ...]:
         if not v:
             raise ValueError("must not be empty")
-        bad = [x for x in v if not (np.isfinite(x) and x > 0)]
+        bad = [x for x in v if not (0 < x <= MAX_VARIANCE)]
         if bad:
-            raise ValueError(f"measurement variances must be finite and > 0, got {bad[0]}")
+            raise ValueError(f"measurement variances must be finite and > 0 (at most "
+                             f"{MAX_VARIANCE:g}), got {bad[0]}")
         return v
 
     @field_validator("kappa")

@@ -1,0 +1,11 @@
+what: 'fov_deg: *l8, a 9^8-element alias bomb in a validated field'
+item: 1
+argv: []
+setup: []
+exit: 2
+message: expands to more than 100000 nodes
+absent: []
+stdout: null
+stdout_absent: null
+interrupt: null
+root_skips: false

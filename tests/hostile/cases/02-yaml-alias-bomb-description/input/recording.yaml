@@ -1,0 +1,31 @@
+x0: &l0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]
+x1: &l1 [*l0, *l0, *l0, *l0, *l0, *l0, *l0, *l0, *l0]
+x2: &l2 [*l1, *l1, *l1, *l1, *l1, *l1, *l1, *l1, *l1]
+x3: &l3 [*l2, *l2, *l2, *l2, *l2, *l2, *l2, *l2, *l2]
+x4: &l4 [*l3, *l3, *l3, *l3, *l3, *l3, *l3, *l3, *l3]
+x5: &l5 [*l4, *l4, *l4, *l4, *l4, *l4, *l4, *l4, *l4]
+x6: &l6 [*l5, *l5, *l5, *l5, *l5, *l5, *l5, *l5, *l5]
+format: trackfw-recording
+version: 1
+name: synthetic
+description: *l6
+sensors:
+  lidar:
+    kind: lidar
+    rate_hz: 25.0
+    fov_deg: [-180.0, 180.0]
+    max_range_m: 200.0
+    measures: [x, y, vx, vy]
+    velocity: relative_rate
+  radar:
+    kind: radar
+    rate_hz: 15.0
+    fov_deg: [-28.0, 28.0]
+    max_range_m: 200.0
+    measures: [x, y, vx, vy]
+    velocity: relative_rate
+ego:
+  rtk_antenna_m: [0.0, 0.0]
+targets:
+  0:
+    reference_offset_m: [0.0, 0.0]

@@ -1,0 +1,11 @@
+what: 'aliases used sensibly: valid'
+item: 1
+argv: []
+setup: []
+exit: 0
+message: null
+absent: []
+stdout: null
+stdout_absent: null
+interrupt: null
+root_skips: false

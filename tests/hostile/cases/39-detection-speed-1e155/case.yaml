@@ -1,0 +1,11 @@
+what: a detection vx of 1e155
+item: 5
+argv: []
+setup: []
+exit: 2
+message: beyond the physical limit |vx|
+absent: []
+stdout: null
+stdout_absent: null
+interrupt: null
+root_skips: false

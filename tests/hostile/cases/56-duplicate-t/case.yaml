@@ -1,0 +1,11 @@
+what: odometry with two t columns
+item: 8
+argv: []
+setup: []
+exit: 2
+message: appears twice
+absent: []
+stdout: null
+stdout_absent: null
+interrupt: null
+root_skips: false

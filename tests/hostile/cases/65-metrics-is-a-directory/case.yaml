@@ -1,0 +1,12 @@
+what: out/metrics.csv is a directory
+item: 10
+argv: []
+setup:
+- mkdir: out/metrics.csv
+exit: 2
+message: not a regular file
+absent: []
+stdout: null
+stdout_absent: null
+interrupt: null
+root_skips: false

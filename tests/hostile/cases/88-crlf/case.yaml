@@ -1,0 +1,11 @@
+what: 'CRLF line ends: valid'
+item: ok
+argv: []
+setup: []
+exit: 0
+message: null
+absent: []
+stdout: null
+stdout_absent: null
+interrupt: null
+root_skips: false
