@@ -12,11 +12,9 @@ docs/reliability.md lists the corpus.
 
 from __future__ import annotations
 
-import json
 import os
 import re
 import shutil
-import subprocess
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -26,43 +24,15 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 import yaml
+from hostile_runner import CPU_S, MEMORY, Runner
 
 from trackfw.manifest import verify
 
 HOSTILE = Path(__file__).resolve().parent / "hostile"
 CASES = sorted(p for p in (HOSTILE / "cases").iterdir() if (p / "case.yaml").is_file())
-CPU_S = 10
-MEMORY = 2**30
 LOG_LINE = re.compile(r"^\[[^\]]*\]\[[^\]]*\]\[(INFO|DEBUG)\] - ")
 WARNING_LINE = re.compile(r"^\[[^\]]*\]\[[^\]]*\]\[(WARNING|ERROR|CRITICAL)\] - ")
 IS_ROOT = hasattr(os, "geteuid") and os.geteuid() == 0
-
-
-class Runner:
-    """The runner process (tests/hostile/runner.py), one per module."""
-
-    def __init__(self) -> None:
-        env = {**os.environ, "NUMBA_DISABLE_JIT": "1", "OPENBLAS_NUM_THREADS": "1",
-               "MPLBACKEND": "Agg"}
-        env.pop("HYDRA_FULL_ERROR", None)
-        self.proc = subprocess.Popen([sys.executable, str(HOSTILE / "runner.py")],
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-                                     env=env)
-        assert self.proc.stdout is not None
-        assert json.loads(self.proc.stdout.readline()) == {"ready": True}
-
-    def run(self, argv: list[str], cwd: Path, interrupt: str | None = None) -> dict[str, Any]:
-        assert self.proc.stdin is not None and self.proc.stdout is not None
-        job = {"argv": argv, "cwd": str(cwd), "cpu_s": CPU_S, "mem_bytes": MEMORY,
-               "interrupt": interrupt}
-        self.proc.stdin.write(json.dumps(job) + "\n")
-        self.proc.stdin.flush()
-        return json.loads(self.proc.stdout.readline())  # type: ignore[no-any-return]
-
-    def close(self) -> None:
-        assert self.proc.stdin is not None
-        self.proc.stdin.close()
-        self.proc.wait(timeout=60)
 
 
 @pytest.fixture(scope="module")

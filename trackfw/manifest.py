@@ -8,10 +8,11 @@ recording; nothing for a simulated run, whose config is its input). A run first
 removes an earlier manifest (and the earlier ``metrics.csv``, the file other tools
 look for), so a run killed at any point leaves a directory that :func:`verify` refuses:
 
-- ``skip_done=true`` skips a job only if :func:`verify` accepts its directory for the
-  same config and the same input (an edited recording, a changed config or a missing
-  or altered output runs the job again);
-- ``trackfw-collect`` collects only directories whose manifest matches their files.
+``skip_done=true`` skips a job only if :func:`verify` accepts its directory for the
+same config and the same input (an edited recording, a changed config or a missing or
+altered output runs the job again). ``trackfw-collect`` takes a directory holding
+``metrics.csv`` as finished: as a run removes the earlier one first and writes it
+after every other output, such a file is always the current run's.
 """
 
 from __future__ import annotations

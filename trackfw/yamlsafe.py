@@ -105,7 +105,10 @@ def load_yaml_bounded(text: str, limits: YamlLimits = YamlLimits()) -> Any:
     if len(text) > limits.max_bytes:
         raise YamlBoundError(f"larger than {limits.max_bytes} bytes")
     loader_cls = type("_Loader", (_BoundedLoader,), {"max_depth": limits.max_depth})
-    loader = loader_cls(text)
+    try:
+        loader = loader_cls(text)     # the reader checks the characters here
+    except yaml.YAMLError as exc:
+        raise YamlBoundError("not valid YAML: " + one_line(exc)) from None
     try:
         node = loader.get_single_node()
         if node is None:

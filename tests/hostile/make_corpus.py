@@ -250,6 +250,9 @@ CASES_SPEC: list[dict[str, Any]] = [
          lambda r: (r / "recording.yaml").write_bytes(
              (r / "recording.yaml").read_bytes() + "description: caf\xe9\n".encode("latin-1")),
          message="not UTF-8"),
+    case("yaml-nul-byte", 12, "a NUL byte in recording.yaml (found by tests/test_fuzz_loaders.py)",
+         lambda r: (r / "recording.yaml").write_bytes(b"\0" + (r / "recording.yaml").read_bytes()),
+         message="not valid YAML"),
     case("yaml-multiline-value", 12, "a format value spanning lines",
          yaml_text(lambda t: t.replace("format: trackfw-recording",
                                        'format: "trackfw\\nrecording\\n\\n\\nv2"')),

@@ -9,7 +9,8 @@ stderr to files, changes to the job's directory and calls
 ``trackfw.cli.run.main(argv)``. The runner answers each job with one JSON line: the
 exit status (or the signal that ended the child), its output, its CPU time and how far
 its resident memory grew past what it inherited. A job may name a function
-(``interrupt``) on whose first call the child sends itself SIGINT, as Ctrl-C would.
+(``interrupt``) on whose first call the child sends itself SIGINT, as Ctrl-C would, or
+a delay (``kill_after_s``) after which the runner kills it with SIGKILL.
 Set ``NUMBA_DISABLE_JIT=1`` for it (the jobs test the input handling, not the kernels,
 and a child must not spend its budget compiling them).
 """
@@ -91,22 +92,27 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
         pid = os.fork()
         if pid == 0:
             _child(job, out_path, err_path)
-        deadline = time.monotonic() + float(job.get("wall_s", 120))
+        start = time.monotonic()
+        deadline = start + float(job.get("wall_s", 120))
+        kill_at = start + float(job["kill_after_s"]) if job.get("kill_after_s") else None
         while True:
             done, status, usage = os.wait4(pid, os.WNOHANG)
             if done:
                 break
-            if time.monotonic() > deadline:     # a hang: not a timing check
-                os.kill(pid, signal.SIGKILL)
+            now = time.monotonic()
+            if now > deadline or (kill_at is not None and now >= kill_at):
+                os.kill(pid, signal.SIGKILL)    # a hang (not a timing check), or the job's kill
                 done, status, usage = os.wait4(pid, 0)
                 break
-            time.sleep(0.02)
+            time.sleep(0.002 if kill_at is not None else 0.02)
+        wall = time.monotonic() - start
         result: dict[str, Any] = {
             "code": os.waitstatus_to_exitcode(status),
             "stdout": Path(out_path).read_text(errors="replace"),
             "stderr": Path(err_path).read_text(errors="replace"),
             "cpu_s": usage.ru_utime + usage.ru_stime,
             "rss_growth_kb": max(usage.ru_maxrss - base_rss, 0),
+            "wall_s": wall,
         }
     return result
 
