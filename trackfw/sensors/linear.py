@@ -64,11 +64,11 @@ class LinearSensor(SensorModel):
     measurement_noise_var: tuple[float, ...] = Field(
         description="diagonal of N_S, one variance per measured column")
     azimuth_noise_var: float = Field(
-        default=0.0, ge=0.0, allow_inf_nan=False,
+        default=0.0, ge=0.0, le=MAX_VARIANCE, allow_inf_nan=False,
         description="cross-range position noise per squared range, rad^2 (a radar's "
                     "azimuth variance); 0 = none")
     azimuth_rate_noise_var: float = Field(
-        default=0.0, ge=0.0, allow_inf_nan=False,
+        default=0.0, ge=0.0, le=MAX_VARIANCE, allow_inf_nan=False,
         description="cross-range velocity noise per squared range, (rad/s)^2 (a radar's "
                     "azimuth-rate variance); 0 = none")
 
