@@ -13,10 +13,10 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import ValidationError
 
 from trackfw.errors import ConfigError, clip
+from trackfw.yamlsafe import YamlBoundError, read_yaml_bounded
 
 
 def _import(path: str, where: str) -> Any:
@@ -75,14 +75,15 @@ def build(node: Any, where: str = "config") -> Any:
 
 
 def load_yaml(path: str | Path) -> Any:
-    """Read a YAML file safely (no code execution), naming the file on error."""
+    """Read a YAML file safely (no code execution) and within bounds
+    (:mod:`trackfw.yamlsafe`), naming the file on error."""
     p = Path(path)
     try:
-        return yaml.safe_load(p.read_text())
+        return read_yaml_bounded(p)
     except FileNotFoundError:
         raise ConfigError(f"{p}: no such config file") from None
-    except yaml.YAMLError as err:
-        raise ConfigError(f"{p}: not valid YAML ({err})") from None
+    except (YamlBoundError, UnicodeDecodeError) as err:
+        raise ConfigError(f"{p}: {err}") from None
 
 
 def build_tracker(config: Any) -> Any:
