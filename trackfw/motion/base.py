@@ -175,8 +175,8 @@ class MotionModel(Component):
                                  f"leave unset; {type(self).__name__} has {free or 'none'} "
                                  f"(x, y, vx, vy come from the sensor's initiate)")
             if not (0 < var <= MAX_VARIANCE):
-                raise ValueError(f"birth_var['{name}'] must be a finite variance > 0 (at most "
-                                 f"{MAX_VARIANCE:g}), got {var}")
+                raise ValueError(f"birth_var['{name}'] must be a finite variance > 0, got {var} "
+                                 f"(at most {MAX_VARIANCE:g})")
         return self
 
     @property

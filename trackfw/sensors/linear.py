@@ -81,8 +81,8 @@ class LinearSensor(SensorModel):
             raise ValueError("must not be empty")
         bad = [x for x in v if not (0 <= x <= MAX_VARIANCE)]
         if bad:
-            raise ValueError(f"variances must be finite and >= 0 (at most {MAX_VARIANCE:g}), "
-                             f"got {bad[0]}")
+            raise ValueError(f"variances must be finite and >= 0, got {bad[0]} (at most "
+                             f"{MAX_VARIANCE:g})")
         return v
 
     @field_validator("measurement_noise_var")

@@ -189,8 +189,8 @@ class PolarRadar(SensorModel):
             raise ValueError("must not be empty")
         bad = [x for x in v if not (0 < x <= MAX_VARIANCE)]
         if bad:
-            raise ValueError(f"measurement variances must be finite and > 0 (at most "
-                             f"{MAX_VARIANCE:g}), got {bad[0]}")
+            raise ValueError(f"measurement variances must be finite and > 0, got {bad[0]} "
+                             f"(at most {MAX_VARIANCE:g})")
         return v
 
     @field_validator("kappa")
