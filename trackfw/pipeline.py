@@ -288,10 +288,10 @@ def fit_sensor_models(tracker: Tracker, recording: Recording) -> Tracker:
         if model is None:
             if not set(measures) <= set(DEFAULT_NOISE_VAR):
                 raise ConfigError(
-                    f"recording {recording.name}: sensor '{name}' (kind {info.kind}) measures "
-                    f"{list(measures)} and tracker.sensors has no model for it (configured: "
-                    f"{sorted(tracker.sensors)}); add a model named '{name}' (for polar "
-                    f"columns trackfw.sensors.PolarRadar, as in tracker=polar_radar)")
+                    f"recording {clip(recording.name)}: sensor {clip(name)} measures "
+                    f"{list(measures)} and no model of tracker.sensors fits it; add one named "
+                    f"{clip(name)} (polar: trackfw.sensors.PolarRadar, as in "
+                    f"tracker=polar_radar; configured: {clip(sorted(tracker.sensors))})")
             template = next(iter(tracker.sensors.values()))
             models[name] = LinearSensor(
                 measurement_noise_var=tuple(DEFAULT_NOISE_VAR[c] for c in measures),
