@@ -64,7 +64,8 @@ REQUIRED = {"ego_rtk": ("t", "east", "north", "v_east", "v_north", "heading"),
             "frames": ("t", "sensor", "frame"),
             "detections": ("t", "sensor", "frame")}
 
-finite = st.floats(-1e4, 1e4, allow_nan=False, allow_infinity=False)
+# within the physical limits of the format (trackfw.physical: speeds up to 1e3 m/s)
+finite = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 
 
 # --------------------------------------------------------------------------- recordings
