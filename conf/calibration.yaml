@@ -32,3 +32,25 @@ hydra:
   run:
     dir: .
   output_subdir: null
+  help:
+    app_name: trackfw-calibrate
+    template: |-
+      trackfw-calibrate (trackfw ${trackfw_version:}): estimate each sensor's noise matrices
+      P_S and N_S from drives with ground truth and write a tracker config for trackfw-run.
+
+      Usage: trackfw-calibrate [KEY=VALUE ...]
+             trackfw-calibrate --cfg job [OVERRIDES]   print the composed config, write nothing
+             trackfw-calibrate --version
+
+      Config group:
+        scenario     ${trackfw_options:scenario}   (chosen: ${hydra.runtime.choices.scenario}; used when data.path is null)
+
+      Overrides:
+        data.path=DIR           drives with ground truth (default null: simulate the scenario)
+        seed=N                  the simulator's seed (default 0)
+        out=DIR/tracker/NAME.yaml   then: trackfw-run --config-dir=DIR tracker=NAME
+        base=paper              the tracker config the estimates complete
+        inflation=F             every raw variance times F (>= 1, default 1.5)
+        sensors=[lidar,radar]   the sensors to calibrate (default every x, y, vx, vy sensor)
+
+      Docs: docs/calibration.md.

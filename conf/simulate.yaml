@@ -21,3 +21,24 @@ hydra:
   run:
     dir: .
   output_subdir: null
+  help:
+    app_name: trackfw-simulate
+    template: |-
+      trackfw-simulate (trackfw ${trackfw_version:}): simulate a scenario into recording
+      directories, one per repetition (out/NAME-00, out/NAME-01, ...).
+
+      Usage: trackfw-simulate scenario=NAME out=DIR [KEY=VALUE ...]
+             trackfw-simulate --cfg job [OVERRIDES]   print the composed config, write nothing
+             trackfw-simulate --version
+
+      Config group:
+        scenario     ${trackfw_options:scenario}   (chosen: ${hydra.runtime.choices.scenario})
+
+      Overrides:
+        out=DIR                 required: the directory receiving the recordings
+        seed=N                  the seed of every random draw (default 0)
+        format=parquet|csv      the recordings' table format (default parquet)
+        overwrite=true          replace existing recording directories
+        scenario.FIELD=VALUE    any scenario field: scenario.repetitions=1 scenario.duration_s=20
+
+      Docs: docs/simulator.md (every scenario field), docs/recording.md (the format).

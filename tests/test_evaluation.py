@@ -17,6 +17,7 @@ from trackfw.evaluation import (
     evaluate_sensors,
     evaluate_source,
     format_mse_table,
+    format_significant,
     match_target,
     mse_table,
     over_ground_velocity,
@@ -298,11 +299,14 @@ def test_format_mse_table() -> None:
     lines = text.splitlines()
     assert lines[0] == "scenario: hw"
     assert lines[1].split() == ["Radar", "Lidar", "Fusion", "gnn2"]
-    assert lines[2].split() == ["MSE", "on", "x", "0.33", "0.55", "0.39", "1.00"]
-    assert lines[5].split() == ["MSE", "on", "vy", "0.25", "0.31", "0.27", "n/a"]
+    assert lines[2].split() == ["MSE", "on", "x", "0.3300", "0.5500", "0.3900", "1.000"]
+    assert lines[5].split() == ["MSE", "on", "vy", "0.2500", "0.3100", "0.2700", "n/a"]
     assert len(lines) == 6
     two = format_mse_table(pd.concat([m, m.assign(scenario="bend")]), precision=3)
-    assert "\n\nscenario: bend\n" in two and "0.330" in two
+    assert "\n\nscenario: bend\n" in two and "0.330 " in two
+    assert format_significant(28615.72) == "28616"
+    assert format_significant(12.5) == "12.50"
+    assert format_significant(0.000123456) == "0.0001235"
 
 
 def test_missing_column_raises() -> None:

@@ -13,26 +13,41 @@ Library use (``my_drive``: a recording directory, docs/recording.md)::
 
 from typing import TYPE_CHECKING, Any
 
-from trackfw.builder import build, build_tracker
 from trackfw.errors import ConfigError, RecordingError, TrackfwError
-from trackfw.frames import SensorFrame
 from trackfw.resources import CONF_DIR
-from trackfw.tracker import Tracker, TrackerState
-from trackfw.tracks import TrackTable
 
 if TYPE_CHECKING:
+    from trackfw.builder import build, build_tracker
+    from trackfw.frames import SensorFrame
     from trackfw.pipeline import run_tracker
+    from trackfw.tracker import Tracker, TrackerState
+    from trackfw.tracks import TrackTable
 
 __all__ = ["build", "build_tracker", "ConfigError", "RecordingError", "TrackfwError",
            "SensorFrame", "Tracker", "TrackerState", "run_tracker", "TrackTable", "CONF_DIR"]
 
 __version__ = "0.1.0"
 
+# Loaded on first use (PEP 562), so that `import trackfw` and the command-line apps'
+# start-up (`trackfw-run --help`) load no scipy, numba or pandas. run_tracker (pandas
+# tables) lives in the pipeline, above the tracker: importing the tracker's hot path
+# loads no pandas and no file format.
+_LAZY = {"build": "trackfw.builder", "build_tracker": "trackfw.builder",
+         "SensorFrame": "trackfw.frames", "Tracker": "trackfw.tracker",
+         "TrackerState": "trackfw.tracker", "TrackTable": "trackfw.tracks",
+         "run_tracker": "trackfw.pipeline"}
+
 
 def __getattr__(name: str) -> Any:
-    # run_tracker (pandas tables) lives in the pipeline, above the tracker: loaded on first
-    # use, so that importing the tracker's hot path loads no pandas and no file format
-    if name == "run_tracker":
-        from trackfw.pipeline import run_tracker
-        return run_tracker
-    raise AttributeError(f"module 'trackfw' has no attribute '{name}'")
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'trackfw' has no attribute '{name}'")
+    import importlib
+
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

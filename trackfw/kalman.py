@@ -205,6 +205,8 @@ def update_pda(x: Array, P: Array, nu_all: Array, Pzz: Array, Pxz: Array, R: Arr
     beta0 : (K,)
         Probability that no detection is the track's.
 
+    Notes
+    -----
     ``nu = sum_j beta_j nu_j``; ``x = x + W nu``;
     ``P = beta0 P + (1 - beta0) P_c + W (sum_j beta_j nu_j nu_j^T - nu nu^T) W^T``,
     ``P_c = P - W S W^T``.

@@ -27,7 +27,7 @@ import hydra
 from omegaconf import DictConfig, OmegaConf
 
 from trackfw.builder import build
-from trackfw.cli.common import CONF_DIR, report_errors, run_hydra
+from trackfw.cli.common import CONF_DIR, report_errors, run_hydra, wants_help
 from trackfw.errors import ConfigError
 
 PROG = "trackfw-calibrate"
@@ -106,8 +106,8 @@ def main(argv: list[str] | None = None) -> None:
     """Console entry point (``trackfw-calibrate``); ``argv`` are Hydra overrides."""
     from trackfw.cli.simulate import register_configs
 
-    register_configs()
-    run_hydra(PROG, _main, argv)
+    register_configs(help_only=wants_help(argv))
+    run_hydra(PROG, _main, argv, config_name="calibration")
 
 
 if __name__ == "__main__":

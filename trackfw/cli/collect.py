@@ -133,6 +133,14 @@ def summary_table(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return out
 
 
+def format_summary(table: pd.DataFrame) -> str:
+    """The summary table as text, numbers to 4 significant digits."""
+    from trackfw.evaluation.tables import format_significant
+
+    with pd.option_context("display.width", 200, "display.max_columns", 30):
+        return table.to_string(index=False, float_format=format_significant)
+
+
 PROG = "trackfw-collect"
 COLUMNS = ["experiment", "config", "scenario", "x", "y", "vx", "vy", "availability",
            "longest_outage_s", *MOT_SUMMARY, "us_per_frame", "beats_best_sensor"]
@@ -161,9 +169,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: error: {err}", file=sys.stderr)
         return 2
     table = summary[[c for c in COLUMNS if c in summary]]
-    with pd.option_context("display.width", 200, "display.max_columns", 30,
-                           "display.float_format", "{:.3f}".format):
-        print(table.to_string(index=False))
+    print(format_summary(table))
     if args.out is not None:
         from trackfw.cli.common import write_csv
 

@@ -6,13 +6,14 @@ import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 import trackfw
 from trackfw.atomic import write_atomic
 from trackfw.errors import TrackfwError, clip, one_line
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 CONF_DIR = trackfw.CONF_DIR
 
@@ -41,14 +42,66 @@ def hydra_message(err: BaseException) -> str:
     return out
 
 
-def run_hydra(prog: str, hydra_main: Callable[[], Any], argv: list[str] | None = None) -> None:
+HELP_FLAGS = ("--help", "-h", "--hydra-help")
+
+
+def wants_help(argv: list[str] | None = None) -> bool:
+    """Whether the command line only asks for a help page or the version (nothing is
+    run, no config is composed with the simulator's defaults)."""
+    args = sys.argv[1:] if argv is None else argv
+    return any(a in (*HELP_FLAGS, "--version") for a in args)
+
+
+def group_options(group: str) -> str:
+    """The options of a config group of the shipped configs, ``a, b, c`` (the help
+    pages' ``${trackfw_options:GROUP}``)."""
+    return ", ".join(sorted(p.stem for p in (Path(CONF_DIR) / group).glob("*.yaml")))
+
+
+def print_help(prog: str, config_name: str, overrides: list[str]) -> None:
+    """The app's help page: its config's ``hydra.help.template``, composed with
+    ``overrides`` (so that it names the options chosen).
+
+    Hydra's own ``--help`` lists every group of every plugin by composing the config
+    once per group (over a second here); this page names the groups itself."""
+    import string
+
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    with initialize_config_dir(config_dir=CONF_DIR, version_base=None, job_name=prog):
+        cfg = compose(config_name, overrides=overrides, return_hydra_config=True)
+    template = string.Template(str(cfg.hydra.help.template))
+    print(template.safe_substitute(CONFIG=OmegaConf.to_yaml(cfg, resolve=False)))
+
+
+def run_hydra(prog: str, hydra_main: Callable[[], Any], argv: list[str] | None = None,
+              config_name: str | None = None) -> None:
     """Run a ``@hydra.main`` function; Hydra's own errors (unknown option, bad override)
     become one line on stderr and exit status 2. ``HYDRA_FULL_ERROR=1`` keeps Hydra's
-    traceback for debugging."""
+    traceback for debugging. ``--version`` prints trackfw's version (not Hydra's);
+    ``--help`` / ``-h`` print the app's page (:func:`print_help` of ``config_name``)."""
     import yaml
     from hydra.errors import HydraException
+    from omegaconf import OmegaConf
     from omegaconf.errors import OmegaConfBaseException
 
+    args = sys.argv[1:] if argv is None else argv
+    if "--version" in args:
+        import hydra
+
+        print(f"{prog} (trackfw {trackfw.__version__}, Hydra {hydra.__version__})")
+        return
+    OmegaConf.register_new_resolver("trackfw_options", group_options, replace=True)
+    OmegaConf.register_new_resolver("trackfw_version", lambda: trackfw.__version__,
+                                    replace=True)
+    if config_name is not None and any(a in ("--help", "-h") for a in args):
+        try:
+            print_help(prog, config_name, [a for a in args if not a.startswith("-")])
+        except (HydraException, OmegaConfBaseException) as err:
+            print(f"{prog}: error: {hydra_message(err)}", file=sys.stderr)
+            sys.exit(2)
+        return
     saved_argv = sys.argv
     if argv is not None:
         sys.argv = [sys.argv[0] if sys.argv else prog, *argv]

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import hydra
 import numpy as np
@@ -22,7 +22,14 @@ from omegaconf import DictConfig, OmegaConf
 
 from trackfw.atomic import write_atomic
 from trackfw.builder import build, build_tracker
-from trackfw.cli.common import CONF_DIR, report_errors, run_hydra, write_csv, write_parquet
+from trackfw.cli.common import (
+    CONF_DIR,
+    report_errors,
+    run_hydra,
+    wants_help,
+    write_csv,
+    write_parquet,
+)
 from trackfw.errors import ConfigError, TrackfwError
 from trackfw.manifest import input_digest, invalidate, verify, write_manifest
 
@@ -99,20 +106,29 @@ def _faults(cfg: DictConfig) -> dict[str, RecordingFault | TransportFault]:
                        if OmegaConf.is_config(node) else node)
 
 
-def run(cfg: DictConfig) -> None:
+def run(cfg: DictConfig) -> float:
+    """One run; returns its tuning objective (``cfg.tuning``, docs/tuning.md): the value
+    a sweeper (``hydra/sweeper=optuna``) minimises."""
+    from trackfw.cli.tuning import scaled_tracker, tuning_config
     from trackfw.evaluation import EvaluationConfig, format_mse_table
     from trackfw.evaluation.mot import format_mot_table
+    from trackfw.evaluation.objective import objective, objective_from_dir
     from trackfw.pipeline import track_and_score
 
     out = Path(HydraConfig.get().runtime.output_dir)
     config_text = OmegaConf.to_yaml(cfg)
     input_sha = input_digest(str(cfg.data.path) if cfg.data.path else None)
+    tuning, scales = tuning_config(cfg)
     if cfg.skip_done and verify(out, config_text, input_sha):
         print(f"already done (skip_done=true): {out}")
-        return
+        return _objective(lambda: objective_from_dir(out, tuning), tuning.objective)
     _preflight(out)
     invalidate(out, OUTPUTS)
-    tracker = build_tracker(cfg.tracker)
+    viz = _viz(cfg)
+    tracker_node = OmegaConf.to_container(cfg.tracker, resolve=True)
+    if scales:
+        tracker_node = scaled_tracker(tracker_node, scales)
+    tracker = build_tracker(tracker_node)
     evaluation = build({"_target_": "trackfw.evaluation.EvaluationConfig",
                         **OmegaConf.to_container(cfg.evaluation, resolve=True)},  # type: ignore[dict-item]
                        "evaluation")
@@ -129,7 +145,7 @@ def run(cfg: DictConfig) -> None:
 
         recordings, transport = inject(recordings, plan, seed=_seed(cfg))
         print(f"faults injected: {', '.join(plan)}")
-    result = track_and_score(tracker, recordings, scenario, evaluation, progress=cfg.progress,
+    result = track_and_score(tracker, recordings, scenario, evaluation, progress=_progress(cfg),
                              sensors=_sensors(cfg), oosm=oosm, transport=transport,
                              strict=_strict(cfg))
     write_parquet(result.tracks, out / "tracks.parquet")
@@ -140,10 +156,18 @@ def run(cfg: DictConfig) -> None:
     write_csv(result.consistency, out / "consistency.csv")
     write_csv(result.runtime_table(scenario), out / "runtime.csv")
     write_atomic(out / "config.yaml", lambda p: p.write_text(config_text))
+    extra = []
+    if scales:   # the tracker the scales made, ready to be a conf/tracker/ option
+        write_atomic(out / "tuned_tracker.yaml",
+                     lambda p: p.write_text(OmegaConf.to_yaml(OmegaConf.create(tracker_node))))
+        extra.append("tuned_tracker.yaml")
     figures = (_figures(result, recordings, out, evaluation.mot.max_distance_m)
                if cfg.figures else [])
+    if viz == "rerun":
+        print(f"scene: {_scene(result, recordings[0], out / 'scene.rrd')}")
+        extra.append("scene.rrd")
     write_csv(result.metrics, out / "metrics.csv")
-    write_manifest(out, [*DATA_OUTPUTS, *(p.name for p in figures), "metrics.csv"],
+    write_manifest(out, [*DATA_OUTPUTS, *extra, *(p.name for p in figures), "metrics.csv"],
                    config_text, input_sha)         # last: a complete run (trackfw.manifest)
     total_s = sum(r.duration_s for r in recordings)
     print(f"{scenario}: {len(recordings)} run(s), {total_s:.0f} s of drive, "
@@ -152,7 +176,10 @@ def run(cfg: DictConfig) -> None:
     print(result.availability.to_string(index=False))
     print("multi-object metrics (every scored object; mot_metrics.csv):")
     print(format_mot_table(result.mot))
+    value = _objective(lambda: objective(result.metrics, result.mot, result.consistency,
+                                         tuning), tuning.objective)
     print(f"outputs: {out}")
+    return value
 
 
 def _figures(result: RunResult, recordings: list, out: Path,  # type: ignore[type-arg]
@@ -204,7 +231,8 @@ DATA_OUTPUTS = ("tracks.parquet", "ground_truth.parquet", "availability.csv",
                 "mot_metrics.csv", "gospa.parquet", "consistency.csv", "runtime.csv",
                 "config.yaml")
 FIGURES = ("components.png", "ego_trajectory.png", "birds_eye.png", "track_identity.png")
-OUTPUTS = (*DATA_OUTPUTS, *FIGURES, "metrics.csv")
+OPTIONAL_OUTPUTS = ("tuned_tracker.yaml", "scene.rrd")   # with tuning.scale, viz=rerun
+OUTPUTS = (*DATA_OUTPUTS, *FIGURES, *OPTIONAL_OUTPUTS, "metrics.csv")
 """Every file a run may write, but its manifest."""
 
 
@@ -220,17 +248,66 @@ def _preflight(out: Path) -> None:
                                "(remove it or choose another hydra.run.dir)")
 
 
+def _objective(compute: Any, name: str) -> float:
+    """The run's tuning objective, printed; NaN (a failed trial for a sweeper, never a
+    failed run) when this run's tables cannot give it, e.g. ``mse_ratio`` without a
+    Cartesian raw sensor to compare the fusion with."""
+    try:
+        value = float(compute())
+    except TrackfwError as err:
+        print(f"tuning objective ({name}): n/a ({err})")
+        return float("nan")
+    print(f"tuning objective ({name}): {value:.4g}")
+    return value
+
+
+def _viz(cfg: DictConfig) -> str | None:
+    """``viz``: null, or ``rerun`` (the first run's scene as ``scene.rrd``, docs/viewer.md);
+    the rerun SDK is checked before anything runs."""
+    value = cfg.get("viz")
+    if value is None:
+        return None
+    if value != "rerun":
+        raise ConfigError(f"viz: expected null or 'rerun', got {value!r}")
+    from trackfw.viz import require_rerun
+
+    require_rerun()
+    return "rerun"
+
+
+def _progress(cfg: DictConfig) -> bool:
+    """``progress``: true/false, or null (the default): on when stderr is a terminal."""
+    import sys
+
+    value = cfg.get("progress")
+    if value is None:
+        return sys.stderr.isatty()
+    if not isinstance(value, bool):
+        raise ConfigError(f"progress: expected true, false or null, got {value!r}")
+    return value
+
+
+def _scene(result: RunResult, rec: Any, path: Path) -> Path:
+    """The scene of the run of ``rec`` as a rerun recording (trackfw.viz)."""
+    from trackfw.viz import write_scene
+
+    g = result.gospa
+    return write_scene(path, result.tracks[result.tracks["run"] == rec.name],
+                       result.ground_truth[result.ground_truth["run"] == rec.name], rec,
+                       g[(g["run"] == rec.name) & (g["source"] == "fusion")])
+
+
 @hydra.main(version_base=None, config_path=CONF_DIR, config_name="config")
-def _main(cfg: DictConfig) -> None:
-    report_errors("trackfw-run", lambda: run(cfg))
+def _main(cfg: DictConfig) -> float:
+    return float(report_errors("trackfw-run", lambda: run(cfg)))
 
 
 def main(argv: list[str] | None = None) -> None:
     """Console entry point (``trackfw-run``); ``argv`` are Hydra overrides."""
     from trackfw.cli.simulate import register_configs
 
-    register_configs()
-    run_hydra("trackfw-run", _main, argv)
+    register_configs(help_only=wants_help(argv))
+    run_hydra("trackfw-run", _main, argv, config_name="config")
 
 
 if __name__ == "__main__":

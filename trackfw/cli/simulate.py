@@ -26,19 +26,24 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 from pydantic import ValidationError
 
-from trackfw.cli.common import CONF_DIR, run_hydra
+from trackfw.cli.common import CONF_DIR, run_hydra, wants_help
 from trackfw.errors import TrackfwError
 
 PROG = "trackfw-simulate"
 
 
-def register_configs() -> None:
+def register_configs(help_only: bool = False) -> None:
     """Register the code defaults of a scenario as the Hydra config ``scenario_defaults``.
 
     A primary config that lists ``scenario_defaults`` before ``scenario: NAME`` in its
     defaults gets every scenario field, so that ``scenario.FIELD=VALUE`` overrides
-    work without ``+`` while the option files state only what differs.
+    work without ``+`` while the option files state only what differs. ``help_only``
+    (a ``--help`` page, which shows no config): an empty node, without importing the
+    simulator (its sensor models load pandas and scipy: a second of start-up).
     """
+    if help_only:
+        ConfigStore.instance().store(name="scenario_defaults", package="scenario", node={})
+        return
     from trackfw.simulate import ScenarioConfig
 
     ConfigStore.instance().store(name="scenario_defaults", package="scenario",
@@ -96,8 +101,8 @@ def main(argv: list[str] | None = None) -> None:
     argv : list of str, optional
         Overrides (``["scenario=bend", "out=drives"]``); default ``sys.argv[1:]``.
     """
-    register_configs()
-    run_hydra(PROG, _main, argv)
+    register_configs(help_only=wants_help(argv))
+    run_hydra(PROG, _main, argv, config_name="simulate")
 
 
 if __name__ == "__main__":

@@ -23,6 +23,7 @@ from trackfw.evaluation.tables import (
     PAPER_SOURCE_ORDER,
     availability_table,
     format_mse_table,
+    format_significant,
     mse_table,
     order_sources,
 )
@@ -41,6 +42,7 @@ __all__ = [
     "evaluate_source",
     "evaluation_target",
     "format_mse_table",
+    "format_significant",
     "match_target",
     "mse_table",
     "order_sources",

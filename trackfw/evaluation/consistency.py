@@ -10,7 +10,6 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
-from scipy.stats import chi2
 
 from trackfw.evaluation.mot.config import MotConfig
 from trackfw.evaluation.mot.truth import truth_rows
@@ -26,8 +25,10 @@ CONSISTENCY_METRICS: tuple[str, ...] = ("mean", "dof", "in_band", "band_lo", "ba
 def chi2_band(dof: int, probability: float = 0.95) -> tuple[float, float]:
     """Two-sided interval holding ``probability`` of a chi-square variable with ``dof``
     degrees of freedom: ``(ppf((1 - p) / 2), ppf((1 + p) / 2))``."""
-    return (float(chi2.ppf((1.0 - probability) / 2.0, dof)),
-            float(chi2.ppf((1.0 + probability) / 2.0, dof)))
+    from trackfw.gating.chi2 import chi2_threshold
+
+    return (chi2_threshold((1.0 - probability) / 2.0, dof),
+            chi2_threshold((1.0 + probability) / 2.0, dof))
 
 
 def normalised_squares(err: NDArray[np.float64], cov: NDArray[np.float64]) -> NDArray[np.float64]:

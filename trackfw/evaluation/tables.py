@@ -10,6 +10,7 @@ __all__ = [
     "PAPER_SOURCE_ORDER",
     "availability_table",
     "format_mse_table",
+    "format_significant",
     "mse_table",
     "order_sources",
 ]
@@ -172,7 +173,18 @@ def _display(source: str) -> str:
     return source.capitalize() if source.lower() in PAPER_SOURCE_ORDER else source
 
 
-def format_mse_table(metrics: pd.DataFrame, precision: int = 2) -> str:
+def format_significant(value: float, digits: int = 4) -> str:
+    """``value`` with ``digits`` significant digits, trailing zeros kept (``0.2873``,
+    ``1.000``, ``12.50``); a value of ``10**digits`` or more as an integer (``28616``)."""
+    if not np.isfinite(value):
+        return str(value)
+    if value != 0 and abs(value) >= 10 ** digits:
+        return f"{value:.0f}"
+    return f"{value:#.{digits}g}".rstrip(".")
+
+
+def format_mse_table(metrics: pd.DataFrame, precision: int | None = None,
+                     digits: int = 4) -> str:
     """Render :func:`mse_table` output as the paper's tables, one block per scenario.
 
     Rows ``MSE on x``, ``MSE on y``, ``MSE on vx``, ``MSE on vy``; columns the sources,
@@ -183,8 +195,11 @@ def format_mse_table(metrics: pd.DataFrame, precision: int = 2) -> str:
     ----------
     metrics : DataFrame
         Output of :func:`mse_table` (columns ``scenario, source, component, mse``).
-    precision : int, default 2
-        Decimals shown.
+    precision : int, optional
+        Decimals shown; default: ``digits`` significant digits (:func:`format_significant`).
+    digits : int, default 4
+        Significant digits shown when ``precision`` is not given (the Udacity projects
+        compare RMSE to 4).
 
     Returns
     -------
@@ -202,7 +217,9 @@ def format_mse_table(metrics: pd.DataFrame, precision: int = 2) -> str:
         head = ["", *(_display(s) for s in sources)]
         body = [[f"MSE on {c}", *(
             "n/a" if not np.isfinite(value.get((s, c), np.nan))
-            else f"{value[(s, c)]:.{precision}f}" for s in sources)] for c in COMPONENTS]
+            else (f"{value[(s, c)]:.{precision}f}" if precision is not None
+                  else format_significant(value[(s, c)], digits))
+            for s in sources)] for c in COMPONENTS]
         widths = [max(len(r[i]) for r in [head, *body]) for i in range(len(head))]
         lines = [f"scenario: {scenario}"]
         for r in [head, *body]:

@@ -34,6 +34,8 @@ class SensorBlackout(RecordingFault):
     duration_s : float
         Length of the blackout, s, > 0.
 
+    Notes
+    -----
     ``apply`` returns a copy whose ``detections`` lack that sensor's rows in the
     interval; its ``frames`` are unchanged (the frames arrive, empty). It raises
     :class:`~trackfw.errors.ConfigError` on an unknown sensor or a start after the end
@@ -70,6 +72,8 @@ class OdometryGap(RecordingFault):
     duration_s : float
         Length of the gap, s, > 0.
 
+    Notes
+    -----
     ``apply`` raises :class:`~trackfw.errors.ConfigError` on a gap that would remove
     every sample (the format needs at least one) or a start after the end.
     """
@@ -151,6 +155,8 @@ class ClutterBurst(RecordingFault):
     velocity_std_mps : float, default 10.0
         Standard deviation of each velocity component, m/s.
 
+    Notes
+    -----
     ``apply`` raises :class:`~trackfw.errors.ConfigError` on an unknown sensor or no
     frame of ``sensor`` at or after ``at_s``.
     """

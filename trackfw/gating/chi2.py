@@ -7,7 +7,6 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
-from scipy.stats import chi2
 
 from trackfw.fast import layout as kernels
 from trackfw.fast.spec import KernelSpec, unchanged_verbs
@@ -18,8 +17,14 @@ from trackfw.pairs import CovarianceChoice, PairSet
 
 @lru_cache(maxsize=64)
 def chi2_threshold(probability: float, dof: int) -> float:
-    """``gamma`` such that ``P(chi2_dof < gamma) = probability``."""
-    return float(chi2.ppf(probability, dof))
+    """``gamma`` such that ``P(chi2_dof < gamma) = probability``.
+
+    ``2 * gammaincinv(dof / 2, probability)``: what ``scipy.stats.chi2.ppf`` computes, to
+    the last bit, without importing ``scipy.stats`` (0.75 s at start-up); ``scipy.special``
+    is imported on the first call."""
+    from scipy.special import gammaincinv
+
+    return float(2.0 * gammaincinv(dof / 2.0, probability))
 
 
 class ChiSquareGate(Gate):

@@ -76,8 +76,9 @@ def mot_metrics(scenes: Mapping[str, MotScene], config: MotConfig | None = None,
 
 
 def format_mot_table(table: pd.DataFrame, metrics: tuple[str, ...] = SUMMARY_METRICS,
-                     precision: int = 3) -> str:
-    """The pooled (run ``"all"``) values of ``metrics``, one row per source (and scenario).
+                     digits: int = 4) -> str:
+    """The pooled (run ``"all"``) values of ``metrics``, one row per source (and scenario),
+    each with ``digits`` significant digits.
 
     ``table`` needs ``source, run, metric, value`` (and optionally ``scenario``), as in
     ``mot_metrics.csv``.
@@ -87,4 +88,6 @@ def format_mot_table(table: pd.DataFrame, metrics: tuple[str, ...] = SUMMARY_MET
     wide = t.pivot_table(index=keys, columns="metric", values="value", sort=False)
     cols = [m for m in metrics if m in wide.columns]
     shown = wide[cols].reset_index()
-    return shown.to_string(index=False, float_format=lambda v: f"{v:.{precision}f}")
+    from trackfw.evaluation.tables import format_significant
+
+    return shown.to_string(index=False, float_format=lambda v: format_significant(v, digits))
