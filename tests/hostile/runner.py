@@ -66,6 +66,9 @@ def _child(job: dict[str, Any], out_path: str, err_path: str) -> None:
         sys.stderr = open(2, "w", closefd=False)   # noqa: SIM115
         os.chdir(job["cwd"])
         if job.get("interrupt"):
+            # Ctrl-C as a terminal delivers it to a process with Python's default handler,
+            # whatever SIGINT disposition this runner inherited from its parent
+            signal.signal(signal.SIGINT, signal.default_int_handler)
             _arm_interrupt(job["interrupt"])
         from trackfw.cli.run import main
 
