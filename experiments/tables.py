@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def require(directory: Path, names: tuple[str, ...], command: str) -> None:
@@ -12,3 +16,13 @@ def require(directory: Path, names: tuple[str, ...], command: str) -> None:
         if not (directory / name).is_file():
             raise SystemExit(f"report.py: error: {directory / name} is missing: run "
                              f"{command} first")
+
+
+def markdown_table(df: pd.DataFrame, float_format: str = ".3f") -> str:
+    """``df`` as a Markdown table; floats with ``float_format``."""
+    cols = list(df.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, row in df.iterrows():
+        lines.append("| " + " | ".join(f"{v:{float_format}}" if isinstance(v, float) else str(v)
+                                       for v in (row[c] for c in cols)) + " |")
+    return "\n".join(lines)

@@ -17,25 +17,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from experiments.tables import require  # noqa: E402
+from experiments.tables import markdown_table, require  # noqa: E402
 from trackfw.cli.collect import MOT_SUMMARY  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 COMPONENTS = ("x", "y", "vx", "vy")
 
 
-def _fmt(v: object) -> str:
-    if isinstance(v, float):
-        return f"{v:.3f}"
-    return str(v)
-
-
-def markdown_table(df: pd.DataFrame) -> str:
-    cols = list(df.columns)
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    for _, row in df.iterrows():
-        lines.append("| " + " | ".join(_fmt(row[c]) for c in cols) + " |")
-    return "\n".join(lines)
 
 
 def plot_experiment(summary: pd.DataFrame, sensors: pd.DataFrame, experiment: str,

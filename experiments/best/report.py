@@ -12,29 +12,22 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from experiments.tables import markdown_table as _table
 from experiments.tables import require
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 COMPONENTS = ("x", "y", "vx", "vy")
+def markdown_table(df: pd.DataFrame) -> str:
+    return _table(df, ".4g")
+
+
 IDSW_WEIGHT = 0.01
 """The pick: the trial with the least ``objective + IDSW_WEIGHT * idsw_per_min``."""
 MOT_SHOWN = ("mota", "idf1", "hota", "gospa", "fp_per_min", "idsw_per_min",
              "idsw_in_view_per_min", "idsw_reentry_per_min")
 
 
-def _fmt(v: object) -> str:
-    if isinstance(v, float):
-        return f"{v:.4g}"
-    return str(v)
-
-
-def markdown_table(df: pd.DataFrame) -> str:
-    cols = list(df.columns)
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    for _, row in df.iterrows():
-        lines.append("| " + " | ".join(_fmt(row[c]) for c in cols) + " |")
-    return "\n".join(lines)
 
 
 def mse_table(scores: pd.DataFrame) -> tuple[pd.DataFrame, int, int]:
