@@ -23,6 +23,19 @@ out: calibration/tracker/calibrated.yaml   # DIR/tracker/NAME.yaml: then trackfw
 base: paper            # the tracker config the estimates complete (conf/tracker/BASE.yaml)
 inflation: 1.5         # every raw variance is multiplied by this (>= 1)
 sensors: null          # sensors to calibrate (list); null = every sensor measuring x, y, vx, vy
+errors: false          # also fit each component's Gauss-Markov error (autocovariance) and
+                       # write it as the sensor's error (trackfw.sensors.GaussMarkovError)
+max_lag_s: 3.0         # errors: the longest lag of the autocovariance fit, s
+min_correlated_fraction: 0.1   # errors: a component gets an error state when its
+                               # correlated part is at least this share of its variance
+min_time_constant_periods: 5   # ... and its time constant at least this many frame periods
+min_increment_shape: 0.5       # ... and its one-frame steps near Gaussian: median |step| /
+                               # RMS step (0.70 Gaussian; a held-and-redrawn value, such as
+                               # a lidar's velocity, is near 0)
+error_objects: target  # errors: fit on the target's residuals, or every reported object with
+                       # a ground truth: moving (the non-static ones) or all
+error_frame: sensor    # errors: sensor (x, y, vx, vy as measured) or line_of_sight (x, vx
+                       # along and y, vy across the line of sight to the object)
 evaluation:            # the target-selection rule used to find the target in each frame
   gate_m: 4.0
   static_speed_mps: 1.5
@@ -52,5 +65,6 @@ hydra:
         base=paper              the tracker config the estimates complete
         inflation=F             every raw variance times F (>= 1, default 1.5)
         sensors=[lidar,radar]   the sensors to calibrate (default every x, y, vx, vy sensor)
+        errors=true             also fit correlated (Gauss-Markov) errors: white N_S + error states
 
       Docs: docs/calibration.md.

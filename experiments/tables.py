@@ -26,3 +26,15 @@ def markdown_table(df: pd.DataFrame, float_format: str = ".3f") -> str:
         lines.append("| " + " | ".join(f"{v:{float_format}}" if isinstance(v, float) else str(v)
                                        for v in (row[c] for c in cols)) + " |")
     return "\n".join(lines)
+
+
+ANALYSIS_MARKER = "<!-- analysis -->"
+
+
+def write_keeping_analysis(out: Path, text: str) -> Path:
+    """Write ``text`` to ``out``, keeping the hand-written analysis after the
+    :data:`ANALYSIS_MARKER` of the file already there (the marker included)."""
+    if out.is_file() and ANALYSIS_MARKER in out.read_text():
+        text += ANALYSIS_MARKER + out.read_text().split(ANALYSIS_MARKER, 1)[1]
+    out.write_text(text)
+    return out

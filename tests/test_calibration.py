@@ -172,3 +172,84 @@ def test_bad_evaluation_field_is_named_like_trackfw_run(tmp_path) -> None:
     assert proc.returncode == 2
     assert proc.stderr.strip() == ("trackfw-calibrate: error: evaluation.gate_m: Input should "
                                    "be greater than 0 (got -1)")
+
+
+def _ar1(rng: np.random.Generator, n: int, period: float, tau: float, var: float,
+         white: float) -> np.ndarray:
+    a = np.exp(-period / tau)
+    e = np.empty(n)
+    e[0] = rng.normal(scale=np.sqrt(var))
+    w = rng.normal(scale=np.sqrt(var * (1 - a * a)), size=n)
+    for k in range(1, n):
+        e[k] = a * e[k - 1] + w[k]
+    return e + rng.normal(scale=np.sqrt(white), size=n)
+
+
+def test_gauss_markov_fit_recovers_a_known_ar1_error_and_leaves_white_noise_white() -> None:
+    from trackfw.calibration import fit_gauss_markov
+
+    rng = np.random.default_rng(4)
+    period = 0.04
+    t = np.arange(20000) * period
+    series = []
+    for _ in range(3):                   # three drives, one with a gap: not bridged
+        v = _ar1(rng, t.size, period, tau=1.5, var=0.3, white=0.02) + 0.2
+        keep = (t < 300) | (t > 330)
+        series.append((t[keep], v[keep]))
+    fit = fit_gauss_markov(series, period, max_lag_s=3.0)
+    assert fit.kept
+    assert fit.mean == pytest.approx(0.2, abs=0.05)
+    assert fit.time_constant_s == pytest.approx(1.5, rel=0.15)
+    assert fit.correlated_var == pytest.approx(0.3, rel=0.15)
+    assert fit.white_var == pytest.approx(0.02, rel=0.5)
+    white = fit_gauss_markov([(t, rng.normal(scale=0.5, size=t.size))], period)
+    assert not white.kept and white.correlated_var < 0.1 * white.total_var
+    short = fit_gauss_markov([(t, _ar1(rng, t.size, period, tau=0.06, var=0.3, white=0.01))],
+                             period)      # correlated over 1.5 frames only: stays white
+    assert not short.kept
+    # a value held for a few frames and redrawn (a lidar's velocity): exponentially
+    # correlated over 8 frames, but its steps are mostly zero: no error state
+    redraw = rng.random(t.size) < 1 / 8
+    held = rng.normal(scale=0.5, size=t.size)[np.maximum.accumulate(
+        np.where(redraw, np.arange(t.size), 0))]
+    jumps = fit_gauss_markov([(t, held)], period)
+    assert jumps.time_constant_s > 5 * period and jumps.correlated_var > 0.5 * jumps.total_var
+    assert jumps.increment_shape < 0.2 and not jumps.kept
+    assert fit.increment_shape == pytest.approx(0.70, abs=0.05)
+
+
+def test_cli_errors_true_writes_error_states_that_trackfw_run_builds(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from trackfw.builder import build_tracker
+    from trackfw.cli.calibrate import main as calibrate
+
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "calib" / "tracker" / "gm.yaml"
+    calibrate(["scenario=calibration", "scenario.duration_s=60", "seed=3", "inflation=1",
+               "errors=true", "error_frame=line_of_sight", f"out={out}"])
+    capsys.readouterr()
+    written = yaml.safe_load(out.read_text())
+    lidar = written["sensors"]["lidar"]
+    err = lidar["error"]
+    assert err["_target_"] == "trackfw.sensors.GaussMarkovError"
+    assert err["frame"] == "line_of_sight"
+    # the simulated lidar's reference point wanders on the position (1.5 s), its held
+    # velocities jump (a few frames): error states on x, y only; N_S keeps the white part
+    assert err["columns"] == ["x", "y"]
+    assert all(1.5 * 0.25 < tau < 1.5 * 4 for tau in err["time_constant_s"])
+    assert lidar["measurement_noise_var"][0] < 0.2 * (err["variance"][0] +
+                                                     lidar["measurement_noise_var"][0])
+    from trackfw.cli.run import main as run
+    run([f"--config-dir={out.parent.parent}", f"tracker={out.stem}", "scenario=highway",
+         "scenario.repetitions=1", "scenario.duration_s=4", "figures=false",
+         f"hydra.run.dir={tmp_path / 'run'}"])
+    assert "MSE on x" in capsys.readouterr().out
+    used = yaml.safe_load((tmp_path / "run" / ".hydra" / "config.yaml").read_text())
+    tracker = build_tracker(used["tracker"])
+    assert "err_lidar_x" in tracker.filter_motion.state_names
+    assert tracker.sensors["lidar"].error.columns == ("x", "y")  # type: ignore[union-attr]
+    with pytest.raises(SystemExit):
+        calibrate(["scenario=calibration", "scenario.duration_s=5", "errors=maybe",
+                   f"out={out}"])
+    assert "errors: must be true or false, got 'maybe'" in capsys.readouterr().err

@@ -22,6 +22,15 @@ For each sensor measuring ``x, y, vx, vy``:
   theta)``, rotate by ``R(-theta)``), and compare with the ground truth at ``t1``.
 
 Both keep the diagonal only and are multiplied by ``inflation`` (>= 1).
+
+With ``errors=True``, each component's measurement residual is also split into a white
+part and a first-order Gauss-Markov part (:func:`fit_gauss_markov`: the autocovariance of
+the residual, pooled over the drives on the sensor's frame grid, fitted by
+``C(0) = s_w^2 + s_c^2``, ``C(k) = s_c^2 exp(-k T / tau)`` for lags ``k T`` up to
+``max_lag_s``); a component whose correlated part is at least ``min_correlated_fraction``
+of its variance, with ``tau`` above one frame period, gets an error state
+(:class:`trackfw.sensors.GaussMarkovError`: mean, variance, time constant) and keeps
+only the white part in ``N_S``; the others keep the mean square.
 :meth:`Calibration.tracker_config` is a tracker config (``defaults: [paper]`` plus the
 ``sensors`` block) that ``trackfw-run --config-dir=DIR tracker=NAME`` accepts.
 """
@@ -45,6 +54,8 @@ from trackfw.recording.model import CARTESIAN_COLUMNS, Recording
 
 __all__ = [
     "Calibration",
+    "GaussMarkovFit",
+    "fit_gauss_markov",
     "SensorNoise",
     "estimate_noise",
     "measurement_residuals",
@@ -85,7 +96,8 @@ def measurement_residuals(recording: Recording, sensor: str,
     Returns
     -------
     DataFrame
-        Columns ``t, x, y, vx, vy`` (residuals, ``relative_rate`` velocities), one row per
+        Columns ``t, x, y, vx, vy`` (residuals, ``relative_rate`` velocities) and
+        ``azimuth`` (of the target's true position from the ego origin, rad), one row per
         frame where the target was found.
     """
     _require_ground_truth(recording)
@@ -94,6 +106,58 @@ def measurement_residuals(recording: Recording, sensor: str,
     out = pd.DataFrame({"t": pf["t"].to_numpy(dtype=np.float64)})
     for c in COMPONENTS:
         out[c] = pf[c].to_numpy(dtype=np.float64) - pf[f"gt_{c}"].to_numpy(dtype=np.float64)
+    out["azimuth"] = np.arctan2(pf["gt_y"].to_numpy(dtype=np.float64),
+                                pf["gt_x"].to_numpy(dtype=np.float64))
+    return out
+
+
+def object_residuals(recording: Recording, sensor: str,
+                     min_speed_mps: float = 0.0) -> list[pd.DataFrame]:
+    """Residuals ``z - truth`` of every object the sensor reports with a ``truth_id`` that
+    has a ground-truth track (``target_rtk``), one table per object as
+    :func:`measurement_residuals` (``t, x, y, vx, vy, azimuth``); objects whose median
+    over-ground speed is below ``min_speed_mps`` are left out (roadside objects)."""
+    _require_ground_truth(recording)
+    det = recording.detections
+    det = det[(det["sensor"].astype(str) == sensor)]
+    if "truth_id" not in det.columns or not set(COMPONENTS) <= set(det.columns):
+        return []
+    assert recording.target_rtk is not None
+    known = {int(v) for v in recording.target_rtk["target_id"].unique()}
+    out = []
+    for key, g in det.groupby("truth_id", sort=True):
+        tid = int(key)                              # type: ignore[arg-type]
+        if tid not in known:
+            continue
+        g = g.sort_values("t", kind="stable").drop_duplicates("t")
+        t = g["t"].to_numpy(dtype=np.float64)
+        gt = ground_truth(recording, t, target_id=tid)
+        if min_speed_mps > 0:
+            speed, yaw = odometry_at(recording, t)
+            v = over_ground_velocity(gt, np.asarray(speed, np.float64).reshape(t.size),
+                                     np.asarray(yaw, np.float64).reshape(t.size))
+            if not np.nanmedian(np.hypot(v[:, 0], v[:, 1])) >= min_speed_mps:
+                continue
+        res = pd.DataFrame({"t": t})
+        for k, c in enumerate(COMPONENTS):
+            res[c] = g[c].to_numpy(dtype=np.float64) - gt[:, k]
+        res["azimuth"] = np.arctan2(gt[:, 1], gt[:, 0])
+        finite = np.isfinite(res[list(COMPONENTS)].to_numpy()).all(axis=1)
+        if finite.any():
+            out.append(res.loc[finite].reset_index(drop=True))
+    return out
+
+
+def line_of_sight_residuals(residuals: pd.DataFrame) -> pd.DataFrame:
+    """:func:`measurement_residuals` with the position and the velocity pairs turned into
+    the line-of-sight axes: ``x, vx`` along, ``y, vy`` across (the frame of
+    ``SensorError(frame='line_of_sight')``)."""
+    a = residuals["azimuth"].to_numpy(dtype=np.float64)
+    c, s = np.cos(a), np.sin(a)
+    out = residuals.copy()
+    for px, py in (("x", "y"), ("vx", "vy")):
+        ex, ey = residuals[px].to_numpy(np.float64), residuals[py].to_numpy(np.float64)
+        out[px], out[py] = c * ex + s * ey, -s * ex + c * ey
     return out
 
 
@@ -178,6 +242,159 @@ class SensorNoise:
     period_s: float
     n_measurement: int
     n_process: int
+    errors: tuple[GaussMarkovFit, ...] | None = None
+    error_frame: str = "sensor"
+
+    @property
+    def correlated(self) -> list[int]:
+        """The components with an error state (``errors`` fitted and kept; in the
+        ``line_of_sight`` frame, both of a pair when either is kept)."""
+        if self.errors is None:
+            return []
+        kept = {k for k, f in enumerate(self.errors) if f.kept}
+        if self.error_frame == "line_of_sight":
+            for pair in ((0, 1), (2, 3)):
+                if kept & set(pair):
+                    kept |= set(pair)
+        return sorted(kept)
+
+    @property
+    def white_var(self) -> FloatArray:
+        """``N_S``: the white part of the components with an error state, the mean
+        square of the others."""
+        out = np.array(self.measurement_var, dtype=np.float64)
+        for k in self.correlated:
+            assert self.errors is not None
+            out[k] = self.errors[k].white_var
+        return out
+
+
+@dataclass(frozen=True)
+class GaussMarkovFit:
+    """A residual's split into white noise and a first-order Gauss-Markov error.
+
+    Attributes
+    ----------
+    mean : float
+        Mean of the residual.
+    total_var : float
+        Its variance ``C(0)`` (about the mean).
+    correlated_var, time_constant_s : float
+        ``s_c^2`` and ``tau`` of the fitted ``C(k) = s_c^2 exp(-k T / tau)``.
+    white_var : float
+        ``C(0) - s_c^2`` (at least 1 % of ``C(0)``).
+    kept : bool
+        Whether the component gets an error state.
+    n_pairs : int
+        Residual pairs behind the lag-one autocovariance.
+    increment_shape : float
+        :func:`increment_shape` of the residual (about 0.70 for the Gaussian increments
+        of a Gauss-Markov error plus white noise).
+    """
+
+    mean: float
+    total_var: float
+    correlated_var: float
+    time_constant_s: float
+    white_var: float
+    kept: bool
+    n_pairs: int
+    increment_shape: float = float("nan")
+
+
+def _grids(series: Sequence[tuple[FloatArray, FloatArray]], period_s: float,
+           mean: float) -> list[FloatArray]:
+    """Each drive's residuals minus ``mean`` on its frame grid (NaN where missing)."""
+    out = []
+    for t, v in series:
+        if not t.size:
+            continue
+        k = np.round((t - t[0]) / period_s).astype(np.int64)
+        grid = np.full(int(k.max()) + 1, np.nan)
+        grid[k] = v - mean
+        out.append(grid)
+    return out
+
+
+def increment_shape(series: Sequence[tuple[FloatArray, FloatArray]],
+                    period_s: float) -> float:
+    """``median |d| / RMS(d)`` of the one-frame increments ``d`` of residuals ``series``
+    (pooled, on the frame grid of ``period_s``; the RMS without the largest 1 % of
+    ``|d|``, so that a few frames on the wrong object do not count): about 0.70 for
+    Gaussian increments, near 0 for a jump process (a value held for several frames and
+    then redrawn: most steps are zero)."""
+    d = np.concatenate([np.diff(g) for g in _grids(series, period_s, 0.0)] or [np.zeros(0)])
+    a = np.abs(d[np.isfinite(d)])
+    if not a.size:
+        return float("nan")
+    core = a[a <= np.quantile(a, 0.99)]
+    rms = float(np.sqrt(np.mean(core * core)))
+    return float(np.median(a) / rms) if rms > 0 else float("nan")
+
+
+def autocovariance(series: Sequence[tuple[FloatArray, FloatArray]], period_s: float,
+                   max_lag: int) -> tuple[float, FloatArray, NDArray[np.int64]]:
+    """Pooled mean, autocovariance ``C(k)`` (k = 0..max_lag) and pair counts of residuals
+    ``series`` (per drive: times (F,), values (F,)) on the frame grid of ``period_s``
+    (each sample at ``round(t / period_s)``; missing frames are gaps, not bridged)."""
+    values = np.concatenate([v for _, v in series]) if series else np.zeros(0)
+    mean = float(values.mean()) if values.size else float("nan")
+    C, n = np.zeros(max_lag + 1), np.zeros(max_lag + 1, dtype=np.int64)
+    for grid in _grids(series, period_s, mean):
+        for lag in range(min(max_lag, grid.size - 1) + 1):
+            prod = grid[: grid.size - lag] * grid[lag:]
+            ok = np.isfinite(prod)
+            C[lag] += prod[ok].sum()
+            n[lag] += int(ok.sum())
+    return mean, np.where(n > 0, C / np.maximum(n, 1), np.nan), n
+
+
+def fit_gauss_markov(series: Sequence[tuple[FloatArray, FloatArray]], period_s: float,
+                     max_lag_s: float = 3.0, min_correlated_fraction: float = 0.1,
+                     min_time_constant_periods: float = 5.0,
+                     min_increment_shape: float = 0.5) -> GaussMarkovFit:
+    """Split residuals into white noise and a first-order Gauss-Markov error.
+
+    The autocovariance ``C(k)`` (:func:`autocovariance`) at lags ``1..K``
+    (``K T <= max_lag_s``) is fitted by ``s_c^2 exp(-k T / tau)`` (least squares,
+    ``scipy.optimize.curve_fit``, ``0 <= s_c^2 <= C(0)``, ``T / 2 <= tau <= 1000 s``); the
+    white part is ``C(0) - s_c^2``. The component is kept for an error state when
+    ``s_c^2 >= min_correlated_fraction C(0)``, ``tau >= min_time_constant_periods T`` and
+    the shape of its one-frame increments (:func:`increment_shape`) is at least
+    ``min_increment_shape``: an error that decorrelates within a few frames is close to
+    white at the tracker's time scale, and a jump process (a lidar's velocity, held
+    between the updates of its own tracker and redrawn at each: an exponential
+    autocorrelation, but steps that are zero or large) breaks the Gaussian increments a
+    Gauss-Markov state assumes, so a filter that models it rejects the jumps at the
+    gate. Such a component keeps its mean square in ``N_S``.
+    """
+    from scipy.optimize import curve_fit
+
+    K = max(2, int(max_lag_s / period_s))
+    mean, C, n = autocovariance(series, period_s, K)
+    lags = np.arange(1, K + 1)
+    ok = np.isfinite(C[1:]) & (n[1:] >= 10)
+    C0 = float(C[0])
+    if not (np.isfinite(C0) and C0 > 0) or ok.sum() < 2:
+        return GaussMarkovFit(mean, C0, 0.0, period_s, C0, False, int(n[1]) if K else 0)
+
+    def model(k: FloatArray, s2: float, tau: float) -> FloatArray:
+        return s2 * np.exp(-k * period_s / tau)
+
+    c1 = float(np.clip(C[1], 1e-12 * C0, C0))
+    rho = float(np.clip(c1 / C0, 1e-6, 1 - 1e-6))
+    tau0 = float(np.clip(-period_s / np.log(rho), period_s, 100.0))
+    try:
+        (s2, tau), _ = curve_fit(model, lags[ok].astype(float), C[1:][ok], p0=(c1, tau0),
+                                 bounds=([0.0, period_s / 2], [C0, 1000.0]))
+    except (RuntimeError, ValueError):
+        s2, tau = c1, tau0
+    s2, tau = float(s2), float(tau)
+    white = max(C0 - s2, 0.01 * C0)
+    shape = increment_shape(series, period_s)
+    kept = (s2 >= min_correlated_fraction * C0 and tau >= min_time_constant_periods * period_s
+            and shape >= min_increment_shape)
+    return GaussMarkovFit(mean, C0, s2, tau, white, kept, int(n[1]), shape)
 
 
 def _fmt(values: FloatArray | Sequence[float]) -> str:
@@ -210,20 +427,45 @@ class Calibration:
             return [float(f"{float(x) * self.inflation:.4g}") for x in v]
 
         return {name: {"process_noise_var": r(n.process_var),
-                       "measurement_noise_var": r(n.measurement_var)}
+                       "measurement_noise_var": r(n.white_var)}
                 for name, n in self.sensors.items()}
+
+    def error_values(self, name: str) -> dict[str, list[float] | list[str]] | None:
+        """The ``GaussMarkovError`` fields of sensor ``name`` (variances inflated, four
+        significant digits), or None without error states."""
+        n = self.sensors[name]
+        if not n.correlated or n.errors is None:
+            return None
+        fits = [n.errors[k] for k in n.correlated]
+
+        def g(v: float) -> float:
+            return float(f"{v:.4g}")
+
+        return {"columns": [COMPONENTS[k] for k in n.correlated],
+                "mean": [g(f.mean) for f in fits],
+                "variance": [g(max(f.correlated_var, 1e-3 * f.total_var, 1e-9)
+                               * self.inflation) for f in fits],
+                "time_constant_s": [g(max(f.time_constant_s, n.period_s)) for f in fits]}
 
     def table(self) -> pd.DataFrame:
         """One row per sensor and component: raw and inflated values."""
         rows = []
         for name, n in self.sensors.items():
             for k, c in enumerate(COMPONENTS):
-                rows.append({"sensor": name, "component": c,
-                             "measurement_bias": n.measurement_bias[k],
-                             "measurement_var_raw": n.measurement_var[k],
-                             "process_var_raw": n.process_var[k],
-                             "measurement_noise_var": n.measurement_var[k] * self.inflation,
-                             "process_noise_var": n.process_var[k] * self.inflation})
+                row = {"sensor": name, "component": c,
+                       "measurement_bias": n.measurement_bias[k],
+                       "measurement_var_raw": n.measurement_var[k],
+                       "process_var_raw": n.process_var[k],
+                       "measurement_noise_var": n.white_var[k] * self.inflation,
+                       "process_noise_var": n.process_var[k] * self.inflation}
+                if n.errors is not None:
+                    f = n.errors[k]
+                    row.update({"correlated_var": f.correlated_var * self.inflation
+                                if k in n.correlated else 0.0,
+                                "time_constant_s": f.time_constant_s
+                                if k in n.correlated else np.nan,
+                                "increment_shape": f.increment_shape})
+                rows.append(row)
         return pd.DataFrame(rows)
 
     def tracker_config(self, base: str = "paper") -> str:
@@ -262,14 +504,29 @@ class Calibration:
                 f"{n.n_process} pairs",
                 f"    measurement_noise_var: {_fmt(v['measurement_noise_var'])}"
                 f"  # raw {_fmt(n.measurement_var)}, bias {_fmt(n.measurement_bias)}, "
-                f"{n.n_measurement} frames",
+                f"{n.n_measurement} frames" + (", white part where an error state"
+                                               if n.correlated else ""),
             ]
+            err = self.error_values(name)
+            if err is not None:
+                lines += ["    error:      # Gauss-Markov part of the residual "
+                          "(autocovariance fit)",
+                          "      _target_: trackfw.sensors.GaussMarkovError",
+                          f"      frame: {n.error_frame}"]
+                lines += [f"      {key}: [{', '.join(str(x) for x in val)}]"
+                          for key, val in err.items()]
+            elif n.errors is not None:
+                lines += ["    error: null   # no component with a correlated part kept"]
         return "\n".join(lines) + "\n"
 
 
 def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | None = None,
                    inflation: float = 1.5, sensors: Sequence[str] | None = None,
-                   target_id: int = 0) -> Calibration:
+                   target_id: int = 0, errors: bool = False, max_lag_s: float = 3.0,
+                   min_correlated_fraction: float = 0.1, min_time_constant_periods: float = 5.0,
+                   min_increment_shape: float = 0.5, error_frame: str = "sensor",
+                   error_objects: str = "target",
+                   static_speed_mps: float = 1.5) -> Calibration:
     """Estimate ``P_S`` and ``N_S`` (diagonals) of each sensor from drives with ground truth.
 
     Residuals are pooled over all recordings (every sample weighs the same).
@@ -287,6 +544,17 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
         first recording).
     target_id : int
         The instrumented target.
+    errors : bool
+        Also fit each component's Gauss-Markov error (:func:`fit_gauss_markov`, with
+        ``max_lag_s``, ``min_correlated_fraction``, ``min_time_constant_periods`` and
+        ``min_increment_shape``), in
+        the axes ``error_frame`` (``sensor``, or ``line_of_sight``: the residuals turned
+        into along / across the line of sight, :func:`line_of_sight_residuals`; their white
+        parts then stand for ``N_S`` on x, y and vx, vy), from the residuals of
+        ``error_objects``: ``target`` (the instrumented target, as ``N_S``), ``moving``
+        (every reported object with a ground truth moving at ``static_speed_mps`` or
+        more, :func:`object_residuals`: the error law the tracker meets on every object,
+        aspect changes and side views included) or ``all``.
 
     Returns
     -------
@@ -310,12 +578,32 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
     if not names:
         raise TrackfwError(f"recording '{recordings[0].name}' has no sensor measuring "
                            f"{list(COMPONENTS)} to calibrate")
+    if not (math.isfinite(max_lag_s) and max_lag_s > 0):
+        raise ConfigError(f"max_lag_s: must be a number > 0, got {max_lag_s!r}")
+    if error_objects not in ("target", "moving", "all"):
+        raise ConfigError(f"error_objects: must be target, moving or all, got "
+                          f"{error_objects!r}")
+    if error_frame not in ("sensor", "line_of_sight"):
+        raise ConfigError(f"error_frame: must be sensor or line_of_sight, got {error_frame!r}")
+    if not (math.isfinite(min_time_constant_periods) and min_time_constant_periods >= 1):
+        raise ConfigError(f"min_time_constant_periods: must be a number >= 1, got "
+                          f"{min_time_constant_periods!r}")
+    if not (0.0 <= min_correlated_fraction <= 1.0):
+        raise ConfigError(f"min_correlated_fraction: must be in [0, 1], got "
+                          f"{min_correlated_fraction!r}")
     out: dict[str, SensorNoise] = {}
     for name in names:
-        meas, proc, periods = [], [], []
+        meas, proc, periods, series = [], [], [], []
         for rec in recordings:
-            meas.append(measurement_residuals(rec, name, config, target_id)[list(COMPONENTS)]
-                        .to_numpy())
+            res = measurement_residuals(rec, name, config, target_id)
+            meas.append(res[list(COMPONENTS)].to_numpy())
+            if errors and error_objects != "target":
+                parts = object_residuals(rec, name, static_speed_mps
+                                         if error_objects == "moving" else 0.0)
+            else:
+                parts = [res]
+            series += [line_of_sight_residuals(r) if error_frame == "line_of_sight" else r
+                       for r in parts]
             fr = rec.frames[rec.frames["sensor"].astype(str) == name]
             t = np.sort(fr["t"].to_numpy(dtype=np.float64))
             proc.append(process_residuals(rec, t, target_id))
@@ -330,11 +618,18 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
         if len(p) == 0:
             raise TrackfwError(f"sensor '{name}': fewer than two frames with ground truth, "
                                f"so its process noise cannot be estimated")
+        period = float(np.median(np.concatenate(periods)))
+        fits = None
+        if errors:
+            fits = tuple(fit_gauss_markov(
+                [(r["t"].to_numpy(np.float64), r[c].to_numpy(np.float64)) for r in series],
+                period, max_lag_s, min_correlated_fraction, min_time_constant_periods,
+                min_increment_shape) for c in COMPONENTS)
         out[name] = SensorNoise(
             sensor=name, measurement_var=np.mean(m ** 2, axis=0),
             measurement_bias=np.mean(m, axis=0), process_var=np.mean(p ** 2, axis=0),
-            period_s=float(np.median(np.concatenate(periods))), n_measurement=len(m),
-            n_process=len(p))
+            period_s=period, n_measurement=len(m), n_process=len(p), errors=fits,
+            error_frame=error_frame)
     return Calibration(sensors=out, inflation=float(inflation),
                        recordings=[(r.name, r.duration_s) for r in recordings])
 

@@ -17,6 +17,7 @@ family              base class                                 verb
 motion models       :class:`trackfw.motion.MotionModel`        ``predict``
 ego compensation    :class:`trackfw.ego.EgoCompensation`       ``compensate``
 sensor models       :class:`trackfw.sensors.SensorModel`       ``measure`` / ``initiate``
+sensor errors       :class:`trackfw.sensors.SensorError`       ``transition``
 association cost    :class:`trackfw.association.Cost`          ``cost``
 gating              :class:`trackfw.gating.Gate`               ``admit``
 association         :class:`trackfw.association.Associator`    ``associate``
@@ -26,6 +27,9 @@ track management    :class:`trackfw.management.TrackManager`   ``manage``
 
 from __future__ import annotations
 
+from functools import cached_property
+from typing import Any
+
 from pydantic import BaseModel, ConfigDict
 
 
@@ -33,3 +37,21 @@ class Component(BaseModel):
     """Frozen, validated configuration of one pipeline stage."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", arbitrary_types_allowed=True)
+
+    def model_copy(self, *, update: Any = None, deep: bool = False) -> Any:
+        """pydantic's copy (``update`` is not validated), without the values cached from
+        the fields (:func:`functools.cached_property`): the copy derives them again from
+        its own fields, so a copy with another ``sensors`` or ``models`` never sees the
+        original's."""
+        copied = super().model_copy(update=update, deep=deep)
+        for klass in type(self).__mro__:
+            for name, attr in vars(klass).items():
+                if isinstance(attr, cached_property):
+                    copied.__dict__.pop(name, None)
+        return copied
+
+    def fields(self) -> dict[str, Any]:
+        """The configured fields by name (no cached values): what ``model_validate``
+        takes to build a changed copy."""
+        return {name: getattr(self, name) for name in type(self).model_fields}
+

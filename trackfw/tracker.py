@@ -38,12 +38,53 @@ from trackfw.geometry import VelocityFrame, affine_to_over_ground, affine_to_rel
 from trackfw.kalman import Array
 from trackfw.management import FrameOutcome, PaperManagement, TrackManager
 from trackfw.motion import ConstantVelocity, MotionModel, PredictedMeasurement
-from trackfw.sensors import SensorModel
+from trackfw.sensors import SensorError, SensorModel
 from trackfw.tracks import TrackTable
 
 log = logging.getLogger(__name__)
 
 _CARTESIAN = ("x", "y", "vx", "vy")
+
+
+@dataclass(frozen=True)
+class FrameErrors:
+    """The reporting sensor's error states in one frame's columns.
+
+    ``B`` (m, d) puts the states on the measured columns (its ``sensor`` frame);
+    ``idx`` (d,) is their place in the tracking state; ``mean``, ``birth_var`` (d,)
+    their prior; ``line_of_sight`` the (along, across) state pairs with the rows of the
+    measured ``x``-like and ``y``-like columns, rotated per track by :meth:`at`;
+    ``association_margin`` the error's ``SensorError.association_margin``.
+    """
+
+    B: Array
+    idx: NDArray[np.intp]
+    mean: Array
+    birth_var: Array
+    line_of_sight: tuple[tuple[int, int, int, int], ...] = ()
+    association_margin: float = 0.0
+
+    def association_noise(self, R: Array, s: Array) -> Array:
+        """The measurement noise the cost and the gate see: ``R`` plus
+        ``association_margin B Sigma B^T`` (``Sigma`` the errors' stationary variances)
+        at the sensor quantities ``s`` (N, 4)."""
+        if self.association_margin == 0:
+            return R
+        B = self.at(s)
+        return R + self.association_margin * ((B * self.birth_var) @ np.swapaxes(B, -1, -2))
+
+    def at(self, s: Array) -> Array:
+        """``B`` for objects at the sensor quantities ``s`` (N, 4): ``B`` itself, or one
+        (N, m, d) with every line-of-sight pair rotated by the azimuth of ``s``."""
+        if not self.line_of_sight:
+            return self.B
+        az = np.arctan2(s[:, 1], s[:, 0])
+        c, sn = np.cos(az), np.sin(az)
+        out = np.repeat(self.B[None], s.shape[0], axis=0)
+        for ja, jc, rx, ry in self.line_of_sight:
+            out[:, rx, ja], out[:, ry, ja] = c, sn          # along: (cos, sin)
+            out[:, rx, jc], out[:, ry, jc] = -sn, c         # across: (-sin, cos)
+        return out
 
 
 @dataclass(frozen=True)
@@ -181,12 +222,49 @@ class Tracker(Component):
 
     def sensor_model(self, sensor: str, kind: str = "other") -> SensorModel:
         """The model of ``sensor``, looked up by name, then by kind."""
-        model = self.sensors.get(sensor) or self.sensors.get(kind)
-        if model is None:
-            raise ConfigError(
-                f"tracker.sensors has no model for sensor '{sensor}' (kind '{kind}'); "
-                f"configured: {sorted(self.sensors)}")
-        return model
+        return self.sensors[self.sensor_key(sensor, kind)]
+
+    def sensor_key(self, sensor: str, kind: str = "other") -> str:
+        """The key in ``sensors`` of ``sensor``'s model: its name, else its kind."""
+        for key in (sensor, kind):
+            if self.sensors.get(key) is not None:
+                return key
+        raise ConfigError(
+            f"tracker.sensors has no model for sensor '{sensor}' (kind '{kind}'); "
+            f"configured: {sorted(self.sensors)}")
+
+    @cached_property
+    def error_layout(self) -> dict[str, tuple[SensorError, NDArray[np.intp]]]:
+        """The error states of the sensors with an ``error``: per key of ``sensors``, its
+        error and the indices of its states in the tracking state (after the motion
+        model's components, in the order of ``sensors``; named ``err_<key>_<column>``)."""
+        layout: dict[str, tuple[SensorError, NDArray[np.intp]]] = {}
+        i = self.motion.n
+        for key, model in self.sensors.items():
+            if model.error is not None:
+                layout[key] = (model.error, np.arange(i, i + model.error.d))
+                i += model.error.d
+        return layout
+
+    @cached_property
+    def filter_motion(self) -> MotionModel:
+        """The motion model the cycle runs: ``motion`` itself, or, when some sensor has an
+        ``error``, ``motion`` over the state extended by the error states
+        (:meth:`~trackfw.motion.MotionModel.with_error_states`)."""
+        if not self.error_layout:
+            return self.motion
+        names = tuple(f"err_{key}_{c}" for key, (error, _) in self.error_layout.items()
+                      for c in error.columns)
+        return self.motion.with_error_states(names, tuple(e for e, _ in
+                                                          self.error_layout.values()))
+
+    @cached_property
+    def _error_index(self) -> dict[str, NDArray[np.intp]]:
+        """:attr:`error_layout`'s indices in :attr:`filter_motion`'s state (an IMM's
+        common state orders its components by model)."""
+        names = self.filter_motion.state_names
+        return {key: np.array([names.index(f"err_{key}_{c}") for c in error.columns])
+                for key, (error, _) in self.error_layout.items()}
 
     @cached_property
     def active_gate(self) -> Gate:
@@ -215,6 +293,9 @@ class Tracker(Component):
     def _assemble(self, sensor: SensorModel, measures: tuple[str, ...]) -> Assembly:
         if self.path == "numpy":
             return Assembly(None, None, "path='numpy'")
+        if self.error_layout:
+            return Assembly(None, None, f"error states of sensors {sorted(self.error_layout)} "
+                                        f"have no compiled kernel")
         from trackfw.fast.jit import available
         if not available():
             return Assembly(None, None, "numba is not installed or is disabled "
@@ -245,13 +326,20 @@ class Tracker(Component):
         key = (id(self), frame.sensor, frame.kind, frame.measures)
         found = self._lanes.get(key)
         if found is None:
-            sensor = self.sensor_model(frame.sensor, frame.kind)
+            name = self.sensor_key(frame.sensor, frame.kind)
+            sensor = self.sensors[name]
+            if sensor.error is not None:
+                unknown = [c for c in sensor.error.columns if c not in frame.measures]
+                if unknown:
+                    raise ConfigError(
+                        f"tracker.sensors.{name}.error.columns: {unknown} not measured by "
+                        f"sensor '{frame.sensor}' (its frames have {list(frame.measures)})")
             found = self._lanes[key] = (sensor, self.compiled_kernels(sensor, frame.measures))
         return found
 
     def initial_state(self) -> TrackerState:
         """An empty track list (the motion model's table)."""
-        return TrackerState(tracks=self.motion.initial_tracks())
+        return TrackerState(tracks=self.filter_motion.initial_tracks())
 
     def update(self, state: TrackerState, frame: SensorFrame) -> TrackerState:
         """One fusion cycle: the fused list after the sensor frame ``frame``.
@@ -274,14 +362,19 @@ class Tracker(Component):
                                 _NO_NIS)
         tracks = self._predict(tracks, sensor, frame, dt)
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
-        measure = partial(self._measurement, sensor, T, c, frame.measures)
+        measure = partial(self._measurement, sensor, T, c, frame.measures,
+                          errors=self._frame_errors(frame))
         pred = measure(tracks.x, tracks.P)
         z = frame.z
-        pairs = self._candidates(pred.z_pred, pred.Pzz, z, pred.R, frame.measures, pred.angular)
+        errors = measure.keywords["errors"]
+        R_assoc = pred.R if errors is None else errors.association_noise(
+            pred.R, tracks.x @ T.T + c)
+        pairs = self._candidates(pred.z_pred, pred.Pzz, z, R_assoc, frame.measures, pred.angular)
         assoc = self.associator.associate(pairs, self.cost.cost(pairs),
                                           self.active_gate.admit(pairs))
         nis = self._nis(pred, z, assoc.track_index, assoc.detection_index)
-        tracks, x_upd, P_upd = self.motion.correct_tracks(tracks, assoc, z, pred, measure)
+        tracks, x_upd, P_upd = self.filter_motion.correct_tracks(tracks, assoc, z, pred,
+                                                                 measure)
         x_birth, P_birth = self._births(sensor, z[assoc.unassigned_detections(frame.M)],
                                         frame)
         outcome = FrameOutcome(
@@ -307,32 +400,80 @@ class Tracker(Component):
         the frame's odometry."""
         if not tracks.N:
             return tracks
-        names = self.motion.state_names
-        Q = sensor.process_noise(tracks.n) if self.motion.uses_sensor_noise else None
+        motion = self.filter_motion
+        names = motion.state_names
+        Q = sensor.process_noise(self.motion.n) if motion.uses_sensor_noise else None
+        if Q is not None and Q.shape[0] != tracks.n:      # error states: no P_S on them
+            Q = np.pad(Q, (0, tracks.n - Q.shape[0]))
 
         def compensate(x: Array, P: Array) -> tuple[Array, Array]:
             return self.ego.compensate(x, P, names, frame.speed_mps, frame.yaw_rate_rps, dt)
 
-        return self.motion.predict_tracks(tracks, dt, Q, compensate)
+        return motion.predict_tracks(tracks, dt, Q, compensate)
+
+    def _frame_errors(self, frame: SensorFrame) -> FrameErrors | None:
+        """The reporting sensor's error states in this frame's columns, or None."""
+        if not self.error_layout:
+            return None
+        key = self.sensor_key(frame.sensor, frame.kind)
+        if key not in self.error_layout:
+            return None
+        error = self.error_layout[key][0]
+        B = np.zeros((len(frame.measures), error.d))
+        for j, column in enumerate(error.columns):
+            B[frame.measures.index(column), j] = 1.0
+        rows = tuple((ja, jc, frame.measures.index(error.columns[ja]),
+                      frame.measures.index(error.columns[jc]))
+                     for ja, jc in error.line_of_sight_pairs)
+        return FrameErrors(B, self._error_index[key], error.prior_mean, error.birth_var, rows,
+                           error.association_margin)
 
     def _measurement(self, sensor: SensorModel, T: Array, c: Array, measures: tuple[str, ...],
-                     x: Array, P: Array) -> PredictedMeasurement:
+                     x: Array, P: Array,
+                     errors: FrameErrors | None = None
+                     ) -> PredictedMeasurement:
         """The sensor's prediction for states ``x, P`` with the state/measurement
-        cross-covariance; with a linear sensor also ``H`` in the state (for Joseph)."""
+        cross-covariance; with a linear sensor also ``H`` in the state (for Joseph).
+
+        With the sensor's error states ``errors = (B, idx)`` the measurement is
+        ``h(s) + B e``: with ``G`` the sensor's (linearised) measurement matrix in the
+        state (``H T``; ``Psz^T Ps^-1 T`` for a non-linear sensor), ``z_pred += B e``,
+        ``Pzz += G P_xe B^T + B P_ex G^T + B P_ee B^T``, ``Pxz += P_:e B^T``, ``H += B``
+        on the error columns. Line-of-sight errors have one ``B`` per track, at the
+        azimuth of its predicted position (taken as known: the update is then the
+        general ``P - K S K^T``, not Joseph's, which needs one ``H``)."""
         Ps = kalman.right_matmul(T @ P, T.T)
         pred = sensor.measure(x @ T.T + c, Ps, measures)
         if pred.H is not None:
             H_full = pred.H @ T
-            return PredictedMeasurement(pred.z_pred, pred.Pzz, pred.R,
-                                        kalman.right_matmul(P, H_full.T), H_full, pred.angular)
-        return PredictedMeasurement(pred.z_pred, pred.Pzz, pred.R,
-                                    P @ T.T @ np.linalg.solve(Ps, pred.Psz), None, pred.angular)
+            Pxz = kalman.right_matmul(P, H_full.T)
+        else:
+            H_full = None
+            Gt = T.T @ np.linalg.solve(Ps, pred.Psz)            # (N, n, m)
+            Pxz = P @ Gt
+        if errors is None:
+            return PredictedMeasurement(pred.z_pred, pred.Pzz, pred.R, Pxz, H_full, pred.angular)
+        idx = errors.idx
+        B = errors.at(x @ T.T + c)                              # (m, d) or (N, m, d)
+        Bt = np.swapaxes(B, -1, -2)
+        PxeBt = P[:, :, idx] @ Bt                               # (N, n, m)
+        GPxeBt = np.swapaxes(Pxz, 1, 2)[:, :, idx] @ Bt         # G P_xe B^T = (P G^T)^T_e B^T
+        Pzz = pred.Pzz + GPxeBt + np.swapaxes(GPxeBt, 1, 2) + B @ P[:, idx][:, :, idx] @ Bt
+        z_pred = pred.z_pred + (x[:, idx] @ B.T if B.ndim == 2
+                                else np.einsum("nij,nj->ni", B, x[:, idx]))
+        if H_full is not None and B.ndim == 3:
+            H_full = None
+        elif H_full is not None:
+            H_full = H_full.copy()
+            H_full[:, idx] += B
+        return PredictedMeasurement(z_pred, kalman.symmetrize(Pzz), pred.R, Pxz + PxeBt,
+                                    H_full, pred.angular)
 
     @cached_property
     def _sensor_rows(self) -> tuple[Array, list[int]]:
         """``E`` (4, n) selecting ``x, y, vx, vy`` from the state, and their indices."""
-        idx = [self.motion.index(c) for c in _CARTESIAN]
-        E = np.zeros((4, self.motion.n))
+        idx = [self.filter_motion.index(c) for c in _CARTESIAN]
+        E = np.zeros((4, self.filter_motion.n))
         E[np.arange(4), idx] = 1.0
         return E, idx
 
@@ -340,16 +481,35 @@ class Tracker(Component):
         """``(T, c)``: the sensor quantities ``s = [x, y, vx, vy]`` (``relative_rate``
         velocity) of a state ``x`` are ``T x + c``; ``T`` is (4, n). Both are cached by
         value and read only."""
-        return _state_to_sensor(tuple(self._sensor_rows[1]), self.motion.n, self.velocity,
+        return _state_to_sensor(tuple(self._sensor_rows[1]), self.filter_motion.n, self.velocity,
                                 speed_mps, yaw_rate_rps)
 
     def _births(self, sensor: SensorModel, z: Array, frame: SensorFrame) -> tuple[Array, Array]:
-        """States of new tracks from unassociated detections, in the tracking frame."""
-        s0, Ps0 = sensor.initiate(z, frame.measures)
+        """States of new tracks from unassociated detections, in the tracking frame.
+
+        With error states: every sensor's start at their prior mean and variance,
+        uncorrelated; the reporting sensor's error ``e`` is in the detection
+        (``z = h(s) + B e + v``), so ``s`` starts from ``z - B mu`` with covariance
+        ``P_s + J B Sigma B^T J^T`` and ``Cov(s, e) = -J B Sigma`` (``J = ds/dz`` of the
+        sensor's ``initiate``, by central differences; exact for a linear sensor)."""
+        errors = self._frame_errors(frame) if z.shape[0] else None
+        if errors is None:
+            s0, Ps0 = sensor.initiate(z, frame.measures)
+            Pse = None
+        else:
+            B = errors.at(sensor.initiate(z, frame.measures)[0])         # (m, d) / (K, m, d)
+            z = z - np.einsum("...ij,j->...i", B, errors.mean)
+            s0, Ps0 = sensor.initiate(z, frame.measures)
+            JB = self._initiate_jacobian(sensor, z, frame.measures) @ B    # (K, 4, d)
+            Sigma = errors.birth_var
+            Ps0 = Ps0 + np.matmul(JB * Sigma, np.swapaxes(JB, 1, 2))
+            Pse = -(JB * Sigma)
         if self.velocity == "over_ground":
             A, b = affine_to_over_ground(frame.speed_mps, frame.yaw_rate_rps)
             s0, Ps0 = s0 @ A.T + b, kalman.right_matmul(A @ Ps0, A.T)
-        n = self.motion.n
+            Pse = None if Pse is None else A @ Pse
+        motion = self.filter_motion
+        n = motion.n
         E, idx = self._sensor_rows
         if n == 4 and idx == [0, 1, 2, 3]:
             return s0, Ps0
@@ -357,9 +517,31 @@ class Tracker(Component):
         P0 = E.T @ Ps0 @ E
         P0 += sensor.unmeasured_var * (np.eye(n) - E.T @ E)
         for name, var in self.motion.birth_var.items():   # uncorrelated: only the diagonal
-            i = self.motion.index(name)
+            i = motion.index(name)
             P0[:, i, i] = var
+        for key, (error, _) in self.error_layout.items():
+            ie = self._error_index[key]
+            x0[:, ie] = error.prior_mean
+            P0[:, ie, ie] = error.birth_var
+        if Pse is not None and errors is not None:
+            ie = errors.idx
+            cross = E.T @ Pse                                              # (K, n, d)
+            P0[:, :, ie] += cross
+            P0[:, ie, :] += np.swapaxes(cross, 1, 2)
         return x0, P0
+
+    @staticmethod
+    def _initiate_jacobian(sensor: SensorModel, z: Array, measures: tuple[str, ...]) -> Array:
+        """``ds/dz`` (K, 4, m) of ``sensor.initiate`` at the detections ``z`` (K, m), by
+        central differences (step ``1e-4 (1 + |z|)``)."""
+        K, m = z.shape
+        h = 1e-4 * (1.0 + np.abs(z))                                       # (K, m)
+        steps = np.zeros((m, K, m))
+        steps[np.arange(m), :, np.arange(m)] = h.T
+        plus, _ = sensor.initiate((z[None] + steps).reshape(m * K, m), measures)
+        minus, _ = sensor.initiate((z[None] - steps).reshape(m * K, m), measures)
+        d = (plus - minus).reshape(m, K, 4) / (2.0 * h.T[:, :, None])     # (m, K, 4)
+        return np.transpose(d, (1, 2, 0))
 
     def _candidates(self, z_pred: Array, Pzz: Array, z: Array, R: Array,
                     measures: tuple[str, ...], angular: tuple[int, ...]) -> PairSet:

@@ -13,7 +13,7 @@ import pandas as pd
 import yaml
 
 from experiments.tables import markdown_table as _table
-from experiments.tables import require
+from experiments.tables import require, write_keeping_analysis
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -144,13 +144,7 @@ def write_results(directory: Path) -> Path:
                      f"{row['idsw_in_view_per_min']:.4g} in view.")
     lines += [f"- MSE: {wins} of {total} components "
               f"({'met' if wins >= total - 1 else 'missed'}).", ""]
-    out = directory / "RESULTS.md"
-    text = "\n".join(lines) + "\n"
-    marker = "<!-- analysis -->"
-    if out.is_file() and marker in out.read_text():
-        text += out.read_text().split(marker, 1)[1].join([marker, ""])
-    out.write_text(text)
-    return out
+    return write_keeping_analysis(directory / "RESULTS.md", "\n".join(lines) + "\n")
 
 
 def main(directory: Path = HERE) -> Path:

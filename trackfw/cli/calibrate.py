@@ -84,7 +84,25 @@ def run(cfg: DictConfig) -> str:
     names = None if sensors is None else [str(s) for s in sensors]
     start = time.perf_counter()
     recordings = _recordings(cfg)
-    calibration = estimate_noise(recordings, evaluation, float(inflation), names)
+    errors = cfg.get("errors", False)
+    if not isinstance(errors, bool):
+        raise ConfigError(f"errors: must be true or false, got {errors!r}")
+    numbers = {key: cfg.get(key, default) for key, default in (
+        ("max_lag_s", 3.0), ("min_correlated_fraction", 0.1),
+        ("min_time_constant_periods", 5.0), ("min_increment_shape", 0.5))}
+    for key, value in numbers.items():
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(f"{key}: must be a number, got {value!r}")
+    calibration = estimate_noise(recordings, evaluation, float(inflation), names,
+                                 errors=errors, error_frame=str(cfg.get("error_frame",
+                                                                        "sensor")),
+                                 error_objects=str(cfg.get("error_objects", "target")),
+                                 max_lag_s=float(numbers["max_lag_s"]),
+                                 min_correlated_fraction=float(numbers["min_correlated_fraction"]),
+                                 min_time_constant_periods=float(
+                                     numbers["min_time_constant_periods"]),
+                                 min_increment_shape=float(
+                                     numbers["min_increment_shape"]))
     write_tracker_config(calibration, out, base)
     elapsed = time.perf_counter() - start
     table = calibration.table()

@@ -2,6 +2,7 @@
 ``initial_tracks``, ``predict_tracks``, ``correct_tracks`` (single-model default in the
 base, the IMM's own in :mod:`trackfw.motion.imm`)."""
 
+from trackfw.motion.augmented import ErrorAugmented
 from trackfw.motion.base import (
     Compensate,
     Measure,
@@ -16,4 +17,4 @@ from trackfw.motion.imm import InteractingMultipleModel
 
 __all__ = ["Compensate", "Measure", "MotionModel", "PredictedMeasurement", "ConstantVelocity",
            "ConstantAcceleration", "ConstantTurn", "InteractingMultipleModel",
-           "white_noise_block"]
+           "white_noise_block", "ErrorAugmented"]

@@ -37,6 +37,7 @@ from trackfw.fast import layout as kernels
 from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.physical import MAX_VARIANCE
+from trackfw.sensors.errors import SensorError
 from trackfw.tracks import TrackTable
 
 ProcessNoiseChoice = Literal["sensor", "continuous_white_noise", "discrete_white_noise"]
@@ -191,6 +192,28 @@ class MotionModel(Component):
     @abstractmethod
     def transition(self, dt: float) -> Array:
         """The (n, n) transition matrix for a step of ``dt`` seconds."""
+
+    def jacobian(self, x: Array, dt: float) -> Array:
+        """``df/dx`` of the transition at the states ``x`` (N, n): (n, n) when it does not
+        depend on the state (the default: :meth:`transition`), else (N, n, n). What the
+        cross-covariance of the state with the error states of a sensor
+        (:meth:`with_error_states`) is propagated with; a model whose :meth:`predict` is
+        not ``transition`` must override it."""
+        return self.transition(dt)
+
+    def with_error_states(self, names: tuple[str, ...],
+                          errors: tuple[SensorError, ...]) -> MotionModel:
+        """This model over the state extended by the sensors' error states ``names``
+        (one per column of each of ``errors``, in order): a declaration the tracker uses
+        when a sensor has an ``error`` (:class:`~trackfw.motion.ErrorAugmented`; an IMM
+        extends each of its models)."""
+        from trackfw.motion.augmented import ErrorAugmented
+        return ErrorAugmented(model=self, error_names=names, errors=errors)
+
+    @property
+    def label(self) -> str:
+        """The model's name in outputs (an IMM's ``p_mode<j>_<label>`` columns)."""
+        return type(self).__name__
 
     def noise(self, dt: float) -> Array:
         """The (n, n) white-noise process covariance of a step of ``dt`` seconds (cached

@@ -17,6 +17,7 @@ from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.motion.base import Compensate, Measure, MotionModel, PredictedMeasurement
 from trackfw.physical import MAX_VARIANCE
+from trackfw.sensors.errors import SensorError
 from trackfw.tracks import TrackTable
 
 _REQUIRED = ("x", "y", "vx", "vy")
@@ -189,8 +190,15 @@ class InteractingMultipleModel(MotionModel):
     def track_columns(self, tracks: TrackTable) -> dict[str, Array]:
         """``p_mode<j>_<Model>``: the probability of each model, (N,) each."""
         assert tracks.mode_prob is not None
-        return {f"p_mode{j}_{type(model).__name__}": tracks.mode_prob[:, j]
+        return {f"p_mode{j}_{model.label}": tracks.mode_prob[:, j]
                 for j, model in enumerate(self.models)}
+
+    def with_error_states(self, names: tuple[str, ...],
+                          errors: tuple[SensorError, ...]) -> InteractingMultipleModel:
+        """The IMM of its models each extended by the error states (every mode carries
+        them: they are never reset as unmodelled components)."""
+        return type(self).model_validate(
+            {**self.fields(), "models": [m.with_error_states(names, errors) for m in self.models]})
 
     # -- the IMM cycle ------------------------------------------------------------------
     def mix(self, mode_x: Array, mode_P: Array, mode_prob: Array) -> tuple[Array, Array, Array]:

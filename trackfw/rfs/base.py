@@ -67,6 +67,11 @@ class DeferredDecisionTracker(Tracker):
                     f"{name}: {me} has no {name} stage (it associates and manages its "
                     f"tracks itself), got {type(got).__name__}; drop {option} (or "
                     f"tracker.{name}) from the command line")
+        with_error = sorted(k for k, m in self.sensors.items() if m.error is not None)
+        if with_error:
+            raise ValueError(f"sensors.{with_error[0]}.error: {me} has no error states "
+                             f"(correlated sensor errors need the Tracker's cycle); drop "
+                             f"the error of sensors {with_error}")
         if self.motion.initial_tracks().mode_prob is not None:
             raise ValueError(f"motion: {me} needs a single motion model (its "
                              f"hypotheses are single Gaussians), got "

@@ -21,6 +21,7 @@ from trackfw.components import Component
 from trackfw.fast.spec import KernelSpec
 from trackfw.kalman import Array
 from trackfw.physical import MAX_VARIANCE
+from trackfw.sensors.errors import SensorError
 
 #: the quantities a sensor model works with, in this order
 SENSOR_STATE = ("x", "y", "vx", "vy")
@@ -69,6 +70,12 @@ class SensorModel(Component):
     ``process_noise_var`` is the diagonal of the paper's ``P_S``: the process noise added
     at each prediction to a frame of this sensor, one entry per state component of the
     motion model, in (m)^2 and (m/s)^2 for ``[x, y, vx, vy]``.
+
+    ``error`` (:mod:`trackfw.sensors.errors`) makes the error of some measured columns
+    correlated in time (a bias or a Gauss-Markov process) on top of the white noise the
+    model itself states; the tracker estimates it per track (state augmentation). The
+    model's ``measure`` and ``initiate`` do not see it: the tracker adds the error states
+    to the prediction (:meth:`trackfw.Tracker.error_layout`).
     """
 
     process_noise_var: tuple[float, ...] | None = Field(
@@ -78,6 +85,11 @@ class SensorModel(Component):
     unmeasured_var: float = Field(
         default=100.0, gt=0, le=MAX_VARIANCE,
         description="variance given at birth to state components the sensor does not measure")
+    error: SensorError | None = Field(
+        default=None,
+        description="correlated error of some measured columns (trackfw.sensors.errors: "
+                    "GaussMarkovError, RandomWalkBias): the tracker then carries one error "
+                    "state per column and track; None = white noise only (N_S)")
 
     @abstractmethod
     def measure(self, s: Array, Ps: Array, measures: tuple[str, ...]) -> MeasurementPrediction:

@@ -102,15 +102,16 @@ class LinearSensor(SensorModel):
         """Itself when ``measurement_noise_var`` has one entry per column of ``measures``;
         for a subset of ``x, y, vx, vy`` and a model with the four variances, a copy with
         the variances of those columns; None for non-Cartesian columns or any other
-        count."""
+        count. An ``error`` keeps the columns of ``measures``."""
         m = tuple(measures)
         if not m or not set(m) <= set(SENSOR_STATE):
             return None
+        error = None if self.error is None else self.error.restricted(m)
         if len(self.measurement_noise_var) == len(m):
-            return self
+            return self if error is self.error else self.model_copy(update={"error": error})
         if len(self.measurement_noise_var) == len(SENSOR_STATE):
             var = tuple(self.measurement_noise_var[SENSOR_STATE.index(c)] for c in m)
-            return self.model_copy(update={"measurement_noise_var": var})
+            return self.model_copy(update={"measurement_noise_var": var, "error": error})
         return None
 
     def _R(self, measures: tuple[str, ...]) -> Array:
