@@ -227,3 +227,33 @@ def test_deferred_decision_trackers_refuse_error_states() -> None:
     with pytest.raises(ValidationError, match="sensors.radar.error: GaussianMixturePHD has "
                                               "no error states"):
         GaussianMixturePHD(sensors={"radar": radar})
+
+
+def test_a_recording_without_the_sensor_tracks_without_its_error_states() -> None:
+    """A lidar-only recording, a tracker whose radar has error states: the same tracks as
+    the tracker without them (the radar's states would never be observed)."""
+    from dataclasses import replace
+
+    from recording_factory import make_recording
+
+    from trackfw.pipeline import fit_sensor_models, run_tracker
+    from trackfw.recording import iter_frames
+
+    rec = make_recording(duration_s=3.0, noise_std_m=0.2, seed=1)
+    lidar_only = replace(rec, sensors={"lidar": rec.sensors["lidar"]},
+                         frames=rec.frames[rec.frames["sensor"] == "lidar"],
+                         detections=rec.detections[rec.detections["sensor"] == "lidar"])
+    lidar = LinearSensor(process_noise_var=PS, measurement_noise_var=NS_L)
+    radar = LinearSensor(process_noise_var=PS, measurement_noise_var=NS_R)
+    plain = Tracker(sensors={"lidar": lidar, "radar": radar})
+    with_err = Tracker(sensors={"lidar": lidar,
+                                "radar": radar.model_copy(update={"error": RADAR_ERR})})
+    assert fit_sensor_models(with_err, rec).filter_motion.n == 7      # both sensors: kept
+    fitted = fit_sensor_models(with_err, lidar_only)
+    assert fitted.sensors["radar"].error is None and fitted.filter_motion.n == 4
+    frames = list(iter_frames(lidar_only))
+    a, *_ = run_tracker(plain, frames)
+    b, *_ = run_tracker(fitted, frames)
+    assert len(a) > 50
+    np.testing.assert_array_equal(a[["x", "y", "vx", "vy"]].to_numpy(),
+                                  b[["x", "y", "vx", "vy"]].to_numpy())

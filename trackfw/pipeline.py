@@ -270,7 +270,9 @@ def fit_sensor_models(tracker: Tracker, recording: Recording) -> Tracker:
     with the four variances of ``x, y, vx, vy`` keeps those of the measured columns, so
     the paper's lidar model serves a position-only lidar). A Cartesian sensor with no
     model gets a ``LinearSensor`` with :data:`DEFAULT_NOISE_VAR` and the process noise of
-    the tracker's first model. Each change is logged as a warning.
+    the tracker's first model. Each change is logged as a warning. A model with an
+    ``error`` that no sensor of the recording uses loses it (its error states would
+    never be observed): a recording of one sensor tracks with that sensor's states only.
 
     Raises
     ------
@@ -311,6 +313,12 @@ def fit_sensor_models(tracker: Tracker, recording: Recording) -> Tracker:
             log.warning("recording %s: sensor '%s' measures %s; its model is restricted to "
                         "them", recording.name, name, list(measures))
             models[name] = adapted
+            changed = True
+    used = {name if name in tracker.sensors else info.kind
+            for name, info in recording.sensors.items()}
+    for key, model in tracker.sensors.items():
+        if key not in used and model.error is not None:   # no frame would observe them
+            models[key] = model.model_copy(update={"error": None})
             changed = True
     if not changed:
         return tracker
