@@ -16,6 +16,7 @@ from trackfw.association import (
 from trackfw.gating import ChiSquareGate, EuclideanGate
 from trackfw.management import FrameOutcome, MOfNManagement, PaperManagement
 from trackfw.motion import ConstantAcceleration, ConstantTurn, ConstantVelocity
+from trackfw.sensors import GaussMarkovError, RandomWalkBias
 from trackfw.tracks import TENTATIVE, TrackTable
 
 NAMES = ("x", "y", "vx", "vy")
@@ -40,6 +41,14 @@ MOTIONS = [ConstantVelocity(), ConstantAcceleration(),
            ConstantAcceleration(process_noise="continuous_white_noise", accel_noise_psd=1.0),
            ConstantTurn(process_noise="continuous_white_noise", accel_noise_psd=1.0,
                         turn_rate_noise_psd=0.1)]
+ERRORS = [GaussMarkovError(columns=("x", "y"), variance=(0.3, 0.1), time_constant_s=(1.5, 0.7),
+                           mean=(-0.4, 0.0)),
+          GaussMarkovError(columns=("x", "y", "vx", "vy"), variance=(0.3, 0.1, 0.2, 0.2),
+                           time_constant_s=(1.0,) * 4, frame="line_of_sight"),
+          RandomWalkBias(columns=("azimuth",), initial_var=(1e-4,)),
+          RandomWalkBias(columns=("y", "vy"), initial_var=(0.5, 0.2), walk_var_per_s=(0.01, 0.0))]
+MOTIONS += [m.with_error_states(tuple(f"err_s_{c}" for c in e.columns), (e,))
+            for m, e in ((MOTIONS[2], ERRORS[0]), (MOTIONS[5], ERRORS[3]))]
 MANAGERS = [PaperManagement(), MOfNManagement(), MOfNManagement(min_hit_probability=0.5)]
 
 
@@ -164,6 +173,35 @@ class TestMotionContract:
         x[0, motion.index("vx")] = 2.0
         x1, _ = motion.predict(x, np.eye(motion.n)[None], 0.5, np.zeros((motion.n,) * 2))
         assert x1[0, motion.index("x")] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("error", ERRORS, ids=lambda e: repr(e)[:50])
+class TestSensorErrorContract:
+    def test_zero_step_is_the_identity(self, error) -> None:
+        a, q = error.transition(0.0)
+        np.testing.assert_array_equal(a, np.ones(error.d))
+        np.testing.assert_array_equal(q, np.zeros(error.d))
+
+    def test_steps_compose(self, error) -> None:
+        """Two steps are one: a1 a2 = a12 and a2^2 q1 + q2 = q12."""
+        a1, q1 = error.transition(0.03)
+        a2, q2 = error.transition(0.05)
+        a, q = error.transition(0.08)
+        np.testing.assert_allclose(a1 * a2, a, rtol=1e-12)
+        np.testing.assert_allclose(a2 * a2 * q1 + q2, q, rtol=1e-12, atol=1e-15)
+
+    def test_birth_variance_and_shapes(self, error) -> None:
+        a, q = error.transition(0.1)
+        assert a.shape == q.shape == error.birth_var.shape == error.prior_mean.shape == (error.d,)
+        assert np.all(error.birth_var > 0) and np.all((a > 0) & (a <= 1)) and np.all(q >= 0)
+
+    def test_restriction_keeps_the_law_of_the_columns_kept(self, error) -> None:
+        kept = error.restricted(error.columns[:1])
+        if error.frame == "line_of_sight":
+            assert kept is None                     # half a pair: no state
+            return
+        assert kept is not None and kept.columns == error.columns[:1]
+        np.testing.assert_array_equal(kept.transition(0.2)[0], error.transition(0.2)[0][:1])
 
 
 def outcome(tracks: TrackTable, t: float, assoc: Association, births: int) -> FrameOutcome:
