@@ -74,3 +74,42 @@ def test_plot_ego_trajectory_writes_png(tmp_path: Path) -> None:
     out = plot_ego_trajectory(_recording(), tmp_path / "ego.png")
     assert out == tmp_path / "ego.png"
     _check_png(out, 600, 600)
+
+
+def test_ego_trajectory_of_a_static_sensor_shows_the_targets(tmp_path: Path) -> None:
+    """A static sensor's log (the ego does not move): the figure draws the targets' paths
+    and says the sensor is static, instead of one dot."""
+    from dataclasses import replace
+
+    from matplotlib.figure import Figure
+
+    rec = _recording()
+    t = rec.ego_rtk["t"].to_numpy()
+    rec = replace(rec, target_rtk=pd.DataFrame({
+        "t": t, "target_id": 0, "east": 480 + 2 * t, "north": -10 - 0.5 * t, "v_east": 2.0,
+        "v_north": -0.5, "heading": 0.0}))
+    still = rec.ego_rtk.copy()
+    still[["east", "north"]] = still[["east", "north"]].iloc[0].to_numpy()
+    drawn: list[Figure] = []
+    import trackfw.plotting as plotting
+    save = plotting._save
+
+    def keep(fig: Figure, path: Path, dpi: int) -> Path:
+        drawn.append(fig)
+        return save(fig, path, dpi)
+
+    plotting._save = keep          # type: ignore[assignment]
+    try:
+        plot_ego_trajectory(replace(rec, ego_rtk=still), tmp_path / "static.png")
+        plot_ego_trajectory(rec, tmp_path / "moving.png")
+    finally:
+        plotting._save = save      # type: ignore[assignment]
+    static_ax, moving_ax = (f.axes[0] for f in drawn)
+    assert "static sensor" in static_ax.get_title()
+    assert "static" not in moving_ax.get_title()
+    assert not any(ln.get_label().startswith("targets") for ln in moving_ax.get_lines())
+    labels = [ln.get_label() for ln in static_ax.get_lines()]
+    assert any(lb.startswith("targets (RTK)") for lb in labels)
+    target_line = static_ax.get_lines()[labels.index(next(lb for lb in labels
+                                                          if lb.startswith("targets")))]
+    assert np.ptp(target_line.get_xydata(), axis=0).max() > 5.0    # a path, not a dot

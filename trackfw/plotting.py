@@ -139,6 +139,12 @@ def plot_components(
     return _save(fig, path, dpi)
 
 
+MAX_TRAJECTORIES = 60
+"""The most target tracks :func:`plot_ego_trajectory` draws."""
+STATIC_EXTENT_M = 1.0
+"""An ego whose RTK track spans less than this is a static sensor."""
+
+
 def plot_ego_trajectory(
     recording: Recording,
     path: str | Path,
@@ -149,7 +155,10 @@ def plot_ego_trajectory(
     """Draw the ego vehicle's RTK trajectory in the world plane (paper, Figure 9).
 
     East and north relative to the first RTK sample (so the drive starts at (0, 0)),
-    equal aspect; the start is marked.
+    equal aspect; the start is marked. The log of a static sensor (an ego that moves
+    less than :data:`STATIC_EXTENT_M`, said in the title) would be one dot: the targets
+    of ``target_rtk`` are drawn instead, thin, around it (the :data:`MAX_TRAJECTORIES`
+    with the most samples).
 
     Parameters
     ----------
@@ -179,14 +188,29 @@ def plot_ego_trajectory(
     east = rtk["east"].to_numpy(dtype=np.float64)
     north = rtk["north"].to_numpy(dtype=np.float64)
     east, north = east - east[0], north - north[0]
+    e0, n0 = float(rtk["east"].iloc[0]), float(rtk["north"].iloc[0])
     fig = Figure(figsize=figsize)
     ax = fig.subplots()
+    targets = recording.target_rtk
+    static = float(np.hypot(np.ptp(east), np.ptp(north))) < STATIC_EXTENT_M
+    if static and targets is not None and len(targets):
+        sizes = targets.groupby("target_id").size().sort_values(ascending=False)
+        shown = sizes.index[:MAX_TRAJECTORIES]
+        label = "targets (RTK)" + ("" if len(sizes) <= len(shown)
+                                   else f", {len(shown)} of {len(sizes)}")
+        for k, tid in enumerate(shown):
+            g = targets[targets["target_id"] == tid]
+            ax.plot(g["east"].to_numpy(dtype=np.float64) - e0,
+                    g["north"].to_numpy(dtype=np.float64) - n0, color="tab:blue",
+                    linewidth=0.6, alpha=0.5, label=label if k == 0 else None)
     ax.plot(east, north, color="black", linewidth=1.2, label="ego (RTK)")
-    ax.plot([0.0], [0.0], marker="o", color="green", linestyle="none", label="start")
+    ax.plot([0.0], [0.0], marker="o", color="green", linestyle="none",
+            markersize=9 if static else 6, label="sensor (static)" if static else "start")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")
-    ax.set_title(f"ego trajectory: {recording.name}")
+    ax.set_title(f"ego trajectory: {recording.name}" + (" (static sensor: the ego does not "
+                                                         "move)" if static else ""))
     ax.grid(True, linewidth=0.3)
     ax.legend(fontsize="small", loc="best")
     fig.tight_layout()
