@@ -32,6 +32,8 @@ min_time_constant_periods: 5   # ... and its time constant at least this many fr
 min_increment_shape: 0.5       # ... and its one-frame steps near Gaussian: median |step| /
                                # RMS step (0.70 Gaussian; a held-and-redrawn value, such as
                                # a lidar's velocity, is near 0)
+equivalent_white: false   # errors: a correlated component without an error state gets the
+                       # white variance of the same low-frequency power, not its mean square
 error_objects: target  # errors: fit on the target's residuals, or every reported object with
                        # a ground truth: moving (the non-static ones) or all
 error_frame: sensor    # errors: sensor (x, y, vx, vy as measured) or line_of_sight (x, vx

@@ -253,3 +253,21 @@ def test_cli_errors_true_writes_error_states_that_trackfw_run_builds(
         calibrate(["scenario=calibration", "scenario.duration_s=5", "errors=maybe",
                    f"out={out}"])
     assert "errors: must be true or false, got 'maybe'" in capsys.readouterr().err
+
+
+def test_equivalent_white_variance_has_the_same_low_frequency_power() -> None:
+    """A short-correlated error left white: the white variance whose time average over
+    many frames has the variance of the error's (the sum of the autocovariance)."""
+    from trackfw.calibration import fit_gauss_markov
+
+    rng = np.random.default_rng(8)
+    period, tau, var = 0.04, 0.12, 0.4
+    t = np.arange(60000) * period
+    e = _ar1(rng, t.size, period, tau=tau, var=var, white=0.0)
+    fit = fit_gauss_markov([(t, e)], period)
+    assert not fit.kept                                  # 3 frames: too short for a state
+    rho = np.exp(-period / tau)
+    assert fit.equivalent_white_var(period) == pytest.approx(var * (1 + rho) / (1 - rho),
+                                                             rel=0.15)
+    block = e[: e.size // 200 * 200].reshape(-1, 200).mean(axis=1)   # 8 s averages
+    assert block.var() * 200 == pytest.approx(fit.equivalent_white_var(period), rel=0.2)

@@ -244,6 +244,7 @@ class SensorNoise:
     n_process: int
     errors: tuple[GaussMarkovFit, ...] | None = None
     error_frame: str = "sensor"
+    equivalent_white: bool = False
 
     @property
     def correlated(self) -> list[int]:
@@ -260,12 +261,18 @@ class SensorNoise:
 
     @property
     def white_var(self) -> FloatArray:
-        """``N_S``: the white part of the components with an error state, the mean
-        square of the others."""
+        """``N_S``: the white part of the components with an error state; for the others
+        the mean square, or, with ``equivalent_white``, the white variance with the same
+        low-frequency power as the fitted error (:meth:`GaussMarkovFit.equivalent_white_var`)
+        plus the mean's square."""
         out = np.array(self.measurement_var, dtype=np.float64)
-        for k in self.correlated:
-            assert self.errors is not None
-            out[k] = self.errors[k].white_var
+        if self.errors is None:
+            return out
+        for k, fit in enumerate(self.errors):
+            if k in self.correlated:
+                out[k] = fit.white_var
+            elif self.equivalent_white:
+                out[k] = fit.mean ** 2 + fit.equivalent_white_var(self.period_s)
         return out
 
 
@@ -300,6 +307,20 @@ class GaussMarkovFit:
     kept: bool
     n_pairs: int
     increment_shape: float = float("nan")
+
+    def equivalent_white_var(self, period_s: float) -> float:
+        """The variance of white noise at the frame period ``T`` with the same power at
+        low frequencies as white part plus Gauss-Markov part:
+        ``s_w^2 + s_c^2 (1 + rho) / (1 - rho)``, ``rho = exp(-T / tau)`` (the sum of the
+        autocovariance over all lags). A filter whose time constant is long against
+        ``tau`` averages such an error as it averages this white noise; taking the
+        variance ``C(0)`` instead counts each held value as ``(1 + rho) / (1 - rho)``
+        independent measurements (the simulated lidar's velocity: about 7)."""
+        if self.correlated_var <= 0 or not np.isfinite(self.time_constant_s):
+            return self.total_var
+        rho = float(np.exp(-period_s / self.time_constant_s))
+        return float(self.total_var - self.correlated_var
+                     + self.correlated_var * (1 + rho) / (1 - rho))
 
 
 def _grids(series: Sequence[tuple[FloatArray, FloatArray]], period_s: float,
@@ -525,7 +546,7 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
                    target_id: int = 0, errors: bool = False, max_lag_s: float = 3.0,
                    min_correlated_fraction: float = 0.1, min_time_constant_periods: float = 5.0,
                    min_increment_shape: float = 0.5, error_frame: str = "sensor",
-                   error_objects: str = "target",
+                   error_objects: str = "target", equivalent_white: bool = False,
                    static_speed_mps: float = 1.5) -> Calibration:
     """Estimate ``P_S`` and ``N_S`` (diagonals) of each sensor from drives with ground truth.
 
@@ -554,7 +575,10 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
         ``error_objects``: ``target`` (the instrumented target, as ``N_S``), ``moving``
         (every reported object with a ground truth moving at ``static_speed_mps`` or
         more, :func:`object_residuals`: the error law the tracker meets on every object,
-        aspect changes and side views included) or ``all``.
+        aspect changes and side views included) or ``all``. With ``equivalent_white``,
+        a component that is correlated but gets no error state (too fast, or not
+        Gaussian) takes, in ``N_S``, the white variance of the same low-frequency power
+        (:meth:`GaussMarkovFit.equivalent_white_var`) instead of its mean square.
 
     Returns
     -------
@@ -629,7 +653,7 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
             sensor=name, measurement_var=np.mean(m ** 2, axis=0),
             measurement_bias=np.mean(m, axis=0), process_var=np.mean(p ** 2, axis=0),
             period_s=period, n_measurement=len(m), n_process=len(p), errors=fits,
-            error_frame=error_frame)
+            error_frame=error_frame, equivalent_white=equivalent_white)
     return Calibration(sensors=out, inflation=float(inflation),
                        recordings=[(r.name, r.duration_s) for r in recordings])
 

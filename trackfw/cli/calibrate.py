@@ -85,8 +85,10 @@ def run(cfg: DictConfig) -> str:
     start = time.perf_counter()
     recordings = _recordings(cfg)
     errors = cfg.get("errors", False)
-    if not isinstance(errors, bool):
-        raise ConfigError(f"errors: must be true or false, got {errors!r}")
+    equivalent_white = cfg.get("equivalent_white", False)
+    for key, flag in (("errors", errors), ("equivalent_white", equivalent_white)):
+        if not isinstance(flag, bool):
+            raise ConfigError(f"{key}: must be true or false, got {flag!r}")
     numbers = {key: cfg.get(key, default) for key, default in (
         ("max_lag_s", 3.0), ("min_correlated_fraction", 0.1),
         ("min_time_constant_periods", 5.0), ("min_increment_shape", 0.5))}
@@ -97,6 +99,7 @@ def run(cfg: DictConfig) -> str:
                                  errors=errors, error_frame=str(cfg.get("error_frame",
                                                                         "sensor")),
                                  error_objects=str(cfg.get("error_objects", "target")),
+                                 equivalent_white=equivalent_white,
                                  max_lag_s=float(numbers["max_lag_s"]),
                                  min_correlated_fraction=float(numbers["min_correlated_fraction"]),
                                  min_time_constant_periods=float(

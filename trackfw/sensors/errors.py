@@ -31,8 +31,8 @@ correction: the measurement noise plus that share of the error's stationary cova
 An error state calibrated on one object is exact only for errors like that object's;
 another object's (a car passing alongside, whose reference point slides as its aspect
 changes) can leave the tight innovation covariance of the augmented filter, fail the gate
-and start a duplicate track. Measured on the seed-1 bend drives
-(experiments/correlated/RESULTS.md): IDF1 0.69 with 0, 0.90 with 1.
+and start a duplicate track (experiments/correlated/RESULTS.md measures tracker=correlated
+with its tuned margin and with 0).
 
 ``frame`` says in which axes the error states of a Cartesian sensor lie: ``sensor`` (the
 default: each state adds to its column), or ``line_of_sight``: the position pair
@@ -78,7 +78,7 @@ class SensorError(Component):
         default=None, description="prior mean of each column's error (default 0), in the "
                                   "column's unit")
     association_margin: float = Field(
-        default=1.0, ge=0.0, le=100.0, allow_inf_nan=False,
+        default=1.0, ge=0.0, le=1000.0, allow_inf_nan=False,
         description="share of the error's stationary covariance B Sigma B^T added to the "
         "noise the cost and the gate see (not the correction): 1 = associate as if the "
         "error state were unknown, 0 = with the filter's own innovation covariance")

@@ -1,0 +1,100 @@
+"""The one-hour drive with error states (issue 17: "NEES mean within 4 +- 10 % and at
+least 94 % of frames in the 95 % band, with noise parameters from trackfw-calibrate on
+a separate drive, no manual inflation").
+
+    python experiments/correlated/hour.py            # writes hour.json beside this file
+
+The drive, the traffic, the separate 5-minute calibration drive (seed 1) and the NEES
+(the fused target: the nearest non-static reported track within 4 m of its ground
+truth, ``e^T P^-1 e`` on x, y, vx, vy against chi-square(4)) are those of
+experiments/reliability/long_run.py. The tracker is its robust configuration
+(``management=m_of_n association=gnn_gate_first gating=chi2_innovation``, CV with the
+sensor's P_S) with every noise from :func:`trackfw.calibration.estimate_noise` on the
+calibration drive, ``inflation=1``: ``P_S``, the white ``N_S`` and the Gauss-Markov error
+states (``errors=True``, ``error_frame="line_of_sight"``), and, for the components
+without an error state, the white variance of the same low-frequency power
+(``equivalent_white=True``; ``--mean-square``: their mean square): the same estimate
+``trackfw-calibrate errors=true error_frame=line_of_sight equivalent_white=true
+inflation=1`` writes.
+``--minutes`` runs a shorter drive (the report says which).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+from pathlib import Path
+from typing import Any
+
+from experiments.reliability.long_run import drive, summary, track, windows
+from experiments.reliability.suite import CALIBRATION_S, ROBUST
+from trackfw.cli.compose import compose
+
+HERE = Path(__file__).resolve().parent
+
+
+def calibrated_tracker(calibration: Any, error_frame: str = "line_of_sight",
+                       error_objects: str = "target",
+                       equivalent_white: bool = True) -> tuple[Any, dict[str, Any]]:
+    """The robust tracker with every noise estimated on ``calibration`` (inflation 1)."""
+    from trackfw.builder import build_tracker
+    from trackfw.calibration import estimate_noise
+    from trackfw.sensors import GaussMarkovError
+
+    cal = estimate_noise([calibration], inflation=1.0, errors=True,
+                         error_frame=error_frame, error_objects=error_objects,
+                         equivalent_white=equivalent_white)
+    base = build_tracker(compose(ROBUST).tracker)
+    sensors, noise = {}, {}
+    for name, model in base.sensors.items():
+        values = cal.noise_values()[name]
+        err = cal.error_values(name)
+        error = None if err is None else GaussMarkovError(frame=error_frame, **err)
+        sensors[name] = type(model)(**{**model.model_dump(), **values, "error": error})
+        noise[name] = {**values, "error": err}
+    return type(base).model_validate({**base.fields(), "sensors": sensors}), noise
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--minutes", type=float, default=60.0, help="drive length (default 60)")
+    ap.add_argument("--error-frame", default="line_of_sight",
+                    help="trackfw-calibrate error_frame (default line_of_sight)")
+    ap.add_argument("--error-objects", default="target",
+                    help="trackfw-calibrate error_objects (default target)")
+    ap.add_argument("--mean-square", action="store_true",
+                    help="N_S of the components without error states: their mean square "
+                         "(equivalent_white=False) instead of the equivalent white variance")
+    ap.add_argument("--out", default=None,
+                    help="file beside this one (default hour.json; hour_mean_square.json "
+                         "with --mean-square)")
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    tracker, noise = calibrated_tracker(drive(CALIBRATION_S, False, 1), args.error_frame,
+                                        args.error_objects, not args.mean_square)
+    rec = drive(60.0 * args.minutes, False, 0)
+    per_frame = track({"error states": tracker}, rec)["error states"]
+    win = windows(per_frame)
+    elapsed = time.perf_counter() - t0
+    options = [f"--minutes {args.minutes:g}"] if args.minutes != 60 else []
+    options += [f"--error-frame {args.error_frame}"] if args.error_frame != "line_of_sight" \
+        else []
+    options += [f"--error-objects {args.error_objects}"] if args.error_objects != "target" \
+        else []
+    options += ["--mean-square"] if args.mean_square else []
+    out = {"command": " ".join(["python experiments/correlated/hour.py", *options]),
+           "machine": f"{platform.machine()}, Python {platform.python_version()}",
+           "path": tracker.path_for("lidar", "lidar", ("x", "y", "vx", "vy")),
+           **summary(per_frame, win, rec, noise, elapsed)}
+    out["equivalent_white"] = not args.mean_square
+    name = args.out or ("hour_mean_square.json" if args.mean_square else "hour.json")
+    (HERE / name).write_text(json.dumps(out, indent=1) + "\n")
+    print(json.dumps({k: v for k, v in out.items() if k != "noise"}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
