@@ -87,6 +87,11 @@ class FrameErrors:
         return out
 
 
+#: per lane (sensor name, kind, measured columns): the sensor model, its compiled
+#: configuration and its error states in those columns
+_Lane = tuple[SensorModel, Assembly, FrameErrors | None]
+
+
 @dataclass(frozen=True)
 class TrackerState:
     """Run-time state between two frames: the track table and the last frame time.
@@ -234,17 +239,12 @@ class Tracker(Component):
             f"configured: {sorted(self.sensors)}")
 
     @cached_property
-    def error_layout(self) -> dict[str, tuple[SensorError, NDArray[np.intp]]]:
-        """The error states of the sensors with an ``error``: per key of ``sensors``, its
-        error and the indices of its states in the tracking state (after the motion
-        model's components, in the order of ``sensors``; named ``err_<key>_<column>``)."""
-        layout: dict[str, tuple[SensorError, NDArray[np.intp]]] = {}
-        i = self.motion.n
-        for key, model in self.sensors.items():
-            if model.error is not None:
-                layout[key] = (model.error, np.arange(i, i + model.error.d))
-                i += model.error.d
-        return layout
+    def error_layout(self) -> dict[str, SensorError]:
+        """The sensors with an ``error``, by key of ``sensors`` and in its order: their
+        states follow the motion model's components in the tracking state, named
+        ``err_<key>_<column>`` (their places: :attr:`_error_index`)."""
+        return {key: model.error for key, model in self.sensors.items()
+                if model.error is not None}
 
     @cached_property
     def filter_motion(self) -> MotionModel:
@@ -253,10 +253,9 @@ class Tracker(Component):
         (:meth:`~trackfw.motion.MotionModel.with_error_states`)."""
         if not self.error_layout:
             return self.motion
-        names = tuple(f"err_{key}_{c}" for key, (error, _) in self.error_layout.items()
+        names = tuple(f"err_{key}_{c}" for key, error in self.error_layout.items()
                       for c in error.columns)
-        return self.motion.with_error_states(names, tuple(e for e, _ in
-                                                          self.error_layout.values()))
+        return self.motion.with_error_states(names, tuple(self.error_layout.values()))
 
     @cached_property
     def _error_index(self) -> dict[str, NDArray[np.intp]]:
@@ -264,7 +263,7 @@ class Tracker(Component):
         common state orders its components by model)."""
         names = self.filter_motion.state_names
         return {key: np.array([names.index(f"err_{key}_{c}") for c in error.columns])
-                for key, (error, _) in self.error_layout.items()}
+                for key, error in self.error_layout.items()}
 
     @cached_property
     def active_gate(self) -> Gate:
@@ -316,25 +315,20 @@ class Tracker(Component):
         return "compiled" if found.ci is not None else f"numpy ({found.reason})"
 
     @cached_property
-    def _lanes(self) -> dict[tuple[int, str, str, tuple[str, ...]],
-                             tuple[SensorModel, Assembly]]:
-        """Per sensor name, kind and measured columns of a frame: its sensor model and
-        compiled configuration (keyed by the tracker too, as :attr:`_assemblies`)."""
+    def _lanes(self) -> dict[tuple[int, str, str, tuple[str, ...]], _Lane]:
+        """Per sensor name, kind and measured columns of a frame: its sensor model,
+        compiled configuration and error states (keyed by the tracker too, as
+        :attr:`_assemblies`)."""
         return {}
 
-    def _lane(self, frame: SensorFrame) -> tuple[SensorModel, Assembly]:
+    def _lane(self, frame: SensorFrame) -> _Lane:
         key = (id(self), frame.sensor, frame.kind, frame.measures)
         found = self._lanes.get(key)
         if found is None:
             name = self.sensor_key(frame.sensor, frame.kind)
             sensor = self.sensors[name]
-            if sensor.error is not None:
-                unknown = [c for c in sensor.error.columns if c not in frame.measures]
-                if unknown:
-                    raise ConfigError(
-                        f"tracker.sensors.{name}.error.columns: {unknown} not measured by "
-                        f"sensor '{frame.sensor}' (its frames have {list(frame.measures)})")
-            found = self._lanes[key] = (sensor, self.compiled_kernels(sensor, frame.measures))
+            found = self._lanes[key] = (sensor, self.compiled_kernels(sensor, frame.measures),
+                                        self._frame_errors(name, frame))
         return found
 
     def initial_state(self) -> TrackerState:
@@ -351,7 +345,7 @@ class Tracker(Component):
         time order.
         """
         found = self._lanes.get((id(self), frame.sensor, frame.kind, frame.measures))
-        sensor, compiled = self._lane(frame) if found is None else found
+        sensor, compiled, errors = self._lane(frame) if found is None else found
         tracks = state.tracks
         dt = 0.0 if state.t is None else frame.t - state.t
         if dt < 0:
@@ -362,11 +356,9 @@ class Tracker(Component):
                                 _NO_NIS)
         tracks = self._predict(tracks, sensor, frame, dt)
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
-        measure = partial(self._measurement, sensor, T, c, frame.measures,
-                          errors=self._frame_errors(frame))
+        measure = partial(self._measurement, sensor, T, c, frame.measures, errors=errors)
         pred = measure(tracks.x, tracks.P)
         z = frame.z
-        errors = measure.keywords["errors"]
         R_assoc = pred.R if errors is None else errors.association_noise(
             pred.R, tracks.x @ T.T + c)
         pairs = self._candidates(pred.z_pred, pred.Pzz, z, R_assoc, frame.measures, pred.angular)
@@ -376,7 +368,7 @@ class Tracker(Component):
         tracks, x_upd, P_upd = self.filter_motion.correct_tracks(tracks, assoc, z, pred,
                                                                  measure)
         x_birth, P_birth = self._births(sensor, z[assoc.unassigned_detections(frame.M)],
-                                        frame)
+                                        frame, errors)
         outcome = FrameOutcome(
             t=frame.t, predicted=tracks, association=assoc, x_updated=x_upd,
             P_updated=P_upd, x_birth=x_birth, P_birth=P_birth,
@@ -411,14 +403,17 @@ class Tracker(Component):
 
         return motion.predict_tracks(tracks, dt, Q, compensate)
 
-    def _frame_errors(self, frame: SensorFrame) -> FrameErrors | None:
-        """The reporting sensor's error states in this frame's columns, or None."""
-        if not self.error_layout:
+    def _frame_errors(self, key: str, frame: SensorFrame) -> FrameErrors | None:
+        """The error states of sensor model ``key`` in the columns of ``frame``, or None
+        (raises when the frames lack a column of the error)."""
+        error = self.error_layout.get(key)
+        if error is None:
             return None
-        key = self.sensor_key(frame.sensor, frame.kind)
-        if key not in self.error_layout:
-            return None
-        error = self.error_layout[key][0]
+        unknown = [c for c in error.columns if c not in frame.measures]
+        if unknown:
+            raise ConfigError(
+                f"tracker.sensors.{key}.error.columns: {unknown} not measured by sensor "
+                f"'{frame.sensor}' (its frames have {list(frame.measures)})")
         B = np.zeros((len(frame.measures), error.d))
         for j, column in enumerate(error.columns):
             B[frame.measures.index(column), j] = 1.0
@@ -435,7 +430,7 @@ class Tracker(Component):
         """The sensor's prediction for states ``x, P`` with the state/measurement
         cross-covariance; with a linear sensor also ``H`` in the state (for Joseph).
 
-        With the sensor's error states ``errors = (B, idx)`` the measurement is
+        With the sensor's error states ``errors`` (:class:`FrameErrors`) the measurement is
         ``h(s) + B e``: with ``G`` the sensor's (linearised) measurement matrix in the
         state (``H T``; ``Psz^T Ps^-1 T`` for a non-linear sensor), ``z_pred += B e``,
         ``Pzz += G P_xe B^T + B P_ex G^T + B P_ee B^T``, ``Pxz += P_:e B^T``, ``H += B``
@@ -443,7 +438,8 @@ class Tracker(Component):
         azimuth of its predicted position (taken as known: the update is then the
         general ``P - K S K^T``, not Joseph's, which needs one ``H``)."""
         Ps = kalman.right_matmul(T @ P, T.T)
-        pred = sensor.measure(x @ T.T + c, Ps, measures)
+        s = x @ T.T + c
+        pred = sensor.measure(s, Ps, measures)
         if pred.H is not None:
             H_full = pred.H @ T
             Pxz = kalman.right_matmul(P, H_full.T)
@@ -454,7 +450,7 @@ class Tracker(Component):
         if errors is None:
             return PredictedMeasurement(pred.z_pred, pred.Pzz, pred.R, Pxz, H_full, pred.angular)
         idx = errors.idx
-        B = errors.at(x @ T.T + c)                              # (m, d) or (N, m, d)
+        B = errors.at(s)                                        # (m, d) or (N, m, d)
         Bt = np.swapaxes(B, -1, -2)
         PxeBt = P[:, :, idx] @ Bt                               # (N, n, m)
         GPxeBt = np.swapaxes(Pxz, 1, 2)[:, :, idx] @ Bt         # G P_xe B^T = (P G^T)^T_e B^T
@@ -484,20 +480,23 @@ class Tracker(Component):
         return _state_to_sensor(tuple(self._sensor_rows[1]), self.filter_motion.n, self.velocity,
                                 speed_mps, yaw_rate_rps)
 
-    def _births(self, sensor: SensorModel, z: Array, frame: SensorFrame) -> tuple[Array, Array]:
+    def _births(self, sensor: SensorModel, z: Array, frame: SensorFrame,
+                errors: FrameErrors | None = None) -> tuple[Array, Array]:
         """States of new tracks from unassociated detections, in the tracking frame.
 
         With error states: every sensor's start at their prior mean and variance,
-        uncorrelated; the reporting sensor's error ``e`` is in the detection
+        uncorrelated; the reporting sensor's (``errors``) error ``e`` is in the detection
         (``z = h(s) + B e + v``), so ``s`` starts from ``z - B mu`` with covariance
         ``P_s + J B Sigma B^T J^T`` and ``Cov(s, e) = -J B Sigma`` (``J = ds/dz`` of the
         sensor's ``initiate``, by central differences; exact for a linear sensor)."""
-        errors = self._frame_errors(frame) if z.shape[0] else None
+        if not z.shape[0]:
+            errors = None
         if errors is None:
             s0, Ps0 = sensor.initiate(z, frame.measures)
             Pse = None
         else:
-            B = errors.at(sensor.initiate(z, frame.measures)[0])         # (m, d) / (K, m, d)
+            B = (errors.at(sensor.initiate(z, frame.measures)[0]) if errors.line_of_sight
+                 else errors.B)                                          # (m, d) / (K, m, d)
             z = z - np.einsum("...ij,j->...i", B, errors.mean)
             s0, Ps0 = sensor.initiate(z, frame.measures)
             JB = self._initiate_jacobian(sensor, z, frame.measures) @ B    # (K, 4, d)
@@ -519,7 +518,7 @@ class Tracker(Component):
         for name, var in self.motion.birth_var.items():   # uncorrelated: only the diagonal
             i = motion.index(name)
             P0[:, i, i] = var
-        for key, (error, _) in self.error_layout.items():
+        for key, error in self.error_layout.items():
             ie = self._error_index[key]
             x0[:, ie] = error.prior_mean
             P0[:, ie, ie] = error.birth_var
