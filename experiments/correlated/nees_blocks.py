@@ -17,12 +17,13 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from experiments.correlated.hour import calibrated_tracker
-from experiments.reliability.long_run import drive
+from experiments.reliability.long_run import drive, fused_target
 from experiments.reliability.suite import CALIBRATION_S
 
 HERE = Path(__file__).resolve().parent
@@ -30,31 +31,23 @@ BLOCKS = {"x, y, vx, vy": [0, 1, 2, 3], "x, y": [0, 1], "vx, vy": [2, 3], "x": [
           "y": [1], "vx": [2], "vy": [3]}
 
 
-def target_errors(tracker: object, rec: object) -> tuple[np.ndarray, np.ndarray]:
-    """Errors (K, 4) and reported covariances (K, 4, 4) of the fused target."""
-    from trackfw.evaluation import over_ground_velocity
+def target_errors(tracker: Any, rec: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Errors (K, 4) and reported covariances (K, 4, 4) of the fused target
+    (:func:`experiments.reliability.long_run.fused_target`, frame by frame)."""
     from trackfw.recording import ground_truth, iter_frames
     from trackfw.tracks import TENTATIVE
 
-    ft = np.sort(rec.frames["t"].to_numpy(dtype=np.float64), kind="stable")  # type: ignore[attr-defined]
-    gt = np.asarray(ground_truth(rec, ft), dtype=np.float64)  # type: ignore[arg-type]
-    state = tracker.initial_state()  # type: ignore[attr-defined]
+    ft = np.sort(rec.frames["t"].to_numpy(dtype=np.float64), kind="stable")
+    gt = np.asarray(ground_truth(rec, ft), dtype=np.float64)
+    state = tracker.initial_state()
     errors, covariances = [], []
-    for k, frame in enumerate(iter_frames(rec)):  # type: ignore[arg-type]
-        state = tracker.update(state, frame)  # type: ignore[attr-defined]
-        shown = state.tracks.take(state.tracks.status != TENTATIVE)
-        g = gt[k]
-        if not shown.N or not np.isfinite(g).all():
-            continue
-        x, P = tracker.report(shown, frame)  # type: ignore[attr-defined]
-        v = over_ground_velocity(x, np.full(shown.N, frame.speed_mps),
-                                 np.full(shown.N, frame.yaw_rate_rps))
-        d = np.hypot(x[:, 0] - g[0], x[:, 1] - g[1])
-        cand = (np.hypot(v[:, 0], v[:, 1]) >= 1.5) & (d <= 4.0)
-        if cand.any():
-            i = int(np.flatnonzero(cand)[np.argmin(d[cand])])
-            errors.append(x[i] - g)
-            covariances.append(P[i])
+    for k, frame in enumerate(iter_frames(rec)):
+        state = tracker.update(state, frame)
+        found = fused_target(tracker, state.tracks.take(state.tracks.status != TENTATIVE),
+                             frame, gt[k])
+        if found is not None:
+            errors.append(found[0])
+            covariances.append(found[1])
     return np.array(errors), np.array(covariances)
 
 

@@ -155,11 +155,29 @@ def _state_kb(tracks: Any) -> float:
     return sum(a.nbytes for a in arrays) / 1024
 
 
+def fused_target(tracker: Any, shown: Any, frame: Any, g: Any) -> tuple[Any, Any] | None:
+    """The error ``x - g`` (4,) and reported covariance (4, 4) of the fused target: the
+    nearest non-static reported track of ``shown`` within 4 m of the ground truth ``g``
+    (the evaluation's rule), or None."""
+    from trackfw.evaluation import over_ground_velocity
+
+    if shown.N == 0 or not np.isfinite(g).all():
+        return None
+    x, P = tracker.report(shown, frame)
+    v = over_ground_velocity(x, np.full(shown.N, frame.speed_mps),
+                             np.full(shown.N, frame.yaw_rate_rps))
+    d = np.hypot(x[:, 0] - g[0], x[:, 1] - g[1])
+    cand = (np.hypot(v[:, 0], v[:, 1]) >= 1.5) & (d <= 4.0)
+    if not cand.any():
+        return None
+    i = int(np.flatnonzero(cand)[np.argmin(d[cand])])
+    return x[i] - g, P[i]
+
+
 def track(trackers: dict[str, Any], rec: Any) -> dict[str, pd.DataFrame]:
     """Run the trackers in lockstep over the frames (alternating which goes first, so
     that the machine's load weighs on all alike); per tracker, one row per frame of
     everything measured. RSS is the process's (shared)."""
-    from trackfw.evaluation import over_ground_velocity
     from trackfw.recording import ground_truth, iter_frames
     from trackfw.tracks import TENTATIVE
 
@@ -199,19 +217,11 @@ def track(trackers: dict[str, Any], rec: Any) -> dict[str, pd.DataFrame]:
             c["eig_min"][k], c["eig_max"][k] = eig.min(), eig.max()
             shown = tracks.take(tracks.status != TENTATIVE)
             c["n_reported"][k] = shown.N
-            g = gt[k]
-            if shown.N == 0 or not np.isfinite(g).all():
+            found_k = fused_target(trackers[lb], shown, frame, gt[k])
+            if found_k is None:
                 continue
-            x, P = trackers[lb].report(shown, frame)
-            v = over_ground_velocity(x, np.full(shown.N, frame.speed_mps),
-                                     np.full(shown.N, frame.yaw_rate_rps))
-            d = np.hypot(x[:, 0] - g[0], x[:, 1] - g[1])
-            cand = (np.hypot(v[:, 0], v[:, 1]) >= 1.5) & (d <= 4.0)
-            if not cand.any():
-                continue
-            i = int(np.flatnonzero(cand)[np.argmin(d[cand])])
-            e = x[i] - g
-            c["nees"][k] = float(e @ np.linalg.solve(P[i], e))
+            e, Pi = found_k
+            c["nees"][k] = float(e @ np.linalg.solve(Pi, e))
             c["sq_pos"][k], c["sq_vel"][k] = e[0] ** 2 + e[1] ** 2, e[2] ** 2 + e[3] ** 2
             found[lb][k] = True
     out = {}
