@@ -271,3 +271,21 @@ def test_equivalent_white_variance_has_the_same_low_frequency_power() -> None:
                                                              rel=0.15)
     block = e[: e.size // 200 * 200].reshape(-1, 200).mean(axis=1)   # 8 s averages
     assert block.var() * 200 == pytest.approx(fit.equivalent_white_var(period), rel=0.2)
+
+
+def test_error_fit_without_objects_is_refused_and_a_flat_residual_keeps_its_mean_square() -> None:
+    from trackfw.calibration import GaussMarkovFit, SensorNoise
+
+    rec = noisy_recording(Drive(), duration_s=20.0)
+    det = rec.detections.copy()
+    det["truth_id"] = -1                                   # no object has a ground truth
+    with pytest.raises(TrackfwError, match="error_objects=moving: no reported object has a "
+                                           "ground truth"):
+        estimate_noise([replace(rec, detections=det)], errors=True, error_objects="moving")
+    flat = GaussMarkovFit(mean=float("nan"), total_var=float("nan"), correlated_var=0.0,
+                          time_constant_s=0.04, white_var=float("nan"), kept=False, n_pairs=0)
+    noise = SensorNoise(sensor="s", measurement_var=np.array([0.3, 0.2, 0.1, 0.4]),
+                        measurement_bias=np.zeros(4), process_var=np.ones(4), period_s=0.04,
+                        n_measurement=10, n_process=10, errors=(flat,) * 4,
+                        equivalent_white=True)
+    np.testing.assert_array_equal(noise.white_var, [0.3, 0.2, 0.1, 0.4])

@@ -272,7 +272,9 @@ class SensorNoise:
             if k in self.correlated:
                 out[k] = fit.white_var
             elif self.equivalent_white:
-                out[k] = fit.mean ** 2 + fit.equivalent_white_var(self.period_s)
+                equivalent = fit.mean ** 2 + fit.equivalent_white_var(self.period_s)
+                if np.isfinite(equivalent) and equivalent > 0:   # else: the mean square
+                    out[k] = equivalent
         return out
 
 
@@ -644,6 +646,11 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
                                f"so its process noise cannot be estimated")
         period = float(np.median(np.concatenate(periods)))
         fits = None
+        if errors and not any(len(r) for r in series):
+            raise TrackfwError(f"sensor '{name}': error_objects={error_objects}: no reported "
+                               f"object has a ground truth (detections' truth_id in "
+                               f"target_rtk{', moving' if error_objects == 'moving' else ''}), "
+                               f"so its errors cannot be fitted; use error_objects=target")
         if errors:
             fits = tuple(fit_gauss_markov(
                 [(r["t"].to_numpy(np.float64), r[c].to_numpy(np.float64)) for r in series],
