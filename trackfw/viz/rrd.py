@@ -8,8 +8,10 @@ Entities (:data:`ENTITIES`), on the timeline ``t`` (s, the recording's clock):
   (one colour per id), ``scene/tracks/velocity`` its velocity arrow (the vector covered
   in ``arrow_s`` seconds) and ``scene/tracks/covariance`` its ``sigma``-sigma position
   ellipse (from ``var_x, var_y, cov_x_y``, an exact rotated contour);
-- ``scene/truth``: the ground truth of every target at the output frame, labelled
-  ``gt ID``;
+- ``scene/truth``: the ground truth of every target at the output frame, a white 3 m
+  square centred on it (a marker, not the target's size; drawn beneath the tracks, their
+  ellipses and arrows and the detections), labelled ``gt ID`` (the labels always shown,
+  under the square);
 - ``world/ego_path`` (static): the ego's RTK path, east/north relative to its first
   sample, and ``world/ego`` its position at ``t``;
 - ``metrics/gospa``, ``metrics/gospa_missed``, ``metrics/gospa_false``,
@@ -39,6 +41,8 @@ ENTITIES: tuple[str, ...] = ("scene/tracks", "scene/tracks/velocity", "scene/tra
 """The entities every scene has (besides one ``scene/detections/SENSOR`` per sensor)."""
 
 _N_ELLIPSE = 33
+_TRUTH_COLOR = (255, 255, 255)      # white: no track's colour (rerun's class-id palette)
+_TRUTH_HALF_SIZE = 1.5              # m: a 3 m square, not the target's size (not in the table)
 
 
 def require_rerun() -> Any:
@@ -132,9 +136,10 @@ def write_scene(path: str | Path, tracks: pd.DataFrame, ground_truth: pd.DataFra
     for t_gt, g in ground_truth.groupby("t", sort=True):
         rec.set_time("t", duration=float(t_gt))  # type: ignore[arg-type]
         gid = g["target_id"].to_numpy(dtype=np.int64)
-        rec.log("scene/truth", rr.Points2D(g[["x", "y"]].to_numpy(dtype=np.float64), radii=0.3,
-                                           colors=[(40, 40, 40)],
-                                           labels=[f"gt {i}" for i in gid]))
+        rec.log("scene/truth", rr.Boxes2D(
+            centers=g[["x", "y"]].to_numpy(dtype=np.float64),
+            half_sizes=np.full((len(g), 2), _TRUTH_HALF_SIZE), colors=[_TRUTH_COLOR],
+            labels=[f"gt {i}" for i in gid], show_labels=True))
     if gospa is not None:
         for t, total, missed, false in zip(*(gospa[c].to_numpy(dtype=np.float64) for c in
                                              ("t", "gospa", "missed", "false")), strict=True):
