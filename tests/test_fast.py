@@ -82,14 +82,20 @@ def compare_on_frames(tracker: Tracker, frames: list, where: str) -> int:  # typ
     returns the largest number of tracks seen."""
     numpy_twin = tracker.model_copy(update={"path": "numpy"})
     expected = "compiled" if available() else "numpy"
-    ref, got, most = numpy_twin.initial_state(), tracker.initial_state(), 0
+    ref, got, most, nis_seen = numpy_twin.initial_state(), tracker.initial_state(), 0, 0
     for k, frame in enumerate(frames):
         if k == 0:
             assert tracker.path_for(frame.sensor, frame.kind, frame.measures).startswith(
                 expected)
         ref, got = numpy_twin.update(ref, frame), tracker.update(got, frame)
         assert_same_tracks(ref.tracks, got.tracks, f"{where}, frame {k}")
+        # the NIS of the frame's updates, as a multiset (the paths order pairs apart)
+        assert ref.nis.shape == got.nis.shape, f"{where}, frame {k}: NIS count"
+        np.testing.assert_allclose(np.sort(got.nis), np.sort(ref.nis), rtol=1e-9,
+                                   atol=1e-12, err_msg=f"{where}, frame {k}: NIS")
+        nis_seen += got.nis.size
         most = max(most, got.tracks.N)
+    assert nis_seen > 0, f"{where}: no update had a NIS"
     return most
 
 

@@ -107,12 +107,8 @@ class TrackerState:
     nis: Array = field(default_factory=lambda: np.zeros(0))
 
 
-_NO_NIS = np.zeros(0)
-_NO_NIS.flags.writeable = False
-
-
 def _compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
-                     dt: float) -> TrackTable:
+                     dt: float) -> tuple[TrackTable, Array]:
     """:func:`trackfw.fast.path.compiled_update`, imported (with numba) on first use."""
     global _compiled_update
     from trackfw.fast.path import compiled_update
@@ -352,8 +348,8 @@ class Tracker(Component):
             raise ConfigError(f"frames must be in time order: frame at t={frame.t} after "
                               f"t={state.t}")
         if compiled.ci is not None:
-            return TrackerState(_compiled_update(compiled, tracks, frame, dt), frame.t,
-                                _NO_NIS)
+            updated, nis = _compiled_update(compiled, tracks, frame, dt)
+            return TrackerState(updated, frame.t, nis)
         tracks = self._predict(tracks, sensor, frame, dt)
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
         measure = partial(self._measurement, sensor, T, c, frame.measures, errors=errors)

@@ -640,14 +640,15 @@ def _iw(wi: np.ndarray, off: np.ndarray, size: int) -> np.ndarray:
 def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
               z: np.ndarray, dt: float, t: float, speed: float, yaw: float, fov_lo: float,
               fov_hi: float, max_range: float, next_id: int, ws: np.ndarray,
-              wi: np.ndarray) -> tuple[np.ndarray, np.ndarray, int, int, int]:
+              wi: np.ndarray) -> tuple[np.ndarray, np.ndarray, int, int, int, np.ndarray]:
     """One fusion cycle over the packed table ``Fin`` (N, float_width), ``Iin``
     (N, INT_WIDTH) with the detections ``z`` (M, m) of a frame at ``t``.
 
     ``ws`` and ``wi`` are the reusable float64 and int64 workspaces: every scratch
     array of the cycle is carved from them (what does not fit is allocated). Returns
-    the packed table after the frame, the next track id, and the workspace sizes the
-    cycle needed (so that the caller can grow them for the next one).
+    the packed table after the frame, the next track id, the workspace sizes the
+    cycle needed (so that the caller can grow them for the next one), and the NIS of
+    every update (``TrackerState.nis``).
     """
     n, m, N, M = ci[CI_N], ci[CI_M], Fin.shape[0], z.shape[0]
     imm = ci[CI_MOTION] == MOTION_IMM
@@ -876,6 +877,20 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 chosen_t[L] = pt[k]
                 chosen_d[L] = pd[k]
                 L += 1
+    # -- NIS of every update: y^T S^-1 y with S = H P H^T + R at the predicted state
+    # (the numpy path's TrackerState.nis, in the order of the chosen pairs) ------------
+    nis = np.empty(L)
+    Ln = Li
+    if not need_innov:
+        Ln = _fw(ws, of, N * m * m).reshape(N, m, m)
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        if not need_innov:
+            if m == 4:
+                _chol4(Pzz, i, Rn[i if per_track else 0], True, Ln)
+            else:
+                _chol_at(Pzz, i, Rn, i if per_track else 0, True, Ln, m)
+        nis[p] = _d2(z, j, zp, i, Ln, m)
     # -- correction --------------------------------------------------------------------
     hit = _iw(wi, oi, N)
     hit[:] = 0
@@ -1092,4 +1107,4 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         Io[row, I_MISSES] = 0
         Io[row, I_HISTORY] = 1
         Io[row, I_STATUS] = ci[CI_BIRTH_STATUS]
-    return Fo, Io, next_id + B, of[0], oi[0]
+    return Fo, Io, next_id + B, of[0], oi[0], nis

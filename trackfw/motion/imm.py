@@ -8,6 +8,7 @@ from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
+from numpy.typing import NDArray
 from pydantic import Field, field_validator, model_validator
 
 from trackfw import kalman
@@ -131,8 +132,9 @@ class InteractingMultipleModel(MotionModel):
         return np.asarray(self.initial_probabilities, dtype=float)
 
     @cached_property
-    def _index(self) -> list[Array]:
-        return [np.array([self._names.index(c) for c in m.state_names]) for m in self.models]
+    def _index(self) -> list[NDArray[np.intp]]:
+        return [np.array([self._names.index(c) for c in m.state_names], dtype=np.intp)
+                for m in self.models]
 
     def transition(self, dt: float) -> Array:  # pragma: no cover - not used for an IMM
         raise NotImplementedError("an IMM has one transition per model")
