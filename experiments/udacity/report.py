@@ -1,10 +1,10 @@
 """The report step of the Udacity benchmark: results.csv, ctrv.csv, sweep.csv,
-neighbourhood.csv and run.json -> RESULTS.md.
+sensitivity.csv and run.json -> RESULTS.md.
 
     python experiments/udacity/report.py     # or: python -m experiments.udacity.report
 
 ``run.py`` (the compute step) writes those tables beside RESULTS.md and ends by calling
-this; ``--no-sweep`` runs write no sweep.csv or neighbourhood.csv, and the report then
+this; ``--no-sweep`` runs write no sweep.csv or sensitivity.csv, and the report then
 has no search section.
 """
 
@@ -61,7 +61,7 @@ def write_results(out: Path, run: dict[str, Any], results: pd.DataFrame, ctrv: p
     CLASSIC_PUBLISHED = np.array(run["classic_published"])
     BEST_PUBLISHED = np.array(run["best_published"])
     BEST_NAME, PROCESS_NAME = run["best_name"], run["process_name"]
-    TRANSIENT_S, SHORT, GRID = run["transient_s"], run["short"], run["grid"]
+    TRANSIENT_S, SHORT, search = run["transient_s"], run["short"], run["search"]
     seconds, emp = run["elapsed_s"], run["empirical_noise"]
     fused = results[results["run"] == "fused"].set_index("setup")
     classic = rmse_of(fused.iloc[0])
@@ -71,16 +71,17 @@ def write_results(out: Path, run: dict[str, Any], results: pd.DataFrame, ctrv: p
         "# The Udacity lidar/radar fusion benchmark",
         "",
         "Regenerate (writes this file and its tables: `results.csv`, `ctrv.csv`, `sweep.csv`, "
-        "`neighbourhood.csv`, `run.json`; about 3 to 4 min on a shared 2-core machine; "
-        "`--no-sweep --out DIR/RESULTS.md`, the fixed configurations only, 20 s; "
+        f"`sensitivity.csv`, `run.json`; {seconds / 60:.0f} min for this run on a shared "
+        "2-core machine, nearly all of it the tuning; "
+        "`--no-sweep --out DIR/RESULTS.md`, the fixed configurations only, about a minute; "
         "`python experiments/udacity/report.py`: this file again from the tables):",
         "",
         "```bash",
         "python experiments/udacity/run.py",
         "```",
         "",
-        f"Environment: {run['environment']}. Deterministic: no random numbers anywhere; run "
-        f"time here {seconds:.0f} s.",
+        f"Environment: {run['environment']}. Deterministic: the only random numbers are "
+        f"the tuning sampler's, seeded ({search['sampler']}); run time here {seconds:.0f} s.",
         "",
         "Data: `data/udacity/obj_pose-laser-radar-synthetic-input.txt` (Udacity, MIT; "
         "500 lines, 250 lidar and 250 radar, one every 50 ms, one target on a figure "
@@ -166,14 +167,26 @@ def write_results(out: Path, run: dict[str, Any], results: pd.DataFrame, ctrv: p
             f"trackfw's best does **not** beat the best published result on all four "
             f"(worst ratio {best_fused['worst_ratio']:.4f}): it misses "
             + ", ".join(c for c, w in zip(COMPONENTS, wins, strict=True) if not w) + ".")
+    log_noise = run["log_noise"]
+    best_values = dict(p.split("=") for p in run["best"].split(", "))
+    radar = {"range_std_m": "range", "azimuth_std_rad": "azimuth",
+             "range_rate_std_mps": "range rate"}
+    trusts = {w: [n for k, n in radar.items()
+                  if (float(best_values[SHORT[k]]) < log_noise[k]) == (w == "more")]
+              for w in ("more", "less")}
+    trust = " and ".join(f"the {' and '.join(v)} {w}" for w, v in trusts.items() if v)
+    proc_misses = [c for c, r, b in zip(COMPONENTS, rmse_of(proc), BEST_PUBLISHED, strict=True)
+                   if r >= b]
     lines += [
         "",
-        "**What was tuned, on what.** Everything on this same log (the only one; an "
-        "in-sample tuning, as the published numbers are), minimising the worst ratio "
+        "**What was tuned, on what.** Everything on this same log: it is the only drive "
+        "of this benchmark, there is no held-out one, so this is an in-sample tuning (as "
+        "the published numbers are) and says how well the model can fit this log, not "
+        "how well the tuning carries to another drive. Minimised: the worst ratio "
         "`max_i RMSE_i / best_published_i` of the fused run, "
-        + ("by the search below" if searched else
-           "by the search of `run.py` (this run skipped it, `--no-sweep`, and used its last "
-           "choices, `PROCESS_ONLY` and the defaults of `CTParams`)")
+        + ("by the two studies below" if searched else
+           "by the two Optuna studies of `run.py` (this run skipped them, `--no-sweep`, "
+           "and used their choices, `PROCESS_ONLY` and the defaults of `CTParams`)")
         + f". Tuned: the acceleration PSD q_a ((m/s^2)^2/Hz per axis, continuous white "
         f"noise), the turn-rate PSD q_w ((rad/s^2)^2/Hz), the velocity variance at birth "
         f"P0_v ((m/s)^2) and the turn-rate variance at birth P0_w ((rad/s)^2, "
@@ -183,18 +196,21 @@ def write_results(out: Path, run: dict[str, Any], results: pd.DataFrame, ctrv: p
         f"log's stated stds are 0.15 m; 0.3 m, 0.03 rad, 0.3 m/s, and the measurements "
         f"of the log against its ground truth have stds {emp['lidar_x']:.3f} m, "
         f"{emp['lidar_y']:.3f} m (lidar x, y), {emp['range']:.3f} m, "
-        f"{emp['azimuth']:.4f} rad, {emp['range_rate']:.3f} m/s (radar). The tuned filter "
-        f"trusts the azimuth more than its noise warrants and the range and range rate "
-        f"less, which makes up for what a Cartesian constant-turn model gets wrong about "
-        f"this target (the published CTRV model has noise on the speed and the yaw "
-        f"acceleration instead); the price is consistency: "
-        f"{best_fused['radar_nis_in_band'] * 100:.1f} % of the radar NIS in the 90 % band "
-        f"(mean {best_fused['radar_nis_mean']:.2f} for 3 dof), against "
+        f"{emp['azimuth']:.4f} rad, {emp['range_rate']:.3f} m/s (radar). Of the radar, "
+        f"the tuned filter trusts {trust} than the log's noise warrants, which makes up "
+        f"for what a Cartesian constant-turn model gets wrong about this target (the "
+        f"published CTRV model has noise on the speed and the yaw acceleration instead); "
+        f"the consistency: {best_fused['radar_nis_in_band'] * 100:.1f} % of the radar NIS "
+        f"in the 90 % band (mean {best_fused['radar_nis_mean']:.2f} for 3 dof), against "
         f"{proc['radar_nis_in_band'] * 100:.1f} % with the log's noise. Not tuned: the "
         f"UKF's sigma points (alpha = 1, beta = 2, kappa = 0), the model (one constant-turn "
         f"model; no smoothing: every estimate uses the lines up to its own). "
         f"With the log's measurement noise, tuning the process noise alone gives the row "
-        f"above, which misses px and py.",
+        f"above, which "
+        + (f"misses {', '.join(proc_misses)}." if proc_misses
+           else "beats the published on all four.")
+        + " The CTRV reference below is a few fixed settings of that filter, shown as "
+        "they are, not a search.",
     ]
     lines += ["", "## The best configuration from the command line", "", cli]
     lines += [
@@ -213,7 +229,7 @@ def write_results(out: Path, run: dict[str, Any], results: pd.DataFrame, ctrv: p
         lines.append(f"| {r['P0']} | {r['std_a']:g} | {r['std_yawdd']:g} | "
                      f"{_fmt(r[list(COMPONENTS)].to_numpy(float))} | {r['worst_ratio']:.4f} |")
     if tuning is not None:
-        evals, neigh = tuning
+        evals, sens = tuning
         cols = [*SHORT, *COMPONENTS, "worst_ratio", "radar_nis_in_band"]
 
         def row(r: pd.Series, first: list[str]) -> str:
@@ -221,52 +237,97 @@ def write_results(out: Path, run: dict[str, Any], results: pd.DataFrame, ctrv: p
                 [f"{r[c]}" for c in first]
                 + [f"{r[c]:g}" if c in SHORT else f"{r[c]:.4f}" for c in cols]) + " |"
 
-        stages = evals.groupby("stage", sort=False).size()
+        stages = search["stages"]
+        names = [k for st in stages for k in st["parameters"]]
+        space, step = search["space"], search["sensitivity_step"]
+        trials = evals.groupby("stage", sort=False).size()
+        distinct = len(evals.drop_duplicates(list(SHORT)))
+        (s1, s2) = stages
+        chosen = {st["stage"]: evals[evals["stage"] == st["stage"]]
+                  .sort_values("worst_ratio", kind="stable").iloc[0] for st in stages}
+        first = {st["stage"]: evals[evals["stage"] == st["stage"]].iloc[0] for st in stages}
+        units = {"accel_noise_psd": "(m/s^2)^2/Hz", "turn_rate_noise_psd": "(rad/s^2)^2/Hz",
+                 "velocity_var": "(m/s)^2", "turn_rate_var": "(rad/s)^2", "lidar_std_m": "m",
+                 "range_std_m": "m", "azimuth_std_rad": "rad", "range_rate_std_mps": "m/s"}
         lines += [
             "",
-            f"## The search ({len(evals)} CT UKF runs, fused, "
-            f"{len(evals.drop(columns=['stage', 'evaluation']).drop_duplicates())} distinct)",
+            f"## The search ({len(evals)} CT UKF runs of the fused log, {distinct} distinct "
+            "settings)",
             "",
-            "Three stages, each a run of the fused log per setting "
-            "(`experiments/udacity/run.py`: `search`, `grid`):",
+            f"Two Optuna studies (`experiments/udacity/run.py`: `tune`), each "
+            f"`{search['sampler']}`, direction minimise, objective the worst ratio of the "
+            f"fused run on this log (the only one: no held-out drive). Every parameter is "
+            f"sampled log-uniform in its range (all are scales: PSDs, variances, standard "
+            f"deviations) and rounded to {search['digits']} significant digits before the "
+            f"run; the ranges cover the values the hand-written lattice search that these "
+            f"studies replaced could take.",
             "",
-            f"1. **{stages.index[0]}** ({stages.iloc[0]} runs): a greedy search on the "
-            "lattice `LADDERS` over q_a, q_w, P0_v, P0_w, from "
-            f"{run['search_start']} (mid-ladder, the log's measurement noise): for each "
-            "parameter in turn, step to the neighbouring rung that lowers the worst ratio "
-            "and keep stepping while it does; repeat until no one-rung move lowers it.",
-            f"2. **{stages.index[1]}** ({stages.iloc[1]} runs): every combination of "
-            + ", ".join(f"{SHORT[k]} in {{{', '.join(f'{v:g}' for v in vals)}}}"
-                        for k, vals in GRID.items())
-            + ", the rest at stage 1's choice (the greedy search alone stalls where px "
-            "and py are both binding, since one parameter at a time trades one against "
-            "the other).",
-            f"3. **{stages.index[2]}** ({stages.iloc[2]} runs): the greedy search of "
-            "stage 1 over all eight parameters, from stage 2's best.",
+            f"1. **{s1['stage']}** ({trials[s1['stage']]} trials): "
+            + ", ".join(SHORT[k] for k in s1["parameters"])
+            + f", the measurement noise at the log's; first trial (enqueued) the lattice "
+            f"search's choice for this stage ({search['lattice_process']}: worst ratio "
+            f"{first[s1['stage']]['worst_ratio']:.4f}); best "
+            f"{chosen[s1['stage']]['worst_ratio']:.4f} (trial {chosen[s1['stage']]['trial']}): "
+            f"the row '{PROCESS_NAME}'.",
+            f"2. **{s2['stage']}** ({trials[s2['stage']]} trials): all eight; first trials "
+            f"(enqueued) the lattice search's final choice ({search['lattice_best']}: worst "
+            f"ratio {first[s2['stage']]['worst_ratio']:.4f}, the shipped configuration "
+            f"before these studies) and stage 1's best; best "
+            f"{chosen[s2['stage']]['worst_ratio']:.4f} (trial "
+            f"{chosen[s2['stage']]['trial']}): the row '{BEST_NAME}'.",
             "",
-            "Best 12 settings:",
+            f"| parameter | unit | range searched | {s1['stage']}: choice | "
+            f"{s2['stage']}: choice |",
+            "|---|---|---|---|---|",
+        ]
+        for k in dict.fromkeys(names):
+            c1 = (f"{chosen[s1['stage']][k]:g}" if k in s1["parameters"]
+                  else f"{chosen[s1['stage']][k]:g} (fixed)")
+            lines.append(f"| {SHORT[k]} (`{k}`) | {units[k]} | {space[k][0]:g} .. "
+                         f"{space[k][1]:g} | {c1} | {chosen[s2['stage']][k]:g} |")
+        lines += [
             "",
-            "| stage | " + " | ".join(cols) + " |",
-            "|" + "---|" * (len(cols) + 1),
+            "Best 12 settings of both studies:",
+            "",
+            "| stage | trial | " + " | ".join(cols) + " |",
+            "|" + "---|" * (len(cols) + 2),
         ]
         top = evals.sort_values("worst_ratio", kind="stable").drop_duplicates(list(SHORT))
         for _, r in top.head(12).iterrows():
-            lines.append(row(r, ["stage"]))
+            lines.append(row(r, ["stage", "trial"]))
+        best_ratio = float(chosen[s2["stage"]]["worst_ratio"])
+        better = sens[sens["worst_ratio"] < best_ratio - 1e-12]
+        outside = sens[~sens["in_space"].astype(bool)]
         lines += [
             "",
-            "Every one-rung neighbour of the choice (each parameter one rung down and up "
-            "the ladder, the others at the choice; all worse, so the choice is a local "
-            "minimum of the lattice):",
+            f"Sensitivity around the choice, evaluated explicitly (not from the study): each "
+            f"parameter divided and multiplied by {step:g} (one step of ln {step:g} = "
+            f"{np.log(step):.3f}; rounded as the study rounds), the others at the choice "
+            f"(worst ratio {best_ratio:.4f}). "
+            + ("All of these are worse, so the choice is a local minimum at this scale."
+               if better.empty else
+               f"{len(better)} of {len(sens)} are better than the choice ("
+               + ", ".join(f"{SHORT[r['parameter']]}={r['value']:g}"
+                           for _, r in better.iterrows())
+               + "): the study did not reach a local minimum at this scale; the "
+               "configuration shipped is the study's choice all the same, as the "
+               "command computes it.")
+            + ("" if outside.empty else
+               " Outside the searched range: "
+               + ", ".join(f"{SHORT[r['parameter']]}={r['value']:g}"
+                           for _, r in outside.iterrows()) + "."),
             "",
-            "| parameter | value | px | py | vx | vy | worst_ratio | radar_nis_in_band |",
-            "|---|---|---|---|---|---|---|---|",
+            "| parameter | factor | value | px | py | vx | vy | worst_ratio | "
+            "change | radar_nis_in_band |",
+            "|---|---|---|---|---|---|---|---|---|---|",
         ]
-        for _, r in neigh.iterrows():
-            lines.append(f"| {SHORT[r['parameter']]} | {r['value']:g} | "
-                         + " | ".join(f"{r[c]:.4f}" for c in
-                                      [*COMPONENTS, "worst_ratio", "radar_nis_in_band"])
-                         + " |")
-        lines += ["", "Every run of the search, in order: `experiments/udacity/sweep.csv`."]
+        for _, r in sens.iterrows():
+            lines.append(f"| {SHORT[r['parameter']]} | {r['factor']:.3g} | {r['value']:g} | "
+                         + " | ".join(f"{r[c]:.4f}" for c in [*COMPONENTS, "worst_ratio"])
+                         + f" | {r['worst_ratio'] - best_ratio:+.5f} | "
+                         f"{r['radar_nis_in_band']:.4f} |")
+        lines += ["", "Every trial of both studies, in order: `experiments/udacity/sweep.csv`; "
+                  "the sensitivity runs: `experiments/udacity/sensitivity.csv`."]
     lines.append("")
     out.write_text("\n".join(lines))
 
@@ -276,7 +337,7 @@ def main(out: Path = HERE / "RESULTS.md") -> Path:
     d = out.parent
     require(d, ("run.json", "results.csv", "ctrv.csv"), "python experiments/udacity/run.py")
     run = json.loads((d / "run.json").read_text())
-    tuning = ((pd.read_csv(d / "sweep.csv"), pd.read_csv(d / "neighbourhood.csv"))
+    tuning = ((pd.read_csv(d / "sweep.csv"), pd.read_csv(d / "sensitivity.csv"))
               if run["searched"] else None)
     write_results(out, run, pd.read_csv(d / "results.csv"), pd.read_csv(d / "ctrv.csv"),
                   tuning)

@@ -3,9 +3,10 @@
     python experiments/udacity/run.py          # experiments/udacity/RESULTS.md and its tables
     python experiments/udacity/run.py --no-sweep --out /tmp/udacity/RESULTS.md   # fixed setups
 
-The compute step: results.csv (every setup and run), ctrv.csv, sweep.csv and
-neighbourhood.csv (the search) and run.json, beside the RESULTS.md it then writes
-through the report step (report.py, from those files alone).
+The compute step: results.csv (every setup and run), ctrv.csv, sweep.csv (every trial of
+the two Optuna studies of the tuning) and sensitivity.csv (each tuned parameter a factor
+``SENSITIVITY_STEP`` down and up from the choice) and run.json, beside the RESULTS.md it
+then writes through the report step (report.py, from those files alone).
 
 The log (data/udacity/, MIT) is converted with ``trackfw.convert.convert_udacity`` into a
 recording in a temporary directory, loaded back with ``load_recording`` and run through
@@ -124,7 +125,7 @@ def classic_cv(method: Method = "ekf") -> Setup:
 class CTParams:
     """The tuned parameters of the constant-turn setups.
 
-    The defaults are the search's last choice (RESULTS.md), used by ``--no-sweep`` and
+    The defaults are the second study's choice (``tune``, RESULTS.md), used by ``--no-sweep`` and
     written in ``conf/tracker/udacity.yaml`` (``tests/test_udacity.py`` checks that they
     agree). The measurement noises are standard deviations the filter assumes; the
     log's are 0.15 m (lidar) and 0.3 m, 0.03 rad, 0.3 m/s (radar).
@@ -159,25 +160,42 @@ LOG_NOISE = {"lidar_std_m": 0.15, "range_std_m": 0.3, "azimuth_std_rad": 0.03,
              "range_rate_std_mps": 0.3}
 PROCESS = ("accel_noise_psd", "turn_rate_noise_psd", "velocity_var", "turn_rate_var")
 MEASUREMENT = tuple(LOG_NOISE)
-#: the values the search may take, per parameter (it moves one rung at a time)
-LADDERS: dict[str, tuple[float, ...]] = {
-    "accel_noise_psd": (0.01, 0.015, 0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3,
-                        0.5, 1.0),
-    "turn_rate_noise_psd": (0.002, 0.003, 0.005, 0.007, 0.01, 0.015, 0.02, 0.03, 0.05, 0.1),
-    "velocity_var": (5.0, 10.0, 15.0, 20.0, 25.0, 35.0, 50.0, 100.0, 1000.0),
-    "turn_rate_var": (0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0),
-    "lidar_std_m": (0.1, 0.12, 0.135, 0.15, 0.165, 0.18, 0.2, 0.25),
-    "range_std_m": (0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.75),
-    "azimuth_std_rad": (0.012, 0.015, 0.018, 0.021, 0.024, 0.027, 0.03, 0.035, 0.04),
-    "range_rate_std_mps": (0.2, 0.25, 0.3, 0.35, 0.4, 0.5),
+#: the range each parameter is searched in, log-uniform (every value is a PSD, a variance or
+#: a standard deviation, a scale whose factor matters, not its difference); each covers the
+#: values the hand-written lattice search offered before this study (commit 459bf85)
+SPACE: dict[str, tuple[float, float]] = {
+    "accel_noise_psd": (0.01, 1.0),
+    "turn_rate_noise_psd": (0.002, 0.1),
+    "velocity_var": (5.0, 1000.0),
+    "turn_rate_var": (0.001, 1.0),
+    "lidar_std_m": (0.1, 0.25),
+    "range_std_m": (0.2, 0.75),
+    "azimuth_std_rad": (0.012, 0.04),
+    "range_rate_std_mps": (0.2, 0.5),
 }
-#: where the search starts: mid-ladder process noise, the log's measurement noise
-SEARCH_START = CTParams(accel_noise_psd=0.1, turn_rate_noise_psd=0.02, velocity_var=100.0,
-                        turn_rate_var=0.1, **LOG_NOISE)
-#: the first stage's last choice (process noise only, the log's measurement noise),
-#: used by --no-sweep
-PROCESS_ONLY = CTParams(accel_noise_psd=0.04, turn_rate_noise_psd=0.02, velocity_var=15.0,
-                        turn_rate_var=0.03, **LOG_NOISE)
+#: the Optuna studies: stage name, the parameters it searches (the rest as given), trials
+STAGES: tuple[tuple[str, tuple[str, ...], int], ...] = (
+    ("process noise", PROCESS, 200),
+    ("all eight", PROCESS + MEASUREMENT, 800),
+)
+SAMPLER_SEED = 0
+#: the sampled values are rounded to this many significant digits before a run (a value
+#: the configuration files can hold as written; 0.1 % is far below what the RMSE resolves)
+DIGITS = 3
+#: each stage's first trial: the choices of the lattice search that this study replaced
+#: (its process-noise stage, at the log's measurement noise; its final choice), so a study
+#: cannot end worse than what was shipped before it
+LATTICE_PROCESS = CTParams(accel_noise_psd=0.04, turn_rate_noise_psd=0.02, velocity_var=15.0,
+                           turn_rate_var=0.03, **LOG_NOISE)
+LATTICE_BEST = CTParams(accel_noise_psd=0.04, turn_rate_noise_psd=0.007, velocity_var=15.0,
+                        turn_rate_var=0.03, lidar_std_m=0.15, range_std_m=0.5,
+                        azimuth_std_rad=0.021, range_rate_std_mps=0.25)
+#: the sensitivity table: each parameter of the choice times 1/STEP and STEP, the others kept
+SENSITIVITY_STEP = 1.25
+#: the first stage's choice (process noise only, the log's measurement noise), used by
+#: --no-sweep
+PROCESS_ONLY = CTParams(accel_noise_psd=0.0349, turn_rate_noise_psd=0.0129, velocity_var=27.2,
+                        turn_rate_var=0.0372, **LOG_NOISE)
 
 
 def ct_setup(p: CTParams, method: Method = "ukf", name: str = "") -> Setup:
@@ -309,83 +327,70 @@ def worst_ratio(rmse: np.ndarray) -> float:
     return float(np.max(rmse / BEST_PUBLISHED))
 
 
-def search(bench: Benchmark, start: CTParams, names: Sequence[str], stage: str,
-           cache: dict[CTParams, dict[str, float]] | None = None,
-           log: Callable[[str], None] = print) -> tuple[CTParams, pd.DataFrame]:
-    """Greedy search on the lattice ``LADDERS`` minimising the worst ratio of the CT UKF's
-    fused run: for each parameter of ``names`` in turn, step to the neighbouring rung
-    that lowers it and keep stepping that way while it does; repeat the round until no
-    one-rung move of any parameter lowers it (a local minimum of the lattice: every
-    neighbour has been evaluated). Returns the minimum and every evaluation, in order."""
-    cache = {} if cache is None else cache
+Evaluations = dict[CTParams, dict[str, float]]
+
+
+def evaluate(bench: Benchmark, p: CTParams, cache: Evaluations) -> dict[str, float]:
+    """The CT UKF of ``p`` on the fused log: RMSE, worst ratio, radar NIS in band (cached)."""
+    if p not in cache:
+        sc = bench.run(ct_setup(p))
+        cache[p] = {**dict(zip(COMPONENTS, sc.rmse, strict=True)),
+                    "worst_ratio": worst_ratio(sc.rmse),
+                    "radar_nis_in_band": sc.nis_inside("radar")}
+    return cache[p]
+
+
+def _round(v: float) -> float:
+    return float(f"{v:.{DIGITS}g}")
+
+
+def tune(bench: Benchmark, stage: str, names: Sequence[str], fixed: CTParams,
+         first: Sequence[CTParams], n_trials: int, cache: Evaluations,
+         log: Callable[[str], None] = print) -> tuple[CTParams, pd.DataFrame]:
+    """An Optuna study (TPE, seed ``SAMPLER_SEED``) minimising the worst ratio of the CT
+    UKF's fused run over the parameters ``names``, each log-uniform in its ``SPACE`` range
+    and rounded to ``DIGITS`` significant digits; the other parameters as in ``fixed``.
+    ``first`` are enqueued as the first trials. Returns the best setting (the earliest of
+    the lowest) and every trial, in order."""
+    import warnings
+
+    import optuna
+
     rows: list[dict[str, object]] = []
 
-    def evaluate(p: CTParams) -> float:
-        if p not in cache:
-            sc = bench.run(ct_setup(p))
-            cache[p] = {**dict(zip(COMPONENTS, sc.rmse, strict=True)),
-                        "worst_ratio": worst_ratio(sc.rmse),
-                        "radar_nis_in_band": sc.nis_inside("radar")}
-            rows.append({"stage": stage, "evaluation": len(rows) + 1, **p.__dict__,
-                         **cache[p]})
-            log(f"{stage} {len(rows)}: {p.label()}: worst ratio {cache[p]['worst_ratio']:.4f}")
-        return cache[p]["worst_ratio"]
+    def objective(trial: optuna.trial.Trial) -> float:
+        p = replace(fixed, **{k: _round(trial.suggest_float(k, *SPACE[k], log=True))
+                              for k in names})
+        r = evaluate(bench, p, cache)
+        rows.append({"stage": stage, "trial": trial.number, **p.__dict__, **r})
+        log(f"{stage} {trial.number}: {p.label()}: worst ratio {r['worst_ratio']:.4f}")
+        return r["worst_ratio"]
 
-    def moved(p: CTParams, name: str, step: int) -> CTParams | None:
-        ladder = LADDERS[name]
-        i = ladder.index(getattr(p, name)) + step
-        return replace(p, **{name: ladder[i]}) if 0 <= i < len(ladder) else None
-
-    best, value = start, evaluate(start)
-    improved = True
-    while improved:
-        improved = False
-        for name in names:
-            for step in (1, -1):
-                q = moved(best, name, step)
-                while q is not None and evaluate(q) < value - 1e-12:
-                    best, value, improved = q, evaluate(q), True
-                    q = moved(best, name, step)
-    return best, pd.DataFrame(rows)
-
-
-#: the grid of the second stage (around the first stage's choice): the parameters that
-#: trade px against py
-GRID = {"accel_noise_psd": (0.04, 0.05, 0.06), "turn_rate_noise_psd": (0.007, 0.01, 0.015, 0.02),
-        "range_std_m": (0.3, 0.4, 0.5), "azimuth_std_rad": (0.018, 0.021, 0.024)}
-
-
-def grid(bench: Benchmark, centre: CTParams, stage: str,
-         cache: dict[CTParams, dict[str, float]],
-         log: Callable[[str], None] = print) -> tuple[CTParams, pd.DataFrame]:
-    """Every combination of ``GRID`` (the other parameters as in ``centre``); returns the
-    one of lowest worst ratio and the evaluations."""
-    rows = []
-    for values in itertools.product(*GRID.values()):
-        p = replace(centre, **dict(zip(GRID, values, strict=True)))
-        if p not in cache:
-            sc = bench.run(ct_setup(p))
-            cache[p] = {**dict(zip(COMPONENTS, sc.rmse, strict=True)),
-                        "worst_ratio": worst_ratio(sc.rmse),
-                        "radar_nis_in_band": sc.nis_inside("radar")}
-        rows.append({"stage": stage, "evaluation": len(rows) + 1, **p.__dict__, **cache[p]})
-        log(f"{stage} {len(rows)}: {p.label()}: worst ratio {cache[p]['worst_ratio']:.4f}")
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(direction="minimize",
+                                sampler=optuna.samplers.TPESampler(seed=SAMPLER_SEED))
+    with warnings.catch_warnings():      # enqueue_trial is "experimental" in optuna 2
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        for p in first:
+            study.enqueue_trial({k: getattr(p, k) for k in names})
+    study.optimize(objective, n_trials=n_trials)
     d = pd.DataFrame(rows)
     best = d.loc[d["worst_ratio"].idxmin()]
-    return replace(centre, **{k: float(best[k]) for k in GRID}), d
+    return replace(fixed, **{k: float(best[k]) for k in names}), d
 
 
-def neighbourhood(best: CTParams, names: Sequence[str],
-                  cache: dict[CTParams, dict[str, float]]) -> pd.DataFrame:
-    """The one-rung neighbours of ``best`` (all evaluated by the search), as a table."""
+def sensitivity(bench: Benchmark, best: CTParams, names: Sequence[str],
+                cache: Evaluations) -> pd.DataFrame:
+    """Each parameter of ``names`` times ``1 / SENSITIVITY_STEP`` and ``SENSITIVITY_STEP``
+    (rounded as the study rounds), the others at ``best``: one run each, as a table."""
     rows = []
     for name in names:
-        ladder = LADDERS[name]
-        i = ladder.index(getattr(best, name))
-        for j in (i - 1, i + 1):
-            if 0 <= j < len(ladder):
-                q = replace(best, **{name: ladder[j]})
-                rows.append({"parameter": name, "value": ladder[j], **cache[q]})
+        for factor in (1 / SENSITIVITY_STEP, SENSITIVITY_STEP):
+            value = _round(getattr(best, name) * factor)
+            lo, hi = SPACE[name]
+            rows.append({"parameter": name, "factor": factor, "value": value,
+                         "in_space": lo <= value <= hi,
+                         **evaluate(bench, replace(best, **{name: value}), cache)})
     return pd.DataFrame(rows)
 
 
@@ -472,6 +477,11 @@ def _environment() -> str:
             f"scipy {scipy.__version__}, pandas {pd.__version__}")
 
 
+def _optuna_version() -> str:
+    import optuna
+    return str(optuna.__version__)
+
+
 CTRV_P0 = ((0.0225, 0.0225, 1.0, 1.0, 1.0), (0.0225, 0.0225, 25.0, 10.0, 0.01))
 CTRV_NOISE = ((0.5, 0.5), (0.8, 0.6), (1.0, 0.5), (1.5, 0.5))
 
@@ -496,7 +506,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--data", type=Path, default=DATA, help="the Udacity log")
     ap.add_argument("--out", type=Path, default=HERE / "RESULTS.md")
     ap.add_argument("--no-sweep", action="store_true",
-                    help="skip the tuning search and use its last choices "
+                    help="skip the tuning studies and use their choices "
                          "(PROCESS_ONLY, CTParams())")
     args = ap.parse_args(argv)
     if args.no_sweep and args.out.resolve() == (HERE / "RESULTS.md").resolve():
@@ -507,14 +517,16 @@ def main(argv: list[str] | None = None) -> int:
     tuning = None
     process_only, best = PROCESS_ONLY, CTParams()
     if not args.no_sweep:
-        cache: dict[CTParams, dict[str, float]] = {}
+        cache: Evaluations = {}
         say: Callable[[str], None] = lambda m: print(m, file=sys.stderr)  # noqa: E731
-        process_only, d1 = search(bench, SEARCH_START, PROCESS, "process noise", cache, say)
-        centre, d2 = grid(bench, process_only, "grid", cache, say)
-        best, d3 = search(bench, centre, PROCESS + MEASUREMENT, "all eight", cache, say)
-        evals = pd.concat([d1, d2, d3], ignore_index=True)
+        (s1, names1, n1), (s2, names2, n2) = STAGES
+        process_only, d1 = tune(bench, s1, names1, LATTICE_PROCESS, [LATTICE_PROCESS], n1,
+                                cache, say)
+        best, d2 = tune(bench, s2, names2, process_only, [LATTICE_BEST, process_only], n2,
+                        cache, say)
+        evals = pd.concat([d1, d2], ignore_index=True)
         evals.to_csv(args.out.parent / "sweep.csv", index=False)
-        tuning = (evals, neighbourhood(best, PROCESS + MEASUREMENT, cache))
+        tuning = (evals, sensitivity(bench, best, names2, cache))
     trackfw_init = classic_cv("ekf")
     trackfw_init = Setup("CV EKF, trackfw initiation", trackfw_init.tracker, {},
                          "as CV EKF classic, born with the sensors' initiate: "
@@ -550,16 +562,23 @@ def main(argv: list[str] | None = None) -> int:
     pd.DataFrame(rows).to_csv(tables / "results.csv", index=False)
     ctrv.to_csv(tables / "ctrv.csv", index=False)
     if tuning is not None:
-        tuning[1].to_csv(tables / "neighbourhood.csv", index=False)
+        tuning[1].to_csv(tables / "sensitivity.csv", index=False)
     run = {
         "environment": _environment(), "elapsed_s": time.perf_counter() - t0,
         "searched": tuning is not None, "best": best.label(),
-        "search_start": SEARCH_START.label(), "setups": {st.name: st.note for st in setups},
+        "setups": {st.name: st.note for st in setups},
         "classic_published": CLASSIC_PUBLISHED.tolist(),
         "best_published": BEST_PUBLISHED.tolist(), "best_name": BEST_NAME,
         "process_name": PROCESS_NAME, "cli_config": CLI_CONFIG, "cli": cli,
         "empirical_noise": empirical_noise(args.data), "transient_s": TRANSIENT_S,
-        "short": SHORT, "grid": {k: list(v) for k, v in GRID.items()},
+        "short": SHORT, "log_noise": LOG_NOISE,
+        "search": {"space": {k: list(v) for k, v in SPACE.items()},
+                   "stages": [{"stage": st, "parameters": list(names), "trials": n}
+                              for st, names, n in STAGES],
+                   "sampler": f"optuna {_optuna_version()} TPESampler(seed={SAMPLER_SEED})",
+                   "digits": DIGITS, "lattice_process": LATTICE_PROCESS.label(),
+                   "lattice_best": LATTICE_BEST.label(),
+                   "sensitivity_step": SENSITIVITY_STEP},
     }
     (tables / "run.json").write_text(json.dumps(run, indent=1) + "\n")
     report.main(args.out)
