@@ -1,4 +1,4 @@
-"""The five motion models compared under `tracker=best`, their process-noise grids, and
+"""The five motion models compared under `tracker=best`, their process-noise search spaces, and
 the tracker configs (shared by tune.py and run.py).
 
 Every model is `tracker=best` (conf/tracker/best.yaml: M-of-N management with coasting,
@@ -9,7 +9,6 @@ only `tracker.motion` replaced.
 from __future__ import annotations
 
 import copy
-import itertools
 from typing import Any
 
 from omegaconf import OmegaConf
@@ -59,37 +58,33 @@ def motion(model: str, p: dict[str, float]) -> dict[str, Any]:
     raise ValueError(f"unknown model {model!r}; expected one of {MODELS}")
 
 
-def _grid(**axes: list[float]) -> list[dict[str, float]]:
-    return [dict(zip(axes, v, strict=True)) for v in itertools.product(*axes.values())]
-
-
-def _imm_grid(noise: list[dict[str, float]],
-              switching: list[tuple[float, float]]) -> list[dict[str, float]]:
-    return [{**n, "p_leave_cv": a, "p_leave_m": b} for n in noise for a, b in switching]
-
-
-#: Process-noise grids (tuned on seed-1 drives by tune.py). Earlier passes (kept in
-#: tune_first_pass.csv: CV 0.25-8, CA 0.5-32, CT 0.25-4 x 0.01-1, the IMMs around their
-#: shipped values with the shipped switching) put the optima of CV and CT on the grid's
-#: edge, and later passes found the IMMs better and better with slower mode switching
-#: (the edge moved from 0.01 to 0.001 per frame); these grids extend past every edge
-#: found. The IMM grids hold the shipped noise (conf/motion/imm_cv_ca.yaml: CV 0.5,
-#: CA 5, switching 0.03 / 0.05; conf/tracker/best.yaml: CV 0.5, CT 0.5 / 0.05,
-#: switching 0.05 / 0.05), a noisier CV mode, CT modes near the tuned single CT, and
-#: switching probabilities (per frame, about 40 frames/s here) from the shipped ones
-#: down to 0.0003.
-GRIDS: dict[str, list[dict[str, float]]] = {
-    "CV": _grid(cv_psd=[2.0, 4.0, 8.0, 16.0, 32.0, 64.0]),
-    "CA": _grid(ca_jerk_psd=[0.5, 1.0, 2.0, 4.0, 8.0]),
-    "CT": _grid(ct_psd=[0.03, 0.06, 0.12, 0.25, 0.5], ct_turn_psd=[0.001, 0.003, 0.01, 0.03]),
-    "IMM CV+CA": _imm_grid(_grid(cv_psd=[0.5, 2.0], ca_jerk_psd=[2.0, 5.0]),
-                           [(0.03, 0.05), (0.01, 0.02), (0.003, 0.006), (0.001, 0.002),
-                            (0.0003, 0.0006)]),
-    "IMM CV+CT": _imm_grid([{"cv_psd": cv, "ct_psd": a, "ct_turn_psd": w}
-                            for cv in (0.5, 2.0)
-                            for a, w in ((0.5, 0.05), (0.25, 0.01), (0.12, 0.003))],
-                           [(0.05, 0.05), (0.01, 0.01), (0.003, 0.003), (0.001, 0.001),
-                            (0.0003, 0.0003)]),
+#: The search space of each model's process noise (log-uniform ranges; tune.py runs one
+#: seeded TPE study per model on seed-1 drives). The ranges hold every earlier grid of
+#: this experiment and extend past the edges where those grids found their optima (CV
+#: 8-16, CT 0.06 / 0.01, the IMMs' slowest switching 0.0003 per frame, about 40
+#: frames/s here): psd in (m/s^2)^2/Hz (CA: jerk), turn-rate psd in (rad/s^2)^2/Hz,
+#: switching probabilities per frame.
+SPACES: dict[str, dict[str, tuple[float, float]]] = {
+    "CV": {"cv_psd": (0.5, 128.0)},
+    "CA": {"ca_jerk_psd": (0.1, 32.0)},
+    "CT": {"ct_psd": (0.005, 2.0), "ct_turn_psd": (1e-4, 0.1)},
+    "IMM CV+CA": {"cv_psd": (0.1, 16.0), "ca_jerk_psd": (0.25, 32.0),
+                  "p_leave_cv": (1e-5, 0.1), "p_leave_m": (1e-5, 0.1)},
+    "IMM CV+CT": {"cv_psd": (0.1, 16.0), "ct_psd": (0.005, 2.0), "ct_turn_psd": (1e-4, 0.1),
+                  "p_leave_cv": (1e-5, 0.1), "p_leave_m": (1e-5, 0.1)},
+}
+#: Trials per study: 8 for one parameter, 8 per parameter beyond (80 in all, about the
+#: 81 points of the grids this search replaced).
+TRIALS: dict[str, int] = {"CV": 8, "CA": 8, "CT": 16, "IMM CV+CA": 24, "IMM CV+CT": 24}
+#: The first trial of each study: the choice of the last grid search (tune.csv at commit
+#: 459bf85), so that the search cannot end worse than it.
+STARTS: dict[str, dict[str, float]] = {
+    "CV": {"cv_psd": 8.0},
+    "CA": {"ca_jerk_psd": 2.0},
+    "CT": {"ct_psd": 0.06, "ct_turn_psd": 0.01},
+    "IMM CV+CA": {"cv_psd": 2.0, "ca_jerk_psd": 2.0, "p_leave_cv": 0.0003, "p_leave_m": 0.0006},
+    "IMM CV+CT": {"cv_psd": 2.0, "ct_psd": 0.12, "ct_turn_psd": 0.003, "p_leave_cv": 0.0003,
+                  "p_leave_m": 0.0003},
 }
 
 

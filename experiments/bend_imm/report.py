@@ -29,6 +29,8 @@ from experiments.bend_imm.models import (
     SHIPPED_IMM,
     SINGLE,
     SMOOTH_S,
+    SPACES,
+    TRIALS,
     TUNE_REPS,
     TUNE_SEED,
     WINDOW_S,
@@ -68,7 +70,8 @@ def write_results(params: dict[str, dict[str, float]], mse_df: pd.DataFrame,
                   runs_df: pd.DataFrame, lag_df: pd.DataFrame, raw: pd.DataFrame,
                   imm_probs: dict[str, dict[str, Any]], track_counts: dict[str, tuple[int, int]],
                   seconds: dict[str, float], n_bends: int, bend_len: list[float],
-                  hold: list[float], elapsed_s: float, environment: str) -> None:
+                  hold: list[float], elapsed_s: float, environment: str,
+                  tune_best: dict[str, float]) -> None:
     L: list[str] = []
     L += ["# Motion models on the bend under `tracker=best`: does the IMM beat the best "
           "single model, and where?", "",
@@ -77,7 +80,7 @@ def write_results(params: dict[str, dict[str, float]], mse_df: pd.DataFrame,
           "`bend_velocity_error.png`) from the process noise chosen by "
           "`experiments/bend_imm/tune.py` (`tune.csv`); regenerate with:", "",
           "```bash",
-          "python experiments/bend_imm/tune.py   # the grids on seed-1 drives, about 14 min",
+          "python experiments/bend_imm/tune.py   # Optuna studies on seed-1 drives, 15-40 min",
           "python experiments/bend_imm/run.py    # seed 0, "
           f"{elapsed_s / 60:.1f} min here",
           "```", "",
@@ -92,10 +95,16 @@ def write_results(params: dict[str, dict[str, float]], mse_df: pd.DataFrame,
           "CA (jerk `accel_noise_psd`), CT (`accel_noise_psd`, `turn_rate_noise_psd`), "
           "IMM CV+CA (conf/motion/imm_cv_ca.yaml's transition matrix, priors and "
           "unmodelled variance), IMM CV+CT (conf/tracker/best.yaml's).",
-          f"- Fairness: every model, single or IMM, gets its own process noise, the best of "
-          f"a small grid on the bend scenario, seed {TUNE_SEED} ({TUNE_REPS} repetitions, "
-          "drives not used below) by the score mean over x, y, vx, vy of fused MSE / "
-          "better raw sensor's MSE (`tune.py`, `tune.csv`). Chosen:", ""]
+          f"- Fairness: every model, single or IMM, gets its own process noise, the best "
+          f"trial of its own Optuna study on the bend scenario, seed {TUNE_SEED} "
+          f"({TUNE_REPS} repetitions, drives not used below) by the score mean over x, y, "
+          "vx, vy of fused MSE / better raw sensor's MSE (`tune.py`, every trial in "
+          "`tune.csv`): multivariate TPE, sampler seed 0, log-uniform ranges, the first "
+          "trial the choice of the grid search this replaced. Searched:", "",
+          md_table(pd.DataFrame([{"model": m, "parameters and ranges": ", ".join(
+              f"{k} {lo:g}-{hi:g}" for k, (lo, hi) in SPACES[m].items()),
+              "trials": TRIALS[m], "best score (seed 1)": f"{tune_best[m]:.4f}"}
+              for m in MODELS])), "", "Chosen:", ""]
     L += [md_table(pd.DataFrame([{"model": m, "process noise (tuned on seed 1)":
                                   ", ".join(f"{k}={v:g}" for k, v in params[m].items())}
                                  for m in (*MODELS, QUIET_CV)]
@@ -247,15 +256,18 @@ def write_results(params: dict[str, dict[str, float]], mse_df: pd.DataFrame,
 
 def main(directory: Path = HERE) -> Path:
     """RESULTS.md of ``directory`` from the tables beside it."""
+    require(directory, ("tune.csv",), "python experiments/bend_imm/tune.py")
     require(directory, ("run.json", "mse.csv", "runs.csv", "lag.csv", "raw.csv"),
             "python experiments/bend_imm/run.py")
+    tune = pd.read_csv(directory / "tune.csv")
+    tune_best = {str(m): float(v) for m, v in tune.groupby("model")["score"].min().items()}
     run = json.loads((directory / "run.json").read_text())
     write_results(run["params"], pd.read_csv(directory / "mse.csv"),
                   pd.read_csv(directory / "runs.csv"), pd.read_csv(directory / "lag.csv"),
                   pd.read_csv(directory / "raw.csv"), run["imm_probs"],
                   {k: tuple(v) for k, v in run["track_counts"].items()}, run["seconds"],
                   run["n_bends"], run["bend_len"], run["hold"], run["elapsed_s"],
-                  run["environment"])
+                  run["environment"], tune_best)
     return directory / "RESULTS.md"
 
 

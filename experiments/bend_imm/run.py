@@ -1,6 +1,6 @@
 """Does an IMM beat the best single motion model on the bend, and where? (issue 6)
 
-    python experiments/bend_imm/tune.py   # once: the process-noise grids, seed 1 -> tune.csv
+    python experiments/bend_imm/tune.py   # once: the process-noise studies, seed 1 -> tune.csv
     python experiments/bend_imm/run.py    # seed 0 -> RESULTS.md, mse.csv, lag.csv, figure
 
 Every model runs under `tracker=best` (conf/tracker/best.yaml) with only its motion
