@@ -1,5 +1,5 @@
-"""The report step of experiments/correlated: trials.csv, scores.csv and hour.json ->
-RESULTS.md.
+"""The report step of experiments/correlated: trials.csv, scores.csv and hour.json (and,
+for one comparison, experiments/reliability's long_run.json) -> RESULTS.md.
 
     python experiments/correlated/report.py     # or: python -m experiments.correlated.report
 
@@ -50,6 +50,22 @@ def pivot(scores: pd.DataFrame, metrics: tuple[str, ...], source: str = "fusion"
     out = sub.pivot_table(index=["tracker", "scenario"], columns="metric", values="value",
                           sort=False).reset_index()
     return out[["tracker", "scenario", *[m for m in metrics if m in out.columns]]]
+
+
+def reliability_comparison(path: Path) -> str:
+    """The sentence comparing with experiments/reliability's one-hour drive, from its
+    ``long_run.json`` (empty if that is missing)."""
+    if not path.is_file():
+        return ""
+    data = json.loads(path.read_text())
+    m, c = data["main"], data["consistent"]
+    chosen = next(row for row in data["trials"] if row["chosen"])
+    return (" For comparison, experiments/reliability/RESULTS.md: the robust tracker with "
+            f"N_S the raw MSE, white: NEES mean {m['nees_mean']:.1f}, "
+            f"{100 * m['nees_in_band']:.1f} % in the band; with N_S x "
+            f"{chosen['r_scale']:.3g} and P_S x {chosen['q_scale']:.3g}, chosen by a "
+            f"{data['search']['n_trials']}-trial search for a mean NEES of 4 on the "
+            f"calibration drive: {c['nees_mean']:.1f}, {100 * c['nees_in_band']:.1f} %.")
 
 
 def write_results(directory: Path) -> Path:
@@ -154,10 +170,8 @@ def write_results(directory: Path) -> Path:
             "error_frame='line_of_sight', inflation=1)`: no manual inflation. N_S of the "
             "components without an error state (the lidar's velocities): the white "
             "variance of the same low-frequency power (`equivalent_white=True`, "
-            "docs/calibration.md), or their mean square (`--mean-square`). For comparison, "
-            "experiments/reliability/RESULTS.md: the robust tracker with N_S the raw MSE, "
-            "white: NEES mean 15.6, 46.4 % in the band; with N_S inflated 11x by hand: "
-            "4.1, 91.6 %.", "",
+            "docs/calibration.md), or their mean square (`--mean-square`)."
+            + reliability_comparison(directory.parent / "reliability" / "long_run.json"), "",
             "| N_S without error states | command | NEES mean | in the 95 % band "
             "| above / below | per-minute mean | per-minute in band | position / velocity "
             "MSE | update time | path |",

@@ -1,10 +1,13 @@
 """One-hour simulated drive with about 50 objects in view (issue 7, section 2).
 
-    python experiments/reliability/long_run.py       # about 25 min on two shared cores
+    python experiments/reliability/long_run.py       # 44 min on two loaded cores
 
-writes ``long_run.csv`` (one row per minute), ``long_run.json`` (the summary) and
-``long_run.png`` here, then RESULTS.md through the report step (``report.py``, which
-reads ``long_run.json`` and the fault suite's files).
+(29 of them simulating the hour, 8 the consistent tracker's 30-trial search) writes
+``long_run.csv`` (one row per minute), ``long_run_consistent.csv`` (the same for the
+consistent tracker), ``long_run_trials.csv`` (the consistent tracker's search, one row per
+trial), ``long_run.json`` (the summary) and ``long_run.png`` here, then RESULTS.md through
+the report step (``report.py``, which reads ``long_run.json`` and the fault suite's
+files). Needs Optuna (the ``tune`` extra: ``pip install -e '.[tune]'``) for that search.
 
 The drive is the ``highway`` scenario, seed 0, one repetition of 3600 s, with denser
 traffic (:data:`TRAFFIC`: roadside posts every 12 m, 20 cars per minute in the other
@@ -33,12 +36,15 @@ set to zero, every correlation time set to 1 ms and the lidar velocity updated a
 frame, i.e. white noise; its NEES shows what the filter itself does, with the paper's
 ``P_S`` and with ``P_S`` scaled by :data:`Q_SCALE`.
 
-The consistent tracker: on the same realistic calibration drive (seed 1), a grid of scale
-factors on the matched ``N_S`` and on ``P_S`` (:data:`CONSISTENCY_GRID`) is tracked, and the
-pair whose mean NEES of the fused target is nearest to 4 (in ratio) is kept. It runs the
-hour in lockstep with the matched tracker. Its NEES against the hour's frames is the
-issue's check: at least :data:`IN_BAND_TARGET` of the frames inside the 95 % band and the
-mean within :data:`MEAN_TOLERANCE` of 4.
+The consistent tracker: on the same realistic calibration drive (seed 1, never the hour),
+a seeded Optuna study (TPE sampler, :data:`CONSISTENCY_SEED`, :data:`CONSISTENCY_TRIALS`
+trials) searches a scale factor on the matched ``N_S`` and one on ``P_S``, log-uniform over
+:data:`CONSISTENCY_SPACE`, for the mean NEES of the fused target nearest to 4 in ratio
+(``|ln(mean NEES / 4)|``, minimised); its first trial is :data:`CONSISTENCY_START`, the
+point the hand-written grid this search replaced chose, so the search cannot end worse.
+The best trial runs the hour in lockstep with the matched tracker. Its NEES against the
+hour's frames is the issue's check: at least :data:`IN_BAND_TARGET` of the frames inside
+the 95 % band and the mean within :data:`MEAN_TOLERANCE` of 4.
 """
 
 from __future__ import annotations
@@ -61,7 +67,10 @@ from experiments.reliability import report
 from experiments.reliability.suite import (
     BAND,
     CALIBRATION_S,
-    CONSISTENCY_GRID,
+    CONSISTENCY_SEED,
+    CONSISTENCY_SPACE,
+    CONSISTENCY_START,
+    CONSISTENCY_TRIALS,
     Q_SCALE,
     ROBUST,
     TRAFFIC,
@@ -130,24 +139,52 @@ def matched_tracker(mse: dict[str, list[float]], q_scale: float = 1.0,
     return base.model_copy(update={"sensors": sensors}), noise
 
 
-def consistent_tracker(calibration: Any, mse: dict[str, list[float]]
+def consistent_tracker(calibration: Any, mse: dict[str, list[float]],
+                       n_trials: int = CONSISTENCY_TRIALS
                        ) -> tuple[tuple[Any, dict[str, list[float]]], list[dict[str, Any]]]:
     """The robust tracker whose NEES on the realistic calibration drive is nearest to
-    consistent: the (N_S scale, P_S scale) of :data:`CONSISTENCY_GRID` whose mean NEES
-    is nearest to 4 in ratio. Returns it (with its ``N_S``) and the grid's rows."""
-    grid = {(r, q): matched_tracker(mse, q_scale=q, r_scale=r)
-            for r in CONSISTENCY_GRID["r"] for q in CONSISTENCY_GRID["q"]}
-    per_frame = track({f"{r:g},{q:g}": tr for (r, q), (tr, _) in grid.items()}, calibration)
-    rows = []
-    for (r, q), df in zip(grid, per_frame.values(), strict=True):
+    consistent: an Optuna study (TPE, seed :data:`CONSISTENCY_SEED`, ``n_trials`` trials,
+    the first :data:`CONSISTENCY_START`) over the ``N_S`` scale ``r_scale`` and the ``P_S``
+    scale ``q_scale`` of :func:`matched_tracker`, log-uniform in :data:`CONSISTENCY_SPACE`,
+    minimising ``|ln(mean NEES / 4)|`` of the fused target on ``calibration``. One trial
+    is one pass of :func:`track` over the drive with one tracker (TPE is sequential, and
+    tracking a batch of trials in lockstep costs the same CPU time per tracker). Returns
+    the best trial's tracker (with its ``N_S``) and one row per trial, the best marked
+    ``chosen``."""
+    import warnings
+
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
+    study = optuna.create_study(direction="minimize",
+                                sampler=optuna.samplers.TPESampler(seed=CONSISTENCY_SEED))
+    study.enqueue_trial(CONSISTENCY_START)
+    rows: list[dict[str, Any]] = []
+
+    def objective(trial: Any) -> float:
+        r = trial.suggest_float("r_scale", *CONSISTENCY_SPACE["r_scale"], log=True)
+        q = trial.suggest_float("q_scale", *CONSISTENCY_SPACE["q_scale"], log=True)
+        t0 = time.perf_counter()
+        df = track({"trial": matched_tracker(mse, q_scale=q, r_scale=r)[0]}, calibration)["trial"]
         nees = df["nees"].dropna().to_numpy()
-        rows.append({"r_scale": r, "q_scale": q, "nees_mean": float(nees.mean()),
-                     "nees_in_band": float(((nees >= BAND[0]) & (nees <= BAND[1])).mean()),
+        value = float(abs(np.log(nees.mean() / 4.0))) if nees.size else float("inf")
+        rows.append({"trial": trial.number, "r_scale": r, "q_scale": q,
+                     "nees_mean": float(nees.mean()) if nees.size else float("nan"),
+                     "nees_in_band": float(((nees >= BAND[0]) & (nees <= BAND[1])).mean())
+                     if nees.size else float("nan"),
                      "pos_mse": float(np.nanmean(df["sq_pos"])),
-                     "vel_mse": float(np.nanmean(df["sq_vel"]))})
-    best = min(rows, key=lambda row: abs(np.log(row["nees_mean"] / 4.0)))
+                     "vel_mse": float(np.nanmean(df["sq_vel"])),
+                     "objective": value, "elapsed_s": time.perf_counter() - t0,
+                     "chosen": False})
+        log.info("trial %d: r %.3g, q %.3g, NEES mean %.3f, objective %.4f (%.0f s)",
+                 trial.number, r, q, rows[-1]["nees_mean"], value, rows[-1]["elapsed_s"])
+        return value
+
+    study.optimize(objective, n_trials=n_trials)
+    best = rows[study.best_trial.number]
     best["chosen"] = True
-    return grid[(best["r_scale"], best["q_scale"])], rows
+    return matched_tracker(mse, q_scale=best["q_scale"], r_scale=best["r_scale"]), rows
 
 
 def _state_kb(tracks: Any) -> float:
@@ -411,7 +448,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="do not rewrite RESULTS.md (report.py) at the end")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
+    logging.getLogger("alembic").setLevel(logging.WARNING)     # imported by optuna
     args.out.mkdir(parents=True, exist_ok=True)
+    t_start = time.perf_counter()
     white_mse = sensor_mse(drive(CALIBRATION_S, True, 1))
     whites = run_drive(drive(args.white_duration_s, True, 2),
                        {"white": matched_tracker(white_mse),
@@ -419,7 +458,12 @@ def main(argv: list[str] | None = None) -> int:
     white, white_q = whites["white"][0], whites["white_q"][0]
     calibration = drive(CALIBRATION_S, False, 1)
     mse = sensor_mse(calibration)
-    consistent, grid = consistent_tracker(calibration, mse)
+    t_search = time.perf_counter()
+    consistent, trials = consistent_tracker(calibration, mse)
+    search = {"space": CONSISTENCY_SPACE, "start": CONSISTENCY_START,
+              "sampler": "TPESampler", "seed": CONSISTENCY_SEED, "n_trials": len(trials),
+              "objective": "|ln(mean NEES / 4)|", "calibration_s": CALIBRATION_S,
+              "calibration_seed": 1, "elapsed_s": time.perf_counter() - t_search}
     del calibration
     rec = drive(args.duration_s, False, 0)
     hour = run_drive(rec, {"hour": matched_tracker(mse), "consistent": consistent})
@@ -428,10 +472,13 @@ def main(argv: list[str] | None = None) -> int:
     cons_s, cons_win = hour["consistent"]
     win.to_csv(args.out / "long_run.csv", index=False, float_format="%.6g")
     cons_win.to_csv(args.out / "long_run_consistent.csv", index=False, float_format="%.6g")
-    data = {"main": main_s, "consistent": cons_s, "grid": grid,
+    pd.DataFrame(trials).to_csv(args.out / "long_run_trials.csv", index=False,
+                                float_format="%.6g")
+    data = {"main": main_s, "consistent": cons_s, "search": search, "trials": trials,
             "white": white, "white_q": white_q,
             "machine": platform.machine(),
-            "python": platform.python_version()}
+            "python": platform.python_version(),
+            "elapsed_s": time.perf_counter() - t_start}
     (args.out / "long_run.json").write_text(json.dumps(data, indent=1, default=float))
     figure(data, args.out / "long_run.png")
     if args.out == HERE and not args.no_report:

@@ -38,6 +38,7 @@ from experiments.reliability.suite import (
 from experiments.tables import require
 
 HERE = Path(__file__).resolve().parent
+SHOWN_TRIALS = 8        # trials of the consistent tracker's search shown, best first
 
 #: What the first run of this suite found, fixed since (a constant note, not regenerated).
 FAULT_HISTORY = (
@@ -185,18 +186,23 @@ LONG_PLACEHOLDER = ("## 2. One-hour drive\n\nNot run yet: `python experiments/re
                     "long_run.py`.\n")
 
 
-def write_results(fault_md: str, long_md: str, directory: Path = HERE) -> Path:
+def write_results(fault_md: str, long_md: str, directory: Path = HERE,
+                  fault_s: float | None = None, long_s: float | None = None) -> Path:
+    """RESULTS.md from its two sections; ``fault_s``, ``long_s``: the last runs' times."""
+    times = [f"{label} {t / 60:.0f} min" for label, t in (("fault suite", fault_s),
+                                                          ("long run", long_s)) if t]
     head = [
         "# Reliability: faults and a one-hour drive (issue 7, sections 1 and 2)",
         "",
-        "Regenerate everything (fault suite about 15 min, long run about 25 min on two "
-        "shared cores):",
+        "Regenerate everything"
+        + (f" (last runs: {', '.join(times)} on two shared cores)" if times else "") + ":",
         "",
         "    python experiments/reliability/run.py",
         "",
-        "(`--skip-long-run`: the fault suite only; `python experiments/reliability/report.py`: "
-        "this file again from faults.csv, faults_run.json and long_run.json, without running "
-        "anything).",
+        "(`--skip-long-run`: the fault suite only; `--skip-faults`: the long run only; "
+        "`python experiments/reliability/report.py`: this file again from faults.csv, "
+        "faults_run.json and long_run.json, without running anything). The long run's "
+        "search needs Optuna (`pip install -e '.[tune]'`).",
         "",
         f"Machine: {platform.machine()}, Python {platform.python_version()}.",
         "",
@@ -241,7 +247,16 @@ def _cells(m: dict[str, Any]) -> dict[str, str]:
 def section(data: dict[str, Any]) -> str:
     """The long-run section of RESULTS.md, from ``long_run.json``."""
     m, w, c = data["main"], data["white"], data["consistent"]
-    chosen = next(row for row in data["grid"] if row.get("chosen"))
+    trials, search = data["trials"], data["search"]
+    chosen = next(row for row in trials if row["chosen"])
+    shown = sorted(trials, key=lambda row: row["objective"])[:SHOWN_TRIALS]
+    which = (f"The {len(shown)} best of the {len(trials)} trials by the objective"
+             if len(shown) < len(trials) else f"The {len(trials)} trials, best first")
+    if all(row["trial"] != 0 for row in shown):
+        shown.append(next(row for row in trials if row["trial"] == 0))
+        which += ", and the first"
+    space = ", ".join(f"{name[0]} in [{lo:g}, {hi:g}]"
+                      for name, (lo, hi) in search["space"].items())
     consistent = (c["nees_in_band"] >= IN_BAND_TARGET
                   and abs(c["nees_mean"] - 4.0) <= MEAN_TOLERANCE * 4.0)
     verdict = "inside" if consistent else "**not** inside"
@@ -326,27 +341,38 @@ def section(data: dict[str, Any]) -> str:
         "What makes the filter consistent with the realistic errors, without a bias or "
         "coloured-noise state: an `N_S` inflated beyond the MSE, as many times as the "
         "correlated errors' effective repetition (how many successive detections share "
-        "one error). Chosen on the realistic calibration drive (seed 1, "
-        f"{CALIBRATION_S / 60:.0f} min, the same traffic) over a grid of `N_S` = r x MSE "
-        "and `P_S` x q: the pair whose mean NEES is nearest to 4 (in ratio). Then run over "
-        "the hour (seed 0, a different drive) in lockstep with the matched tracker.",
+        "one error). Searched on the realistic calibration drive (seed "
+        f"{search['calibration_seed']}, {search['calibration_s'] / 60:.0f} min, the same "
+        "traffic; never the hour): `N_S` = r x MSE and `P_S` x q, log-uniform with "
+        f"{space}, by an Optuna study ({search['sampler']}, seed {search['seed']}, "
+        f"{search['n_trials']} trials, each one pass over the drive; "
+        f"{search['elapsed_s'] / 60:.0f} min) minimising `{search['objective']}` of the "
+        "fused target, i.e. the mean NEES nearest to 4 in ratio. Its first trial is r = "
+        f"{search['start']['r_scale']:g}, q = {search['start']['q_scale']:g}, the point "
+        "the hand-written grid it replaced chose, so the search cannot end worse. The best "
+        "trial then runs the hour (seed 0, a different drive) in lockstep with the matched "
+        "tracker.",
         "",
-        "| r (`N_S` = r x MSE) | q (`P_S` x q) | NEES mean | in the 95 % band | target "
-        "position MSE, m^2 | target velocity MSE, (m/s)^2 | chosen |",
-        "|---|---|---|---|---|---|---|",
-        *(f"| {row['r_scale']:g} | {row['q_scale']:g} | {row['nees_mean']:.2f} | "
+        f"{which}; every trial: `long_run_trials.csv`.",
+        "",
+        "| trial | r (`N_S` = r x MSE) | q (`P_S` x q) | NEES mean | \\|ln(NEES mean / 4)\\| "
+        "| in the 95 % band | target position MSE, m^2 | target velocity MSE, (m/s)^2 | "
+        "chosen |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *(f"| {row['trial']} | {row['r_scale']:.3g} | {row['q_scale']:.3g} | "
+          f"{row['nees_mean']:.3f} | {row['objective']:.4f} | "
           f"{100 * row['nees_in_band']:.1f} % | {row['pos_mse']:.3f} | {row['vel_mse']:.3f} | "
-          f"{'yes' if row.get('chosen') else ''} |" for row in data["grid"]),
+          f"{'yes' if row['chosen'] else ''} |" for row in shown),
         "",
-        f"Over the hour the consistent tracker (r = {chosen['r_scale']:g}, q = "
-        f"{chosen['q_scale']:g}) has NEES mean {c['nees_mean']:.2f} and "
+        f"Over the hour the consistent tracker (r = {chosen['r_scale']:.3g}, q = "
+        f"{chosen['q_scale']:.3g}, trial {chosen['trial']}) has NEES mean {c['nees_mean']:.2f} and "
         f"{100 * c['nees_in_band']:.1f} % of the frames in the 95 % band: {verdict} the "
         f"band by this experiment's criterion (at least {100 * IN_BAND_TARGET:.0f} % of the "
         f"frames and the mean within 4 +- {100 * MEAN_TOLERANCE:.0f} %; 95 % is the "
         "expectation for a consistent filter, and the white-noise drive's trackers above "
         f"reach {100 * w['nees_in_band']:.0f} and {100 * data['white_q']['nees_in_band']:.0f} "
-        "%; with the biased, correlated errors no scaling of the grid passes "
-        f"{100 * max(row['nees_in_band'] for row in data['grid']):.1f} % on the calibration "
+        "%; with the biased, correlated errors no trial of the search passes "
+        f"{100 * max(row['nees_in_band'] for row in trials):.1f} % on the calibration "
         "drive; per-minute windows "
         f"{100 * c['nees_window_in_band_range'][0]:.0f} - "
         f"{100 * c['nees_window_in_band_range'][1]:.0f} %, per-minute mean "
@@ -371,8 +397,10 @@ def main(directory: Path = HERE) -> Path:
     fault_md = fault_section(pd.read_csv(directory / "faults.csv"), run["command"],
                              run["elapsed_s"], run["repetitions"])
     summary = directory / "long_run.json"
-    long_md = section(json.loads(summary.read_text())) if summary.exists() else LONG_PLACEHOLDER
-    out = write_results(fault_md, long_md, directory)
+    data = json.loads(summary.read_text()) if summary.exists() else None
+    long_md = section(data) if data else LONG_PLACEHOLDER
+    out = write_results(fault_md, long_md, directory, run["elapsed_s"],
+                        data.get("elapsed_s") if data else None)
     print(f"wrote {out}")
     return out
 

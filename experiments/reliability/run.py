@@ -5,7 +5,8 @@ Regenerate ``RESULTS.md``, ``faults.csv``, ``faults.png`` (and the long run's fi
 
     python experiments/reliability/run.py
 
-(the fault suite, about 15 min on two shared cores, then ``long_run.py``, about 25 min).
+(the fault suite, 73 min on two loaded cores in its last run, then ``long_run.py``,
+44 min; ``--skip-faults``: the long run only, keeping ``faults.csv``).
 ``--skip-long-run`` reruns the fault suite only and keeps ``long_run.json``;
 ``--repetitions 1`` is a quick check. This script computes (``faults.csv``,
 ``faults_run.json``, ``faults.png``; ``long_run.py``'s files); ``report.py``, which it calls

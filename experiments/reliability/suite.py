@@ -39,8 +39,14 @@ TRAFFIC: dict[str, Any] = {"traffic": {
 ROBUST = CONFIGS["robust"]
 BAND = (0.484419, 11.143287)     # chi2.ppf([0.025, 0.975], 4)
 Q_SCALE = 0.05                   # P_S scale of the second white-noise tracker
-#: N_S scale x P_S scale tried on the calibration drive for the consistent tracker
-CONSISTENCY_GRID = {"r": (4.0, 6.0, 8.0, 11.0, 16.0), "q": (0.5, 1.0)}
+#: The consistent tracker's search on the calibration drive (long_run.consistent_tracker):
+#: log-uniform ranges of the N_S scale r (N_S = r x raw MSE) and the P_S scale q, ...
+CONSISTENCY_SPACE = {"r_scale": (2.0, 32.0), "q_scale": (0.25, 2.0)}
+#: ... the first trial (the point the hand-written grid r 4..16 x q 0.5, 1 of commit
+#: f96d32f chose), Optuna's TPE sampler with this seed, and the number of trials
+CONSISTENCY_START = {"r_scale": 11.0, "q_scale": 0.5}
+CONSISTENCY_SEED = 0
+CONSISTENCY_TRIALS = 30
 IN_BAND_TARGET = 0.90            # fraction of frames in the 95 % band called consistent
 MEAN_TOLERANCE = 0.25            # ... with the mean NEES within 4 x (1 +- this)
 
