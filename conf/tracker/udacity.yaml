@@ -1,7 +1,7 @@
 # The best trackfw configuration on the Udacity lidar/radar log (docs/nonlinear.md,
 # experiments/udacity/RESULTS.md): constant turn, the polar radar by UKF, one target
 # (every pair admitted, confirmed at its first hit, never deleted). Noise tuned on that
-# same log by the search of experiments/udacity/run.py (its CTParams defaults); the
+# same log by the Optuna studies of experiments/udacity/run.py (its CTParams defaults); the
 # measurement noises here are the filter's assumption, not the log's (0.15 m; 0.3 m,
 # 0.03 rad, 0.3 m/s). Run it:
 #   trackfw-convert udacity data/udacity/obj_pose-laser-radar-synthetic-input.txt /tmp/udacity
