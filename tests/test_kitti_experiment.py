@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from experiments.kitti import report
-from experiments.kitti.definitions import CHOSEN, PAPER
+from experiments.kitti.definitions import CHOSEN, PAPER, START, TRIALS, overrides
 from experiments.kitti.run import ENV, kitti_dir
 
 HERE = Path(__file__).resolve().parents[1] / "experiments" / "kitti"
@@ -32,6 +32,15 @@ def test_results_are_the_report_of_the_committed_tables() -> None:
     assert score.loc[CHOSEN, "mota"] > score.loc[PAPER, "mota"]
     assert score.loc[CHOSEN, "idf1"] > score.loc[PAPER, "idf1"]
     assert bool(runs["shipped_is_tuned"].iloc[0])         # tracker=lidar_mot is that point
+
+
+def test_tuning_is_the_whole_study() -> None:
+    """tuning.csv holds every trial of the study, the shipped point before it first."""
+    tuning = pd.read_csv(HERE / "tuning.csv")
+    assert list(tuning["trial"]) == list(range(TRIALS))
+    assert tuning.loc[0, "overrides"] == " ".join(["tracker.manager.max_misses=1000",
+                                                    *overrides(START)])
+    assert (tuning["objective"] == (tuning["mota"] + tuning["idf1"]) / 2).all()
 
 
 def test_missing_kitti_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -11,7 +11,19 @@ from pathlib import Path
 
 import pandas as pd
 
-from experiments.kitti.definitions import CHOSEN, OBJECTIVE, PAPER, SPLITS, TRAIN, VAL
+from experiments.kitti.definitions import (
+    CHOSEN,
+    CONFIRM,
+    OBJECTIVE,
+    PAPER,
+    SAMPLER_SEED,
+    SPACE,
+    SPLITS,
+    START,
+    STARTUP_TRIALS,
+    TRAIN,
+    VAL,
+)
 from experiments.provenance import environment
 from experiments.tables import require
 
@@ -82,7 +94,7 @@ def report(metrics: pd.DataFrame, tuning: pd.DataFrame, runs: pd.DataFrame) -> s
     chosen, paper = pooled[(CHOSEN, "val")], pooled[(PAPER, "val")]
     beats = {m: chosen[m] > paper[m] for m in ("mota", "idf1")}
     out += ["", "## The chosen configuration", "",
-            f"`{CHOSEN}` (the grid point with the best pooled "
+            f"`{CHOSEN}` (the tuning trial with the best pooled "
             f"({' + '.join(m.upper() for m in OBJECTIVE)}) / {len(OBJECTIVE)} on the training "
             f"half) against the paper's tracker on the validation half: MOTA "
             f"{chosen['mota']:.3f} vs {paper['mota']:.3f} "
@@ -103,15 +115,41 @@ def report(metrics: pd.DataFrame, tuning: pd.DataFrame, runs: pd.DataFrame) -> s
         rows = [[str(run), *_cells(w.loc[run])] for run in w.index]
         out += [f"### `{c}`", "", _table(rows, ["sequence", *[h for _, h, _ in METRICS]]), ""]
 
-    top = tuning.sort_values("objective", ascending=False)
-    out += ["## Tuning (training half)", "",
-            f"{len(tuning)} points of `tracker=lidar_mot`; the five best and the worst by "
-            f"the objective, pooled over the training sequences (all in `tuning.csv`):", ""]
-    rows = [[f"`{r.overrides}`", f"{r.mota:.3f}", f"{r.idf1:.3f}", f"{r.hota:.3f}",
-             f"{r.idsw:.0f}", f"{r.fp:.0f}", f"{r.fn:.0f}"]
+    top = tuning.sort_values(["objective", "trial"], ascending=[False, True], kind="stable")
+    start = top[top["trial"] == 0].iloc[0]
+    best = top.iloc[0]
+    out += ["## Tuning (training half)", "", _search(tuning), "",
+            f"Best trial {best.trial:.0f}: objective {best.objective:.4f} (MOTA {best.mota:.3f}, "
+            f"IDF1 {best.idf1:.3f}); the first trial, the point shipped before this search, "
+            f"{start.objective:.4f} (MOTA {start.mota:.3f}, IDF1 {start.idf1:.3f}). The five "
+            "best trials and the worst by the objective, pooled over the training sequences "
+            "(every trial in `tuning.csv`):", ""]
+    rows = [[f"{r.trial:.0f}", f"`{r.overrides}`", f"{r.objective:.4f}", f"{r.mota:.3f}",
+             f"{r.idf1:.3f}", f"{r.hota:.3f}", f"{r.idsw:.0f}", f"{r.fp:.0f}", f"{r.fn:.0f}"]
             for r in pd.concat([top.head(5), top.tail(1)]).itertuples()]
-    out.append(_table(rows, ["overrides", "MOTA", "IDF1", "HOTA", "IDsw", "FP", "FN"]))
+    out.append(_table(rows, ["trial", "overrides", "objective", "MOTA", "IDF1", "HOTA", "IDsw",
+                             "FP", "FN"]))
     return "\n".join(out) + "\n"
+
+
+def _search(tuning: pd.DataFrame) -> str:
+    """What was searched, on what, how, and how many trials."""
+    names = {"noise_var": "the lidar's x and y `measurement_noise_var` (one value for both, "
+                          "m^2)",
+             "gate_miss": "1 - `tracker.gate.probability`",
+             "max_coast_s": "`tracker.manager.max_coast_s` (s)"}
+    ranges = "; ".join(f"{names[k]} {lo:g} to {hi:g}" for k, (lo, hi) in SPACE.items())
+    start = ", ".join(f"{k} {v}" for k, v in START.items())
+    return (f"**Search.** One Optuna study of `tracker=lidar_mot` (with "
+            "`tracker.manager.max_misses=1000`: deletion by `max_coast_s`) on the training "
+            f"half only ({len(TRAIN)} sequences), maximising the pooled "
+            f"({' + '.join(m.upper() for m in OBJECTIVE)}) / {len(OBJECTIVE)}: "
+            f"{len(tuning)} trials, multivariate TPE sampler, seed {SAMPLER_SEED}, the first "
+            f"{STARTUP_TRIALS} trials before it models the objective. Log-uniform: {ranges}; "
+            f"categorical: the confirmation rule `confirm_hits/confirm_window` in "
+            f"{', '.join(CONFIRM)}. Values are rounded to 4 significant digits before they "
+            f"run (the overrides below are what ran). The first trial is the point shipped "
+            f"before this search (the choice of the 32-point grid it replaced): {start}.")
 
 
 def _limits(pooled: dict[tuple[str, str], pd.Series], configs: list[str],
@@ -130,8 +168,10 @@ def _limits(pooled: dict[tuple[str, str], pd.Series], configs: list[str],
         f"{c['assa']:.3f}; the lidar model reports a reference point pulled toward the "
         "sensor and wandering on the box (trackfw.simulate.LidarModel), not the label's "
         "centre, and the detections carry no velocity, so a new track's velocity is "
-        "unknown until its second update. The false tracks grow with the coasting time "
-        "(the table below): a coasting track with no labelled car within 2 m (the car left "
+        "unknown until its second update. "
+        + ("The false tracks grow with the coasting time (the table below): a"
+           if _coast_rank(tuning) > 0 else "A")
+        + " coasting track with no labelled car within 2 m (the car left "
         "the camera's view, or is occluded and no longer labelled) is a false one. "
         f"The chosen point confirms a track after {hits} detection(s)"
         + (" (at its first), which only works because the simulated detections have no "
@@ -150,27 +190,51 @@ def _param(overrides: str, key: str) -> str:
     raise KeyError(key)
 
 
+COAST = "tracker.manager.max_coast_s"
+
+
+def _same_confirmation(tuning: pd.DataFrame) -> pd.DataFrame:
+    """The trials with the chosen point's confirmation rule, by max_coast_s."""
+    best = str(tuning.loc[tuning["objective"].idxmax(), "overrides"])
+    rule = [_param(best, f"tracker.manager.confirm_{k}") for k in ("hits", "window")]
+    keep = [[_param(str(o), f"tracker.manager.confirm_{k}") for k in ("hits", "window")]
+            == rule for o in tuning["overrides"]]
+    t = tuning[keep].copy()
+    t["coast"] = [float(_param(str(o), COAST)) for o in t["overrides"]]
+    return t.sort_values(["coast", "trial"], kind="stable")
+
+
+def _coast_rank(tuning: pd.DataFrame, metric: str = "fp") -> float:
+    """Spearman's rank correlation of max_coast_s and ``metric`` over those trials."""
+    t = _same_confirmation(tuning)
+    return float(t["coast"].rank().corr(t[metric].rank())) if len(t) > 2 else float("nan")
+
+
 def _coasting(tuning: pd.DataFrame) -> str:
-    """The tuning grid along max_coast_s, the other parameters at the chosen point."""
-    best = tuning.loc[tuning["objective"].idxmax(), "overrides"]
-    coast_key = "tracker.manager.max_coast_s"
-    others = [o for o in str(best).split() if not o.startswith(coast_key + "=")]
-    rows = []
-    for r in tuning.itertuples():
-        items = str(r.overrides).split()
-        if [o for o in items if not o.startswith(coast_key + "=")] == others:
-            rows.append([_param(r.overrides, coast_key), f"{r.mota:.3f}", f"{r.idf1:.3f}",
-                         f"{r.idsw:.0f}", f"{r.fp:.0f}", f"{r.fn:.0f}"])
-    rows.sort(key=lambda r: float(r[0]))
-    lo, hi = rows[0], rows[-1]
+    """The tuning trials along max_coast_s, at the chosen confirmation rule."""
+    t = _same_confirmation(tuning)
+    best = str(tuning.loc[tuning["objective"].idxmax(), "overrides"])
+    rule = "/".join(_param(best, f"tracker.manager.confirm_{k}") for k in ("hits", "window"))
+    rows = [[f"{r.coast:g}", f"{r.trial:.0f}",
+             _param(str(r.overrides), "tracker.sensors.lidar.measurement_noise_var"),
+             _param(str(r.overrides), "tracker.gate.probability"), f"{r.mota:.3f}",
+             f"{r.idf1:.3f}", f"{r.idsw:.0f}", f"{r.fp:.0f}", f"{r.fn:.0f}"]
+            for r in t.itertuples()]
+    lo, hi = t.iloc[0], t.iloc[-1]
+    idsw = _coast_rank(tuning, "idsw")
     return ("How long a track may coast without a detection (`max_coast_s`) matters most "
-            "for the false tracks (training half; the other parameters at the chosen "
-            f"point): from {lo[0]} s to {hi[0]} s the false track-frames go from {lo[4]} to "
-            f"{hi[4]} (a coasting track with no labelled car within 2 m is a false track, e.g. "
-            f"past the last label of a car that left the view), while the identity switches "
-            f"go from {lo[3]} to {hi[3]}: a short coast ends the track of a car that is "
-            "missed for longer.\n\n"
-            + _table(rows, ["max_coast_s", "MOTA", "IDF1", "IDsw", "FP", "FN"]))
+            f"for the false tracks: over the {len(t)} trials with the chosen confirmation "
+            f"rule {rule} (training half; the other parameters vary from trial to trial), "
+            f"from {lo.coast:g} s to {hi.coast:g} s the false track-frames go from "
+            f"{lo.fp:.0f} to {hi.fp:.0f} (Spearman's rank correlation of `max_coast_s` and "
+            f"FP {_coast_rank(tuning):.2f}; a coasting track with no labelled car within "
+            "2 m is a false track, e.g. past the last label of a car that left the view), "
+            f"while the identity switches go from {lo.idsw:.0f} to {hi.idsw:.0f} (rank "
+            f"correlation {idsw:.2f})"
+            + (": a short coast ends the track of a car that is missed for longer"
+               if idsw < 0 else "") + ".\n\n"
+            + _table(rows, ["max_coast_s", "trial", "measurement_noise_var",
+                            "gate probability", "MOTA", "IDF1", "IDsw", "FP", "FN"]))
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -4,7 +4,8 @@ Converts the 21 KITTI tracking training sequences (labels, ego poses; detections
 detector's output files or simulated from the labels), tunes `tracker=lidar_mot` on the
 training half only, and runs every configuration on both halves; writes
 
-- ``experiments/kitti/tuning.csv``: the grid, pooled metrics on the training half;
+- ``experiments/kitti/tuning.csv``: every trial of the tuning study (a seeded Optuna TPE
+  search, ``definitions.SPACE``), its overrides and pooled metrics on the training half;
 - ``experiments/kitti/metrics.csv``: ``config, split, run, metric, value`` for every
   configuration, per sequence and pooled (``run = all``);
 - ``experiments/kitti/configs.csv``: each configuration's overrides, the detections
@@ -12,7 +13,7 @@ training half only, and runs every configuration on both halves; writes
 
 then calls ``report.py`` (``RESULTS.md`` from those two tables).
 
-    python experiments/kitti/run.py --kitti /path/to/kitti-tracking      # ~15 min, 2 cores
+    python experiments/kitti/run.py --kitti /path/to/kitti-tracking      # ~5 min, 2 cores
     TRACKFW_KITTI=/path/to/kitti-tracking python experiments/kitti/run.py
     python experiments/kitti/run.py --kitti K --detections DET_DIR --min-score 0.3
 
@@ -28,11 +29,11 @@ number). Nothing here uses what only simulated detections have: the trackers see
 from __future__ import annotations
 
 import argparse
-import itertools
 import os
 import sys
 import tempfile
 import time
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -41,7 +42,19 @@ import numpy as np
 import pandas as pd
 
 from experiments.kitti import report
-from experiments.kitti.definitions import CONFIGS, GRID, OBJECTIVE, SPLITS, TRAIN
+from experiments.kitti.definitions import (
+    CONFIGS,
+    CONFIRM,
+    OBJECTIVE,
+    SAMPLER_SEED,
+    SPACE,
+    SPLITS,
+    START,
+    STARTUP_TRIALS,
+    TRAIN,
+    TRIALS,
+    overrides,
+)
 
 HERE = Path(__file__).resolve().parent
 ENV = "TRACKFW_KITTI"
@@ -119,39 +132,44 @@ def pooled(table: pd.DataFrame, metric: str) -> float:
     return float(row["value"].iloc[0])
 
 
-def _overrides(point: dict[str, Any]) -> list[str]:
-    """``key=value`` overrides of a grid point (a comma-joined key takes a tuple)."""
-    over = []
-    for key, value in point.items():
-        if "," in key:
-            over += [f"{k}={_fmt(v)}" for k, v in zip(key.split(","), value, strict=True)]
-        else:
-            over.append(f"{key}={_fmt(value)}")
-    return over
-
-
 def tune(recs: dict[str, Any], min_score: float | None) -> tuple[pd.DataFrame, list[str]]:
-    """The grid on the training sequences; the overrides of the best point."""
-    rows = []
-    for values in itertools.product(*GRID.values()):
-        point = dict(zip(GRID, values, strict=True))
-        over = ["tracker=lidar_mot", "tracker.manager.max_misses=1000", *_overrides(point)]
+    """The seeded Optuna study on the training sequences (``definitions.SPACE``,
+    ``CONFIRM``, ``START`` first, ``TRIALS`` trials); every trial, and the overrides of
+    the first trial that reaches the best objective."""
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    with warnings.catch_warnings():     # multivariate TPE is "experimental" in optuna 2
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        sampler = optuna.samplers.TPESampler(seed=SAMPLER_SEED, multivariate=True,
+                                             n_startup_trials=STARTUP_TRIALS)
+        study = optuna.create_study(direction="maximize", sampler=sampler)
+        study.enqueue_trial(START)
+    rows: list[dict[str, Any]] = []
+
+    def trial(t: Any) -> float:
+        params: dict[str, Any] = {k: float(f"{t.suggest_float(k, lo, hi, log=True):.4g}")
+                                  for k, (lo, hi) in SPACE.items()}   # what is written runs
+        params["confirm"] = t.suggest_categorical("confirm", CONFIRM)
+        over = ["tracker=lidar_mot", "tracker.manager.max_misses=1000", *overrides(params)]
         t0 = time.perf_counter()
         table = score(compose_tracker(over), recs, min_score)
-        row: dict[str, Any] = {"overrides": " ".join(over[1:])}
+        row: dict[str, Any] = {"trial": t.number, "overrides": " ".join(over[1:])}
         for m in ("mota", "idf1", "hota", "gospa", "idsw", "fp", "fn"):
             row[m] = pooled(table, m)
         row["objective"] = sum(row[m] for m in OBJECTIVE) / len(OBJECTIVE)
+        row["seconds"] = round(time.perf_counter() - t0, 1)
         rows.append(row)
-        print(f"  {row['overrides']}: MOTA {row['mota']:.3f} IDF1 {row['idf1']:.3f} "
-              f"({time.perf_counter() - t0:.0f} s)", flush=True)
-    grid = pd.DataFrame(rows)
-    best = int(grid["objective"].idxmax())
-    return grid, ["tracker=lidar_mot", *str(grid.loc[best, "overrides"]).split()]
+        print(f"  {t.number:2d} {row['overrides']}: MOTA {row['mota']:.3f} IDF1 "
+              f"{row['idf1']:.3f} ({row['seconds']:.0f} s)", flush=True)
+        return float(row["objective"])
 
-
-def _fmt(v: Any) -> str:
-    return "[" + ",".join(str(x) for x in v) + "]" if isinstance(v, list) else str(v)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        study.optimize(trial, n_trials=TRIALS)
+    trials = pd.DataFrame(rows)
+    best = int(trials["objective"].idxmax())          # the first trial reaching the best
+    return trials, ["tracker=lidar_mot", *str(trials.loc[best, "overrides"]).split()]
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -173,14 +191,14 @@ def main(argv: list[str] | None = None) -> None:
                         else args.detections.resolve().name)
     recs = {split: convert(root, seqs, work, args.detections) for split, seqs in SPLITS.items()}
     if args.reuse_tuning:
-        grid = pd.read_csv(args.out / "tuning.csv")
+        trials = pd.read_csv(args.out / "tuning.csv")
         chosen = ["tracker=lidar_mot",
-                  *str(grid.loc[grid["objective"].idxmax(), "overrides"]).split()]
+                  *str(trials.loc[trials["objective"].idxmax(), "overrides"]).split()]
     else:
         print(f"tuning tracker=lidar_mot on {len(TRAIN)} training sequences "
-              f"({len(list(itertools.product(*GRID.values())))} points)", flush=True)
-        grid, chosen = tune(recs["train"], args.min_score)
-        grid.to_csv(args.out / "tuning.csv", index=False)
+              f"(Optuna TPE, seed {SAMPLER_SEED}, {TRIALS} trials)", flush=True)
+        trials, chosen = tune(recs["train"], args.min_score)
+        trials.to_csv(args.out / "tuning.csv", index=False)
     same = (compose_tracker(["tracker=lidar_mot"]).model_dump(serialize_as_any=True)
             == compose_tracker(chosen).model_dump(serialize_as_any=True))
     print(f"the shipped tracker=lidar_mot {'is' if same else 'is NOT'} the tuned point",
@@ -202,7 +220,8 @@ def main(argv: list[str] | None = None) -> None:
                                  else str(args.detections)),
                   "min_score": args.min_score, "shipped_is_tuned": same}).to_csv(
         args.out / "configs.csv", index=False)
-    print(f"wrote {args.out / 'tuning.csv'}, metrics.csv and configs.csv")
+    print(f"wrote {'' if args.reuse_tuning else 'tuning.csv, '}"
+          f"{args.out / 'metrics.csv'} and configs.csv")
     report.main(["--dir", str(args.out)])
 
 
