@@ -232,8 +232,9 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
         "implementation's inputs (track table, Stone Soup tracks, filterpy filters) is not "
         "timed; the compiled path's track table enters packed, as a tracker's state holds "
         "it between two compiled frames. The implementations of a size are timed "
-        "interleaved (one cycle each per round). Garbage collection stays on (collected before each repetition; the objects "
-        "alive before the timing phase are frozen out of it).",
+        "interleaved (one cycle each per round). Garbage collection stays on (collected "
+        "before each repetition; the objects alive before the timing phase are frozen out "
+        "of it).",
         "- Memory: `tracemalloc` peak of building the inputs plus the cycle, in a separate "
         "pass (Python and numpy allocations; native buffers of LAPACK and of scipy's "
         "assignment solver are not traced). MB = 10^6 bytes.",
