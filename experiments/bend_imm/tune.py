@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import json
 import time
-import warnings
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +36,7 @@ from experiments.bend_imm.models import (
     best_tracker_config,
     tracker_config,
 )
+from experiments.search import seeded_study
 from trackfw.pipeline import track_and_score
 from trackfw.simulate import load_scenario, simulate
 
@@ -65,15 +65,8 @@ def score(base: dict[str, Any], recs: list[Any], model: str, p: dict[str, float]
 
 def study(base: dict[str, Any], recs: list[Any], model: str) -> list[dict[str, object]]:
     """The Optuna study of ``model``: its trials, in order."""
-    import optuna
-
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    with warnings.catch_warnings():     # multivariate TPE is "experimental" in optuna 2
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        sampler = optuna.samplers.TPESampler(seed=SAMPLER_SEED, multivariate=True,
-                                             n_startup_trials=STARTUP_TRIALS)
-        st = optuna.create_study(direction="minimize", sampler=sampler)
-        st.enqueue_trial(STARTS[model])
+    st = seeded_study("minimize", SAMPLER_SEED, [STARTS[model]], multivariate=True,
+                      startup_trials=STARTUP_TRIALS)
     rows: list[dict[str, object]] = []
 
     def trial(t: Any) -> float:
@@ -86,9 +79,7 @@ def study(base: dict[str, Any], recs: list[Any], model: str) -> list[dict[str, o
         print(row, flush=True)
         return float(row["score"])    # type: ignore[arg-type]
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        st.optimize(trial, n_trials=TRIALS[model])
+    st.optimize(trial, n_trials=TRIALS[model])
     return rows
 
 

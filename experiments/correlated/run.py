@@ -12,7 +12,7 @@ The compute step (then ``report.py`` writes RESULTS.md from what it wrote):
    residuals, into ``multirun/correlated/conf/tracker/calibrated.yaml``;
 3. builds the candidate: tracker=best with those error states and, on their columns, the
    white N_S; the columns without an error state keep tracker=best's N_S; then a seeded
-   Optuna TPE study (``--trials``, default 20; the first trial is the calibration as
+   Optuna TPE study (``--trials``, default 16; the first trial is the calibration as
    written) over four scale factors: the error variances, their time constants, the
    lidar's velocity variance (no error state: a held-and-redrawn value) and the
    association margin, minimising, per scenario and averaged, the largest of the four
@@ -122,8 +122,7 @@ def objective(results: dict[str, Any]) -> tuple[float, dict[str, float]]:
 
 
 def tune(calibrated: Path, drives: Path, n_trials: int) -> dict[str, float]:
-    import optuna
-
+    from experiments.search import seeded_study
     from trackfw.pipeline import load_recordings
     recordings = {scen: [r for r in load_recordings(drives) if r.name.startswith(scen)]
                   for scen in SCENARIOS}
@@ -139,10 +138,7 @@ def tune(calibrated: Path, drives: Path, n_trials: int) -> dict[str, float]:
         print(f"trial {trial.number}: {value:.4f} {scales}", flush=True)
         return value
 
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = optuna.create_study(direction="minimize",
-                                sampler=optuna.samplers.TPESampler(seed=0))
-    study.enqueue_trial(NEUTRAL)
+    study = seeded_study("minimize", 0, [NEUTRAL])
     study.optimize(run_trial, n_trials=n_trials)
     pd.DataFrame(rows).to_csv(HERE / "trials.csv", index=False)
     return {k: float(v) for k, v in study.best_params.items()}
@@ -215,7 +211,7 @@ def main(argv: list[str] | None = None) -> int:
                                  formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--skip-tune", action="store_true",
                     help="keep the shipped conf/tracker/correlated.yaml (steps 1, 2, 4)")
-    ap.add_argument("--trials", type=int, default=20, help="Optuna trials (default 20)")
+    ap.add_argument("--trials", type=int, default=16, help="Optuna trials (default 16)")
     args = ap.parse_args(argv)
     drives = simulate_drives(WORK / "drives")
     calibrated = {frame: calibrate(drives, frame) for frame in ("line_of_sight", "sensor")}

@@ -33,7 +33,6 @@ import os
 import sys
 import tempfile
 import time
-import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -55,6 +54,7 @@ from experiments.kitti.definitions import (
     TRIALS,
     overrides,
 )
+from experiments.search import seeded_study
 
 HERE = Path(__file__).resolve().parent
 ENV = "TRACKFW_KITTI"
@@ -136,15 +136,8 @@ def tune(recs: dict[str, Any], min_score: float | None) -> tuple[pd.DataFrame, l
     """The seeded Optuna study on the training sequences (``definitions.SPACE``,
     ``CONFIRM``, ``START`` first, ``TRIALS`` trials); every trial, and the overrides of
     the first trial that reaches the best objective."""
-    import optuna
-
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    with warnings.catch_warnings():     # multivariate TPE is "experimental" in optuna 2
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        sampler = optuna.samplers.TPESampler(seed=SAMPLER_SEED, multivariate=True,
-                                             n_startup_trials=STARTUP_TRIALS)
-        study = optuna.create_study(direction="maximize", sampler=sampler)
-        study.enqueue_trial(START)
+    study = seeded_study("maximize", SAMPLER_SEED, [START], multivariate=True,
+                         startup_trials=STARTUP_TRIALS)
     rows: list[dict[str, Any]] = []
 
     def trial(t: Any) -> float:
@@ -164,9 +157,7 @@ def tune(recs: dict[str, Any], min_score: float | None) -> tuple[pd.DataFrame, l
               f"{row['idf1']:.3f} ({row['seconds']:.0f} s)", flush=True)
         return float(row["objective"])
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        study.optimize(trial, n_trials=TRIALS)
+    study.optimize(trial, n_trials=TRIALS)
     trials = pd.DataFrame(rows)
     best = int(trials["objective"].idxmax())          # the first trial reaching the best
     return trials, ["tracker=lidar_mot", *str(trials.loc[best, "overrides"]).split()]

@@ -352,9 +352,9 @@ def tune(bench: Benchmark, stage: str, names: Sequence[str], fixed: CTParams,
     and rounded to ``DIGITS`` significant digits; the other parameters as in ``fixed``.
     ``first`` are enqueued as the first trials. Returns the best setting (the earliest of
     the lowest) and every trial, in order."""
-    import warnings
-
     import optuna
+
+    from experiments.search import seeded_study
 
     rows: list[dict[str, object]] = []
 
@@ -366,13 +366,8 @@ def tune(bench: Benchmark, stage: str, names: Sequence[str], fixed: CTParams,
         log(f"{stage} {trial.number}: {p.label()}: worst ratio {r['worst_ratio']:.4f}")
         return r["worst_ratio"]
 
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = optuna.create_study(direction="minimize",
-                                sampler=optuna.samplers.TPESampler(seed=SAMPLER_SEED))
-    with warnings.catch_warnings():      # enqueue_trial is "experimental" in optuna 2
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        for p in first:
-            study.enqueue_trial({k: getattr(p, k) for k in names})
+    study = seeded_study("minimize", SAMPLER_SEED, [{k: getattr(p, k) for k in names}
+                                                    for p in first])
     study.optimize(objective, n_trials=n_trials)
     d = pd.DataFrame(rows)
     best = d.loc[d["worst_ratio"].idxmin()]
