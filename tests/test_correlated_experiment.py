@@ -46,12 +46,16 @@ def test_committed_results_are_what_the_committed_tables_give(tmp_path: Path) ->
     """RESULTS.md as committed is report.py's output on the committed tables (the
     hand-written analysis after the marker kept)."""
     here = Path(report.__file__).parent
+    out = tmp_path / "correlated"         # beside it, the reliability run it cites
+    out.mkdir()
+    (tmp_path / "reliability").mkdir()
+    shutil.copy(here.parent / "reliability" / "long_run.json", tmp_path / "reliability")
     for p in here.iterdir():
         if p.suffix in (".csv", ".json", ".md"):
-            shutil.copy(p, tmp_path / p.name)
-    report.main(tmp_path)
+            shutil.copy(p, out / p.name)
+    report.main(out)
 
     def body(p: Path) -> list[str]:        # the machine line is the reader's own
         return [x for x in p.read_text().splitlines() if not x.startswith("Machine: ")]
 
-    assert body(tmp_path / "RESULTS.md") == body(here / "RESULTS.md")
+    assert body(out / "RESULTS.md") == body(here / "RESULTS.md")
