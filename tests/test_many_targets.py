@@ -109,6 +109,15 @@ def test_polar_sensor_without_a_model_is_refused_in_one_line(city: Path) -> None
     with pytest.raises(ConfigError, match="sensor 'sonar'.*PolarRadar") as err:
         fit_sensor_models(tracker, rec)
     assert "\n" not in str(err.value)
+    # a polar radar whose kind finds the paper's (linear) radar model: named, and the fix
+    # whole within the one-line limit (not cut off)
+    rec.sensors["sonar"] = SensorInfo(kind="radar", rate_hz=10.0, fov_deg=(-30.0, 30.0),
+                                      max_range_m=80.0,
+                                      measures=("range", "azimuth", "range_rate"))
+    with pytest.raises(ConfigError) as err:
+        fit_sensor_models(tracker, rec)
+    assert str(err.value).endswith("give it a PolarRadar (as tracker=polar_radar)")
+    assert "tracker.sensors.radar (LinearSensor)" in str(err.value)
     # the position-only lidar: the paper's lidar model keeps its x and y variances
     del rec.sensors["sonar"]
     fitted = fit_sensor_models(tracker, rec)

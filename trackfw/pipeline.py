@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from trackfw.errors import ConfigError, RecordingError, announce, clip
+from trackfw.errors import ConfigError, RecordingError, announce, clip, one_line
 from trackfw.evaluation import EvaluationConfig, availability_table, mse_table
 from trackfw.evaluation.consistency import COV_COLUMNS, consistency_table
 from trackfw.evaluation.mot import (
@@ -34,6 +34,7 @@ from trackfw.evaluation.mot import (
 from trackfw.evaluation.source import evaluate_sensors, evaluate_source
 from trackfw.evaluation.target import evaluation_target
 from trackfw.frames import SensorFrame
+from trackfw.geometry import POLAR_COLUMNS
 from trackfw.kalman import Array
 from trackfw.physical import MAX_RANGE_M, MAX_SPEED_MPS, MAX_VARIANCE
 from trackfw.recording import (
@@ -305,10 +306,13 @@ def fit_sensor_models(tracker: Tracker, recording: Recording) -> Tracker:
             continue
         adapted = model.adapted_to(measures)
         if adapted is None:
-            raise ConfigError(
-                f"recording {recording.name}: sensor '{name}' measures {list(measures)}, which "
-                f"its model {type(model).__name__} (tracker.sensors) cannot handle; give it a "
-                f"model for these columns (measurement_noise_var: one variance per column)")
+            key = name if name in tracker.sensors else info.kind
+            fix = ("a PolarRadar (as tracker=polar_radar)" if set(measures) <= set(POLAR_COLUMNS)
+                   else "a model with one measurement_noise_var per column")
+            raise ConfigError(   # short enough for the one-line limit: the fix comes last
+                f"recording {clip(recording.name, 40)}: sensor {clip(name, 30)} measures "
+                f"{list(measures)}, which tracker.sensors.{one_line(key, 30)} "
+                f"({type(model).__name__}) cannot; give it {fix}")
         if adapted is not model:
             log.warning("recording %s: sensor '%s' measures %s; its model is restricted to "
                         "them", recording.name, name, list(measures))
