@@ -188,8 +188,18 @@ def consistent_tracker(calibration: Any, mse: dict[str, list[float]],
 
 
 def _state_kb(tracks: Any) -> float:
-    arrays = [v for v in vars(tracks).values() if isinstance(v, np.ndarray)]
-    return sum(a.nbytes for a in arrays) / 1024
+    """The memory the track table holds: the arrays it refers to (a packed table of the
+    compiled path: its two buffers, ``trackfw.fast.table``), each counted once at the
+    array that owns the memory (views of one buffer are not counted again)."""
+    owners: dict[int, np.ndarray] = {}
+    for v in vars(tracks).values():
+        for a in v if isinstance(v, tuple) else (v,):
+            if not isinstance(a, np.ndarray):
+                continue
+            while isinstance(a.base, np.ndarray):
+                a = a.base
+            owners[id(a)] = a
+    return sum(a.nbytes for a in owners.values()) / 1024
 
 
 def fused_target(tracker: Any, shown: Any, frame: Any, g: Any) -> tuple[Any, Any] | None:
