@@ -235,6 +235,9 @@ def test_packed_table_round_trip() -> None:
     back.x[0, 0] = 42.0                            # a view: edits reach the buffer
     assert F[0, 0] == 42.0
     assert back.status.dtype == np.int8 and back.status.tolist() == t.status.tolist()
+    # memory: the buffers once (the fields are views of them), a plain table's arrays
+    assert back.nbytes == F.nbytes + I.nbytes + t.mode_prob_birth.nbytes
+    assert t.nbytes == sum(v.nbytes for v in vars(t).values() if isinstance(v, np.ndarray))
 
 
 def test_packed_table_is_a_table() -> None:

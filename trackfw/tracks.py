@@ -91,6 +91,18 @@ class TrackTable:
     def n(self) -> int:
         return int(self.x.shape[1])
 
+    @property
+    def nbytes(self) -> int:
+        """Bytes of the arrays the table holds, each memory block counted once (a view
+        of another field's array is not counted again)."""
+        owners: dict[int, np.ndarray] = {}
+        for v in vars(self).values():
+            if isinstance(v, np.ndarray):
+                while isinstance(v.base, np.ndarray):
+                    v = v.base
+                owners[id(v)] = v
+        return sum(a.nbytes for a in owners.values())
+
     def with_state(self, x: NDArray[np.float64], P: NDArray[np.float64]) -> TrackTable:
         """The same tracks with new means and covariances."""
         return TrackTable(x, P, self.track_id, self.born_t, self.hits, self.misses,

@@ -151,15 +151,9 @@ def consistent_tracker(calibration: Any, mse: dict[str, list[float]],
     tracking a batch of trials in lockstep costs the same CPU time per tracker). Returns
     the best trial's tracker (with its ``N_S``) and one row per trial, the best marked
     ``chosen``."""
-    import warnings
+    from experiments.search import seeded_study
 
-    import optuna
-
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
-    study = optuna.create_study(direction="minimize",
-                                sampler=optuna.samplers.TPESampler(seed=CONSISTENCY_SEED))
-    study.enqueue_trial(CONSISTENCY_START)
+    study = seeded_study("minimize", CONSISTENCY_SEED, [CONSISTENCY_START])
     rows: list[dict[str, Any]] = []
 
     def objective(trial: Any) -> float:
@@ -168,9 +162,9 @@ def consistent_tracker(calibration: Any, mse: dict[str, list[float]],
         t0 = time.perf_counter()
         df = track({"trial": matched_tracker(mse, q_scale=q, r_scale=r)[0]}, calibration)["trial"]
         nees = df["nees"].dropna().to_numpy()
-        value = float(abs(np.log(nees.mean() / 4.0))) if nees.size else float("inf")
-        rows.append({"trial": trial.number, "r_scale": r, "q_scale": q,
-                     "nees_mean": float(nees.mean()) if nees.size else float("nan"),
+        mean = float(nees.mean()) if nees.size else float("nan")
+        value = float(abs(np.log(mean / 4.0))) if nees.size else float("inf")
+        rows.append({"trial": trial.number, "r_scale": r, "q_scale": q, "nees_mean": mean,
                      "nees_in_band": float(((nees >= BAND[0]) & (nees <= BAND[1])).mean())
                      if nees.size else float("nan"),
                      "pos_mse": float(np.nanmean(df["sq_pos"])),
@@ -188,18 +182,8 @@ def consistent_tracker(calibration: Any, mse: dict[str, list[float]],
 
 
 def _state_kb(tracks: Any) -> float:
-    """The memory the track table holds: the arrays it refers to (a packed table of the
-    compiled path: its two buffers, ``trackfw.fast.table``), each counted once at the
-    array that owns the memory (views of one buffer are not counted again)."""
-    owners: dict[int, np.ndarray] = {}
-    for v in vars(tracks).values():
-        for a in v if isinstance(v, tuple) else (v,):
-            if not isinstance(a, np.ndarray):
-                continue
-            while isinstance(a.base, np.ndarray):
-                a = a.base
-            owners[id(a)] = a
-    return sum(a.nbytes for a in owners.values()) / 1024
+    """The memory the track table holds (``TrackTable.nbytes``), kB."""
+    return float(tracks.nbytes) / 1024
 
 
 def fused_target(tracker: Any, shown: Any, frame: Any, g: Any) -> tuple[Any, Any] | None:

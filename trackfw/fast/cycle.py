@@ -880,17 +880,14 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     # -- NIS of every update: y^T S^-1 y with S = H P H^T + R at the predicted state
     # (the numpy path's TrackerState.nis, in the order of the chosen pairs) ------------
     nis = np.empty(L)
-    Ln = Li
-    if not need_innov:
-        Ln = _fw(ws, of, N * m * m).reshape(N, m, m)
     for p in range(L):
         i, j = chosen_t[p], chosen_d[p]
-        if not need_innov:
+        if not need_innov:    # Li is carved but unused: factor the updated tracks' S
             if m == 4:
-                _chol4(Pzz, i, Rn[i if per_track else 0], True, Ln)
+                _chol4(Pzz, i, Rn[i if per_track else 0], True, Li)
             else:
-                _chol_at(Pzz, i, Rn, i if per_track else 0, True, Ln, m)
-        nis[p] = _d2(z, j, zp, i, Ln, m)
+                _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
+        nis[p] = _d2(z, j, zp, i, Li, m)
     # -- correction --------------------------------------------------------------------
     hit = _iw(wi, oi, N)
     hit[:] = 0

@@ -155,6 +155,16 @@ class PackedTrackTable(TrackTable):
         nr = self.__dict__.get("_nr")
         return int(nr[0]) if nr is not None else int(self.x.shape[1])
 
+    @property
+    def nbytes(self) -> int:
+        """:attr:`TrackTable.nbytes`: the two packed buffers (the fields are views of
+        them) and the birth mode probabilities."""
+        bufs = self.__dict__.get(_ATTR)
+        if bufs is None:
+            return super().nbytes
+        birth = self.__dict__.get("mode_prob_birth")
+        return int(bufs[0].nbytes + bufs[1].nbytes + (0 if birth is None else birth.nbytes))
+
 
 for _name in _VIEWS:
     setattr(PackedTrackTable, _name, _View(_name))
