@@ -101,9 +101,9 @@ def main() -> None:
     df = pd.DataFrame(rows)
     df["model"] = pd.Categorical(df["model"], MODELS, ordered=True)
     df = df.sort_values(["model", "trial"], kind="stable")
-    best = df.groupby("model", observed=True)["score"].transform("min")
-    first = ~df.assign(b=df["score"] == best).duplicated(["model", "b"]) & (df["score"] == best)
-    df["chosen"] = first          # the first trial of a study that reaches its minimum
+    df = df.reset_index(drop=True)
+    df["chosen"] = False          # the first trial of a study that reaches its minimum
+    df.loc[df.groupby("model", observed=True)["score"].idxmin(), "chosen"] = True
     df.to_csv(out, index=False)
     print(f"wrote {out} in {time.perf_counter() - t_start:.0f} s")
 
