@@ -6,6 +6,7 @@ writes every output, the multi-object metrics included."""
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -109,6 +110,8 @@ def test_polar_sensor_without_a_model_is_refused_in_one_line(city: Path) -> None
     with pytest.raises(ConfigError, match="sensor 'sonar'.*PolarRadar") as err:
         fit_sensor_models(tracker, rec)
     assert "\n" not in str(err.value)
+    assert str(err.value).endswith("add tracker.sensors.sonar: a PolarRadar (as "
+                                   "tracker=polar_radar)")
     # a polar radar whose kind finds the paper's (linear) radar model: named, and the fix
     # whole within the one-line limit (not cut off)
     rec.sensors["sonar"] = SensorInfo(kind="radar", rate_hz=10.0, fov_deg=(-30.0, 30.0),
@@ -118,6 +121,13 @@ def test_polar_sensor_without_a_model_is_refused_in_one_line(city: Path) -> None
         fit_sensor_models(tracker, rec)
     assert str(err.value).endswith("give it a PolarRadar (as tracker=polar_radar)")
     assert "tracker.sensors.radar (LinearSensor)" in str(err.value)
+    # long names are clipped before the fix is
+    rec.sensors["a_very_long_sensor_name_x"] = rec.sensors.pop("sonar")
+    with pytest.raises(ConfigError) as err:
+        fit_sensor_models(tracker, replace(rec, name="r" * 80))
+    assert str(err.value).endswith("give it a PolarRadar (as tracker=polar_radar)")
+    del rec.sensors["a_very_long_sensor_name_x"]
+    rec.sensors["sonar"] = polar
     # the position-only lidar: the paper's lidar model keeps its x and y variances
     del rec.sensors["sonar"]
     fitted = fit_sensor_models(tracker, rec)

@@ -262,6 +262,16 @@ model that :func:`fit_sensor_models` builds for a Cartesian sensor the tracker h
 model for."""
 
 
+def _unserved(recording: Recording, name: str, measures: tuple[str, ...],
+              why: str) -> ConfigError:
+    """The one-line refusal of a sensor no model serves: ``why`` and then the fix, names
+    clipped so that the fix stays within the message limit."""
+    fix = ("a PolarRadar (as tracker=polar_radar)" if set(measures) <= set(POLAR_COLUMNS)
+           else "a LinearSensor with one measurement_noise_var per column")
+    return ConfigError(f"recording {clip(recording.name, 20)}: sensor {clip(name, 12)} "
+                       f"measures {list(measures)}, {why} {fix}")
+
+
 def fit_sensor_models(tracker: Tracker, recording: Recording) -> Tracker:
     """The tracker with a sensor model fitting every sensor of the recording.
 
@@ -287,14 +297,13 @@ def fit_sensor_models(tracker: Tracker, recording: Recording) -> Tracker:
     changed = False
     for name, info in recording.sensors.items():
         measures = tuple(info.measures)
-        model = tracker.sensors.get(name) or tracker.sensors.get(info.kind)
+        key = name if name in tracker.sensors else info.kind   # the model: by name, else kind
+        model = tracker.sensors.get(key)
         if model is None:
             if not set(measures) <= set(DEFAULT_NOISE_VAR):
-                raise ConfigError(
-                    f"recording {clip(recording.name)}: sensor {clip(name)} measures "
-                    f"{list(measures)} and no model of tracker.sensors fits it; add one named "
-                    f"{clip(name)} (polar: trackfw.sensors.PolarRadar, as in "
-                    f"tracker=polar_radar; configured: {clip(sorted(tracker.sensors))})")
+                raise _unserved(recording, name, measures,
+                                f"and tracker.sensors has no model for it; add "
+                                f"tracker.sensors.{one_line(name, 12)}:")
             template = next(iter(tracker.sensors.values()))
             models[name] = LinearSensor(
                 measurement_noise_var=tuple(DEFAULT_NOISE_VAR[c] for c in measures),
@@ -306,13 +315,9 @@ def fit_sensor_models(tracker: Tracker, recording: Recording) -> Tracker:
             continue
         adapted = model.adapted_to(measures)
         if adapted is None:
-            key = name if name in tracker.sensors else info.kind
-            fix = ("a PolarRadar (as tracker=polar_radar)" if set(measures) <= set(POLAR_COLUMNS)
-                   else "a model with one measurement_noise_var per column")
-            raise ConfigError(   # short enough for the one-line limit: the fix comes last
-                f"recording {clip(recording.name, 40)}: sensor {clip(name, 30)} measures "
-                f"{list(measures)}, which tracker.sensors.{one_line(key, 30)} "
-                f"({type(model).__name__}) cannot; give it {fix}")
+            raise _unserved(recording, name, measures,
+                            f"which tracker.sensors.{one_line(key, 12)} "
+                            f"({type(model).__name__}) cannot; give it")
         if adapted is not model:
             log.warning("recording %s: sensor '%s' measures %s; its model is restricted to "
                         "them", recording.name, name, list(measures))
