@@ -107,6 +107,17 @@ class TrackerState:
     nis: Array = field(default_factory=lambda: np.zeros(0))
 
 
+def _state(tracks: TrackTable, t: float, nis: Array) -> TrackerState:
+    """``TrackerState(tracks, t, nis)`` without the frozen dataclass's ``__init__`` and its
+    three ``object.__setattr__`` calls (0.7 us; this, 0.35 us): the compiled frame's."""
+    state = object.__new__(TrackerState)
+    d = state.__dict__
+    d["tracks"] = tracks
+    d["t"] = t
+    d["nis"] = nis
+    return state
+
+
 def _compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
                      dt: float) -> tuple[TrackTable, Array]:
     """:func:`trackfw.fast.path.compiled_update`, imported (with numba) on first use."""
@@ -349,7 +360,7 @@ class Tracker(Component):
                               f"t={state.t}")
         if compiled.ci is not None:
             updated, nis = _compiled_update(compiled, tracks, frame, dt)
-            return TrackerState(updated, frame.t, nis)
+            return _state(updated, frame.t, nis)
         tracks = self._predict(tracks, sensor, frame, dt)
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
         measure = partial(self._measurement, sensor, T, c, frame.measures, errors=errors)

@@ -245,15 +245,17 @@ def _gate_first_dense4(z: np.ndarray, zp: np.ndarray, Lg: np.ndarray, Lc: np.nda
 @njit(inline="always")
 def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
                  Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
-                 full: bool, Hf: np.ndarray, n: int, m: int, XU: np.ndarray, PU: np.ndarray,
-                 o: int, W: np.ndarray) -> None:
+                 full: bool, Hf: np.ndarray, sel: np.ndarray, selected: bool, n: int, m: int,
+                 XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
     """``kalman.gain_update`` with ``H``: ``S = Pzz + R`` (``R`` the diagonal ``Rd``, or
     with ``full`` the matrix ``Rn[ir]``), ``K = Pxz S^-1``, ``x + K y`` and the Joseph form
     ``(I - K H) P (I - K H)^T + K R K^T`` of ``X[i], P[i]`` (prediction row ``io``) into
     ``XU[o], PU[o]``. In fewer products: with ``H P = Pxz^T``, ``B = P - K Pxz^T`` is
-    ``(I - K H) P``, and the Joseph form is ``B - (B H^T - K R) K^T``, symmetrised.
-    Leaves the Cholesky factor of ``S`` in ``W[0]`` (``W`` (5, 8, 8) scratch)."""
-    for a in range(m):          # S = L L^T
+    ``(I - K H) P``, and the Joseph form is ``B - (B H^T - K R) K^T``, symmetrised; with
+    ``selected`` (each row of ``H`` picks the state component ``sel[j]``) ``B H^T`` is
+    columns of ``B``. The triangular solves multiply by the reciprocals of the factor's
+    diagonal. Leaves the Cholesky factor of ``S`` in ``W[0]`` (``W`` (5, 8, 8) scratch)."""
+    for a in range(m):          # S = L L^T, 1 / L_aa in W[4, 0, a]
         for b in range(a + 1):
             if full:
                 s = Pzz[io, a, b] + Rn[ir, a, b]
@@ -262,20 +264,22 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
             for c in range(b):
                 s -= W[0, a, c] * W[0, b, c]
             if a == b:
-                W[0, a, a] = math.sqrt(s) if s > 0.0 else math.nan
+                d = math.sqrt(s) if s > 0.0 else math.nan
+                W[0, a, a] = d
+                W[4, 0, a] = 1.0 / d
             else:
-                W[0, a, b] = s / W[0, b, b]
+                W[0, a, b] = s * W[4, 0, b]
     for r_ in range(n):         # K = Pxz S^-1
         for a in range(m):
             s = Pxz[io, r_, a]
             for b in range(a):
                 s -= W[0, a, b] * W[1, r_, b]
-            W[1, r_, a] = s / W[0, a, a]
+            W[1, r_, a] = s * W[4, 0, a]
         for a in range(m - 1, -1, -1):
             s = W[1, r_, a]
             for b in range(a + 1, m):
                 s -= W[0, b, a] * W[1, r_, b]
-            W[1, r_, a] = s / W[0, a, a]
+            W[1, r_, a] = s * W[4, 0, a]
     for a in range(n):
         acc = 0.0
         for j in range(m):
@@ -289,10 +293,13 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
             W[2, a, c] = P[i, a, c] - acc
     for a in range(n):          # D = B H^T - K R
         for j in range(m):
-            acc = 0.0
-            for c in range(n):
-                if Hf[j, c] != 0.0:
-                    acc += W[2, a, c] * Hf[j, c]
+            if selected:
+                acc = W[2, a, sel[j]]
+            else:
+                acc = 0.0
+                for c in range(n):
+                    if Hf[j, c] != 0.0:
+                        acc += W[2, a, c] * Hf[j, c]
             if full:
                 kr = 0.0
                 for c in range(m):
@@ -318,24 +325,30 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
 @njit
 def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
             Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int, full: bool,
-            Hf: np.ndarray, n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
-            W: np.ndarray) -> None:
+            Hf: np.ndarray, sel: np.ndarray, selected: bool, n: int, m: int, XU: np.ndarray,
+            PU: np.ndarray, o: int, W: np.ndarray) -> None:
     """:func:`_joseph_body` with the diagonal noise ``Rd`` or (``full``, a range-dependent
     sensor noise) the matrix ``Rn[ir]``, with constant loop bounds for the usual sizes
     (4 or 5 states, 4 measured columns), which the compiler unrolls."""
     if full:
         if n == 4 and m == 4:
-            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, 4, 4, XU, PU, o, W)
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, sel, selected, 4, 4,
+                         XU, PU, o, W)
         elif n == 5 and m == 4:
-            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, 5, 4, XU, PU, o, W)
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, sel, selected, 5, 4,
+                         XU, PU, o, W)
         else:
-            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, n, m, XU, PU, o, W)
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, sel, selected, n, m,
+                         XU, PU, o, W)
     elif n == 4 and m == 4:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, 4, 4, XU, PU, o, W)
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, sel, selected, 4, 4,
+                     XU, PU, o, W)
     elif n == 5 and m == 4:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, 5, 4, XU, PU, o, W)
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, sel, selected, 5, 4,
+                     XU, PU, o, W)
     else:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, n, m, XU, PU, o, W)
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, sel, selected, n, m,
+                     XU, PU, o, W)
 
 
 @njit
@@ -911,7 +924,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             for a in range(m):
                 yv[a] = z[j, a] - zp[i, a]
             _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track, Hf,
-                    n, m, XU, PU, p, W)
+                    sel, selected, n, m, XU, PU, p, W)
             continue
         mxi, mpi = MX[i], MP[i]
         for q in range(r):
@@ -924,18 +937,17 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
                 noise_at(ci, cf, m, zq[0, px], zq[0, py], Rq, 0)
             _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0, per_track,
-                    Hf, n, m, xq, Pq, 0, W)
+                    Hf, sel, selected, n, m, xq, Pq, 0, W)
             d2 = 0.0
-            for a in range(m):    # whitening by the factor of S left in W[0]
+            det_l = 1.0           # whitening by the factor of S left in W[0] (and
+            for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
                 s = 0.0
                 for b in range(a):
                     s += W[0, a, b] * W[1, 7, b]
-                W[1, 7, a] = (yv[a] - s) / W[0, a, a]
+                W[1, 7, a] = (yv[a] - s) * W[4, 0, a]
                 d2 += W[1, 7, a] * W[1, 7, a]
-            logdet_s = 0.0
-            for a in range(m):
-                logdet_s += math.log(W[0, a, a])
-            ll[q] = -0.5 * (d2 + 2.0 * logdet_s + m * LOG_2PI)
+                det_l *= W[0, a, a]
+            ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
             for a in range(n):
                 MX[i, q, a] = xq[0, a]
                 for b in range(n):

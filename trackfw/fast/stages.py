@@ -112,9 +112,11 @@ def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                   n: int, unmodelled_var: float, embed: bool, S: np.ndarray) -> None:
     """:func:`_predict_body` with constant loop bounds for models of 4, 5 or 6
-    components (the compiler unrolls them)."""
+    components (the compiler unrolls them); the CT model by :func:`_predict_ct`."""
     k = ci[CI_MODELS + j * MODEL_INTS + 2]
-    if k == 4:
+    if ci[CI_MODELS + j * MODEL_INTS] == MOTION_CT:   # always five components
+        _predict_ct(ci, j, dt, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S)
+    elif k == 4:
         _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 4)
     elif k == 5:
         _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 5)
@@ -128,9 +130,9 @@ def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
 def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndarray,
                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                   n: int, unmodelled_var: float, embed: bool, S: np.ndarray, k: int) -> None:
-    """Predict ``X0[j], P0[j]`` (common state, n) with model block ``j`` into
-    ``MX[i, j], MP[i, j]`` (``S`` (4, 8, 8) scratch): ``x = F x`` (CT: ``f(x)`` and its
-    Jacobian), ``P = sym(F P F^T + Q)``.
+    """Predict ``X0[j], P0[j]`` (common state, n) with model block ``j`` (a linear
+    model) into ``MX[i, j], MP[i, j]`` (``S`` (4, 8, 8) scratch): ``x = F x``,
+    ``P = sym(F P F^T + Q)``.
 
     ``embed`` (an IMM mode): the components the model lacks are reset to zero mean,
     ``unmodelled_var`` and no correlation, as ``InteractingMultipleModel.predict``.
@@ -142,31 +144,7 @@ def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
         S[3, 0, a] = X0[j, ia]
         for b in range(k):
             S[0, a, b] = P0[j, ia, ci[base + 3 + b]]
-    if kind == MOTION_CT:
-        vx, vy, w = S[3, 0, 2], S[3, 0, 3], S[3, 0, 4]
-        u = w * dt
-        sinc, cosc, dsinc, dcosc = turn_coefficients(u)
-        c, s = math.cos(u), math.sin(u)
-        Jc = Fm          # the model's scratch transition: the Jacobian at this state
-        for a in range(5):
-            for b in range(5):
-                Jc[a, b] = 0.0
-        Jc[0, 0] = Jc[1, 1] = Jc[4, 4] = 1.0
-        Jc[0, 2], Jc[0, 3] = dt * sinc, -dt * cosc
-        Jc[1, 2], Jc[1, 3] = dt * cosc, dt * sinc
-        Jc[2, 2], Jc[2, 3] = c, -s
-        Jc[3, 2], Jc[3, 3] = s, c
-        Jc[0, 4] = dt * dt * (dsinc * vx - dcosc * vy)
-        Jc[1, 4] = dt * dt * (dcosc * vx + dsinc * vy)
-        Jc[2, 4] = dt * (-s * vx - c * vy)
-        Jc[3, 4] = dt * (c * vx - s * vy)
-        S[3, 1, 0] = S[3, 0, 0] + dt * (sinc * vx - cosc * vy)
-        S[3, 1, 1] = S[3, 0, 1] + dt * (cosc * vx + sinc * vy)
-        S[3, 1, 2] = c * vx - s * vy
-        S[3, 1, 3] = s * vx + c * vy
-        S[3, 1, 4] = w
-        F = Fm
-    elif kind == MOTION_CV:   # closed form: F = [[I, dt I], [0, I]]
+    if kind == MOTION_CV:   # closed form: F = [[I, dt I], [0, I]]
         for a in range(2):
             S[3, 1, a] = S[3, 0, a] + S[3, 0, a + 2] * dt
             S[3, 1, a + 2] = S[3, 0, a + 2]
@@ -205,6 +183,51 @@ def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
                     acc += S[2, a, c_] * F[b, c_]
             S[1, a, b] = acc + Qm[a, b]
     _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
+
+
+@njit
+def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarray,
+                P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, n: int,
+                unmodelled_var: float, embed: bool, S: np.ndarray) -> None:
+    """:func:`_predict_body` for the CT model block ``j`` ``[x, y, vx, vy, omega]``:
+    ``f(x)`` and ``P = sym(F P F^T + Q)`` with the Jacobian ``F`` at ``x`` in scalars,
+    its structural zeros left out (the dense products' sums, in their order)."""
+    base = CI_MODELS + j * MODEL_INTS
+    for a in range(5):
+        ia = ci[base + 3 + a]
+        S[3, 0, a] = X0[j, ia]
+        for b in range(5):
+            S[0, a, b] = P0[j, ia, ci[base + 3 + b]]
+    vx, vy, w = S[3, 0, 2], S[3, 0, 3], S[3, 0, 4]
+    u = w * dt
+    sinc, cosc, dsinc, dcosc = turn_coefficients(u)
+    c, s = math.cos(u), math.sin(u)
+    f02, f03 = dt * sinc, -dt * cosc
+    f12, f13 = dt * cosc, dt * sinc
+    f04 = dt * dt * (dsinc * vx - dcosc * vy)
+    f14 = dt * dt * (dcosc * vx + dsinc * vy)
+    f24 = dt * (-s * vx - c * vy)
+    f34 = dt * (c * vx - s * vy)
+    S[3, 1, 0] = S[3, 0, 0] + dt * (sinc * vx - cosc * vy)
+    S[3, 1, 1] = S[3, 0, 1] + dt * (cosc * vx + sinc * vy)
+    S[3, 1, 2] = c * vx - s * vy
+    S[3, 1, 3] = s * vx + c * vy
+    S[3, 1, 4] = w
+    for b in range(5):          # F P
+        p2, p3, p4 = S[0, 2, b], S[0, 3, b], S[0, 4, b]
+        S[2, 0, b] = S[0, 0, b] + f02 * p2 + f03 * p3 + f04 * p4
+        S[2, 1, b] = S[0, 1, b] + f12 * p2 + f13 * p3 + f14 * p4
+        S[2, 2, b] = c * p2 + -s * p3 + f24 * p4
+        S[2, 3, b] = s * p2 + c * p3 + f34 * p4
+        S[2, 4, b] = p4
+    for a in range(5):          # (F P) F^T + Q
+        t2, t3, t4 = S[2, a, 2], S[2, a, 3], S[2, a, 4]
+        S[1, a, 0] = S[2, a, 0] + t2 * f02 + t3 * f03 + t4 * f04 + Qm[a, 0]
+        S[1, a, 1] = S[2, a, 1] + t2 * f12 + t3 * f13 + t4 * f14 + Qm[a, 1]
+        S[1, a, 2] = t2 * c + t3 * -s + t4 * f24 + Qm[a, 2]
+        S[1, a, 3] = t2 * s + t3 * c + t4 * f34 + Qm[a, 3]
+        S[1, a, 4] = t4 + Qm[a, 4]
+    _scatter(ci, base, 5, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
 @njit
