@@ -15,7 +15,7 @@ from trackfw.association import (
 )
 from trackfw.gating import ChiSquareGate, EuclideanGate
 from trackfw.management import FrameOutcome, MOfNManagement, PaperManagement
-from trackfw.motion import ConstantAcceleration, ConstantTurn, ConstantVelocity
+from trackfw.motion import ConstantAcceleration, ConstantTurn, ConstantVelocity, Stationary
 from trackfw.sensors import GaussMarkovError, RandomWalkBias
 from trackfw.tracks import TENTATIVE, TrackTable
 
@@ -40,7 +40,8 @@ MOTIONS = [ConstantVelocity(), ConstantAcceleration(),
            ConstantVelocity(process_noise="discrete_white_noise", accel_noise_psd=1.0),
            ConstantAcceleration(process_noise="continuous_white_noise", accel_noise_psd=1.0),
            ConstantTurn(process_noise="continuous_white_noise", accel_noise_psd=1.0,
-                        turn_rate_noise_psd=0.1)]
+                        turn_rate_noise_psd=0.1),
+           Stationary(process_noise="continuous_white_noise", accel_noise_psd=0.01)]
 ERRORS = [GaussMarkovError(columns=("x", "y"), variance=(0.3, 0.1), time_constant_s=(1.5, 0.7),
                            mean=(-0.4, 0.0)),
           GaussMarkovError(columns=("x", "y", "vx", "vy"), variance=(0.3, 0.1, 0.2, 0.2),
@@ -48,7 +49,8 @@ ERRORS = [GaussMarkovError(columns=("x", "y"), variance=(0.3, 0.1), time_constan
           RandomWalkBias(columns=("azimuth",), initial_var=(1e-4,)),
           RandomWalkBias(columns=("y", "vy"), initial_var=(0.5, 0.2), walk_var_per_s=(0.01, 0.0))]
 MOTIONS += [m.with_error_states(tuple(f"err_s_{c}" for c in e.columns), (e,))
-            for m, e in ((MOTIONS[2], ERRORS[0]), (MOTIONS[5], ERRORS[3]))]
+            for m, e in ((MOTIONS[2], ERRORS[0]), (MOTIONS[5], ERRORS[3]),
+                         (MOTIONS[6], ERRORS[1]))]
 MANAGERS = [PaperManagement(), MOfNManagement(), MOfNManagement(min_hit_probability=0.5)]
 
 
@@ -169,10 +171,15 @@ class TestMotionContract:
         assert x.shape == (0, motion.n) and P.shape == (0, motion.n, motion.n)
 
     def test_velocity_moves_position(self, motion) -> None:
+        """A moving model carries its velocity into the position; a stationary one holds
+        the position and sets the velocity to zero."""
         x = np.zeros((1, motion.n))
         x[0, motion.index("vx")] = 2.0
         x1, _ = motion.predict(x, np.eye(motion.n)[None], 0.5, np.zeros((motion.n,) * 2))
-        assert x1[0, motion.index("x")] == pytest.approx(1.0)
+        still = isinstance(getattr(motion, "model", motion), Stationary)
+        assert x1[0, motion.index("x")] == pytest.approx(0.0 if still else 1.0)
+        if still:
+            assert x1[0, motion.index("vx")] == 0.0
 
 
 @pytest.mark.parametrize("error", ERRORS, ids=lambda e: repr(e)[:50])

@@ -62,8 +62,11 @@ def composed_tracker(overrides: list[str]) -> Tracker:
 
 
 def assert_same_tracks(ref: TrackTable, got: TrackTable, where: str) -> None:
-    """Same ids (any row order), same counters, states within 1e-9 (plus 1e-12 of the
-    value: a track coasting for seconds out of coverage has covariances of 1e5)."""
+    """Same ids (any row order), same counters, means within 1e-9 (plus 1e-9 of the
+    value), covariances within 1e-9 of each matrix's largest entry (plus 1e-9): a
+    track coasting for seconds out of coverage has covariances of 1e5, and the turn mode
+    of a post of tracker=best coasting 600 frames gathers 1.4e-9 of rounding on an
+    entry of 0.25 in a matrix whose largest is about 20 (20 s bend drive)."""
     a, b = np.argsort(ref.track_id), np.argsort(got.track_id)
     np.testing.assert_array_equal(ref.track_id[a], got.track_id[b], err_msg=where)
     assert ref.next_id == got.next_id, where
@@ -72,9 +75,19 @@ def assert_same_tracks(ref: TrackTable, got: TrackTable, where: str) -> None:
                                       err_msg=f"{where}: {name}")
     for name in FIELDS:
         va = getattr(ref, name)
-        if va is not None:
-            np.testing.assert_allclose(getattr(got, name)[b], va[a], rtol=1e-12, atol=1e-9,
-                                       err_msg=f"{where}: {name}")
+        if va is None:
+            continue
+        vb = getattr(got, name)[b]
+        va = va[a]
+        if name in ("P", "mode_P"):
+            # a covariance to 1e-9 of its own largest entry (an off-diagonal term near
+            # zero cannot keep its own relative precision)
+            scale = np.abs(va).max(axis=(-2, -1), keepdims=True) if va.size else 0.0
+            bad = np.abs(vb - va) > 1e-9 * (1.0 + scale)
+            assert not bad.any(), (f"{where}: {name} differs at {np.argwhere(bad)[:4]}: "
+                                   f"{vb[bad][:4]} vs {va[bad][:4]}")
+            continue
+        np.testing.assert_allclose(vb, va, rtol=1e-9, atol=1e-9, err_msg=f"{where}: {name}")
 
 
 def compare_on_frames(tracker: Tracker, frames: list, where: str) -> int:  # type: ignore[type-arg]
@@ -123,6 +136,7 @@ CONFIGS = [
     ["motion=ca"],
     ["motion=ct"],
     ["motion=imm_cv_ca"],
+    ["motion=imm_ct_stationary", "management=m_of_n", "ego=exact"],
     ["management=m_of_n", "ego=exact"],
     ["velocity=relative_rate"],
 ]

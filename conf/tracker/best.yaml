@@ -1,7 +1,8 @@
 # The configuration that beats the paper (experiments/ablations/RESULTS.md, "best"): the
 # paper's calibrated sensor noise, with M-of-N management and coasting, gate-first GNN on
-# the innovation covariance, the exact ego motion, and an IMM of constant velocity and
-# coordinated turn; the radar's noise grows with range (its azimuth and azimuth-rate
+# the innovation covariance, the exact ego motion, and an IMM of a coordinated turn and a
+# stationary model (posts, signs and parked cars keep their place while out of every
+# sensor's coverage); the radar's noise grows with range (its azimuth and azimuth-rate
 # noise), and tracks out of every sensor's coverage are kept 14.6 s (output only within
 # 0.89 s of a hit). Tuned on seed-1 drives for identity and MSE together (conf/tune/best.yaml,
 # experiments/best/RESULTS.md).
@@ -42,15 +43,20 @@ sensors:
     azimuth_rate_noise_var: 0.00075   # (rad/s)^2: (1.57 deg/s)^2 (the simulated radar's
                                       # 0.7 deg/s, a slowly varying error: averages out less)
 motion:
+  # an IMM of a coordinated turn (moving objects) and a stationary model (posts, signs,
+  # parked cars: experiments/best/RESULTS.md); they almost never switch. The stationary
+  # model's random walk and birth probability: the pick (trial 12 of 16) of the seeded
+  # study of experiments/best/stationary.py on the seed-1 drives
   _target_: trackfw.motion.InteractingMultipleModel
   models:
-    - _target_: trackfw.motion.ConstantVelocity
-      process_noise: continuous_white_noise
-      accel_noise_psd: 0.5
     - _target_: trackfw.motion.ConstantTurn
       process_noise: continuous_white_noise
       accel_noise_psd: 0.5
       turn_rate_noise_psd: 0.05
-  transition_matrix: [[0.95, 0.05], [0.05, 0.95]]
-  initial_probabilities: [0.5, 0.5]
+    - _target_: trackfw.motion.Stationary
+      process_noise: continuous_white_noise
+      accel_noise_psd: 0.004429   # m^2/s
+      velocity_var: 0.0001      # (m/s)^2
+  transition_matrix: [[0.999999, 0.000001], [0.000001, 0.999999]]
+  initial_probabilities: [0.97542, 0.02458]
   unmodelled_var: 0.01

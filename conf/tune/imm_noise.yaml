@@ -1,11 +1,12 @@
 # @package _global_
-# Search-based tuning of an IMM tracker's noise (tracker=best: CV + coordinated turn) with
+# Search-based tuning of an IMM tracker's noise (tracker=best: coordinated turn + stationary) with
 # Optuna (TPE, seeded) through Hydra's Optuna sweeper; docs/tuning.md. The tune extra.
 #   trackfw-run tune=imm_noise tracker=best                    # seed-1 calibration drives
 #   trackfw-run tune=imm_noise tracker=best data.path=calib/ hydra.sweeper.n_trials=80
 # Factors on the sensors' N_S (all of it, and the lidar's velocity variances again), on both
-# models' acceleration PSD and on the turn model's turn-rate PSD; the tracker must have
-# tracker.motion.models.0 and .1 with those fields (a one-line error otherwise).
+# models' noise PSD (the turn model's acceleration, the stationary model's random walk) and
+# on the turn model's turn-rate PSD; the tracker must have tracker.motion.models.0 (a turn
+# model) and .1 with those fields (a one-line error otherwise).
 defaults:
   - override /hydra/sweeper: optuna
 
@@ -19,7 +20,7 @@ tuning:
     accel_psd:
       paths: [tracker.motion.models.0.accel_noise_psd, tracker.motion.models.1.accel_noise_psd]
       factor: 1.0
-    turn_psd: {paths: [tracker.motion.models.1.turn_rate_noise_psd], factor: 1.0}
+    turn_psd: {paths: [tracker.motion.models.0.turn_rate_noise_psd], factor: 1.0}
 hydra:
   mode: MULTIRUN
   sweep:

@@ -74,8 +74,10 @@ def best_node() -> dict[str, Any]:
 
 
 def candidate(calibrated: Path, scales: dict[str, float]) -> dict[str, Any]:
-    """tracker=best's node with the calibrated error states, scaled."""
+    """tracker=best's node with the calibrated error states, scaled, and the motion of
+    :func:`pinned_motion`."""
     node = best_node()
+    node["motion"] = pinned_motion()
     cal = yaml.safe_load(calibrated.read_text())["sensors"]
     for name, sensor in node["sensors"].items():
         err = cal.get(name, {}).get("error")
@@ -144,6 +146,14 @@ def tune(calibrated: Path, drives: Path, n_trials: int) -> dict[str, float]:
     return {k: float(v) for k, v in study.best_params.items()}
 
 
+def pinned_motion() -> dict[str, Any]:
+    """The motion its error states were studied and scored with: the IMM of CV and CT
+    (``conf/motion/imm_cv_ct.yaml``, tracker=best's until it took a stationary mode),
+    written into the shipped file so that a change of tracker=best's motion does not
+    change tracker=correlated under its results."""
+    return yaml.safe_load((ROOT / "conf" / "motion" / "imm_cv_ct.yaml").read_text())
+
+
 def write_shipped(node: dict[str, Any], scales: dict[str, float]) -> None:
     lines = [
         "# tracker=best with correlated sensor errors (issue 17, docs/algorithm.md",
@@ -157,7 +167,7 @@ def write_shipped(node: dict[str, Any], scales: dict[str, float]) -> None:
         "  - best",
         "  - _self_",
     ]
-    body = {"sensors": node["sensors"]}
+    body = {"motion": pinned_motion(), "sensors": node["sensors"]}
     SHIPPED.write_text("\n".join(lines) + "\n" + yaml.safe_dump(body, sort_keys=False))
 
 

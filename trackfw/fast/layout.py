@@ -11,7 +11,7 @@ validated fields; the tracker writes them at the offsets below into two vectors,
 from __future__ import annotations
 
 # -- kernel ids, per family ---------------------------------------------------------------
-MOTION_CV, MOTION_CA, MOTION_CT, MOTION_IMM = 1, 2, 3, 9
+MOTION_CV, MOTION_CA, MOTION_CT, MOTION_STATIONARY, MOTION_IMM = 1, 2, 3, 4, 9
 NOISE_SENSOR, NOISE_CONTINUOUS, NOISE_DISCRETE = 0, 1, 2
 EGO_NONE, EGO_PAPER, EGO_EXACT = 0, 1, 2
 SENSOR_LINEAR = 1

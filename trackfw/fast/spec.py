@@ -91,7 +91,7 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     ci[L.CI_R] = len(models) if motion.kernel == L.MOTION_IMM else 0
     for j, model in enumerate(models):
         base = L.CI_MODELS + j * L.MODEL_INTS
-        if model.kernel not in (L.MOTION_CV, L.MOTION_CA, L.MOTION_CT):
+        if model.kernel not in (L.MOTION_CV, L.MOTION_CA, L.MOTION_CT, L.MOTION_STATIONARY):
             return Assembly(None, None, f"motion kernel {model.kernel} is not compiled")
         ci[base], ci[base + 1] = model.kernel, model.ints[0]
         idx = model.ints[1:]

@@ -34,6 +34,7 @@ from trackfw.fast.layout import (
     MOTION_CA,
     MOTION_CT,
     MOTION_CV,
+    MOTION_STATIONARY,
     NOISE_CONTINUOUS,
     NOISE_SENSOR,
     VELOCITY_OVER_GROUND,
@@ -87,9 +88,18 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
         Fm[1, 5] = 0.5 * dt * dt
         Fm[2, 4] = dt
         Fm[3, 5] = dt
+    if kind == MOTION_STATIONARY and dt > 0:   # F = diag(1, 1, 0, 0); dt = 0: I, Q = 0
+        Fm[2, 2] = 0.0
+        Fm[3, 3] = 0.0
     if noise == NOISE_SENSOR:
         for a in range(k):
             Qm[a, a] = cf[CF_PS + ci[base + 3 + a]]
+        return
+    if kind == MOTION_STATIONARY:   # a position random walk; the velocity's variance
+        if dt > 0:
+            v = psd * dt if noise == NOISE_CONTINUOUS else psd
+            Qm[0, 0] = Qm[1, 1] = v
+            Qm[2, 2] = Qm[3, 3] = turn_psd
         return
     order = 2 if kind == MOTION_CA else 1
     G = np.empty(3)

@@ -14,7 +14,8 @@ from trackfw.motion.ca import ConstantAcceleration
 from trackfw.motion.ct import ConstantTurn
 from trackfw.motion.cv import ConstantVelocity
 from trackfw.motion.imm import InteractingMultipleModel
+from trackfw.motion.stationary import Stationary
 
 __all__ = ["Compensate", "Measure", "MotionModel", "PredictedMeasurement", "ConstantVelocity",
-           "ConstantAcceleration", "ConstantTurn", "InteractingMultipleModel",
+           "ConstantAcceleration", "ConstantTurn", "Stationary", "InteractingMultipleModel",
            "white_noise_block", "ErrorAugmented"]
