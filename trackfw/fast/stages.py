@@ -466,6 +466,53 @@ def selection(Hf: np.ndarray, m: int, n: int, sel: np.ndarray) -> bool:
 
 
 @njit
+def sparse_rows(Hf: np.ndarray, m: int, n: int, Hc: np.ndarray, Hv: np.ndarray) -> bool:
+    """Whether every row of ``Hf`` has one or two entries that are not zero (a selection,
+    or one with the over-ground velocity's yaw term); ``Hc[j]`` (2) receives their
+    columns in increasing order (-1: none) and ``Hv[j]`` their values."""
+    for j in range(m):
+        q = 0
+        Hc[j, 0] = Hc[j, 1] = -1
+        Hv[j, 0] = Hv[j, 1] = 0.0
+        for b in range(n):
+            if Hf[j, b] != 0.0:
+                if q == 2:
+                    return False
+                Hc[j, q] = b
+                Hv[j, q] = Hf[j, b]
+                q += 1
+        if q == 0:
+            return False
+    return True
+
+
+@njit
+def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
+                 P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray,
+                 o: int, n: int, m: int) -> None:
+    """:func:`measure` with ``Hf`` as its row entries (:func:`sparse_rows`): the same sums
+    over the entries that are not zero, in the same order."""
+    for j in range(m):
+        c0, c1, v0, v1 = Hc[j, 0], Hc[j, 1], Hv[j, 0], Hv[j, 1]
+        acc = 0.0 + X[i, c0] * v0
+        if c1 >= 0:
+            acc += X[i, c1] * v1
+        zp[o, j] = acc + zc[j]
+        for a in range(n):
+            acc = 0.0 + P[i, a, c0] * v0
+            if c1 >= 0:
+                acc += P[i, a, c1] * v1
+            Pxz[o, a, j] = acc
+    for a in range(m):
+        c0, c1, v0, v1 = Hc[a, 0], Hc[a, 1], Hv[a, 0], Hv[a, 1]
+        for j in range(m):
+            acc = 0.0 + v0 * Pxz[o, c0, j]
+            if c1 >= 0:
+                acc += v1 * Pxz[o, c1, j]
+            Pzz[o, a, j] = acc
+
+
+@njit
 def measure_selected(sel: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
                      zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int,
                      m: int) -> None:
