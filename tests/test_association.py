@@ -129,6 +129,10 @@ def test_covariance_options_and_gates() -> None:
     assert EuclideanGate(max_distance_m=1.5).admit(pairs)[0]          # sqrt(2) m
     assert not EuclideanGate(max_distance_m=1.4).admit(pairs)[0]
     assert not ChiSquareGate(probability=0.01).admit(pairs)[0]
+    # the chi-square gate's distance cap: the pair is sqrt(2) m apart, d2 = 2 passes
+    assert ChiSquareGate(max_distance_m=1.5).admit(pairs)[0]
+    assert not ChiSquareGate(max_distance_m=1.4).admit(pairs)[0]
+    assert ChiSquareGate(max_distance_m=1.4).search_radius(HPHt, np.eye(4), NAMES)[0] == 1.4
 
 
 def test_negative_log_likelihood_cost_is_the_gaussian_density() -> None:
@@ -170,6 +174,7 @@ def test_pair_distances_match_dense() -> None:
 
 @pytest.mark.parametrize("gate", [ChiSquareGate(), ChiSquareGate(covariance="innovation",
                                                                   probability=0.99),
+                                  ChiSquareGate(max_distance_m=1.0),
                                   EuclideanGate(max_distance_m=2.5)])
 @pytest.mark.parametrize("seed", range(3))
 def test_spatial_pregate_keeps_every_admissible_pair(gate, seed: int) -> None:

@@ -34,6 +34,7 @@ ASSOCIATORS = [
 ]
 HARD = [a for a in ASSOCIATORS if not a.soft]   # not PDA, JPDA
 GATES = [ChiSquareGate(), ChiSquareGate(covariance="innovation", probability=0.99),
+         ChiSquareGate(max_distance_m=1.0),
          EuclideanGate(max_distance_m=2.0)]
 MOTIONS = [ConstantVelocity(), ConstantAcceleration(),
            ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=1.0),

@@ -137,6 +137,8 @@ CONFIGS = [
     ["motion=ct"],
     ["motion=imm_cv_ca"],
     ["motion=imm_ct_stationary", "management=m_of_n", "ego=exact"],
+    ["tracker=best", "++tracker.gate.max_distance_m=3.0"],
+    ["association=gnn_gate_first", "gating=chi2_innovation", "++tracker.gate.max_distance_m=1.5"],
     ["management=m_of_n", "ego=exact"],
     ["velocity=relative_rate"],
 ]
@@ -368,3 +370,13 @@ def test_runtime_table_says_which_path(drives: dict) -> None:  # type: ignore[ty
                                             "disabled (NUMBA_DISABLE_JIT))")
     forced = paper.model_copy(update={"path": "numpy"})
     assert tracker_paths(forced, frames) == "numpy (path='numpy')"
+
+
+def test_a_capped_gate_after_the_assignment_runs_the_numpy_path() -> None:
+    """The chi-square gate's distance cap is compiled for gate-first GNN and NN only: the
+    paper's assign-then-gate with a cap says so and runs the numpy path."""
+    tracker = composed_tracker(["tracker=paper", "++tracker.gate.max_distance_m=3.0"])
+    path = tracker.path_for("lidar", "linear", ("x", "y", "vx", "vy"))
+    assert path.startswith("numpy"), path
+    if available():
+        assert "max_distance_m after the assignment" in path, path

@@ -26,6 +26,7 @@ from trackfw.fast.layout import (
     ASSOC_GNN,
     CF_BIRTH_VAR,
     CF_GATE,
+    CF_GATE_CAP,
     CF_MAX_COAST_S,
     CF_MU0,
     CF_PI,
@@ -814,6 +815,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             logdet[i] = 2.0 * s
     # -- the gate's reach: the spatial pre-gate and a cheap test before d2 ----------------
     gamma = cf[CF_GATE]
+    cap = cf[CF_GATE_CAP] if is_chi2 else 0.0   # only reached through the reach below
     has_reach = px >= 0 and py >= 0
     radius = _fw(ws, of, N)
     if has_reach:
@@ -827,6 +829,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 radius[i] = math.sqrt(gamma * lam) * (1 + 1e-9)
             else:
                 radius[i] = gamma * (1 + 1e-9)
+            if cap > 0 and not radius[i] <= cap:    # the distance cap (NaN: the cap)
+                radius[i] = cap
             if not math.isfinite(radius[i]):
                 has_reach = False
     sparse = N * M > ci[CI_DENSE_LIMIT] and has_reach and N > 0 and M > 0

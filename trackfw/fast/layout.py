@@ -66,6 +66,7 @@ CF_MIN_HIT_PROBABILITY = 3
 CF_UNMODELLED_VAR = 4
 CF_AZIMUTH_VAR = 5   # the linear sensor's range-dependent cross-range noise (0: none)
 CF_AZIMUTH_RATE_VAR = 6
+CF_GATE_CAP = 7      # the chi-square gate's cap on the position distance, m (0: none)
 CF_R = 8             # MAX_M: diagonal of the sensor noise
 CF_PS = 12           # MAX_N: diagonal of the sensor's P_S over the state
 CF_BIRTH_VAR = 20    # MAX_N: birth variance per state component (NaN: not set)

@@ -132,6 +132,11 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     cf[L.CF_GATE] = gate.floats[0]
     ci[L.CI_ASSOC] = associator.kernel
     ci[L.CI_ORDER] = associator.ints[0] if associator.ints else 0
+    cf[L.CF_GATE_CAP] = gate.floats[1] if len(gate.floats) > 1 else 0.0
+    if (cf[L.CF_GATE_CAP] > 0 and associator.kernel == L.ASSOC_GNN
+            and ci[L.CI_ORDER] == L.ORDER_AFTER):
+        return Assembly(None, None, "a chi-square gate with max_distance_m after the "
+                                    "assignment (GNN gate='after')")
     ci[L.CI_MANAGER] = manager.kernel
     if manager.kernel == L.MANAGER_M_OF_N:
         ci[L.CI_CONFIRM_HITS], ci[L.CI_CONFIRM_WINDOW], ci[L.CI_MAX_MISSES] = manager.ints[:3]

@@ -33,17 +33,28 @@ class ChiSquareGate(Gate):
     ``d2`` is the squared Mahalanobis distance with ``covariance`` (``predicted``:
     ``H P H^T``, the paper's; ``innovation``: ``S``). ``dof`` defaults to the measurement
     dimension (4 for the paper's ``[x, y, vx, vy]``, giving ``gamma = 7.779``).
+    ``max_distance_m`` also caps the position distance (none by default).
     """
 
     probability: float = Field(default=0.9, gt=0.0, lt=1.0)
     covariance: CovarianceChoice = "predicted"
     dof: int | None = Field(default=None, ge=1)
+    max_distance_m: float | None = Field(
+        default=None, gt=0.0,
+        description="also refuse a detection farther than this from the predicted position "
+                    "(the measured x, y), m; None: no cap. A track whose covariance has "
+                    "grown over a long coast has a gate of tens of metres that takes the "
+                    "next object of a row")
 
     def threshold(self, dof: int) -> float:
         return chi2_threshold(self.probability, self.dof or dof)
 
     def admit(self, pairs: PairSet) -> NDArray[np.bool_]:
-        return np.asarray(pairs.d2(self.covariance) < self.threshold(pairs.m))
+        ok = pairs.d2(self.covariance) < self.threshold(pairs.m)
+        cols = pairs.position_columns()
+        if self.max_distance_m is not None and cols:
+            ok &= np.sqrt((pairs.y[:, cols] ** 2).sum(axis=1)) <= self.max_distance_m
+        return np.asarray(ok)
 
     def search_radius(self, HPHt: Array, R: Array, measures: tuple[str, ...]) -> Array | None:
         """``sqrt(gamma lambda_max(C_pos))``: ``d2 >= |y_pos|^2 / lambda_max(C_pos)`` since the
@@ -55,14 +66,17 @@ class ChiSquareGate(Gate):
         C = HPHt + R if self.covariance == "innovation" else HPHt
         a, b, c = C[:, i, i], C[:, i, j], C[:, j, j]
         lam = 0.5 * (a + c) + np.sqrt(0.25 * (a - c) ** 2 + b * b)
-        return np.sqrt(self.threshold(len(measures)) * lam) * (1 + 1e-9)
+        radius = np.sqrt(self.threshold(len(measures)) * lam) * (1 + 1e-9)
+        if self.max_distance_m is not None:
+            radius = np.where(radius <= self.max_distance_m, radius, self.max_distance_m)
+        return np.asarray(radius)
 
     def kernel(self, m: int) -> KernelSpec | None:
         """The covariance and the threshold ``gamma`` for ``m`` columns."""
         if not unchanged_verbs(self, ChiSquareGate, ("admit", "search_radius", "threshold")):
             return None
         return KernelSpec(kernels.GATE_CHI2, ints=(kernels.COVARIANCE_KINDS[self.covariance],),
-                          floats=(self.threshold(m),))
+                          floats=(self.threshold(m), self.max_distance_m or 0.0))
 
 class EuclideanGate(Gate):
     """Admit a pair when the detection lies within ``max_distance_m`` of the predicted
