@@ -3,8 +3,8 @@
 # the innovation covariance, the exact ego motion, and an IMM of a coordinated turn and a
 # stationary model (posts, signs and parked cars keep their place while out of every
 # sensor's coverage); the radar's noise grows with range (its azimuth and azimuth-rate
-# noise), and tracks out of every sensor's coverage are kept 14.6 s (output only within
-# 0.89 s of a hit). Tuned on seed-1 drives for identity and MSE together (conf/tune/best.yaml,
+# noise), the gate is capped at 9.34 m, and tracks out of every sensor's coverage are
+# kept 16.9 s (output only within 0.89 s of a hit). Tuned on seed-1 drives for identity and MSE together (conf/tune/best.yaml,
 # experiments/best/RESULTS.md).
 # It states its stages itself (tracker comes after the stage groups in conf/config.yaml),
 # so change them here or with tracker.<field>=... overrides.
@@ -19,6 +19,8 @@ gate:
   _target_: trackfw.gating.ChiSquareGate
   probability: 0.99
   covariance: innovation
+  max_distance_m: 9.34    # a long-coasting track's ellipsoid would take the next post of a
+                          # row (experiments/best/reentry.py)
 associator:
   _target_: trackfw.association.GlobalNearestNeighbour
   gate: before
@@ -27,7 +29,7 @@ manager:
   confirm_hits: 3
   confirm_window: 5
   max_misses: 37          # consecutive misses inside the reporting sensor's coverage
-  max_coast_s: 14.6       # without a hit (outside every coverage no frame counts a miss)
+  max_coast_s: 16.89      # without a hit (outside every coverage no frame counts a miss)
   report_coast_s: 0.89    # output a track only within this long of its last hit
 ego:
   _target_: trackfw.ego.ExactEgoCompensation
@@ -45,8 +47,9 @@ sensors:
 motion:
   # an IMM of a coordinated turn (moving objects) and a stationary model (posts, signs,
   # parked cars: experiments/best/RESULTS.md); they almost never switch. The stationary
-  # model's random walk and birth probability: the pick (trial 12 of 16) of the seeded
-  # study of experiments/best/stationary.py on the seed-1 drives
+  # model's random walk and birth probability (with the gate's cap and max_coast_s): the
+  # pick (trial 16 of 20) of the seeded study of experiments/best/reentry.py on the
+  # seed-1 drives
   _target_: trackfw.motion.InteractingMultipleModel
   models:
     - _target_: trackfw.motion.ConstantTurn
@@ -55,8 +58,8 @@ motion:
       turn_rate_noise_psd: 0.05
     - _target_: trackfw.motion.Stationary
       process_noise: continuous_white_noise
-      accel_noise_psd: 0.004429   # m^2/s
+      accel_noise_psd: 0.09639   # m^2/s
       velocity_var: 0.0001      # (m/s)^2
   transition_matrix: [[0.999999, 0.000001], [0.000001, 0.999999]]
-  initial_probabilities: [0.97542, 0.02458]
+  initial_probabilities: [0.97839, 0.02161]
   unmodelled_var: 0.01

@@ -27,6 +27,10 @@ motion:
   - 0.5
   - 0.5
   unmodelled_var: 0.01
+gate:
+  max_distance_m: null
+manager:
+  max_coast_s: 14.6
 sensors:
   lidar:
     _target_: trackfw.sensors.LinearSensor

@@ -3,6 +3,7 @@ summary.csv and sensors.csv here; then the report step (report.py) writes RESULT
 
     python experiments/ablations/run.py                  # all, joblib launcher, 2 jobs
     python experiments/ablations/run.py --only association motion
+    python experiments/ablations/run.py --only best --update   # its rows only, the rest kept
     python experiments/ablations/run.py --launcher submitit_local
     python experiments/ablations/report.py               # RESULTS.md again from the CSVs
 
@@ -34,6 +35,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--launcher", default=None, help="hydra/launcher option (default: joblib)")
     ap.add_argument("--multirun-root", default=str(ROOT / "multirun" / "ablations"))
     ap.add_argument("--collect-only", action="store_true")
+    ap.add_argument("--update", action="store_true",
+                    help="replace only the --only experiments' rows of summary.csv (the "
+                         "others are kept from the file)")
     ap.add_argument("--extra", nargs="*", default=[], help="extra overrides for every job")
     args = ap.parse_args(argv)
     names = args.only or EXPERIMENTS
@@ -52,8 +56,17 @@ def main(argv: list[str] | None = None) -> int:
     tables = collect([root / n for n in names if (root / n).is_dir()])
     m = tables["metrics"]
     sensors = m[m["source"] != "fusion"].drop_duplicates(["scenario", "source", "component"])
-    summary_table(tables).to_csv(HERE / "summary.csv", index=False)
-    sensors.drop(columns=["experiment", "config", "job"]).to_csv(HERE / "sensors.csv", index=False)
+    summary = summary_table(tables)
+    if args.update:     # the raw sensors do not depend on the tracker: sensors.csv stays
+        import pandas as pd
+        kept = pd.read_csv(HERE / "summary.csv")
+        summary = pd.concat([kept[~kept["experiment"].isin(names)], summary],
+                            ignore_index=True)
+        summary = summary.sort_values("experiment", kind="stable").reset_index(drop=True)
+    else:
+        sensors.drop(columns=["experiment", "config", "job"]).to_csv(HERE / "sensors.csv",
+                                                                     index=False)
+    summary.to_csv(HERE / "summary.csv", index=False)
     report.main(HERE)
     return 0
 

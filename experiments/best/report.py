@@ -71,7 +71,7 @@ def search_section(trials: pd.DataFrame | None) -> list[str]:
              "MSE (docs/tuning.md). Searched:", ""]
     lines += [f"- `{k}`: `{v}`" for k, v in sweeper["params"].items()]
     lines += ["", "(The sweep ran with tracker=best's earlier motion, an IMM of CV and CT; "
-              "its values are kept with the stationary mode below.)"]
+              "its values are kept with the stationary mode below, but for max_coast_s.)"]
     lines.append("")
     if trials is None or not len(trials):
         lines += ["No sweep has run (`trials.csv` missing): the shipped values are not "
@@ -104,25 +104,24 @@ def search_section(trials: pd.DataFrame | None) -> list[str]:
     return lines
 
 
-def stationary_section(trials: pd.DataFrame | None) -> list[str]:
-    """The study of the stationary mode (``stationary.py``: ``stationary_trials.csv``)."""
+def reentry_section(trials: pd.DataFrame | None) -> list[str]:
+    """The study of what decides a re-entry (``reentry.py``: ``reentry_trials.csv``)."""
     if trials is None or not len(trials):
         return []
     best = trials.loc[trials["objective"].idxmin()]
-    return ["## The stationary mode", "",
+    return ["## The stationary mode, the coast and the gate's cap", "",
             "tracker=best's motion is an IMM of a coordinated turn and a stationary model "
             "(`trackfw.motion.Stationary`: zero velocity, the position a random walk; the "
-            "two switch with probability 1e-6 per frame). `stationary.py` chose the "
-            "stationary model's random walk (`psd`, m^2/s) and its probability at birth "
-            "(`p0`) on the same seed-1 drives with the same objective, the rest of "
-            f"tracker=best as shipped: Optuna TPE (seed 0), {len(trials)} trials, the "
-            "first at the values first tried (psd 0.01, p0 0.2). Pick: trial "
-            f"{int(best['trial'])} (objective {best['objective']:.4g}, psd "
-            f"{best['psd']:.4g}, p0 {best['p0']:.4g}); conf/tracker/best.yaml ships it. "
-            "The searched values barely move the objective (all trials within "
-            f"{trials['objective'].min():.4g}-{trials['objective'].max():.4g}); a birth "
-            "probability above 0.3 costs identity (every trial is in "
-            "stationary_trials.csv).", "",
+            "two switch with probability 1e-6 per frame). `reentry.py` chose, on the same "
+            "seed-1 drives with the same objective and the rest of tracker=best as shipped, "
+            "the stationary model's random walk (`psd`, m^2/s) and probability at birth "
+            "(`p0`), the chi-square gate's distance cap (`max_distance_m`) and M-of-N's "
+            f"`max_coast_s`: Optuna TPE (seed 0), {len(trials)} trials, the first two at "
+            "the values first tried (see `STARTS` in reentry.py). Pick: trial "
+            f"{int(best['trial'])} (objective {best['objective']:.4g}: psd "
+            f"{best['psd']:.4g}, p0 {best['p0']:.4g}, max_distance_m "
+            f"{best['max_distance_m']:.4g}, max_coast_s {best['max_coast_s']:.4g}); "
+            "conf/tracker/best.yaml ships it (every trial is in reentry_trials.csv).", "",
             "The eight best trials:", "",
             markdown_table(trials.sort_values("objective").head(8).drop(columns="seconds")),
             ""]
@@ -132,23 +131,22 @@ def write_results(directory: Path) -> Path:
     scores = pd.read_csv(directory / "scores.csv")
     trials_path = directory / "trials.csv"
     trials = pd.read_csv(trials_path) if trials_path.is_file() else None
-    stationary_path = directory / "stationary_trials.csv"
-    stationary = pd.read_csv(stationary_path) if stationary_path.is_file() else None
+    reentry_path = directory / "reentry_trials.csv"
+    reentry = pd.read_csv(reentry_path) if reentry_path.is_file() else None
     mse, wins, total = mse_table(scores)
     mot = mot_table(scores)
     best = mot[mot["tracker"] == "best"].set_index("scenario")
     lines = [
         "# tracker=best: tuned by search for identity and MSE, scored on other drives",
         "",
-        "Regenerate (the stationary mode's study, then the seed-0 scoring and this file, "
-        "which is what wrote it; `run.py` without `--skip-sweep` also runs the sweep "
-        "below again):",
+        "Regenerate (the re-entry study, then the seed-0 scoring and this file, which is "
+        "what wrote it; `run.py` without `--skip-sweep` also runs the sweep below again):",
         "",
-        "    python experiments/best/stationary.py && python experiments/best/run.py "
+        "    python experiments/best/reentry.py && python experiments/best/run.py "
         "--skip-sweep",
         "",
         *search_section(trials),
-        *stationary_section(stationary),
+        *reentry_section(reentry),
         "## Scored on the seed-0 drives (7 runs per scenario)",
         "",
         "Fused MSE of the target (the paper's score) beside the better raw sensor:",

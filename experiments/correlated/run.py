@@ -74,10 +74,11 @@ def best_node() -> dict[str, Any]:
 
 
 def candidate(calibrated: Path, scales: dict[str, float]) -> dict[str, Any]:
-    """tracker=best's node with the calibrated error states, scaled, and the motion of
-    :func:`pinned_motion`."""
+    """tracker=best's node with the calibrated error states, scaled, and the stages of
+    :func:`pinned`."""
     node = best_node()
-    node["motion"] = pinned_motion()
+    for stage, values in pinned().items():
+        node[stage] = values if stage == "motion" else {**node[stage], **values}
     cal = yaml.safe_load(calibrated.read_text())["sensors"]
     for name, sensor in node["sensors"].items():
         err = cal.get(name, {}).get("error")
@@ -146,12 +147,14 @@ def tune(calibrated: Path, drives: Path, n_trials: int) -> dict[str, float]:
     return {k: float(v) for k, v in study.best_params.items()}
 
 
-def pinned_motion() -> dict[str, Any]:
-    """The motion its error states were studied and scored with: the IMM of CV and CT
-    (``conf/motion/imm_cv_ct.yaml``, tracker=best's until it took a stationary mode),
-    written into the shipped file so that a change of tracker=best's motion does not
-    change tracker=correlated under its results."""
-    return yaml.safe_load((ROOT / "conf" / "motion" / "imm_cv_ct.yaml").read_text())
+def pinned() -> dict[str, Any]:
+    """What its error states were studied and scored with where tracker=best has changed
+    since: the IMM of CV and CT (``conf/motion/imm_cv_ct.yaml``), no cap on the gate and
+    ``max_coast_s`` 14.6, written into the shipped file so that tracker=best's re-entry
+    changes (a stationary mode, the gate's cap, a longer coast) do not change
+    tracker=correlated under its results."""
+    return {"motion": yaml.safe_load((ROOT / "conf" / "motion" / "imm_cv_ct.yaml").read_text()),
+            "gate": {"max_distance_m": None}, "manager": {"max_coast_s": 14.6}}
 
 
 def write_shipped(node: dict[str, Any], scales: dict[str, float]) -> None:
@@ -167,7 +170,7 @@ def write_shipped(node: dict[str, Any], scales: dict[str, float]) -> None:
         "  - best",
         "  - _self_",
     ]
-    body = {"motion": pinned_motion(), "sensors": node["sensors"]}
+    body = {**pinned(), "sensors": node["sensors"]}
     SHIPPED.write_text("\n".join(lines) + "\n" + yaml.safe_dump(body, sort_keys=False))
 
 
