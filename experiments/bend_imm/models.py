@@ -3,17 +3,22 @@ the tracker configs (shared by tune.py and run.py).
 
 Every model is `tracker=best` (conf/tracker/best.yaml: M-of-N management with coasting,
 gate-first GNN on the innovation covariance, exact ego motion, its sensor noise) with
-only `tracker.motion` replaced.
+only `tracker.motion` replaced, as it was when this experiment ran (no gate cap, the
+coast of 14.6 s: :func:`best_tracker_config`).
 """
 
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 from typing import Any
 
+import yaml
 from omegaconf import OmegaConf
 
 from trackfw.cli.compose import compose
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
 
 CWN = "continuous_white_noise"
 MODELS = ("CV", "CA", "CT", "IMM CV+CA", "IMM CV+CT")
@@ -89,9 +94,16 @@ STARTS: dict[str, dict[str, float]] = {
 
 
 def best_tracker_config() -> dict[str, Any]:
-    """The composed `tracker=best` node, as a plain dict."""
+    """The composed `tracker=best` node, as a plain dict, as this experiment studied it:
+    with the IMM of CV and CT (conf/motion/imm_cv_ct.yaml, the `IMM CV+CT shipped`
+    reference), no cap on its gate and `max_coast_s` 14.6. tracker=best has since taken
+    a stationary mode, a gate cap and a longer coast (experiments/best/RESULTS.md); a
+    question about moving targets in bends is answered without them."""
     cfg = OmegaConf.to_container(compose(["tracker=best"]).tracker, resolve=True)
     assert isinstance(cfg, dict)
+    cfg["motion"] = yaml.safe_load((CONF / "motion" / "imm_cv_ct.yaml").read_text())
+    cfg["gate"]["max_distance_m"] = None
+    cfg["manager"]["max_coast_s"] = 14.6
     return cfg
 
 
