@@ -29,9 +29,9 @@ class Stationary(MotionModel):
     models of moving objects (the stationary model of automotive trackers): posts,
     signs and parked cars keep a zero-velocity prediction while they are out of every
     sensor's coverage, instead of drifting with the velocity noise of a few hits. Zero
-    velocity means zero in the tracker's velocity convention, so it is a stationary
-    object only with the over-ground velocity of
-    :class:`~trackfw.ego.ExactEgoCompensation` (or the paper's compensation).
+    velocity means zero in the tracker's velocity frame, so it is a stationary object
+    with ``Tracker.velocity="over_ground"`` (the default) and an ego compensation that
+    moves the positions with the ego (:class:`~trackfw.ego.ExactEgoCompensation`).
     """
 
     state_names: ClassVar[tuple[str, ...]] = ("x", "y", "vx", "vy")
