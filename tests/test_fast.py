@@ -65,8 +65,9 @@ def assert_same_tracks(ref: TrackTable, got: TrackTable, where: str) -> None:
     """Same ids (any row order), same counters, means within 1e-9 (plus 1e-9 of the
     value), covariances within 1e-9 of each matrix's largest entry (plus 1e-9): a
     track coasting for seconds out of coverage has covariances of 1e5, and the turn mode
-    of a post of tracker=best coasting 600 frames gathers 1.4e-9 of rounding on an
-    entry of 0.25 in a matrix whose largest is about 20 (20 s bend drive)."""
+    of a post of tracker=best coasting hundreds of frames gathers rounding that grows
+    with them (1.4e-9 on an entry of 0.25 after about 600 frames of a 20 s bend drive;
+    2e-10 of rounding per 10 frames on another post's, whose largest entry is ~24)."""
     a, b = np.argsort(ref.track_id), np.argsort(got.track_id)
     np.testing.assert_array_equal(ref.track_id[a], got.track_id[b], err_msg=where)
     assert ref.next_id == got.next_id, where
