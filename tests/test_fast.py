@@ -67,7 +67,7 @@ def assert_same_tracks(ref: TrackTable, got: TrackTable, where: str) -> None:
     track coasting for seconds out of coverage has covariances of 1e5, and the turn mode
     of a post of tracker=best coasting hundreds of frames gathers rounding that grows
     with them (1.4e-9 on an entry of 0.25 after about 600 frames of a 20 s bend drive;
-    2e-10 of rounding per 10 frames on another post's, whose largest entry is ~24)."""
+    about 1e-11 more per 10 frames on another post's, whose largest entry is ~24)."""
     a, b = np.argsort(ref.track_id), np.argsort(got.track_id)
     np.testing.assert_array_equal(ref.track_id[a], got.track_id[b], err_msg=where)
     assert ref.next_id == got.next_id, where
