@@ -99,6 +99,14 @@ class PairSet:
     def position_columns(self) -> list[int]:
         return [self.measures.index(c) for c in ("x", "y") if c in self.measures]
 
+    def position_distance(self) -> Array | None:
+        """(K,) the distance between detection and predicted position over the measured
+        ``x, y`` columns, m; None when the sensor measures neither."""
+        cols = self.position_columns()
+        if not cols:
+            return None
+        return np.asarray(np.sqrt((self.y[:, cols] ** 2).sum(axis=1)))
+
     @classmethod
     def all_pairs(cls, z_pred: Array, HPHt: Array, z: Array, R: Array,
                   measures: tuple[str, ...], angular: tuple[int, ...] = ()) -> PairSet:

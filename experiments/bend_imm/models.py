@@ -10,15 +10,12 @@ coast of 14.6 s: :func:`best_tracker_config`).
 from __future__ import annotations
 
 import copy
-from pathlib import Path
 from typing import Any
 
-import yaml
 from omegaconf import OmegaConf
 
+from experiments.best.earlier import with_earlier_stages
 from trackfw.cli.compose import compose
-
-CONF = Path(__file__).resolve().parents[2] / "conf"
 
 CWN = "continuous_white_noise"
 MODELS = ("CV", "CA", "CT", "IMM CV+CA", "IMM CV+CT")
@@ -94,17 +91,13 @@ STARTS: dict[str, dict[str, float]] = {
 
 
 def best_tracker_config() -> dict[str, Any]:
-    """The composed `tracker=best` node, as a plain dict, as this experiment studied it:
-    with the IMM of CV and CT (conf/motion/imm_cv_ct.yaml, the `IMM CV+CT shipped`
-    reference), no cap on its gate and `max_coast_s` 14.6. tracker=best has since taken
-    a stationary mode, a gate cap and a longer coast (experiments/best/RESULTS.md); a
-    question about moving targets in bends is answered without them."""
+    """The composed `tracker=best` node, as a plain dict, as this experiment studied it
+    (:func:`experiments.best.earlier.with_earlier_stages`: the IMM of CV and CT is the
+    `IMM CV+CT shipped` reference, no gate cap, `max_coast_s` 14.6); a question about
+    moving targets in bends is answered without tracker=best's later re-entry changes."""
     cfg = OmegaConf.to_container(compose(["tracker=best"]).tracker, resolve=True)
     assert isinstance(cfg, dict)
-    cfg["motion"] = yaml.safe_load((CONF / "motion" / "imm_cv_ct.yaml").read_text())
-    cfg["gate"]["max_distance_m"] = None
-    cfg["manager"]["max_coast_s"] = 14.6
-    return cfg
+    return with_earlier_stages(cfg)
 
 
 def tracker_config(base: dict[str, Any], model: str, p: dict[str, float]) -> dict[str, Any]:

@@ -40,6 +40,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from experiments.best.earlier import earlier_stages, with_earlier_stages
 from experiments.best.run import _call, _exe, simulate_drives
 from experiments.correlated import report
 
@@ -74,11 +75,9 @@ def best_node() -> dict[str, Any]:
 
 
 def candidate(calibrated: Path, scales: dict[str, float]) -> dict[str, Any]:
-    """tracker=best's node with the calibrated error states, scaled, and the stages of
-    :func:`pinned`."""
-    node = best_node()
-    for stage, values in pinned().items():
-        node[stage] = values if stage == "motion" else {**node[stage], **values}
+    """tracker=best's node with the calibrated error states, scaled, on the stages it was
+    studied with (:func:`experiments.best.earlier.with_earlier_stages`)."""
+    node = with_earlier_stages(best_node())
     cal = yaml.safe_load(calibrated.read_text())["sensors"]
     for name, sensor in node["sensors"].items():
         err = cal.get(name, {}).get("error")
@@ -147,16 +146,6 @@ def tune(calibrated: Path, drives: Path, n_trials: int) -> dict[str, float]:
     return {k: float(v) for k, v in study.best_params.items()}
 
 
-def pinned() -> dict[str, Any]:
-    """What its error states were studied and scored with where tracker=best has changed
-    since: the IMM of CV and CT (``conf/motion/imm_cv_ct.yaml``), no cap on the gate and
-    ``max_coast_s`` 14.6, written into the shipped file so that tracker=best's re-entry
-    changes (a stationary mode, the gate's cap, a longer coast) do not change
-    tracker=correlated under its results."""
-    return {"motion": yaml.safe_load((ROOT / "conf" / "motion" / "imm_cv_ct.yaml").read_text()),
-            "gate": {"max_distance_m": None}, "manager": {"max_coast_s": 14.6}}
-
-
 def write_shipped(node: dict[str, Any], scales: dict[str, float]) -> None:
     lines = [
         "# tracker=best with correlated sensor errors (issue 17, docs/algorithm.md",
@@ -170,7 +159,7 @@ def write_shipped(node: dict[str, Any], scales: dict[str, float]) -> None:
         "  - best",
         "  - _self_",
     ]
-    body = {**pinned(), "sensors": node["sensors"]}
+    body = {**earlier_stages(), "sensors": node["sensors"]}
     SHIPPED.write_text("\n".join(lines) + "\n" + yaml.safe_dump(body, sort_keys=False))
 
 

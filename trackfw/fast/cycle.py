@@ -75,19 +75,16 @@ from trackfw.fast.stages import (
     apply_ego,
     combine,
     ego_map,
-    ego_rows,
     measure,
     measure_rows,
-    measure_selected,
     mix,
     model_matrices,
     noise_at,
     predict_cv_packed,
     predict_model,
     range_noise,
-    selection,
+    row_entries,
     sensor_map,
-    sparse_rows,
 )
 
 TENTATIVE, CONFIRMED, COASTING = 0, 1, 2
@@ -248,7 +245,7 @@ def _gate_first_dense4(z: np.ndarray, zp: np.ndarray, Lg: np.ndarray, Lc: np.nda
 @njit(inline="always")
 def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
                  Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
-                 full: bool, Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, sparse: bool,
+                 full: bool, Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool,
                  n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
                  W: np.ndarray) -> None:
     """``kalman.gain_update`` with ``H``: ``S = Pzz + R`` (``R`` the diagonal ``Rd``, or
@@ -256,8 +253,8 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
     ``(I - K H) P (I - K H)^T + K R K^T`` of ``X[i], P[i]`` (prediction row ``io``) into
     ``XU[o], PU[o]``. In fewer products: with ``H P = Pxz^T``, ``B = P - K Pxz^T`` is
     ``(I - K H) P``, and the Joseph form is ``B - (B H^T - K R) K^T``, symmetrised; with
-    ``sparse`` ``B H^T`` takes the (at most two) entries of each row of ``H``, columns
-    ``Hc[j]`` and values ``Hv[j]`` (:func:`~trackfw.fast.stages.sparse_rows`). The
+    ``h_rows`` ``B H^T`` takes the (at most two) entries of each row of ``H``, columns
+    ``Hc[j]`` and values ``Hv[j]`` (:func:`~trackfw.fast.stages.row_entries`). The
     triangular solves multiply by the reciprocals of the factor's diagonal. Leaves the
     Cholesky factor of ``S`` in ``W[0]`` (``W`` (5, 8, 8) scratch)."""
     for a in range(m):          # S = L L^T, 1 / L_aa in W[4, 0, a]
@@ -298,7 +295,7 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
             W[2, a, c] = P[i, a, c] - acc
     for a in range(n):          # D = B H^T - K R
         for j in range(m):
-            if sparse:
+            if h_rows:
                 acc = 0.0 + W[2, a, Hc[j, 0]] * Hv[j, 0]
                 if Hc[j, 1] >= 0:
                     acc += W[2, a, Hc[j, 1]] * Hv[j, 1]
@@ -332,29 +329,29 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
 @njit
 def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
             Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int, full: bool,
-            Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, sparse: bool, n: int, m: int,
+            Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool, n: int, m: int,
             XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
     """:func:`_joseph_body` with the diagonal noise ``Rd`` or (``full``, a range-dependent
     sensor noise) the matrix ``Rn[ir]``, with constant loop bounds for the usual sizes
     (4 or 5 states, 4 measured columns), which the compiler unrolls."""
     if full:
         if n == 4 and m == 4:
-            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, sparse, 4, 4,
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 4, 4,
                          XU, PU, o, W)
         elif n == 5 and m == 4:
-            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, sparse, 5, 4,
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 5, 4,
                          XU, PU, o, W)
         else:
-            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, sparse, n, m,
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, n, m,
                          XU, PU, o, W)
     elif n == 4 and m == 4:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, sparse, 4, 4,
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 4, 4,
                      XU, PU, o, W)
     elif n == 5 and m == 4:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, sparse, 5, 4,
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 5, 4,
                      XU, PU, o, W)
     else:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, sparse, n, m,
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, n, m,
                      XU, PU, o, W)
 
 
@@ -703,7 +700,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Tc = _iw(wi, oi, 2 * n).reshape(n, 2)
     Tv = _fw(ws, of, 2 * n).reshape(n, 2)
     if has_ego:
-        ego_rows(Te, n, Tc, Tv)
+        row_entries(Te, n, n, Tc, Tv)
     unmodelled = cf[CF_UNMODELLED_VAR]
     Pi = _fw(ws, of, R1 * R1).reshape(R1, R1)
     for a in range(r):
@@ -763,15 +760,11 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     zp = _fw(ws, of, N * m).reshape(N, m)
     Pzz = _fw(ws, of, N * m * m).reshape(N, m, m)
     Pxz = _fw(ws, of, N * n * m).reshape(N, n, m)
-    sel = _iw(wi, oi, m)
-    selected = selection(Hf, m, n, sel)
     Hc = _iw(wi, oi, 2 * m).reshape(m, 2)
     Hv = _fw(ws, of, 2 * m).reshape(m, 2)
-    sparse = sparse_rows(Hf, m, n, Hc, Hv)
+    h_rows = row_entries(Hf, m, n, Hc, Hv)   # H by its (one or two) entries per row
     for i in range(N):
-        if selected:
-            measure_selected(sel, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
-        elif sparse:
+        if h_rows:
             measure_rows(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
         else:
             measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
@@ -939,13 +932,11 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             for a in range(m):
                 yv[a] = z[j, a] - zp[i, a]
             _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track, Hf,
-                    Hc, Hv, sparse, n, m, XU, PU, p, W)
+                    Hc, Hv, h_rows, n, m, XU, PU, p, W)
             continue
         mxi, mpi = MX[i], MP[i]
         for q in range(r):
-            if selected:
-                measure_selected(sel, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
-            elif sparse:
+            if h_rows:
                 measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
             else:
                 measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
@@ -954,7 +945,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
                 noise_at(ci, cf, m, zq[0, px], zq[0, py], Rq, 0)
             _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0, per_track,
-                    Hf, Hc, Hv, sparse, n, m, xq, Pq, 0, W)
+                    Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
             d2 = 0.0
             det_l = 1.0           # whitening by the factor of S left in W[0] (and
             for a in range(m):    # the reciprocals of its diagonal in W[4, 0])

@@ -8,12 +8,11 @@ import numpy as np
 
 from trackfw.fast.cycle import run_cycle
 from trackfw.fast.spec import Assembly
-from trackfw.fast.table import _ATTR, _LITTLE, PackedTrackTable, pack, unpack
+from trackfw.fast.table import packed, unpack
 from trackfw.frames import SensorFrame
 from trackfw.tracks import TrackTable
 
 _WORK = threading.local()
-_of_buffers = PackedTrackTable.of_buffers
 
 
 def _workspaces() -> list[np.ndarray]:
@@ -30,7 +29,7 @@ def compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
     updates, by :func:`~trackfw.fast.cycle.run_cycle` with the configuration
     ``compiled`` (:func:`~trackfw.fast.spec.assemble`)."""
     r = compiled.r
-    F, I = tracks.__dict__.get(_ATTR) or pack(tracks, r)    # packed(tracks, r)
+    F, I = packed(tracks, r)
     z = frame.z
     flags = z.flags
     if not (flags.c_contiguous and flags.writeable):   # one compiled signature
@@ -44,6 +43,4 @@ def compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
         ws[0] = np.empty(2 * need_f)
     if need_i > ws[1].shape[0]:
         ws[1] = np.empty(2 * need_i, np.int64)
-    if _LITTLE:   # unpack(Fo, Io, ...), without its calls
-        return _of_buffers(Fo, Io, tracks.n, r, next_id, tracks.mode_prob_birth), nis
-    return unpack(Fo, Io, tracks.n, r, next_id, tracks.mode_prob_birth), nis  # pragma: no cover
+    return unpack(Fo, Io, tracks.n, r, next_id, tracks.mode_prob_birth), nis

@@ -290,21 +290,6 @@ def ego_map(ci: np.ndarray, n: int, speed: float, yaw: float, dt: float, T: np.n
     return True
 
 
-@njit
-def ego_rows(T: np.ndarray, n: int, Tc: np.ndarray, Tv: np.ndarray) -> None:
-    """The non-zero entries of each row of the ego map ``T`` (at most two: a planar
-    rotation): columns ``Tc[a, :2]`` (-1 unused) and values ``Tv[a, :2]``."""
-    for a in range(n):
-        q = 0
-        Tc[a, 0] = Tc[a, 1] = -1
-        Tv[a, 0] = Tv[a, 1] = 0.0
-        for b in range(n):
-            if T[a, b] != 0.0:
-                Tc[a, q] = b
-                Tv[a, q] = T[a, b]
-                q += 1
-
-
 @njit(inline="always")
 def _apply_ego_body(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
               MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
@@ -336,7 +321,7 @@ def _apply_ego_body(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.nd
 def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
               MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
     """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
-    with ``T`` as its row entries (:func:`ego_rows`); constant loop bounds for states of
+    with ``T`` as its row entries (:func:`row_entries`); constant loop bounds for states of
     4 and 5 components (the compiler unrolls them)."""
     if n == 4:
         _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 4, S)
@@ -450,47 +435,32 @@ def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: 
 
 
 @njit
-def selection(Hf: np.ndarray, m: int, n: int, sel: np.ndarray) -> bool:
-    """Whether every row of ``Hf`` picks one state component (a single 1); ``sel`` (m)
-    receives them."""
-    for j in range(m):
-        sel[j] = -1
-        for b in range(n):
-            if Hf[j, b] != 0.0:
-                if Hf[j, b] != 1.0 or sel[j] >= 0:
-                    return False
-                sel[j] = b
-        if sel[j] < 0:
-            return False
-    return True
-
-
-@njit
-def sparse_rows(Hf: np.ndarray, m: int, n: int, Hc: np.ndarray, Hv: np.ndarray) -> bool:
-    """Whether every row of ``Hf`` has one or two entries that are not zero (a selection,
-    or one with the over-ground velocity's yaw term); ``Hc[j]`` (2) receives their
-    columns in increasing order (-1: none) and ``Hv[j]`` their values."""
-    for j in range(m):
+def row_entries(A: np.ndarray, rows: int, cols: int, C: np.ndarray, V: np.ndarray) -> bool:
+    """The entries that are not zero of each row of ``A[:rows, :cols]``: ``C[a]`` (2)
+    receives their columns in increasing order (-1: none) and ``V[a]`` their values (the
+    first two). Returns whether every row has one or two (an ego map ``T``, a planar
+    rotation, always has; a sensor's ``H`` has when it is a selection, or one with the
+    over-ground velocity's yaw term)."""
+    ok = True
+    for a in range(rows):
         q = 0
-        Hc[j, 0] = Hc[j, 1] = -1
-        Hv[j, 0] = Hv[j, 1] = 0.0
-        for b in range(n):
-            if Hf[j, b] != 0.0:
-                if q == 2:
-                    return False
-                Hc[j, q] = b
-                Hv[j, q] = Hf[j, b]
+        C[a, 0] = C[a, 1] = -1
+        V[a, 0] = V[a, 1] = 0.0
+        for b in range(cols):
+            if A[a, b] != 0.0:
+                if q < 2:
+                    C[a, q] = b
+                    V[a, q] = A[a, b]
                 q += 1
-        if q == 0:
-            return False
-    return True
+        ok = ok and 1 <= q <= 2
+    return ok
 
 
 @njit
 def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
                  P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray,
                  o: int, n: int, m: int) -> None:
-    """:func:`measure` with ``Hf`` as its row entries (:func:`sparse_rows`): the same sums
+    """:func:`measure` with ``Hf`` as its row entries (:func:`row_entries`): the same sums
     over the entries that are not zero, in the same order."""
     for j in range(m):
         c0, c1, v0, v1 = Hc[j, 0], Hc[j, 1], Hv[j, 0], Hv[j, 1]
@@ -510,19 +480,6 @@ def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
             if c1 >= 0:
                 acc += v1 * Pxz[o, c1, j]
             Pzz[o, a, j] = acc
-
-
-@njit
-def measure_selected(sel: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
-                     zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int,
-                     m: int) -> None:
-    """:func:`measure` for a selection ``Hf`` (the same values: copies)."""
-    for j in range(m):
-        zp[o, j] = X[i, sel[j]] + zc[j]
-        for a in range(n):
-            Pxz[o, a, j] = P[i, a, sel[j]]
-        for a in range(m):
-            Pzz[o, a, j] = P[i, sel[a], sel[j]]
 
 
 @njit

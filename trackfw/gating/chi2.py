@@ -51,9 +51,10 @@ class ChiSquareGate(Gate):
 
     def admit(self, pairs: PairSet) -> NDArray[np.bool_]:
         ok = pairs.d2(self.covariance) < self.threshold(pairs.m)
-        cols = pairs.position_columns()
-        if self.max_distance_m is not None and cols:
-            ok &= np.sqrt((pairs.y[:, cols] ** 2).sum(axis=1)) <= self.max_distance_m
+        cap = self.max_distance_m
+        distance = pairs.position_distance() if cap is not None else None
+        if cap is not None and distance is not None:
+            ok &= distance <= cap
         return np.asarray(ok)
 
     def search_radius(self, HPHt: Array, R: Array, measures: tuple[str, ...]) -> Array | None:
@@ -90,10 +91,9 @@ class EuclideanGate(Gate):
         return np.full(HPHt.shape[0], self.max_distance_m * (1 + 1e-9))
 
     def admit(self, pairs: PairSet) -> NDArray[np.bool_]:
-        cols = pairs.position_columns()
-        if not cols:
+        distance = pairs.position_distance()
+        if distance is None:
             return np.ones(pairs.K, dtype=bool)
-        distance = np.sqrt((pairs.y[:, cols] ** 2).sum(axis=1))
         return np.asarray(distance <= self.max_distance_m)
 
     def kernel(self, m: int) -> KernelSpec | None:
