@@ -141,6 +141,10 @@ CONFIGS = [
     ["tracker=best", "++tracker.gate.max_distance_m=3.0"],
     ["association=gnn_gate_first", "gating=chi2_innovation", "++tracker.gate.max_distance_m=1.5"],
     ["management=m_of_n", "ego=exact"],
+    # M-of-N's birth gate, with and without its distance cap
+    ["tracker=best", "++tracker.manager.birth_gate_probability=0.99",
+     "++tracker.manager.birth_gate_max_m=9.34"],
+    ["management=m_of_n", "ego=exact", "++tracker.manager.birth_gate_probability=0.9"],
     ["velocity=relative_rate"],
 ]
 

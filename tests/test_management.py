@@ -129,3 +129,65 @@ def test_report_coast_s_must_not_exceed_max_coast_s() -> None:
     import pytest
     with pytest.raises(pydantic.ValidationError, match="report_coast_s"):
         MOfNManagement(max_coast_s=1.0, report_coast_s=2.0)
+
+
+def births_at(manager, tracks, t, positions, var=1.0):
+    """One frame that hits no track and leaves one detection at each of ``positions``."""
+    xb = np.zeros((len(positions), 4))
+    xb[:, :2] = positions
+    return manager.manage(FrameOutcome(
+        t=t, predicted=tracks, association=Association.none(),
+        x_updated=np.zeros((0, 4)), P_updated=np.zeros((0, 4, 4)), x_birth=xb,
+        P_birth=np.broadcast_to(var * np.eye(4), (len(positions), 4, 4)).copy(),
+        in_coverage=np.full(tracks.N, True)))
+
+
+def test_birth_gate_keeps_a_detection_near_a_track_from_starting_another() -> None:
+    """With birth_gate_probability a detection that no track took starts no track inside
+    a kept track's 2-dof position gate (here P_b + P_i = 2 I: gate radius
+    sqrt(2 * 9.21) = 4.29 m at 0.99); farther ones, or any beyond birth_gate_max_m, do."""
+    plain = MOfNManagement(confirm_hits=1, confirm_window=1, max_misses=5)
+    gated = plain.model_copy(update={"birth_gate_probability": 0.99})
+    capped = plain.model_copy(update={"birth_gate_probability": 0.99,
+                                      "birth_gate_max_m": 2.0})
+    one = births_at(plain, TrackTable.empty(4), 0.0, [[0.0, 0.0]])
+    near, far = [3.0, 3.0], [3.1, 3.1]        # 4.24 m and 4.38 m from the track
+    assert births_at(plain, one, 0.1, [near, far]).N == 3
+    out = births_at(gated, one, 0.1, [near, far])
+    assert out.N == 2 and out.x[1, :2].tolist() == far
+    assert out.track_id.tolist() == [0, 1] and out.next_id == 2   # ids stay contiguous
+    assert births_at(capped, one, 0.1, [near, far]).N == 3      # both beyond 2 m
+    assert births_at(capped, one, 0.1, [[1.0, 1.0]]).N == 1     # 1.41 m: inside
+    # a wide covariance widens the gate: the track's own uncertainty counts
+    wide = replace(one, P=np.broadcast_to(25.0 * np.eye(4), (1, 4, 4)).copy())
+    assert births_at(gated, wide, 0.1, [[10.0, 10.0]]).N == 1
+
+
+def test_birth_gated_equals_an_explicit_mahalanobis_distance() -> None:
+    from trackfw.management.m_of_n import birth_gated
+
+    rng = np.random.default_rng(7)
+    B, N = 30, 20
+    xb, x = rng.normal(0, 3, (B, 4)), rng.normal(0, 3, (N, 4))
+    A = rng.normal(size=(B, 4, 4))
+    Pb = A @ A.transpose(0, 2, 1) + 0.1 * np.eye(4)
+    C = rng.normal(size=(N, 4, 4))
+    P = C @ C.transpose(0, 2, 1) + 0.1 * np.eye(4)
+    gamma = 5.99
+    want = np.zeros(B, bool)
+    for b in range(B):
+        for i in range(N):
+            e = xb[b, :2] - x[i, :2]
+            d2 = e @ np.linalg.solve(Pb[b, :2, :2] + P[i, :2, :2], e)
+            want[b] |= d2 <= gamma and np.hypot(*e) <= 4.0
+    got = birth_gated(xb, Pb, x, P, gamma, 4.0)
+    assert 0 < want.sum() < B
+    np.testing.assert_array_equal(got, want)
+
+
+def test_birth_gate_cap_needs_the_gate() -> None:
+    import pytest
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError, match="birth_gate_max_m"):
+        MOfNManagement(birth_gate_max_m=3.0)

@@ -24,6 +24,8 @@ from trackfw.fast.algebra import sandwich
 from trackfw.fast.jit import njit
 from trackfw.fast.layout import (
     ASSOC_GNN,
+    CF_BIRTH_GATE,
+    CF_BIRTH_GATE_MAX,
     CF_BIRTH_VAR,
     CF_GATE,
     CF_GATE_CAP,
@@ -606,6 +608,21 @@ def _birth_covariance(ci: np.ndarray, cf: np.ndarray, Ps: np.ndarray, A: np.ndar
 
 
 @njit
+def _birth_gated(xb: np.ndarray, Pb: np.ndarray, b: int, kb: int, X: np.ndarray,
+                 P: np.ndarray, i: int, gamma: float, cap: float) -> bool:
+    """Whether the birth ``xb[b]`` (covariance ``Pb[kb]``) lies inside the position gate
+    of the track ``X[i], P[i]``: :func:`trackfw.management.m_of_n.birth_gated`."""
+    e0 = xb[b, 0] - X[i, 0]
+    e1 = xb[b, 1] - X[i, 1]
+    if cap > 0 and e0 * e0 + e1 * e1 > cap * cap:
+        return False
+    a = Pb[kb, 0, 0] + P[i, 0, 0]
+    c = Pb[kb, 1, 1] + P[i, 1, 1]
+    o = Pb[kb, 0, 1] + P[i, 0, 1]
+    return (c * e0 * e0 - 2.0 * o * e0 * e1 + a * e1 * e1) / (a * c - o * o) <= gamma
+
+
+@njit
 def _coverage(x: float, y: float, lo: float, hi: float, max_range: float) -> bool:
     """``trackfw.tracker.in_coverage`` for one position."""
     az = math.degrees(math.atan2(y, x))
@@ -1033,6 +1050,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         q += 1
     # -- track management ---------------------------------------------------------------
     width = float_width(n, r)
+    born = _iw(wi, oi, B)   # which births start a track
+    born[:] = 1
+    n_born = B
     if ci[CI_MANAGER] == MANAGER_PAPER:
         n_keep = L
         Fo = np.empty((L + B, width))
@@ -1087,8 +1107,22 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             keep[i] = 1 if ok else 0
             if ok:
                 n_keep += 1
-        Fo = np.empty((n_keep + B, width))
-        Io = np.empty((n_keep + B, INT_WIDTH), np.int64)
+        gamma = cf[CF_BIRTH_GATE]
+        if gamma > 0:   # no birth inside the position gate of a kept track
+            for b in range(B):
+                kb = b if per_track else 0
+                for i in range(N):
+                    if keep[i] == 0:
+                        continue
+                    p = row_of[i]
+                    if (_birth_gated(xb, Pb, b, kb, XU, PU, p, gamma, cf[CF_BIRTH_GATE_MAX])
+                            if p >= 0 else
+                            _birth_gated(xb, Pb, b, kb, X, P, i, gamma, cf[CF_BIRTH_GATE_MAX])):
+                        born[b] = 0
+                        n_born -= 1
+                        break
+        Fo = np.empty((n_keep + n_born, width))
+        Io = np.empty((n_keep + n_born, INT_WIDTH), np.int64)
         o = 0
         for i in range(N):
             if keep[i] == 0:
@@ -1104,8 +1138,11 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             Io[o, I_HISTORY] = hist[i]
             Io[o, I_STATUS] = stat[i]
             o += 1
+    row = n_keep - 1
     for b in range(B):
-        row = n_keep + b
+        if born[b] == 0:
+            continue
+        row += 1
         kb = b if per_track else 0
         for a in range(n):
             Fo[row, a] = xb[b, a]
@@ -1119,9 +1156,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 for c in range(n):
                     Fo[row, o_mp + j * nn + a * n + c] = Pb[kb, a, c]
             Fo[row, o_mu + j] = cf[CF_MU0 + j]
-        Io[row, I_ID] = next_id + b
+        Io[row, I_ID] = next_id + row - n_keep
         Io[row, I_HITS] = 1
         Io[row, I_MISSES] = 0
         Io[row, I_HISTORY] = 1
         Io[row, I_STATUS] = ci[CI_BIRTH_STATUS]
-    return Fo, Io, next_id + B, of[0], oi[0], nis
+    return Fo, Io, next_id + n_born, of[0], oi[0], nis

@@ -140,7 +140,8 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     ci[L.CI_MANAGER] = manager.kernel
     if manager.kernel == L.MANAGER_M_OF_N:
         ci[L.CI_CONFIRM_HITS], ci[L.CI_CONFIRM_WINDOW], ci[L.CI_MAX_MISSES] = manager.ints[:3]
-        cf[L.CF_MAX_COAST_S] = manager.floats[0]
+        cf[L.CF_MAX_COAST_S], cf[L.CF_BIRTH_GATE], cf[L.CF_BIRTH_GATE_MAX] = \
+            manager.floats[:3]
         ci[L.CI_BIRTH_STATUS] = 1 if manager.ints[0] == 1 else 0
     else:
         ci[L.CI_BIRTH_STATUS] = 1

@@ -9,6 +9,7 @@ from pydantic import Field, model_validator
 
 from trackfw.fast import layout as kernels
 from trackfw.fast.spec import KernelSpec, unchanged_verbs
+from trackfw.gating.chi2 import chi2_threshold
 from trackfw.management.base import FrameOutcome, TrackManager
 from trackfw.tracks import COASTING, CONFIRMED, TENTATIVE, TrackTable
 
@@ -48,6 +49,13 @@ class MOfNManagement(TrackManager):
     counts no miss and stays ``CONFIRMED``). With a long ``max_coast_s`` this keeps
     the identity of an object that leaves every sensor's coverage for a while (outside
     it no frame counts a miss) without outputting a prediction nobody checks.
+
+    Every detection that no track took starts a track, unless ``birth_gate_probability``
+    is set: then one that lies inside the position gate of a kept track starts none
+    (:func:`birth_gated`). A track whose full gate missed one detection of its object
+    (a jump of the sensor's velocity, a track in the wrong mode of an IMM) would
+    otherwise get a second track on the same object, which then takes its detections:
+    a duplicate, and an identity switch when the first one stops being output.
     """
 
     confirm_hits: int = Field(default=3, ge=1, le=HISTORY_BITS)
@@ -63,12 +71,26 @@ class MOfNManagement(TrackManager):
         description="soft association (PDA, JPDA): an updated track counts a hit only when "
                     "its probability of being detected, 1 - miss_weight, reaches this; "
                     "below it the track keeps its correction and counts a miss")
+    birth_gate_probability: float | None = Field(
+        default=None, gt=0, lt=1,
+        description="a detection that no track took starts no track when it lies inside "
+                    "this chi-square gate (2 dof: the ego-plane position, covariance the "
+                    "track's plus the birth's) of a kept track; None: every one starts one")
+    birth_gate_max_m: float | None = Field(
+        default=None, gt=0,
+        description="with birth_gate_probability: only tracks at most this far (m) from "
+                    "the detection keep it from starting a track (a long-coasting track's "
+                    "wide covariance would otherwise keep every detection near it from "
+                    "starting one); None: no cap")
 
     @model_validator(mode="after")
     def _check(self) -> MOfNManagement:
         if self.confirm_hits > self.confirm_window:
             raise ValueError(f"confirm_hits ({self.confirm_hits}) must not exceed "
                              f"confirm_window ({self.confirm_window})")
+        if self.birth_gate_max_m is not None and self.birth_gate_probability is None:
+            raise ValueError(f"birth_gate_max_m ({self.birth_gate_max_m}) needs "
+                             "birth_gate_probability")
         if self.report_coast_s is not None and self.report_coast_s > self.max_coast_s:
             raise ValueError(f"report_coast_s ({self.report_coast_s}) must not exceed "
                              f"max_coast_s ({self.max_coast_s})")
@@ -112,7 +134,13 @@ class MOfNManagement(TrackManager):
                       history=history, last_hit_t=last_hit_t).take(keep)
         # a birth is the track's first hit: with confirm_hits=1 it is confirmed already
         born = CONFIRMED if self.confirm_hits == 1 else TENTATIVE
-        return new.append_new(outcome.x_birth, outcome.P_birth, outcome.t, status=born)
+        x_birth, P_birth = outcome.x_birth, outcome.P_birth
+        if self.birth_gate_probability is not None and new.N and len(x_birth):
+            free = ~birth_gated(x_birth, P_birth, new.x, new.P,
+                                chi2_threshold(self.birth_gate_probability, 2),
+                                self.birth_gate_max_m)
+            x_birth, P_birth = x_birth[free], P_birth[free]
+        return new.append_new(x_birth, P_birth, outcome.t, status=born)
 
     def kernel(self) -> KernelSpec | None:
         """``confirm_hits, confirm_window, max_misses`` and ``max_coast_s`` (with a hard
@@ -120,6 +148,25 @@ class MOfNManagement(TrackManager):
         part in the compiled cycle)."""
         if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
+        gamma = (0.0 if self.birth_gate_probability is None
+                 else chi2_threshold(self.birth_gate_probability, 2))
         return KernelSpec(kernels.MANAGER_M_OF_N,
                           ints=(self.confirm_hits, self.confirm_window, self.max_misses),
-                          floats=(self.max_coast_s,))
+                          floats=(self.max_coast_s, gamma, self.birth_gate_max_m or 0.0))
+
+
+def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.ndarray,
+                gamma: float, max_m: float | None) -> np.ndarray:
+    """(B,) whether each birth ``x_birth[b]`` lies inside the position gate of some track:
+    ``e^T (P_b + P_i)^-1 e <= gamma`` on the ego-plane position ``e = p_b - p_i`` (state
+    rows 0 and 1), and ``|e| <= max_m`` when given. The 2 x 2 inverse in closed form, as
+    the compiled cycle computes it."""
+    e = x_birth[:, None, :2] - x[None, :, :2]
+    S = P_birth[:, None, :2, :2] + P[None, :, :2, :2]
+    a, b, c = S[..., 0, 0], S[..., 0, 1], S[..., 1, 1]
+    d2 = (c * e[..., 0] ** 2 - 2.0 * b * e[..., 0] * e[..., 1] + a * e[..., 1] ** 2) / (
+        a * c - b * b)
+    near = d2 <= gamma
+    if max_m is not None:
+        near &= (e ** 2).sum(axis=2) <= max_m * max_m
+    return np.asarray(near.any(axis=1))
