@@ -3,9 +3,13 @@
 A shortest-augmenting-path solver (Jonker & Volgenant 1987 in the rectangular form of
 Crouse, "On implementing 2D rectangular assignment algorithms", IEEE TAES 52(4), 2016):
 one Dijkstra search per row over reduced costs ``C_ij - u_i - v_j`` with dual updates,
-``O(n_r^2 n_c)``. It solves what ``scipy.optimize.linear_sum_assignment`` solves (every
-row of the smaller side assigned, minimum total cost), without a Python call per cluster,
-so that the tracker's compiled cycle can assign many small clusters in one kernel.
+``O(n_r^2 n_c)``, after Jonker & Volgenant's row reduction (each row's least cost in its
+dual, and its least column if no earlier row took it: tracks that are far apart need no
+search). The duals stay feasible with every assigned pair tight, so the result is the
+optimum; when the optimum is unique (costs of continuous quantities), the same pairs.
+It solves what ``scipy.optimize.linear_sum_assignment`` solves (every row of the smaller
+side assigned, minimum total cost), without a Python call per cluster, so that the
+tracker's compiled cycle can assign many small clusters in one kernel.
 """
 
 from __future__ import annotations
@@ -28,13 +32,26 @@ def _solve_wide(C: np.ndarray, col4row: np.ndarray) -> bool:
     u = np.zeros(nr)
     v = np.zeros(nc)
     row4col = np.full(nc, -1, np.int64)
-    for i in range(nr):
+    for i in range(nr):         # the row reduction: u_i, and the least column if free
         col4row[i] = -1
+        least = np.inf
+        j_least = -1
+        for j in range(nc):
+            if C[i, j] - lo < least:
+                least = C[i, j] - lo
+                j_least = j
+        if j_least >= 0:
+            u[i] = least
+            if row4col[j_least] < 0:
+                row4col[j_least] = i
+                col4row[i] = j_least
     shortest = np.empty(nc)
     path = np.empty(nc, np.int64)
     in_rows = np.zeros(nr, np.bool_)
     in_cols = np.zeros(nc, np.bool_)
     for cur in range(nr):
+        if col4row[cur] >= 0:   # taken by the row reduction
+            continue
         for j in range(nc):
             shortest[j] = np.inf
             path[j] = -1
