@@ -146,10 +146,12 @@ def test_deterministic() -> None:
 
 def test_report_rows_is_report_bit_for_bit() -> None:
     """The batched report (run_tracker's) gives report's values frame by frame, to the
-    bit, signed zeros included, for both velocity frames and a 5-dimensional state."""
+    bit, signed zeros included, for both velocity frames and a 5-dimensional state; so
+    do chosen rows of it, of a table and of a packed table (the compiled report)."""
     import dataclasses
 
     from trackfw.ego import NoEgoCompensation
+    from trackfw.fast.table import as_packed
     from trackfw.motion import ConstantTurn
     from trackfw.tracks import TrackTable
 
@@ -181,7 +183,14 @@ def test_report_rows_is_report_bit_for_bit() -> None:
             yaws += [frame.yaw_rate_rps] * N
             refs_x.append(rx)
             refs_P.append(rP)
-        x, P = tracker.report_rows(TrackTable.concatenate(parts), np.array(speeds),
-                                   np.array(yaws))
+        everything = TrackTable.concatenate(parts)
+        x, P = tracker.report_rows(everything, np.array(speeds), np.array(yaws))
         assert np.concatenate(refs_x).tobytes() == x.tobytes()
         assert np.concatenate(refs_P).tobytes() == P.tobytes()
+        # some rows, of the table and of a compiled path's packed table (read in place)
+        rows = rng.permutation(everything.N)[:everything.N // 2]
+        for table in (everything, as_packed(everything, 0)):
+            xr, Pr = tracker.report_rows(table, np.array(speeds)[rows], np.array(yaws)[rows],
+                                         rows)
+            assert x[rows].tobytes() == xr.tobytes()
+            assert P[rows].tobytes() == Pr.tobytes()

@@ -217,26 +217,26 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     if everything is None or not everything.N:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
     k_all = np.repeat(np.arange(len(tables)), [t.N for t in tables])
-    shown = tracker.manager.reported(everything, np.asarray(out_t)[k_all])
+    shown = np.flatnonzero(tracker.manager.reported(everything, np.asarray(out_t)[k_all]))
     k_row = k_all[shown]
     if not k_row.size:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
-    reported = everything.take(shown)
-    x, P = tracker.report_rows(reported, np.asarray(speed)[k_row],
-                               np.asarray(yaw_rate)[k_row])
+    # the shown rows' columns, not the rows whole (a compiled path's rows are read in place)
+    x, P = tracker.report_rows(everything, np.asarray(speed)[k_row],
+                               np.asarray(yaw_rate)[k_row], shown)
     tracks = pd.DataFrame({
         "t": np.asarray(out_t)[k_row],
         "sensor": np.asarray(out_sensor)[k_row],
         "frame": np.asarray(out_frame)[k_row],
         "output_frame": k_row,
-        "track_id": reported.track_id,
+        "track_id": everything.track_id[shown],
         "x": x[:, 0], "y": x[:, 1], "vx": x[:, 2], "vy": x[:, 3],
         **{name: P[:, i, j] for name, i, j in COV_COLUMNS},
-        "hits": reported.hits,
-        "status": reported.status,
+        "hits": everything.hits[shown],
+        "status": everything.status[shown],
     })
-    for name, column in tracker.motion.track_columns(reported).items():
-        tracks[name] = column
+    for name, column in tracker.motion.track_columns(everything).items():
+        tracks[name] = column[shown]
     return tracks, output_frames, nis, dropped
 
 

@@ -565,16 +565,29 @@ class Tracker(Component):
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
         return tracks.x @ T.T + c, T @ tracks.P @ T.T
 
-    def report_rows(self, tracks: TrackTable, speed_mps: Array,
-                    yaw_rate_rps: Array) -> tuple[Array, Array]:
-        """:meth:`report` of many frames at once: row ``k`` of ``tracks`` at the odometry
-        ``speed_mps[k]``, ``yaw_rate_rps[k]`` (K,) of its frame. The same values, bit for
-        bit, as :meth:`report` frame by frame: ``T`` selects ``x, y, vx, vy`` and, with
+    def report_rows(self, tracks: TrackTable, speed_mps: Array, yaw_rate_rps: Array,
+                    rows: NDArray[np.intp] | None = None) -> tuple[Array, Array]:
+        """:meth:`report` of many frames at once: row ``k`` of ``tracks`` (of
+        ``tracks.take(rows)`` with ``rows``) at the odometry ``speed_mps[k]``,
+        ``yaw_rate_rps[k]`` (K,) of its frame. The same values, bit for bit, as
+        :meth:`report` frame by frame: ``T`` selects ``x, y, vx, vy`` and, with
         over-ground velocity, adds ``w y`` to ``vx`` and ``-w x`` to ``vy``; numpy's
         products sum from zero over the columns, so each entry here is that sum of the
         terms where ``T`` is not zero (the others add zeros: no change; at most two
-        terms, so their order does not matter)."""
+        terms, so their order does not matter). The rows of a compiled path's table
+        are read in place (:func:`trackfw.fast.report.report_packed`, the same sums)."""
         i0, i1, i2, i3 = self._sensor_rows[1]
+        if rows is not None:
+            from trackfw.fast.table import buffers
+            bufs = buffers(tracks)
+            if bufs is not None:
+                from trackfw.fast.report import report_packed
+                return report_packed(bufs[0], np.asarray(rows, np.int64), tracks.n,
+                                     np.array([i0, i1, i2, i3], np.int64),
+                                     self.velocity == "over_ground",
+                                     np.asarray(speed_mps, float),
+                                     np.asarray(yaw_rate_rps, float))
+            tracks = tracks.take(rows)
         x, P = tracks.x, tracks.P
         K = x.shape[0]
         if self.velocity != "over_ground":

@@ -54,6 +54,11 @@ def pack(tracks: TrackTable, r: int) -> tuple[np.ndarray, np.ndarray]:
     return F, I
 
 
+def buffers(tracks: TrackTable) -> tuple[np.ndarray, np.ndarray] | None:
+    """The buffers ``F``, ``I`` behind ``tracks`` (made by :func:`unpack`), or None."""
+    return tracks.__dict__.get(_ATTR)  # type: ignore[no-any-return]
+
+
 def packed(tracks: TrackTable, r: int) -> tuple[np.ndarray, np.ndarray]:
     """The buffers behind ``tracks`` (made by :func:`unpack`), else a packed copy."""
     bufs = tracks.__dict__.get(_ATTR)
