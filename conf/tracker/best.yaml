@@ -3,9 +3,10 @@
 # the innovation covariance, the exact ego motion, and an IMM of a coordinated turn and a
 # stationary model (posts, signs and parked cars keep their place while out of every
 # sensor's coverage); the radar's noise grows with range (its azimuth and azimuth-rate
-# noise), the gate is capped at 9.34 m, and tracks out of every sensor's coverage are
-# kept 16.9 s (output only within 0.89 s of a hit). Tuned on seed-1 drives for identity and MSE together (conf/tune/best.yaml,
-# experiments/best/RESULTS.md).
+# noise), the gate is capped at 9.34 m, a detection inside a kept track's position gate
+# starts no track (no duplicates), and tracks out of every sensor's coverage are kept
+# 20 s (output only within 0.89 s of a hit). Tuned on seed-1 drives for identity and MSE
+# together (conf/tune/best.yaml, experiments/best/RESULTS.md).
 # It states its stages itself (tracker comes after the stage groups in conf/config.yaml),
 # so change them here or with tracker.<field>=... overrides.
 defaults:
@@ -29,8 +30,14 @@ manager:
   confirm_hits: 3
   confirm_window: 5
   max_misses: 37          # consecutive misses inside the reporting sensor's coverage
-  max_coast_s: 16.89      # without a hit (outside every coverage no frame counts a miss)
+  max_coast_s: 20.0       # without a hit (outside every coverage no frame counts a miss;
+                          # experiments/best/births.py)
   report_coast_s: 0.89    # output a track only within this long of its last hit
+  # a detection that no track took starts none inside a kept track's 2-dof position gate
+  # (a track in the wrong IMM mode that missed its gate once would get a duplicate; the
+  # cap as the gate's: experiments/best/births.py)
+  birth_gate_probability: 0.99
+  birth_gate_max_m: 9.34
 ego:
   _target_: trackfw.ego.ExactEgoCompensation
 sensors:
@@ -47,9 +54,10 @@ sensors:
 motion:
   # an IMM of a coordinated turn (moving objects) and a stationary model (posts, signs,
   # parked cars: experiments/best/RESULTS.md); they almost never switch. The stationary
-  # model's random walk and birth probability (with the gate's cap and max_coast_s): the
-  # pick (trial 16 of 20) of the seeded study of experiments/best/reentry.py on the
-  # seed-1 drives
+  # model's random walk (with the gate's cap): the pick (trial 16 of 20) of the seeded
+  # study of experiments/best/reentry.py on the seed-1 drives; its probability at birth,
+  # 0.5 with the birth gate (the study's 0.0216 was chosen without it, when a likelier
+  # stationary mode cost duplicates): experiments/best/births.py on seed-1 drives
   _target_: trackfw.motion.InteractingMultipleModel
   models:
     - _target_: trackfw.motion.ConstantTurn
@@ -61,5 +69,5 @@ motion:
       accel_noise_psd: 0.09639   # m^2/s
       velocity_var: 0.0001      # (m/s)^2
   transition_matrix: [[0.999999, 0.000001], [0.000001, 0.999999]]
-  initial_probabilities: [0.97839, 0.02161]
+  initial_probabilities: [0.5, 0.5]
   unmodelled_var: 0.01

@@ -31,6 +31,8 @@ gate:
   max_distance_m: null
 manager:
   max_coast_s: 14.6
+  birth_gate_probability: null
+  birth_gate_max_m: null
 sensors:
   lidar:
     _target_: trackfw.sensors.LinearSensor

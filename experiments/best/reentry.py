@@ -10,7 +10,9 @@ chooses four values together: the stationary model's position random walk
 calibration drives of ``run.py`` (2 highway and 2 bend recordings, seed 1: never the
 seed-0 drives the results report), with the objective of ``conf/tune/best.yaml`` (1 -
 IDF1 over every scored object + the mean over x, y, vx, vy of fused MSE / the better raw
-sensor's, pooled over the four recordings). The rest of tracker=best stays as shipped.
+sensor's, pooled over the four recordings). The rest of tracker=best stays as shipped,
+but for M-of-N's birth gate, which came after (births.py chose it, and the stationary
+mode's probability at birth and max_coast_s with it): the candidates have none.
 Every trial goes to ``reentry_trials.csv`` beside this file; the pick is printed (copy it
 into conf/tracker/best.yaml).
 
@@ -49,6 +51,8 @@ def candidate(psd: float, p0: float, max_distance_m: float,
     node["motion"]["initial_probabilities"] = [1.0 - p0, p0]
     node["gate"]["max_distance_m"] = max_distance_m
     node["manager"]["max_coast_s"] = max_coast_s
+    # the study ran before the birth gate (births.py): its candidates have none
+    node["manager"]["birth_gate_probability"] = node["manager"]["birth_gate_max_m"] = None
     return node
 
 

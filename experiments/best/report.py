@@ -121,10 +121,35 @@ def reentry_section(trials: pd.DataFrame | None) -> list[str]:
             f"{int(best['trial'])} (objective {best['objective']:.4g}: psd "
             f"{best['psd']:.4g}, p0 {best['p0']:.4g}, max_distance_m "
             f"{best['max_distance_m']:.4g}, max_coast_s {best['max_coast_s']:.4g}); "
-            "conf/tracker/best.yaml ships it (every trial is in reentry_trials.csv).", "",
+            "conf/tracker/best.yaml ships its psd and cap; its p0 and max_coast_s "
+            "were chosen again with the birth gate below (every trial is in "
+            "reentry_trials.csv).", "",
             "The eight best trials:", "",
             markdown_table(trials.sort_values("objective").head(8).drop(columns="seconds")),
             ""]
+
+
+def births_section(births: pd.DataFrame | None) -> list[str]:
+    """The birth gate and the stationary mode's probability at birth (``births.py``:
+    ``births.csv``)."""
+    if births is None or not len(births):
+        return []
+    wide = births.pivot_table(index="candidate", columns="scenario", sort=False,
+                              values=["idsw_per_min", "idsw_in_view_per_min", "idf1",
+                                      "hota", "gospa", "mse_ratio"])
+    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
+    wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+    return ["## The birth gate", "",
+            "With the stationary mode and the cap, most switches left on the seed-1 bend "
+            "were duplicates: a track in the wrong mode of its IMM misses its full gate "
+            "once and the detection starts a second track, which takes the object "
+            "(`switches.py`). M-of-N's `birth_gate_probability` keeps a detection inside a "
+            "kept track's position gate (2 dof, capped at `birth_gate_max_m`) from starting "
+            "a track. `births.py` scores these candidates on the seed-1 drives (7 highway "
+            "and 7 bend runs; `mse_ratio`: fused / the better raw sensor's, the mean over "
+            "x, y, vx, vy); the first is tracker=best as reentry.py chose it, the last as "
+            "shipped:", "",
+            markdown_table(wide.reset_index()), ""]
 
 
 def write_results(directory: Path) -> Path:
@@ -133,20 +158,24 @@ def write_results(directory: Path) -> Path:
     trials = pd.read_csv(trials_path) if trials_path.is_file() else None
     reentry_path = directory / "reentry_trials.csv"
     reentry = pd.read_csv(reentry_path) if reentry_path.is_file() else None
+    births_path = directory / "births.csv"
+    births = pd.read_csv(births_path) if births_path.is_file() else None
     mse, wins, total = mse_table(scores)
     mot = mot_table(scores)
     best = mot[mot["tracker"] == "best"].set_index("scenario")
     lines = [
         "# tracker=best: tuned by search for identity and MSE, scored on other drives",
         "",
-        "Regenerate (the re-entry study, then the seed-0 scoring and this file, which is "
-        "what wrote it; `run.py` without `--skip-sweep` also runs the sweep below again):",
+        "Regenerate (the re-entry study, the birth gate's comparison, then the seed-0 "
+        "scoring and this file, which is what wrote it; `run.py` without `--skip-sweep` "
+        "also runs the sweep below again):",
         "",
-        "    python experiments/best/reentry.py && python experiments/best/run.py "
-        "--skip-sweep",
+        "    python experiments/best/reentry.py && python experiments/best/births.py && "
+        "python experiments/best/run.py --skip-sweep",
         "",
         *search_section(trials),
         *reentry_section(reentry),
+        *births_section(births),
         "## Scored on the seed-0 drives (7 runs per scenario)",
         "",
         "Fused MSE of the target (the paper's score) beside the better raw sensor:",

@@ -1,0 +1,99 @@
+"""The birth gate and the stationary mode's birth probability of tracker=best, compared on
+seed-1 drives (7 highway and 7 bend runs: never the seed-0 drives the results report).
+
+After the stationary mode and the gate's cap, most identity switches left on the seed-1
+bend were duplicates (experiments/best/switches.py): a track in the wrong mode of its
+IMM (a post believed moving at 1 m/s) misses its full gate once, the detection starts a
+second track, and the identity switches when the first one stops being output.
+``MOfNManagement.birth_gate_probability`` keeps such a detection from starting a track;
+with it, a stationary mode more likely at birth no longer costs duplicates. This script
+scores each candidate below (every one tracker=best plus the overrides listed) on the
+seed-1 drives and writes ``births.csv`` beside it: per scenario, the fused multi-object
+metrics over every scored object and the paper's MSE ratio (fused / the better raw
+sensor's, the mean over x, y, vx, vy). The first candidate is tracker=best as reentry.py
+chose it; the last is tracker=best as shipped (conf/tracker/best.yaml), the one this
+comparison chose: the fewest switches per minute on the bend without more on the highway.
+
+    python experiments/best/births.py        # about 10 min on two cores
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+HERE = Path(__file__).resolve().parent
+SEED, RUNS = 1, 7
+#: tracker=best as reentry.py chose it, before the birth gate
+BEFORE = ["tracker.manager.birth_gate_probability=null",
+          "tracker.manager.birth_gate_max_m=null",
+          "tracker.motion.initial_probabilities=[0.97839,0.02161]",
+          "tracker.manager.max_coast_s=16.89"]
+GATE = ["tracker.manager.birth_gate_probability=0.99", "tracker.manager.birth_gate_max_m=9.34"]
+#: name -> Hydra overrides of tracker=best (each later one overrides the earlier)
+CANDIDATES: dict[str, list[str]] = {
+    "before (reentry.py's pick)": BEFORE,
+    "gate": [*BEFORE, *GATE],
+    "gate, p0 0.3": [*BEFORE, *GATE, "tracker.motion.initial_probabilities=[0.7,0.3]"],
+    "gate, p0 0.5": [*BEFORE, *GATE, "tracker.motion.initial_probabilities=[0.5,0.5]"],
+    "gate, p0 0.7": [*BEFORE, *GATE, "tracker.motion.initial_probabilities=[0.3,0.7]"],
+    "gate, p0 0.5, coast 20 s (shipped)": [],
+}
+METRICS = ("idf1", "hota", "gospa", "mota", "fp", "fn", "idsw_per_min",
+           "idsw_in_view_per_min", "idsw_reentry_per_min")
+
+
+def _tracker(overrides: list[str]) -> Any:
+    from omegaconf import OmegaConf
+
+    import trackfw
+    from trackfw.cli.compose import compose
+    node = OmegaConf.to_container(compose(["tracker=best", *overrides]).tracker,
+                                  resolve=True)
+    return trackfw.build(node)
+
+
+def mse_ratio(metrics: pd.DataFrame) -> float:
+    """The mean over x, y, vx, vy of fused MSE / the better raw sensor's (pooled runs)."""
+    from trackfw.evaluation.objective import mse_ratio as ratio
+    return float(ratio(metrics, "mean"))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--only", nargs="*", help="candidate names (default: all)")
+    args = ap.parse_args(argv)
+    from trackfw.pipeline import track_and_score
+    from trackfw.simulate import load_scenario, simulate
+
+    recordings = {s: simulate(load_scenario(s, {"repetitions": RUNS}), SEED)
+                  for s in ("highway", "bend")}
+    rows = []
+    for name, overrides in CANDIDATES.items():
+        if args.only and name not in args.only:
+            continue
+        tracker = _tracker(overrides)
+        for scenario, recs in recordings.items():
+            t0 = time.perf_counter()
+            res = track_and_score(tracker, recs, scenario)
+            mot = res.mot[(res.mot["source"] == "fusion") & (res.mot["run"] == "all")
+                          ].set_index("metric")["value"]
+            row = {"candidate": name, "scenario": scenario, "overrides": " ".join(overrides),
+                   **{m: float(mot[m]) for m in METRICS}, "mse_ratio": mse_ratio(res.metrics),
+                   "seconds": time.perf_counter() - t0}
+            rows.append(row)
+            print(f"{name:36s} {scenario:8s} idf1 {row['idf1']:.4f} idsw/min "
+                  f"{row['idsw_per_min']:.2f} (in view {row['idsw_in_view_per_min']:.2f}, "
+                  f"re-entry {row['idsw_reentry_per_min']:.2f}) hota {row['hota']:.4f} "
+                  f"gospa {row['gospa']:.3f} mse ratio {row['mse_ratio']:.4f}", flush=True)
+    pd.DataFrame(rows).to_csv(HERE / "births.csv", index=False)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
