@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from numpy.typing import NDArray
 
 from trackfw.errors import ConfigError, RecordingError, announce, clip, one_line
 from trackfw.evaluation import EvaluationConfig, availability_table, mse_table
@@ -226,7 +227,7 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
                                np.asarray(yaw_rate)[k_row], shown)
     tracks = pd.DataFrame({
         "t": np.asarray(out_t)[k_row],
-        "sensor": np.asarray(out_sensor)[k_row],
+        "sensor": _taken(out_sensor, k_row),
         "frame": np.asarray(out_frame)[k_row],
         "output_frame": k_row,
         "track_id": everything.track_id[shown],
@@ -238,6 +239,14 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     for name, column in tracker.motion.track_columns(everything).items():
         tracks[name] = column[shown]
     return tracks, output_frames, nis, dropped
+
+
+def _taken(names: list[str], index: NDArray[np.intp]) -> pd.api.extensions.ExtensionArray:
+    """``np.asarray(names)[index]`` as the column pandas makes of it, taken from the
+    distinct names: pandas converts every string of a column of strings (~10 ms for a
+    drive's 40 000 reported rows), a take of its few distinct ones costs ~1 ms."""
+    distinct, code = np.unique(np.asarray(names), return_inverse=True)
+    return pd.Series(distinct).array.take(code[index])
 
 
 def _pruned(state: TrackerState) -> TrackerState:
