@@ -143,9 +143,10 @@ class MOfNManagement(TrackManager):
         return new.append_new(x_birth, P_birth, outcome.t, status=born)
 
     def kernel(self) -> KernelSpec | None:
-        """``confirm_hits, confirm_window, max_misses`` and ``max_coast_s`` (with a hard
-        association every updated track counts a hit, so ``min_hit_probability`` has no
-        part in the compiled cycle)."""
+        """``confirm_hits, confirm_window, max_misses``, ``max_coast_s`` and the birth
+        gate's threshold (0: none) and cap (0: none) (with a hard association every
+        updated track counts a hit, so ``min_hit_probability`` has no part in the
+        compiled cycle)."""
         if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
