@@ -12,10 +12,8 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-from omegaconf import OmegaConf
-
 from experiments.best.earlier import with_earlier_stages
-from trackfw.cli.compose import compose
+from trackfw.cli.compose import tracker_node
 
 CWN = "continuous_white_noise"
 MODELS = ("CV", "CA", "CT", "IMM CV+CA", "IMM CV+CT")
@@ -95,9 +93,7 @@ def best_tracker_config() -> dict[str, Any]:
     (:func:`experiments.best.earlier.with_earlier_stages`: the IMM of CV and CT is the
     `IMM CV+CT shipped` reference, no gate cap, `max_coast_s` 14.6); a question about
     moving targets in bends is answered without tracker=best's later re-entry changes."""
-    cfg = OmegaConf.to_container(compose(["tracker=best"]).tracker, resolve=True)
-    assert isinstance(cfg, dict)
-    return with_earlier_stages(cfg)
+    return with_earlier_stages(tracker_node(["tracker=best"]))
 
 
 def tracker_config(base: dict[str, Any], model: str, p: dict[str, float]) -> dict[str, Any]:

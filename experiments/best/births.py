@@ -48,13 +48,9 @@ METRICS = ("idf1", "hota", "gospa", "mota", "fp", "fn", "idsw_per_min",
 
 
 def _tracker(overrides: list[str]) -> Any:
-    from omegaconf import OmegaConf
-
     import trackfw
-    from trackfw.cli.compose import compose
-    node = OmegaConf.to_container(compose(["tracker=best", *overrides]).tracker,
-                                  resolve=True)
-    return trackfw.build(node)
+    from trackfw.cli.compose import tracker_node
+    return trackfw.build(tracker_node(["tracker=best", *overrides]))
 
 
 def mse_ratio(metrics: pd.DataFrame) -> float:

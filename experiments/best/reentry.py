@@ -42,11 +42,8 @@ STARTS = [{"psd": 0.01, "p0": 0.2, "max_distance_m": 40.0, "max_coast_s": 14.6},
 
 def candidate(psd: float, p0: float, max_distance_m: float,
               max_coast_s: float) -> dict[str, Any]:
-    from omegaconf import OmegaConf
-
-    from trackfw.cli.compose import compose
-    node = OmegaConf.to_container(compose(["tracker=best"]).tracker, resolve=True)
-    assert isinstance(node, dict)
+    from trackfw.cli.compose import tracker_node
+    node = tracker_node(["tracker=best"])
     node["motion"]["models"][1]["accel_noise_psd"] = psd
     node["motion"]["initial_probabilities"] = [1.0 - p0, p0]
     node["gate"]["max_distance_m"] = max_distance_m

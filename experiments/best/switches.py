@@ -21,13 +21,9 @@ import pandas as pd
 
 
 def _tracker(name: str, overrides: list[str]) -> Any:
-    from omegaconf import OmegaConf
-
     import trackfw
-    from trackfw.cli.compose import compose
-    node = OmegaConf.to_container(compose([f"tracker={name}", *overrides]).tracker,
-                                  resolve=True)
-    return trackfw.build(node)
+    from trackfw.cli.compose import tracker_node
+    return trackfw.build(tracker_node([f"tracker={name}", *overrides]))
 
 
 def switches(tracker: Any, rec: Any, max_distance_m: float, reentry_s: float) -> pd.DataFrame:

@@ -66,12 +66,8 @@ def calibrate(drives: Path, frame: str = "line_of_sight") -> Path:
 
 
 def best_node() -> dict[str, Any]:
-    from omegaconf import OmegaConf
-
-    from trackfw.cli.compose import compose
-    node = OmegaConf.to_container(compose(["tracker=best"]).tracker, resolve=True)
-    assert isinstance(node, dict)
-    return node
+    from trackfw.cli.compose import tracker_node
+    return tracker_node(["tracker=best"])
 
 
 def candidate(calibrated: Path, scales: dict[str, float]) -> dict[str, Any]:
@@ -170,13 +166,10 @@ def shipped_scales() -> dict[str, float]:
 
 
 def score(calibrated: dict[str, Path]) -> pd.DataFrame:
-    from omegaconf import OmegaConf
-
-    from trackfw.cli.compose import compose
+    from trackfw.cli.compose import tracker_node
     from trackfw.simulate import load_scenario, simulate
     recordings = {scen: simulate(load_scenario(scen), seed=0) for scen in SCENARIOS}
-    shipped = OmegaConf.to_container(compose(["tracker=correlated"]).tracker, resolve=True)
-    assert isinstance(shipped, dict)
+    shipped = tracker_node(["tracker=correlated"])
     scales = shipped_scales()
     trackers: dict[str, dict[str, Any]] = {
         "best": best_node(), "correlated": shipped,

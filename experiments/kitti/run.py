@@ -97,12 +97,10 @@ def convert(root: Path, seqs: Sequence[str], work: Path,
 
 def compose_tracker(overrides: Sequence[str]) -> Any:
     """The tracker trackfw-run would build from ``overrides``."""
-    from omegaconf import OmegaConf
-
     import trackfw
-    from trackfw.cli.compose import compose
+    from trackfw.cli.compose import tracker_node
 
-    return trackfw.build(OmegaConf.to_container(compose(overrides).tracker, resolve=True))
+    return trackfw.build(tracker_node(overrides))
 
 
 def score(tracker: Any, recs: dict[str, Any], min_score: float | None) -> pd.DataFrame:

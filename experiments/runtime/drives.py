@@ -23,12 +23,9 @@ from trackfw.simulate import load_scenario, simulate
 
 def _tracker(name: str = "paper") -> trackfw.Tracker:
     """``tracker=NAME`` as trackfw-run composes it (every sensor)."""
-    from omegaconf import OmegaConf
+    from trackfw.cli.compose import tracker_node
 
-    from trackfw.cli.compose import compose
-
-    node = compose([f"tracker={name}"]).tracker
-    return trackfw.build_tracker(OmegaConf.to_container(node, resolve=True))
+    return trackfw.build_tracker(tracker_node([f"tracker={name}"]))
 
 
 def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best")) -> pd.DataFrame:
@@ -99,15 +96,12 @@ def kitti_fps(root: str) -> pd.DataFrame:
     configuration of :data:`KITTI_CONFIGS` and sequence, the configurations in turn."""
     from pathlib import Path
 
-    from omegaconf import OmegaConf
-
-    from trackfw.cli.compose import compose
+    from trackfw.cli.compose import tracker_node
     from trackfw.convert.kitti import kitti_recording
     from trackfw.pipeline import fit_sensor_models
 
     base = Path(root)
-    built = {name: trackfw.build_tracker(OmegaConf.to_container(compose(over).tracker,
-                                                                 resolve=True))
+    built = {name: trackfw.build_tracker(tracker_node(over))
              for name, over in KITTI_CONFIGS.items()}
     rows = []
     for labels in sorted((base / "label_02").glob("*.txt")):

@@ -1107,17 +1107,18 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             keep[i] = 1 if ok else 0
             if ok:
                 n_keep += 1
-        gamma = cf[CF_BIRTH_GATE]
-        if gamma > 0:   # no birth inside the position gate of a kept track
+        birth_gamma, birth_cap = cf[CF_BIRTH_GATE], cf[CF_BIRTH_GATE_MAX]
+        if birth_gamma > 0:   # no birth inside the position gate of a kept track
             for b in range(B):
                 kb = b if per_track else 0
                 for i in range(N):
                     if keep[i] == 0:
                         continue
-                    p = row_of[i]
-                    if (_birth_gated(xb, Pb, b, kb, XU, PU, p, gamma, cf[CF_BIRTH_GATE_MAX])
-                            if p >= 0 else
-                            _birth_gated(xb, Pb, b, kb, X, P, i, gamma, cf[CF_BIRTH_GATE_MAX])):
+                    p = row_of[i]    # the kept track's state: corrected, else predicted
+                    inside = (_birth_gated(xb, Pb, b, kb, XU, PU, p, birth_gamma, birth_cap)
+                              if p >= 0 else
+                              _birth_gated(xb, Pb, b, kb, X, P, i, birth_gamma, birth_cap))
+                    if inside:
                         born[b] = 0
                         n_born -= 1
                         break
