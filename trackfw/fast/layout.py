@@ -74,7 +74,8 @@ CF_PS = 14           # MAX_N: diagonal of the sensor's P_S over the state
 CF_BIRTH_VAR = 22    # MAX_N: birth variance per state component (NaN: not set)
 CF_PI = 30           # MAX_MODELS^2: IMM transition matrix, row major
 CF_MU0 = 46          # MAX_MODELS: IMM initial probabilities
-CF_MODELS = 50       # MAX_MODELS blocks of MODEL_FLOATS: accel_noise_psd, turn_rate_noise_psd
+CF_MODELS = 50       # MAX_MODELS blocks of MODEL_FLOATS: accel_noise_psd and a second noise
+                     # parameter (CT: turn_rate_noise_psd; stationary: velocity_var)
 MODEL_FLOATS = 2
 CF_LEN = CF_MODELS + MAX_MODELS * MODEL_FLOATS
 

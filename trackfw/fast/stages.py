@@ -75,7 +75,7 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
     base = CI_MODELS + j * MODEL_INTS
     kind, noise, k = ci[base], ci[base + 1], ci[base + 2]
     psd = cf[CF_MODELS + j * MODEL_FLOATS]
-    turn_psd = cf[CF_MODELS + j * MODEL_FLOATS + 1]
+    second = cf[CF_MODELS + j * MODEL_FLOATS + 1]   # turn-rate psd (CT), velocity_var
     for a in range(k):
         for b in range(k):
             Fm[a, b] = 1.0 if a == b else 0.0
@@ -99,7 +99,7 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
         if dt > 0:
             v = psd * dt if noise == NOISE_CONTINUOUS else psd
             Qm[0, 0] = Qm[1, 1] = v
-            Qm[2, 2] = Qm[3, 3] = turn_psd
+            Qm[2, 2] = Qm[3, 3] = second
         return
     order = 2 if kind == MOTION_CA else 1
     G = np.empty(3)
@@ -114,7 +114,7 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
             for axis in range(2):
                 Qm[2 * p + axis, 2 * q + axis] = v
     if kind == MOTION_CT:
-        Qm[4, 4] = turn_psd * (dt if noise == NOISE_CONTINUOUS else dt * dt)
+        Qm[4, 4] = second * (dt if noise == NOISE_CONTINUOUS else dt * dt)
 
 
 @njit

@@ -51,10 +51,10 @@ class ChiSquareGate(Gate):
 
     def admit(self, pairs: PairSet) -> NDArray[np.bool_]:
         ok = pairs.d2(self.covariance) < self.threshold(pairs.m)
-        cap = self.max_distance_m
-        distance = pairs.position_distance() if cap is not None else None
-        if cap is not None and distance is not None:
-            ok &= distance <= cap
+        if self.max_distance_m is not None:
+            distance = pairs.position_distance()
+            if distance is not None:
+                ok &= distance <= self.max_distance_m
         return np.asarray(ok)
 
     def search_radius(self, HPHt: Array, R: Array, measures: tuple[str, ...]) -> Array | None:

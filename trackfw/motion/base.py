@@ -320,12 +320,13 @@ class MotionModel(Component):
         return None
 
     def _model_kernel(self, kind: int, defined_by: type, state_names: tuple[str, ...] | None,
-                      turn_rate_noise_psd: float = 0.0) -> KernelSpec | None:
+                      second_noise: float = 0.0) -> KernelSpec | None:
         """The spec of a standard model: noise kind and its state indices in
-        ``state_names``; ``accel_noise_psd`` and ``turn_rate_noise_psd``."""
+        ``state_names``; ``accel_noise_psd`` and the model's second noise parameter
+        (ConstantTurn's ``turn_rate_noise_psd``, Stationary's ``velocity_var``)."""
         if not unchanged_verbs(self, defined_by, self._KERNEL_VERBS):
             return None
         names = state_names or self.state_names
         return KernelSpec(kind, ints=(kernels.NOISE_KINDS[self.process_noise],
                                       *(names.index(c) for c in self.state_names)),
-                          floats=(self.accel_noise_psd or 0.0, turn_rate_noise_psd))
+                          floats=(self.accel_noise_psd or 0.0, second_noise))

@@ -54,4 +54,4 @@ class Stationary(MotionModel):
 
     def kernel(self, state_names: tuple[str, ...] | None = None) -> KernelSpec | None:
         return self._model_kernel(kernels.MOTION_STATIONARY, Stationary, state_names,
-                                  turn_rate_noise_psd=self.velocity_var)
+                                  second_noise=self.velocity_var)
