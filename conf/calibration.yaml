@@ -22,6 +22,9 @@ data:
 out: calibration/tracker/calibrated.yaml   # DIR/tracker/NAME.yaml: then trackfw-run --config-dir=DIR tracker=NAME
 base: paper            # the tracker config the estimates complete (conf/tracker/BASE.yaml)
 inflation: 1.5         # every raw variance is multiplied by this (>= 1)
+process_steps: sensor  # P_S over the steps between the sensor's own frames (sensor), or
+                       # over a fusing tracker's steps, from the frame before of any
+                       # sensor (fused: what the tracker adds P_S at)
 sensors: null          # sensors to calibrate (list); null = every sensor measuring x, y, vx, vy
 errors: false          # also fit each component's Gauss-Markov error (autocovariance) and
                        # write it as the sensor's error (trackfw.sensors.GaussMarkovError)
@@ -66,6 +69,7 @@ hydra:
         out=DIR/tracker/NAME.yaml   then: trackfw-run --config-dir=DIR tracker=NAME
         base=paper              the tracker config the estimates complete
         inflation=F             every raw variance times F (>= 1, default 1.5)
+        process_steps=fused     P_S over a fusing tracker's steps (default sensor: its own frames)
         sensors=[lidar,radar]   the sensors to calibrate (default every x, y, vx, vy sensor)
         errors=true             also fit correlated (Gauss-Markov) errors: white N_S + error states
 

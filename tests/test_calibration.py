@@ -12,7 +12,7 @@ import pytest
 import yaml
 from recording_factory import Drive, make_recording  # noqa: E402
 
-from trackfw.calibration import estimate_noise, process_residuals  # noqa: E402
+from trackfw.calibration import estimate_noise, fused_steps, process_residuals  # noqa: E402
 from trackfw.ego import PaperEgoCompensation  # noqa: E402
 from trackfw.errors import TrackfwError  # noqa: E402
 from trackfw.evaluation.matching import over_ground_velocity  # noqa: E402
@@ -71,6 +71,35 @@ def test_process_noise_is_the_cv_prediction_residual_in_the_tracking_frame() -> 
         x, _ = ego.compensate(x, P, cv.state_names, float(speed[k + 1]), float(yaw[k + 1]),
                               t[k + 1] - t[k])
         np.testing.assert_allclose(state[k + 1] - x[0], res[k], atol=1e-9)
+
+
+def test_fused_process_steps_are_the_fusing_trackers_own_steps() -> None:
+    # lidar at 25 Hz, radar at 15 Hz: each lidar frame's step starts at the frame
+    # before it, of either sensor; on a circle the residual grows with the step
+    drive = Drive(yaw_rate_rps=0.3, ego_speed_mps=15.0, target_speed_mps=15.0)
+    rec = make_recording(drive=drive, duration_s=5.0)
+    t0, t1 = fused_steps(rec, "lidar")
+    every = np.sort(rec.frames["t"].to_numpy())
+    lidar = np.sort(rec.frames.loc[rec.frames["sensor"] == "lidar", "t"].to_numpy())
+    assert np.array_equal(t1, lidar[lidar > every[0]])
+    for a, b in zip(t0, t1, strict=True):
+        assert a == every[every < b].max() or (a == b and (every == b).sum() > 1)
+    assert np.all(t1 - t0 <= 0.04 + 1e-9) and np.any(t1 - t0 < 0.04 - 1e-3)
+    res = process_residuals(rec, t1, start_t=t0)
+    w_t = drive.target_speed_mps * drive.curvature
+    np.testing.assert_allclose(np.hypot(res[:, 2], res[:, 3]),
+                               2 * drive.target_speed_mps * np.sin(w_t * (t1 - t0) / 2),
+                               rtol=1e-3, atol=1e-9)
+    # the fused P_S of the velocities: the mean square over those shorter steps
+    fused = estimate_noise([rec], inflation=1.0, process_steps="fused")
+    own = estimate_noise([rec], inflation=1.0)
+    for name in ("lidar", "radar"):
+        assert np.all(fused.sensors[name].process_var[2:] <
+                      own.sensors[name].process_var[2:]), name
+    np.testing.assert_allclose(fused.sensors["lidar"].process_var[2:],
+                               np.mean(res[:, 2:] ** 2, axis=0), rtol=1e-12)
+    with pytest.raises(TrackfwError, match="process_steps: must be sensor or fused"):
+        estimate_noise([rec], process_steps="every")
 
 
 def test_calibration_refuses_bad_input() -> None:

@@ -173,10 +173,13 @@ def _tracking_state(recording: Recording, t: FloatArray, target_id: int) -> Floa
 
 
 def process_residuals(recording: Recording, frame_t: Sequence[float] | FloatArray,
-                      target_id: int = 0) -> FloatArray:
+                      target_id: int = 0,
+                      start_t: Sequence[float] | FloatArray | None = None) -> FloatArray:
     """Residuals of the constant-velocity prediction between successive frame times.
 
-    For each pair ``(t0, t1)`` of successive times of ``frame_t``: the ground-truth state
+    For each pair ``(t0, t1)`` of successive times of ``frame_t`` (with ``start_t``: the
+    pairs ``(start_t[k], frame_t[k])``, the tracker's prediction steps when it fuses
+    several sensors, each from the frame before, of any sensor): the ground-truth state
     at ``t0`` in the tracking frame (:func:`_tracking_state`) is predicted to ``t1``
     (``p + dt v``, ``v``), mapped to the ego frame at ``t1`` with the paper's ego-motion
     compensation and the CAN odometry at ``t1``, and subtracted from the ground-truth
@@ -190,6 +193,8 @@ def process_residuals(recording: Recording, frame_t: Sequence[float] | FloatArra
         Increasing frame times of one sensor, s.
     target_id : int
         The instrumented target.
+    start_t : array_like, shape (F,), optional
+        The start of each step ending at ``frame_t[k]`` (``<= frame_t[k]``).
 
     Returns
     -------
@@ -199,20 +204,44 @@ def process_residuals(recording: Recording, frame_t: Sequence[float] | FloatArra
     """
     _require_ground_truth(recording)
     t = np.asarray(frame_t, dtype=np.float64).reshape(-1)
-    if t.size < 2:
-        return np.zeros((0, 4))
-    s = _tracking_state(recording, t, target_id)
-    dt = np.diff(t)
-    speed, yaw = odometry_at(recording, t[1:])
+    if start_t is None:
+        if t.size < 2:
+            return np.zeros((0, 4))
+        t0, t1 = t[:-1], t[1:]
+    else:
+        t0, t1 = np.asarray(start_t, dtype=np.float64).reshape(-1), t
+        if t0.size != t1.size or np.any(t0 > t1):
+            raise ValueError("start_t: one start per frame time, none after it")
+        if not t1.size:
+            return np.zeros((0, 4))
+    s0 = _tracking_state(recording, t0, target_id)
+    s1 = _tracking_state(recording, t1, target_id)
+    dt = t1 - t0
+    speed, yaw = odometry_at(recording, t1)
     theta = np.asarray(yaw, np.float64).reshape(-1) * dt
     d = np.asarray(speed, np.float64).reshape(-1) * dt
-    px = s[:-1, 0] + dt * s[:-1, 2] - d * np.cos(theta)
-    py = s[:-1, 1] + dt * s[:-1, 3] - d * np.sin(theta)
+    px = s0[:, 0] + dt * s0[:, 2] - d * np.cos(theta)
+    py = s0[:, 1] + dt * s0[:, 3] - d * np.sin(theta)
     c, sn = np.cos(theta), np.sin(theta)   # R(-theta) = [[c, s], [-s, c]]
     pred = np.stack([c * px + sn * py, -sn * px + c * py,
-                     c * s[:-1, 2] + sn * s[:-1, 3], -sn * s[:-1, 2] + c * s[:-1, 3]], axis=1)
-    res = s[1:] - pred
+                     c * s0[:, 2] + sn * s0[:, 3], -sn * s0[:, 2] + c * s0[:, 3]], axis=1)
+    res = s1 - pred
     return res[np.all(np.isfinite(res), axis=1)]
+
+
+def fused_steps(recording: Recording, sensor: str) -> tuple[FloatArray, FloatArray]:
+    """The prediction steps ``(start, end)`` of a tracker that fuses every sensor of
+    ``recording``, for the frames of ``sensor``: each of its frames (but the
+    recording's first) ends a step from the frame before it, of any sensor (frames in
+    time order; a frame at the same time as the one before it makes a step of zero
+    length, to which the tracker adds ``P_S`` too)."""
+    t_all = recording.frames["t"].to_numpy(dtype=np.float64)
+    names = recording.frames["sensor"].astype(str).to_numpy()
+    order = np.argsort(t_all, kind="stable")
+    t_all, names = t_all[order], names[order]
+    ends = np.flatnonzero(names == sensor)
+    ends = ends[ends > 0]
+    return t_all[ends - 1], t_all[ends]
 
 
 @dataclass(frozen=True)
@@ -549,7 +578,8 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
                    min_correlated_fraction: float = 0.1, min_time_constant_periods: float = 5.0,
                    min_increment_shape: float = 0.5, error_frame: str = "sensor",
                    error_objects: str = "target", equivalent_white: bool = False,
-                   static_speed_mps: float = 1.5) -> Calibration:
+                   static_speed_mps: float = 1.5, process_steps: str = "sensor"
+                   ) -> Calibration:
     """Estimate ``P_S`` and ``N_S`` (diagonals) of each sensor from drives with ground truth.
 
     Residuals are pooled over all recordings (every sample weighs the same).
@@ -581,6 +611,13 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
         a component that is correlated but gets no error state (too fast, or not
         Gaussian) takes, in ``N_S``, the white variance of the same low-frequency power
         (:meth:`GaussMarkovFit.equivalent_white_var`) instead of its mean square.
+    process_steps : str
+        The steps ``P_S`` is the mean square of: ``sensor``, between successive frames of
+        the sensor (its own frame period); ``fused``, the steps of a tracker that fuses
+        every sensor of the recording, each from the frame before, of any sensor
+        (:func:`fused_steps`): the tracker adds the sensor's ``P_S`` at each of them, so
+        with two sensors at the same rate the ``sensor`` estimate is added about twice
+        per frame period of each.
 
     Returns
     -------
@@ -611,6 +648,8 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
                           f"{error_objects!r}")
     if error_frame not in ("sensor", "line_of_sight"):
         raise ConfigError(f"error_frame: must be sensor or line_of_sight, got {error_frame!r}")
+    if process_steps not in ("sensor", "fused"):
+        raise ConfigError(f"process_steps: must be sensor or fused, got {process_steps!r}")
     if not (math.isfinite(min_time_constant_periods) and min_time_constant_periods >= 1):
         raise ConfigError(f"min_time_constant_periods: must be a number >= 1, got "
                           f"{min_time_constant_periods!r}")
@@ -632,7 +671,11 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
                        for r in parts]
             fr = rec.frames[rec.frames["sensor"].astype(str) == name]
             t = np.sort(fr["t"].to_numpy(dtype=np.float64))
-            proc.append(process_residuals(rec, t, target_id))
+            if process_steps == "fused":
+                t0, t1 = fused_steps(rec, name)
+                proc.append(process_residuals(rec, t1, target_id, start_t=t0))
+            else:
+                proc.append(process_residuals(rec, t, target_id))
             if t.size > 1:
                 periods.append(np.diff(t))
         m = np.concatenate(meas) if meas else np.zeros((0, 4))
