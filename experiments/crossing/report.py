@@ -78,8 +78,12 @@ def write_markdown(path: Path, run: dict[str, Any], df: pd.DataFrame) -> None:
         f"`{fig_name}`); regenerate with:",
         "",
         "```bash",
-        run["command"],
+        ("python experiments/crossing/likelihood.py && " if likelihood_rows(path.parent)
+         is not None else "") + run["command"],
         "```",
+        *(["", "(`likelihood.py` writes likelihood.csv and likelihood.md, which the "
+           "deferred-decisions reading below quotes.)"]
+          if likelihood_rows(path.parent) is not None else []),
         "",
         f"{run['environment']}; {run['elapsed_s'] / 60:.1f} min.",
         "",
@@ -175,12 +179,39 @@ def write_markdown(path: Path, run: dict[str, Any], df: pd.DataFrame) -> None:
         "the first in which gate-first GNN swaps at the crossing; it also shows the other "
         "modes that are common in that condition (see the table).",
         "",
-        *findings(df, run["conditions"]),
+        *findings(df, run["conditions"], likelihood_rows(path.parent)),
     ]
     path.write_text("\n".join(lines) + "\n")
 
 
-def findings(df: pd.DataFrame, conditions: list[str]) -> list[str]:
+def likelihood_rows(directory: Path) -> pd.DataFrame | None:
+    """likelihood.csv of ``directory`` (experiments/crossing/likelihood.py), if written."""
+    path = directory / "likelihood.csv"
+    return pd.read_csv(path) if path.is_file() else None
+
+
+def likelihood_sentence(df: pd.DataFrame, lk: pd.DataFrame) -> str:
+    """What likelihood.py found about the deferred-decision trackers' crossing swaps."""
+    parts = []
+    for (cond, scn), g in lk.groupby(["condition", "scenario"], sort=False):
+        seeds = set(g.loc[g["map_swapped"].astype(bool), "seed"].astype(int))
+        runs = df[(df["condition"] == cond) & (df["scenario"] == scn)]
+        said = []
+        for method in ("mht", "pmbm"):
+            swapped = set(runs.loc[(runs["method"] == method) & (runs["principal_swapped"] > 0),
+                                   "seed"].astype(int))
+            said.append(f"`{method}` swaps in {len(swapped)}, {len(swapped & seeds)} of them "
+                        f"among those")
+        parts.append(f"{cond} {scn.replace('_', ' ')}: the likeliest history ends swapped "
+                     f"in {len(seeds)}/{len(g)} runs ({'; '.join(said)})")
+    return (" Measured by `python experiments/crossing/likelihood.py` (likelihood.md: the "
+            "likeliest labelling of the two targets' detections under the trackers' own "
+            "motion and sensor models, by a beam search; a tracker that reports the "
+            "likeliest history swaps there whatever its pruning): " + "; ".join(parts) + ".")
+
+
+def findings(df: pd.DataFrame, conditions: list[str],
+             lk: pd.DataFrame | None = None) -> list[str]:
     """The reading of the tables, its numbers taken from them (true when re-run)."""
     g = df.groupby(["condition", "scenario", "method"])
 
@@ -285,7 +316,7 @@ def findings(df: pd.DataFrame, conditions: list[str]) -> list[str]:
         "among the hypotheses kept (N-scan window, number of global hypotheses): with "
         "the noisy condition's 1.2 m along-track noise the two tracks' along-track "
         "velocities are uncertain enough for a swapped history to score higher than the "
-        "true one.",
+        "true one." + ("" if lk is None else likelihood_sentence(df, lk)),
         "- **GM-PHD** (`gmphd`) keeps no memory of a missed object: a miss drops its "
         "weight to about `(1 - P_D) w`, below the extraction threshold, so its estimates "
         "drop out in missed frames (principal tracks count as lost when the last frame "
