@@ -16,7 +16,13 @@ without an error state, the white variance of the same low-frequency power
 (``equivalent_white=True``; ``--mean-square``: their mean square): the same estimate
 ``trackfw-calibrate errors=true error_frame=line_of_sight equivalent_white=true
 inflation=1`` writes.
-``--minutes`` runs a shorter drive (the report says which).
+``--minutes`` runs a shorter drive (the report says which). ``--process-steps fused``
+estimates ``P_S`` over the fusing tracker's own prediction steps (each from the frame
+before, of either sensor: ``trackfw-calibrate process_steps=fused``) instead of the
+sensor's frame period; ``--every-error`` gives every correlated component an error
+state, the lidar's held-and-redrawn velocities included (``min_increment_shape=0
+min_time_constant_periods=1``: a random hold redrawn at exponential times has the
+exponential autocorrelation of a Gauss-Markov error, which is all a linear filter uses).
 """
 
 from __future__ import annotations
@@ -36,8 +42,9 @@ HERE = Path(__file__).resolve().parent
 
 
 def calibrated_tracker(calibration: Any, error_frame: str = "line_of_sight",
-                       error_objects: str = "target",
-                       equivalent_white: bool = True) -> tuple[Any, dict[str, Any]]:
+                       error_objects: str = "target", equivalent_white: bool = True,
+                       process_steps: str = "sensor", every_error: bool = False
+                       ) -> tuple[Any, dict[str, Any]]:
     """The robust tracker with every noise estimated on ``calibration`` (inflation 1)."""
     from trackfw.builder import build_tracker
     from trackfw.calibration import estimate_noise
@@ -45,7 +52,9 @@ def calibrated_tracker(calibration: Any, error_frame: str = "line_of_sight",
 
     cal = estimate_noise([calibration], inflation=1.0, errors=True,
                          error_frame=error_frame, error_objects=error_objects,
-                         equivalent_white=equivalent_white)
+                         equivalent_white=equivalent_white, process_steps=process_steps,
+                         min_increment_shape=0.0 if every_error else 0.5,
+                         min_time_constant_periods=1.0 if every_error else 5.0)
     base = build_tracker(compose(ROBUST).tracker)
     sensors, noise = {}, {}
     for name, model in base.sensors.items():
@@ -68,13 +77,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--mean-square", action="store_true",
                     help="N_S of the components without error states: their mean square "
                          "(equivalent_white=False) instead of the equivalent white variance")
+    ap.add_argument("--process-steps", default="sensor", choices=("sensor", "fused"),
+                    help="trackfw-calibrate process_steps (default sensor)")
+    ap.add_argument("--every-error", action="store_true",
+                    help="an error state for every correlated component, the lidar's held "
+                         "velocities included (min_increment_shape=0 "
+                         "min_time_constant_periods=1)")
     ap.add_argument("--out", default=None,
                     help="file beside this one (default hour.json; hour_mean_square.json "
-                         "with --mean-square)")
+                         "with --mean-square, hour_fused_every.json with --process-steps "
+                         "fused --every-error)")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     tracker, noise = calibrated_tracker(drive(CALIBRATION_S, False, 1), args.error_frame,
-                                        args.error_objects, not args.mean_square)
+                                        args.error_objects, not args.mean_square,
+                                        args.process_steps, args.every_error)
     rec = drive(60.0 * args.minutes, False, 0)
     per_frame = track({"error states": tracker}, rec)["error states"]
     win = windows(per_frame)
@@ -85,12 +102,20 @@ def main(argv: list[str] | None = None) -> int:
     options += [f"--error-objects {args.error_objects}"] if args.error_objects != "target" \
         else []
     options += ["--mean-square"] if args.mean_square else []
+    options += [f"--process-steps {args.process_steps}"] if args.process_steps != "sensor" \
+        else []
+    options += ["--every-error"] if args.every_error else []
     out = {"command": " ".join(["python experiments/correlated/hour.py", *options]),
            "machine": f"{platform.machine()}, Python {platform.python_version()}",
            "path": tracker.path_for("lidar", "lidar", ("x", "y", "vx", "vy")),
            **summary(per_frame, win, rec, noise, elapsed)}
     out["equivalent_white"] = not args.mean_square
-    name = args.out or ("hour_mean_square.json" if args.mean_square else "hour.json")
+    out["process_steps"] = args.process_steps
+    out["every_error"] = args.every_error
+    stem = "hour" + ("_mean_square" if args.mean_square else "") + \
+        ("_fused" if args.process_steps == "fused" else "") + \
+        ("_every" if args.every_error else "")
+    name = args.out or f"{stem}.json"
     (HERE / name).write_text(json.dumps(out, indent=1) + "\n")
     print(json.dumps({k: v for k, v in out.items() if k != "noise"}, indent=1))
     return 0

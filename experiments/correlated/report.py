@@ -78,11 +78,12 @@ def write_results(directory: Path) -> Path:
     lines = [
         "# Correlated sensor errors: error states against tracker=best (issue 17)",
         "",
-        "Regenerate (about 1 h 30 min on two shared cores: the study 30 min, the scoring "
-        "12, each hour 20, the block diagnoses 2 each):",
+        "Regenerate (about 2 h on two shared cores: the study 30 min, the scoring "
+        "12, each hour 20-30, the block diagnoses 2 each):",
         "",
         "    python experiments/correlated/run.py && python experiments/correlated/hour.py "
         "&& python experiments/correlated/hour.py --mean-square "
+        "&& python experiments/correlated/hour.py --process-steps fused --every-error "
         "&& python experiments/correlated/nees_blocks.py "
         "&& python experiments/correlated/nees_blocks.py --mean-square "
         "&& python experiments/correlated/report.py",
@@ -159,7 +160,9 @@ def write_results(directory: Path) -> Path:
               markdown_table(pivot(scores, ("us_per_frame",)), ".0f"), ""]
     hours = {label: json.loads((directory / name).read_text())
              for label, name in (("equivalent white", "hour.json"),
-                                 ("mean square", "hour_mean_square.json"))
+                                 ("mean square", "hour_mean_square.json"),
+                                 ("P_S over the fused steps; every error modelled",
+                                  "hour_fused_every.json"))
              if (directory / name).is_file()}
     if hours:
         lines += [
@@ -170,7 +173,10 @@ def write_results(directory: Path) -> Path:
             "error_frame='line_of_sight', inflation=1)`: no manual inflation. N_S of the "
             "components without an error state (the lidar's velocities): the white "
             "variance of the same low-frequency power (`equivalent_white=True`, "
-            "docs/calibration.md), or their mean square (`--mean-square`)."
+            "docs/calibration.md), or their mean square (`--mean-square`); or P_S over the "
+            "fusing tracker's own steps and an error state for every correlated component, "
+            "the lidar's held velocities included (`--process-steps fused --every-error`, "
+            "experiments/correlated/hour.py)."
             + reliability_comparison(directory.parent / "reliability" / "long_run.json"), "",
             "| N_S without error states | command | NEES mean | in the 95 % band "
             "| above / below | per-minute mean | per-minute in band | position / velocity "
