@@ -208,14 +208,16 @@ def process_residuals(recording: Recording, frame_t: Sequence[float] | FloatArra
         if t.size < 2:
             return np.zeros((0, 4))
         t0, t1 = t[:-1], t[1:]
+        s = _tracking_state(recording, t, target_id)
+        s0, s1 = s[:-1], s[1:]
     else:
         t0, t1 = np.asarray(start_t, dtype=np.float64).reshape(-1), t
         if t0.size != t1.size or np.any(t0 > t1):
             raise ValueError("start_t: one start per frame time, none after it")
         if not t1.size:
             return np.zeros((0, 4))
-    s0 = _tracking_state(recording, t0, target_id)
-    s1 = _tracking_state(recording, t1, target_id)
+        s0 = _tracking_state(recording, t0, target_id)
+        s1 = _tracking_state(recording, t1, target_id)
     dt = t1 - t0
     speed, yaw = odometry_at(recording, t1)
     theta = np.asarray(yaw, np.float64).reshape(-1) * dt
