@@ -98,6 +98,10 @@ def test_fused_process_steps_are_the_fusing_trackers_own_steps() -> None:
                       own.sensors[name].process_var[2:]), name
     np.testing.assert_allclose(fused.sensors["lidar"].process_var[2:],
                                np.mean(res[:, 2:] ** 2, axis=0), rtol=1e-12)
+    # the written config says which steps its P_S is of
+    assert "process_steps=fused" in fused.tracker_config()
+    assert "sensor's frame period" in own.tracker_config()
+    assert "process_steps" not in own.tracker_config()
     with pytest.raises(TrackfwError, match="process_steps: must be sensor or fused"):
         estimate_noise([rec], process_steps="every")
 

@@ -468,11 +468,14 @@ class Calibration:
         values").
     recordings : list of (str, float)
         Names and durations (s) of the drives used.
+    process_steps : str
+        The steps ``P_S`` was estimated over (:func:`estimate_noise`).
     """
 
     sensors: dict[str, SensorNoise]
     inflation: float
     recordings: list[tuple[str, float]] = field(default_factory=list)
+    process_steps: str = "sensor"
 
     def noise_values(self) -> dict[str, dict[str, list[float]]]:
         """The inflated diagonals: ``{sensor: {"process_noise_var": [...],
@@ -539,7 +542,10 @@ class Calibration:
             f"{self.inflation:g}.",
             "# N_S: mean square of the sensor's target residuals (relative_rate velocities);",
             "# P_S: mean square of the constant-velocity prediction residual over the",
-            "# sensor's frame period, in the tracking frame (velocity over ground).",
+            ("# sensor's frame period" if self.process_steps == "sensor" else
+             "# fusing tracker's steps to each of the sensor's frames (from the frame before,"
+             "\n# of any sensor: process_steps=fused)")
+            + ", in the tracking frame (velocity over ground).",
             "# Use: trackfw-run --config-dir=DIR tracker=NAME (this file is DIR/tracker/"
             "NAME.yaml)",
             "defaults:",
@@ -555,7 +561,7 @@ class Calibration:
                 "    _target_: trackfw.sensors.LinearSensor",
                 f"    process_noise_var: {_fmt(v['process_noise_var'])}"
                 f"  # raw {_fmt(n.process_var)}, period {n.period_s:.4g} s, "
-                f"{n.n_process} pairs",
+                f"{n.n_process} {'pairs' if self.process_steps == 'sensor' else 'steps'}",
                 f"    measurement_noise_var: {_fmt(v['measurement_noise_var'])}"
                 f"  # raw {_fmt(n.measurement_var)}, bias {_fmt(n.measurement_bias)}, "
                 f"{n.n_measurement} frames" + (", white part where an error state"
@@ -707,7 +713,8 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
             period_s=period, n_measurement=len(m), n_process=len(p), errors=fits,
             error_frame=error_frame, equivalent_white=equivalent_white)
     return Calibration(sensors=out, inflation=float(inflation),
-                       recordings=[(r.name, r.duration_s) for r in recordings])
+                       recordings=[(r.name, r.duration_s) for r in recordings],
+                       process_steps=process_steps)
 
 
 def write_tracker_config(calibration: Calibration, path: str | Path,
