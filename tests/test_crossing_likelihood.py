@@ -16,9 +16,9 @@ from experiments.crossing.likelihood import (  # noqa: E402
     UNMEASURED_VAR,
     Filter,
     best_history,
-    cv_matrices,
     log_likelihood,
 )
+from trackfw.motion import ConstantVelocity  # noqa: E402
 
 filterpy = pytest.importorskip("filterpy.kalman")
 
@@ -41,9 +41,9 @@ def _detections(rng: np.random.Generator, n: int, start: tuple[float, float],
 def test_filter_log_likelihood_is_filterpys() -> None:
     rng = np.random.default_rng(3)
     zs = _detections(rng, 60, (10.0, 1.0), (-0.5, 0.2), miss=0.2)
-    F, Q = cv_matrices(DT, Q_PSD)
+    cv = ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=Q_PSD)
     kf = filterpy.KalmanFilter(dim_x=4, dim_z=2)
-    kf.F, kf.Q, kf.R, kf.H = F, Q, R, np.eye(2, 4)
+    kf.F, kf.Q, kf.R, kf.H = cv.transition(DT), cv.noise(DT), R, np.eye(2, 4)
     total, born = 0.0, False
     for z in zs:
         if born:

@@ -218,7 +218,8 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     if everything is None or not everything.N:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
     k_all = np.repeat(np.arange(len(tables)), [t.N for t in tables])
-    shown = np.flatnonzero(tracker.manager.reported(everything, np.asarray(out_t)[k_all]))
+    t_of = np.asarray(out_t)
+    shown = np.flatnonzero(tracker.manager.reported(everything, t_of[k_all]))
     k_row = k_all[shown]
     if not k_row.size:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
@@ -226,7 +227,7 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     x, P = tracker.report_rows(everything, np.asarray(speed)[k_row],
                                np.asarray(yaw_rate)[k_row], shown)
     tracks = pd.DataFrame({
-        "t": np.asarray(out_t)[k_row],
+        "t": t_of[k_row],
         "sensor": _taken(out_sensor, k_row),
         "frame": np.asarray(out_frame)[k_row],
         "output_frame": k_row,

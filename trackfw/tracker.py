@@ -587,8 +587,9 @@ class Tracker(Component):
                                      self.velocity == "over_ground",
                                      np.asarray(speed_mps, float),
                                      np.asarray(yaw_rate_rps, float))
-            tracks = tracks.take(rows)
-        x, P = tracks.x, tracks.P
+            x, P = tracks.x[rows], tracks.P[rows]    # only the two fields reported
+        else:
+            x, P = tracks.x, tracks.P
         K = x.shape[0]
         if self.velocity != "over_ground":
             xo = np.stack([0.0 + x[:, i0], 0.0 + x[:, i1], 0.0 + x[:, i2], 0.0 + x[:, i3]],

@@ -53,17 +53,12 @@ def _tracker(overrides: list[str]) -> Any:
     return trackfw.build(tracker_node(["tracker=best", *overrides]))
 
 
-def mse_ratio(metrics: pd.DataFrame) -> float:
-    """The mean over x, y, vx, vy of fused MSE / the better raw sensor's (pooled runs)."""
-    from trackfw.evaluation.objective import mse_ratio as ratio
-    return float(ratio(metrics, "mean"))
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--only", nargs="*", help="candidate names (default: all)")
     args = ap.parse_args(argv)
+    from trackfw.evaluation.objective import mse_ratio
     from trackfw.pipeline import track_and_score
     from trackfw.simulate import load_scenario, simulate
 
@@ -80,7 +75,8 @@ def main(argv: list[str] | None = None) -> int:
             mot = res.mot[(res.mot["source"] == "fusion") & (res.mot["run"] == "all")
                           ].set_index("metric")["value"]
             row = {"candidate": name, "scenario": scenario, "overrides": " ".join(overrides),
-                   **{m: float(mot[m]) for m in METRICS}, "mse_ratio": mse_ratio(res.metrics),
+                   **{m: float(mot[m]) for m in METRICS},
+                   "mse_ratio": float(mse_ratio(res.metrics, "mean")),
                    "seconds": time.perf_counter() - t0}
             rows.append(row)
             print(f"{name:36s} {scenario:8s} idf1 {row['idf1']:.4f} idsw/min "

@@ -36,21 +36,10 @@ from experiments.crossing.run import (
     make_frames,
     side_by_side,
 )
+from trackfw.motion import ConstantVelocity
 
 HERE = Path(__file__).resolve().parent
 UNMEASURED_VAR = 25.0      # the trackers' LinearSensor(unmeasured_var=25.0): a birth's velocity
-
-
-def cv_matrices(dt: float, q: float) -> tuple[np.ndarray, np.ndarray]:
-    """``F`` and the continuous-white-noise ``Q`` of constant velocity on x, y, vx, vy."""
-    F = np.eye(4)
-    F[0, 2] = F[1, 3] = dt
-    Q = np.zeros((4, 4))
-    for a in range(2):
-        Q[a, a] = q * dt ** 3 / 3
-        Q[a, a + 2] = Q[a + 2, a] = q * dt ** 2 / 2
-        Q[a + 2, a + 2] = q * dt
-    return F, Q
 
 
 class Filter:
@@ -58,7 +47,8 @@ class Filter:
     scores nothing, as a birth); ``ll`` sums ``log N(z; H x, S)`` of its updates."""
 
     def __init__(self, dt: float, q: float, R: np.ndarray) -> None:
-        self.F, self.Q = cv_matrices(dt, q)
+        cv = ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=q)
+        self.F, self.Q = cv.transition(dt), cv.noise(dt)
         self.R = R
         self.x: np.ndarray | None = None
         self.P = np.zeros((4, 4))
@@ -95,10 +85,7 @@ class Filter:
 def log_likelihood(z_of: list[np.ndarray | None], dt: float, q: float,
                    R: np.ndarray) -> float:
     """The log-likelihood of one filter fed ``z_of[k]`` (or nothing) at frame ``k``."""
-    f = Filter(dt, q, R)
-    for z in z_of:
-        f.step(z)
-    return f.ll
+    return continued(Filter(dt, q, R), z_of)
 
 
 def prefixes(z_of: list[np.ndarray | None], dt: float, q: float,

@@ -61,10 +61,7 @@ def buffers(tracks: TrackTable) -> tuple[np.ndarray, np.ndarray] | None:
 
 def packed(tracks: TrackTable, r: int) -> tuple[np.ndarray, np.ndarray]:
     """The buffers behind ``tracks`` (made by :func:`unpack`), else a packed copy."""
-    bufs = tracks.__dict__.get(_ATTR)
-    if bufs is not None:
-        return bufs  # type: ignore[no-any-return]
-    return pack(tracks, r)
+    return buffers(tracks) or pack(tracks, r)
 
 
 _VIEWS = ("x", "P", "track_id", "born_t", "hits", "misses", "status", "history",
