@@ -26,7 +26,7 @@ from trackfw.cli.collect import collect, summary_table
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 EXPERIMENTS = ["association", "motion", "management", "ego", "process_noise", "gating",
-               "velocity", "sensors", "best"]
+               "velocity", "sensors", "best", "deferred"]
 
 
 def main(argv: list[str] | None = None) -> int:
