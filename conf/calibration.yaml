@@ -25,6 +25,10 @@ inflation: 1.5         # every raw variance is multiplied by this (>= 1)
 process_steps: sensor  # P_S over the steps between the sensor's own frames (sensor), or
                        # over a fusing tracker's steps, from the frame before of any
                        # sensor (fused: what the tracker adds P_S at)
+process_horizon: step  # P_S: the mean square of single steps (step), or the variance per
+                       # step of the white noise that moves the state as far over the
+                       # filter's memory (memory: smooth manoeuvres count in full, the
+                       # ground truth's own white error cancels)
 sensors: null          # sensors to calibrate (list); null = every sensor measuring x, y, vx, vy
 errors: false          # also fit each component's Gauss-Markov error (autocovariance) and
                        # write it as the sensor's error (trackfw.sensors.GaussMarkovError)
@@ -70,6 +74,7 @@ hydra:
         base=paper              the tracker config the estimates complete
         inflation=F             every raw variance times F (>= 1, default 1.5)
         process_steps=fused     P_S over a fusing tracker's steps (default sensor: its own frames)
+        process_horizon=memory  P_S per step over the filter's memory (default step: single steps)
         sensors=[lidar,radar]   the sensors to calibrate (default every x, y, vx, vy sensor)
         errors=true             also fit correlated (Gauss-Markov) errors: white N_S + error states
 

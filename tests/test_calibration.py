@@ -12,7 +12,14 @@ import pytest
 import yaml
 from recording_factory import Drive, make_recording  # noqa: E402
 
-from trackfw.calibration import estimate_noise, fused_steps, process_residuals  # noqa: E402
+from trackfw.calibration import (  # noqa: E402
+    estimate_noise,
+    fused_steps,
+    long_run_var,
+    memory_horizons,
+    memory_steps,
+    process_residuals,
+)
 from trackfw.ego import PaperEgoCompensation  # noqa: E402
 from trackfw.errors import TrackfwError  # noqa: E402
 from trackfw.evaluation.matching import over_ground_velocity  # noqa: E402
@@ -104,6 +111,82 @@ def test_fused_process_steps_are_the_fusing_trackers_own_steps() -> None:
     assert "process_steps" not in own.tracker_config()
     with pytest.raises(TrackfwError, match="process_steps: must be sensor or fused"):
         estimate_noise([rec], process_steps="every")
+
+
+def test_long_run_variance_counts_lasting_errors_and_cancels_differenced_ones() -> None:
+    rng = np.random.default_rng(3)
+    white = rng.standard_normal((20000, 4)) * np.array([1.0, 2.0, 0.5, 0.1])
+    # one step: the mean square; white noise: the same per step over any horizon
+    np.testing.assert_allclose(long_run_var([white], 1), np.mean(white ** 2, axis=0),
+                               rtol=1e-12)
+    np.testing.assert_allclose(long_run_var([white], 20), [1.0, 4.0, 0.25, 0.01], rtol=0.06)
+    # the sums of H successive values, by hand, on two series pooled window by window
+    a, b = white[:50], white[50:80]
+    sums = [x[k:k + 7].sum(axis=0) for x in (a, b) for k in range(len(x) - 6)]
+    np.testing.assert_allclose(long_run_var([a, b], 7), np.mean(np.square(sums), axis=0) / 7,
+                               rtol=1e-12)
+    # a white error entering two successive steps with opposite signs (a ground truth's
+    # own noise in differenced residuals) cancels to 2 / H of its share
+    e = rng.standard_normal((20001, 4))
+    diff = e[1:] - e[:-1]
+    np.testing.assert_allclose(long_run_var([diff], 1), 2.0, rtol=0.05)
+    np.testing.assert_allclose(long_run_var([diff], 40), 2.0 / 40, rtol=0.06)
+    # a value held for 10 steps: a window starting j steps into a hold sums (10 - j) of
+    # it and j of the next, so the long-run variance over 10 steps is the mean over j of
+    # ((10 - j)^2 + j^2) / 10 = 6.7 times the mean square (a white filter would count
+    # each hold as 10 independent values)
+    held = np.repeat(rng.standard_normal((4000, 4)), 10, axis=0)
+    lr = long_run_var([held], 10) / np.mean(held ** 2, axis=0)
+    np.testing.assert_allclose(lr, 6.7, rtol=0.05)
+    assert np.all(np.isnan(long_run_var([white[:3]], 5)))
+    with pytest.raises(ValueError, match="steps must be >= 1"):
+        long_run_var([white], 0)
+
+
+def test_memory_steps_is_the_steady_state_gain_of_a_scalar_kalman_filter() -> None:
+    for q, r in ((1e-3, 2.0), (0.5, 0.1), (1e-6, 1.0)):
+        P = 1.0
+        for _ in range(200000):
+            prior = P + q
+            K = prior / (prior + r)
+            P = (1 - K) * prior
+        assert memory_steps(q, r) == pytest.approx(1.0 / K, rel=1e-6)
+    assert memory_steps(0.0, 1.0) == float("inf")
+    # the fixed point: H = memory_steps(long_run_var(H), r) for a velocity whose steps
+    # are white (every horizon gives the same variance): one pass
+    rng = np.random.default_rng(4)
+    steps = rng.standard_normal((40000, 4)) * np.sqrt([1e-3, 1e-3, 1e-3, 4e-3])
+    hx, hy = memory_horizons([steps], [2.0, 2.0])
+    assert hx == round(memory_steps(float(long_run_var([steps], hx)[2]), 2.0))
+    assert hy == round(memory_steps(float(long_run_var([steps], hy)[3]), 2.0))
+    assert hx > hy > 1     # a livelier velocity is averaged over fewer steps
+
+
+def test_process_horizon_memory_writes_the_long_run_variance_and_says_so() -> None:
+    drive = Drive(yaw_rate_rps=0.1, ego_speed_mps=15.0, target_speed_mps=12.0)
+    rec = noisy_recording(drive, duration_s=60.0, seed=5)
+    step = estimate_noise([rec], inflation=1.0)
+    mem = estimate_noise([rec], inflation=1.0, process_horizon="memory")
+    for name in ("lidar", "radar"):
+        a, b = step.sensors[name], mem.sensors[name]
+        assert a.process_horizon_steps is None
+        hx, hy = b.process_horizon_steps[:2]
+        assert b.process_horizon_steps == (hx, hy, hx, hy) and hx >= 1 and hy >= 1
+        t = np.sort(rec.frames.loc[rec.frames["sensor"] == name, "t"].to_numpy())
+        res = process_residuals(rec, t)
+        np.testing.assert_allclose(a.process_var, np.mean(res ** 2, axis=0), rtol=1e-12)
+        np.testing.assert_allclose(
+            b.process_var, [long_run_var([res], h)[k]
+                            for k, h in enumerate(b.process_horizon_steps)], rtol=1e-12)
+        assert np.array_equal(a.measurement_var, b.measurement_var)
+    # on a steady turn the velocity turns the same way at every step: over the memory
+    # its residuals add up, so the per-step variance grows
+    assert np.all(mem.sensors["lidar"].process_var[2:] > step.sensors["lidar"].process_var[2:])
+    text = mem.tracker_config()
+    assert "process_horizon=memory" in text and "H [" in text
+    assert "process_horizon" not in step.tracker_config()
+    with pytest.raises(TrackfwError, match="process_horizon: must be step or memory"):
+        estimate_noise([rec], process_horizon="long")
 
 
 def test_calibration_refuses_bad_input() -> None:

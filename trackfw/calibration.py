@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -60,6 +60,9 @@ __all__ = [
     "estimate_noise",
     "measurement_residuals",
     "process_residuals",
+    "long_run_var",
+    "memory_horizons",
+    "memory_steps",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -246,6 +249,65 @@ def fused_steps(recording: Recording, sensor: str) -> tuple[FloatArray, FloatArr
     return t_all[ends - 1], t_all[ends]
 
 
+def long_run_var(series: Sequence[FloatArray], steps: int) -> FloatArray:
+    """(4,) the mean square of the sums of ``steps`` successive residuals, divided by
+    ``steps``, over every window of each series (each (P, 4), one per drive).
+
+    With ``steps = 1`` the mean square. It is the variance per step of a white noise whose
+    sum over ``steps`` steps has the variance of the residuals' sum: residuals that
+    keep their sign for a while (a smooth manoeuvre: accelerations correlated over many
+    steps) count more than their mean square, and a white error of the ground truth
+    itself, which enters two successive residuals with opposite signs, is cancelled to
+    ``2 / steps`` of its share."""
+    k = int(steps)
+    if k < 1:
+        raise ValueError(f"steps must be >= 1, got {steps!r}")
+    total, count = np.zeros(4), 0
+    for r in series:
+        r = np.asarray(r, dtype=np.float64).reshape(-1, 4)
+        if len(r) < k:
+            continue
+        c = np.concatenate([np.zeros((1, 4)), np.cumsum(r, axis=0)])
+        s = c[k:] - c[:-k]
+        total += np.sum(s * s, axis=0)
+        count += len(s)
+    return total / (k * count) if count else np.full(4, np.nan)
+
+
+def memory_steps(q: float, r: float) -> float:
+    """``1 / K`` of the steady-state Kalman gain of a random walk with variance ``q`` per
+    step observed directly at every step with white noise of variance ``r``: the number
+    of steps the filter averages over (``P^- = (q + sqrt(q^2 + 4 q r)) / 2``,
+    ``K = P^- / (P^- + r)``); infinite for ``q = 0``."""
+    if not (q > 0):
+        return math.inf
+    prior = 0.5 * (q + math.sqrt(q * q + 4.0 * q * r))
+    return (prior + r) / prior
+
+
+def memory_horizons(series: Sequence[FloatArray],
+                    velocity_noise_var: Sequence[float] | FloatArray,
+                    max_iterations: int = 50) -> tuple[int, int]:
+    """The horizons (steps) of ``x``/``vx`` and ``y``/``vy`` for :func:`long_run_var`:
+    the fixed point ``H = memory_steps(long_run_var(series, H)[v], r_v)`` of each
+    velocity component ``v`` with its measurement noise ``r_v``, from ``H = 1`` (at most
+    a quarter of the longest series; the last value if it does not settle)."""
+    longest = max((len(r) for r in series), default=0)
+    cap = max(1, longest // 4)
+    out = []
+    for axis in (0, 1):
+        H = 1
+        for _ in range(max_iterations):
+            q = float(long_run_var(series, H)[2 + axis])
+            m = memory_steps(q, float(velocity_noise_var[axis]))
+            nxt = int(min(cap, max(1, round(m)))) if math.isfinite(m) else cap
+            if nxt == H:
+                break
+            H = nxt
+        out.append(H)
+    return out[0], out[1]
+
+
 @dataclass(frozen=True)
 class SensorNoise:
     """Raw noise estimates of one sensor (diagonals, before inflation).
@@ -259,11 +321,16 @@ class SensorNoise:
     measurement_bias : ndarray, shape (4,)
         Mean of the measurement residuals (m, m/s); part of ``measurement_var``.
     process_var : ndarray, shape (4,)
-        Mean square of the prediction residuals over the sensor's frame period.
+        Mean square of the prediction residuals over the sensor's frame period (the
+        steps of ``process_steps``), or with ``process_horizon="memory"`` their
+        :func:`long_run_var` over ``process_horizon_steps``.
     period_s : float
         Median frame period of the sensor, s.
     n_measurement, n_process : int
         Number of residuals behind each estimate.
+    process_horizon_steps : tuple of 4 int, optional
+        The horizons of ``process_var`` on ``x, y, vx, vy`` (``process_horizon="memory"``);
+        None: the mean square of single steps.
     """
 
     sensor: str
@@ -276,6 +343,19 @@ class SensorNoise:
     errors: tuple[GaussMarkovFit, ...] | None = None
     error_frame: str = "sensor"
     equivalent_white: bool = False
+    process_horizon_steps: tuple[int, int, int, int] | None = None
+
+    @property
+    def velocity_noise_var(self) -> FloatArray:
+        """(2,) the velocity measurement noise a tracker meets: ``N_S`` of the velocity
+        components (:attr:`white_var`) plus, where they have an error state, its
+        variance (in the ``line_of_sight`` frame: along and across the line of sight)."""
+        out = np.array(self.white_var[2:], dtype=np.float64)
+        if self.errors is not None:
+            for k in self.correlated:
+                if k >= 2:
+                    out[k - 2] += self.errors[k].correlated_var
+        return out
 
     @property
     def correlated(self) -> list[int]:
@@ -470,12 +550,16 @@ class Calibration:
         Names and durations (s) of the drives used.
     process_steps : str
         The steps ``P_S`` was estimated over (:func:`estimate_noise`).
+    process_horizon : str
+        ``step`` or ``memory``: ``P_S`` from single steps or over the filter's memory
+        (:func:`estimate_noise`).
     """
 
     sensors: dict[str, SensorNoise]
     inflation: float
     recordings: list[tuple[str, float]] = field(default_factory=list)
     process_steps: str = "sensor"
+    process_horizon: str = "step"
 
     def noise_values(self) -> dict[str, dict[str, list[float]]]:
         """The inflated diagonals: ``{sensor: {"process_noise_var": [...],
@@ -545,7 +629,11 @@ class Calibration:
             ("# sensor's frame period" if self.process_steps == "sensor" else
              "# fusing tracker's steps to each of the sensor's frames (from the frame before,"
              "\n# of any sensor: process_steps=fused)")
-            + ", in the tracking frame (velocity over ground).",
+            + ", in the tracking frame (velocity over ground)"
+            + ("." if self.process_horizon == "step" else
+               ";\n# per step over the filter's memory (process_horizon=memory: the mean "
+               "square of the sums\n# of H successive residuals over H, H the steps a "
+               "steady-state filter averages over)."),
             "# Use: trackfw-run --config-dir=DIR tracker=NAME (this file is DIR/tracker/"
             "NAME.yaml)",
             "defaults:",
@@ -561,7 +649,9 @@ class Calibration:
                 "    _target_: trackfw.sensors.LinearSensor",
                 f"    process_noise_var: {_fmt(v['process_noise_var'])}"
                 f"  # raw {_fmt(n.process_var)}, period {n.period_s:.4g} s, "
-                f"{n.n_process} {'pairs' if self.process_steps == 'sensor' else 'steps'}",
+                f"{n.n_process} {'pairs' if self.process_steps == 'sensor' else 'steps'}"
+                + ("" if n.process_horizon_steps is None else
+                   f", H {list(n.process_horizon_steps)} steps"),
                 f"    measurement_noise_var: {_fmt(v['measurement_noise_var'])}"
                 f"  # raw {_fmt(n.measurement_var)}, bias {_fmt(n.measurement_bias)}, "
                 f"{n.n_measurement} frames" + (", white part where an error state"
@@ -586,8 +676,8 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
                    min_correlated_fraction: float = 0.1, min_time_constant_periods: float = 5.0,
                    min_increment_shape: float = 0.5, error_frame: str = "sensor",
                    error_objects: str = "target", equivalent_white: bool = False,
-                   static_speed_mps: float = 1.5, process_steps: str = "sensor"
-                   ) -> Calibration:
+                   static_speed_mps: float = 1.5, process_steps: str = "sensor",
+                   process_horizon: str = "step") -> Calibration:
     """Estimate ``P_S`` and ``N_S`` (diagonals) of each sensor from drives with ground truth.
 
     Residuals are pooled over all recordings (every sample weighs the same).
@@ -626,6 +716,17 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
         (:func:`fused_steps`): the tracker adds the sensor's ``P_S`` at each of them, so
         with two sensors at the same rate the ``sensor`` estimate is added about twice
         per frame period of each.
+    process_horizon : str
+        ``step``: ``P_S`` is the mean square of the single steps' residuals. ``memory``:
+        the variance per step of the white noise that moves the state as far as the
+        residuals do over the filter's memory, :func:`long_run_var` over ``H`` steps,
+        ``H`` the fixed point of :func:`memory_horizons` (the steps a steady-state
+        filter of each velocity component averages over, with that variance and the
+        sensor's velocity noise :attr:`SensorNoise.velocity_noise_var`); the position
+        components take the horizon of their axis' velocity. A target's accelerations
+        are correlated over many steps, so a white ``P_S`` of single steps lets the
+        filter believe its velocity for longer than it holds; and the ground truth's own
+        white error, which single steps count twice, cancels over ``H`` steps.
 
     Returns
     -------
@@ -658,6 +759,8 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
         raise ConfigError(f"error_frame: must be sensor or line_of_sight, got {error_frame!r}")
     if process_steps not in ("sensor", "fused"):
         raise ConfigError(f"process_steps: must be sensor or fused, got {process_steps!r}")
+    if process_horizon not in ("step", "memory"):
+        raise ConfigError(f"process_horizon: must be step or memory, got {process_horizon!r}")
     if not (math.isfinite(min_time_constant_periods) and min_time_constant_periods >= 1):
         raise ConfigError(f"min_time_constant_periods: must be a number >= 1, got "
                           f"{min_time_constant_periods!r}")
@@ -707,14 +810,20 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
                 [(r["t"].to_numpy(np.float64), r[c].to_numpy(np.float64)) for r in series],
                 period, max_lag_s, min_correlated_fraction, min_time_constant_periods,
                 min_increment_shape) for c in COMPONENTS)
-        out[name] = SensorNoise(
+        noise = SensorNoise(
             sensor=name, measurement_var=np.mean(m ** 2, axis=0),
             measurement_bias=np.mean(m, axis=0), process_var=np.mean(p ** 2, axis=0),
             period_s=period, n_measurement=len(m), n_process=len(p), errors=fits,
             error_frame=error_frame, equivalent_white=equivalent_white)
+        if process_horizon == "memory":
+            hx, hy = memory_horizons(proc, noise.velocity_noise_var)
+            horizons = (hx, hy, hx, hy)
+            var = np.array([long_run_var(proc, h)[k] for k, h in enumerate(horizons)])
+            noise = replace(noise, process_var=var, process_horizon_steps=horizons)
+        out[name] = noise
     return Calibration(sensors=out, inflation=float(inflation),
                        recordings=[(r.name, r.duration_s) for r in recordings],
-                       process_steps=process_steps)
+                       process_steps=process_steps, process_horizon=process_horizon)
 
 
 def write_tracker_config(calibration: Calibration, path: str | Path,

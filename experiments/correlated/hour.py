@@ -23,6 +23,10 @@ sensor's frame period; ``--every-error`` gives every correlated component an err
 state, the lidar's held-and-redrawn velocities included (``min_increment_shape=0
 min_time_constant_periods=1``: a random hold redrawn at exponential times has the
 exponential autocorrelation of a Gauss-Markov error, which is all a linear filter uses).
+``--process-horizon memory`` estimates ``P_S`` per step over the filter's memory
+(``trackfw-calibrate process_horizon=memory``: the white noise per step that moves the
+state as far as the residuals do over the steps a steady-state filter averages over)
+instead of from single steps (writes hour_memory.json).
 """
 
 from __future__ import annotations
@@ -43,8 +47,8 @@ HERE = Path(__file__).resolve().parent
 
 def calibrated_tracker(calibration: Any, error_frame: str = "line_of_sight",
                        error_objects: str = "target", equivalent_white: bool = True,
-                       process_steps: str = "sensor", every_error: bool = False
-                       ) -> tuple[Any, dict[str, Any]]:
+                       process_steps: str = "sensor", every_error: bool = False,
+                       process_horizon: str = "step") -> tuple[Any, dict[str, Any]]:
     """The robust tracker with every noise estimated on ``calibration`` (inflation 1)."""
     from trackfw.builder import build_tracker
     from trackfw.calibration import estimate_noise
@@ -53,6 +57,7 @@ def calibrated_tracker(calibration: Any, error_frame: str = "line_of_sight",
     cal = estimate_noise([calibration], inflation=1.0, errors=True,
                          error_frame=error_frame, error_objects=error_objects,
                          equivalent_white=equivalent_white, process_steps=process_steps,
+                         process_horizon=process_horizon,
                          min_increment_shape=0.0 if every_error else 0.5,
                          min_time_constant_periods=1.0 if every_error else 5.0)
     base = build_tracker(compose(ROBUST).tracker)
@@ -79,6 +84,8 @@ def main(argv: list[str] | None = None) -> int:
                          "(equivalent_white=False) instead of the equivalent white variance")
     ap.add_argument("--process-steps", default="sensor", choices=("sensor", "fused"),
                     help="trackfw-calibrate process_steps (default sensor)")
+    ap.add_argument("--process-horizon", default="step", choices=("step", "memory"),
+                    help="trackfw-calibrate process_horizon (default step)")
     ap.add_argument("--every-error", action="store_true",
                     help="an error state for every correlated component, the lidar's held "
                          "velocities included (min_increment_shape=0 "
@@ -86,12 +93,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default=None,
                     help="file beside this one (default hour.json; hour_mean_square.json "
                          "with --mean-square, hour_fused_every.json with --process-steps "
-                         "fused --every-error)")
+                         "fused --every-error, hour_memory.json with --process-horizon "
+                         "memory)")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     tracker, noise = calibrated_tracker(drive(CALIBRATION_S, False, 1), args.error_frame,
                                         args.error_objects, not args.mean_square,
-                                        args.process_steps, args.every_error)
+                                        args.process_steps, args.every_error,
+                                        args.process_horizon)
     rec = drive(60.0 * args.minutes, False, 0)
     per_frame = track({"error states": tracker}, rec)["error states"]
     win = windows(per_frame)
@@ -105,6 +114,8 @@ def main(argv: list[str] | None = None) -> int:
     options += [f"--process-steps {args.process_steps}"] if args.process_steps != "sensor" \
         else []
     options += ["--every-error"] if args.every_error else []
+    options += [f"--process-horizon {args.process_horizon}"] \
+        if args.process_horizon != "step" else []
     out = {"command": " ".join(["python experiments/correlated/hour.py", *options]),
            "machine": f"{platform.machine()}, Python {platform.python_version()}",
            "path": tracker.path_for("lidar", "lidar", ("x", "y", "vx", "vy")),
@@ -112,9 +123,11 @@ def main(argv: list[str] | None = None) -> int:
     out["equivalent_white"] = not args.mean_square
     out["process_steps"] = args.process_steps
     out["every_error"] = args.every_error
+    out["process_horizon"] = args.process_horizon
     stem = "hour" + ("_mean_square" if args.mean_square else "") + \
         ("_fused" if args.process_steps == "fused" else "") + \
-        ("_every" if args.every_error else "")
+        ("_every" if args.every_error else "") + \
+        ("_memory" if args.process_horizon == "memory" else "")
     name = args.out or f"{stem}.json"
     (HERE / name).write_text(json.dumps(out, indent=1) + "\n")
     print(json.dumps({k: v for k, v in out.items() if k != "noise"}, indent=1))

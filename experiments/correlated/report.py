@@ -84,6 +84,7 @@ def write_results(directory: Path) -> Path:
         "    python experiments/correlated/run.py && python experiments/correlated/hour.py "
         "&& python experiments/correlated/hour.py --mean-square "
         "&& python experiments/correlated/hour.py --process-steps fused --every-error "
+        "&& python experiments/correlated/hour.py --process-horizon memory "
         "&& python experiments/correlated/nees_blocks.py "
         "&& python experiments/correlated/nees_blocks.py --mean-square "
         "&& python experiments/correlated/report.py",
@@ -162,7 +163,9 @@ def write_results(directory: Path) -> Path:
              for label, name in (("equivalent white", "hour.json"),
                                  ("mean square", "hour_mean_square.json"),
                                  ("P_S over the fused steps; every error modelled",
-                                  "hour_fused_every.json"))
+                                  "hour_fused_every.json"),
+                                 ("equivalent white; P_S over the filter's memory",
+                                  "hour_memory.json"))
              if (directory / name).is_file()}
     if hours:
         lines += [
@@ -176,7 +179,9 @@ def write_results(directory: Path) -> Path:
             "docs/calibration.md), or their mean square (`--mean-square`); or P_S over the "
             "fusing tracker's own steps and an error state for every correlated component, "
             "the lidar's held velocities included (`--process-steps fused --every-error`, "
-            "experiments/correlated/hour.py)."
+            "experiments/correlated/hour.py); or P_S per step over the filter's memory "
+            "(`--process-horizon memory`: `trackfw-calibrate process_horizon=memory`, "
+            "docs/calibration.md)."
             + reliability_comparison(directory.parent / "reliability" / "long_run.json"), "",
             "| N_S without error states | command | NEES mean | in the 95 % band "
             "| above / below | per-minute mean | per-minute in band | position / velocity "

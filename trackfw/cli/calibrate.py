@@ -101,6 +101,7 @@ def run(cfg: DictConfig) -> str:
                                  error_objects=str(cfg.get("error_objects", "target")),
                                  equivalent_white=equivalent_white,
                                  process_steps=str(cfg.get("process_steps", "sensor")),
+                                 process_horizon=str(cfg.get("process_horizon", "step")),
                                  max_lag_s=float(numbers["max_lag_s"]),
                                  min_correlated_fraction=float(numbers["min_correlated_fraction"]),
                                  min_time_constant_periods=float(
