@@ -21,6 +21,10 @@ CONFIGS: dict[str, list[str]] = {
     "best": ["tracker=best", PAPER_LIDAR_XY],
     "paper + pda + m_of_n": ["tracker=paper", PAPER_LIDAR_XY, "association=pda",
                              "management=m_of_n", "tracker.manager.min_hit_probability=0.5"],
+    # the deferred-decision trackers (issue 18) with their shipped parameters
+    "mht": ["tracker=mht", PAPER_LIDAR_XY],
+    "pmbm": ["tracker=pmbm", PAPER_LIDAR_XY],
+    "gmphd": ["tracker=gmphd", PAPER_LIDAR_XY],
 }
 #: the search on the training half: one seeded Optuna study of `tracker=lidar_mot`
 #: (multivariate TPE, seed SAMPLER_SEED, the first STARTUP_TRIALS trials before it models

@@ -90,6 +90,14 @@ def report(metrics: pd.DataFrame, tuning: pd.DataFrame, runs: pd.DataFrame) -> s
     out += [f"- `{c}`: `{overrides[c]}`" for c in configs]
     out += ["", "`PAPER_LIDAR_XY` keeps the paper's calibrated lidar noise on x and y "
             "(the paper's lidar also measures velocity; this one does not)."]
+    deferred = [c for c in ("mht", "pmbm", "gmphd") if c in configs]
+    if deferred:
+        out += ["", ", ".join(f"`{c}`" for c in deferred) + ": the deferred-decision "
+                "trackers (docs/association.md) with their shipped parameters: their "
+                "`clutter_density` (per m^2 (m/s)^2 for the simulated drives' "
+                "four-column sensors; per m^2 on this position-only lidar), birth and "
+                "existence thresholds were not tuned for these sequences (the false "
+                "track-frames of the PMBM and the GM-PHD above are what they give)."]
 
     chosen, paper = pooled[(CHOSEN, "val")], pooled[(PAPER, "val")]
     beats = {m: chosen[m] > paper[m] for m in ("mota", "idf1")}
