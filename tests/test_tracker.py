@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from trackfw import SensorFrame, Tracker, run_tracker
 from trackfw.association import MahalanobisCost
@@ -142,6 +143,46 @@ def test_deterministic() -> None:
     a = run_tracker(make_tracker(), straight_drive_frames(np.random.default_rng(1))[0])[0]
     b = run_tracker(make_tracker(), straight_drive_frames(np.random.default_rng(1))[0])[0]
     assert a.equals(b)
+
+
+def test_concatenate_without_modes_keeps_what_a_report_reads() -> None:
+    """``concatenate(modes=False)`` of multiple-model tables (run_tracker's): every field
+    but the per-model means and covariances, the same values, packed or not; a packed
+    one reads its rows in place and re-packs rather than pass its narrow buffer on."""
+    import dataclasses
+
+    from trackfw.fast.table import as_packed, buffers, packed
+    from trackfw.tracks import TrackTable
+
+    rng = np.random.default_rng(7)
+    n, r = 5, 2
+    parts = []
+    for k in range(6):
+        N = int(rng.integers(0, 5))
+        A = rng.normal(size=(N, n, n))
+        tt = TrackTable.empty(n, mode_prob_birth=np.array([0.3, 0.7])).append_new(
+            rng.normal(size=(N, n)), A @ A.transpose(0, 2, 1), float(k))
+        w = rng.uniform(size=(N, r))
+        tt = dataclasses.replace(tt, mode_x=rng.normal(size=(N, r, n)),
+                                 mode_P=rng.normal(size=(N, r, n, n)),
+                                 mode_prob=w / w.sum(axis=1, keepdims=True),
+                                 last_hit_t=rng.uniform(size=N), hits=rng.integers(1, 9, N))
+        parts.append(tt)
+    full = TrackTable.concatenate(parts)
+    for tables in (parts, [as_packed(t, r) for t in parts]):
+        narrow = type(tables[0]).concatenate(tables, modes=False)
+        assert narrow.mode_x is None and narrow.mode_P is None
+        for name in ("x", "P", "track_id", "born_t", "hits", "misses", "status", "history",
+                     "last_hit_t", "mode_prob"):
+            assert np.array_equal(getattr(narrow, name), getattr(full, name)), name
+        rows = np.array([0, 3, 2])
+        taken = narrow.take(rows)
+        assert np.array_equal(taken.mode_prob, full.mode_prob[rows])
+        assert np.array_equal(taken.x, full.x[rows])
+    narrow_packed = type(tables[0]).concatenate(tables, modes=False)
+    assert buffers(narrow_packed)[0].shape[1] == n + n * n + 2 + r   # 34 of 94 columns
+    with pytest.raises(ValueError, match="cannot enter a cycle"):
+        packed(narrow_packed, r)
 
 
 def test_report_rows_is_report_bit_for_bit() -> None:

@@ -213,8 +213,9 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         "dof": np.repeat([m for _, _, m, _ in nis_parts], sizes).astype(np.int64)})
     dropped = DroppedFrames(bad, first_bad)
     # Every frame's list at once: the rows the manager reports at each frame's time, at
-    # the frame's odometry (Tracker.report_rows: report's values, batched).
-    everything = type(tables[0]).concatenate(tables) if tables else None
+    # the frame's odometry (Tracker.report_rows: report's values, batched); an IMM's
+    # per-model states are not reported, so not copied
+    everything = type(tables[0]).concatenate(tables, modes=False) if tables else None
     if everything is None or not everything.N:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
     k_all = np.repeat(np.arange(len(tables)), [t.N for t in tables])

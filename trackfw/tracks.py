@@ -121,12 +121,17 @@ class TrackTable:
             self.mode_prob_birth, self.next_id)
 
     @classmethod
-    def concatenate(cls, tables: Sequence[TrackTable]) -> TrackTable:
+    def concatenate(cls, tables: Sequence[TrackTable], modes: bool = True) -> TrackTable:
         """The rows of ``tables`` (at least one; of one tracker: the same state and
-        models) in order; ``next_id`` and ``mode_prob_birth`` of the last."""
+        models) in order; ``next_id`` and ``mode_prob_birth`` of the last. With
+        ``modes=False`` a multiple-model table's per-model means and covariances are
+        left out (``mode_x``, ``mode_P`` None; ``mode_prob`` kept): what a report of the
+        rows reads, without the copy of most of an IMM's memory."""
         last = tables[-1]
 
         def cat(name: str) -> Any:
+            if not modes and name in ("mode_x", "mode_P"):
+                return None
             parts = [getattr(t, name) for t in tables]
             return None if parts[0] is None else np.concatenate(parts)
 

@@ -60,8 +60,15 @@ def buffers(tracks: TrackTable) -> tuple[np.ndarray, np.ndarray] | None:
 
 
 def packed(tracks: TrackTable, r: int) -> tuple[np.ndarray, np.ndarray]:
-    """The buffers behind ``tracks`` (made by :func:`unpack`), else a packed copy."""
-    return buffers(tracks) or pack(tracks, r)
+    """The buffers behind ``tracks`` (made by :func:`unpack`), else a packed copy (a
+    table without its per-model states, ``concatenate(modes=False)``, is refused)."""
+    bufs = buffers(tracks)
+    if bufs is None:
+        return pack(tracks, r)
+    if not tracks.__dict__.get("_modes", True):
+        raise ValueError("a track table without its per-model states "
+                         "(concatenate(modes=False)) cannot enter a cycle")
+    return bufs
 
 
 _VIEWS = ("x", "P", "track_id", "born_t", "hits", "misses", "status", "history",
@@ -94,11 +101,16 @@ class PackedTrackTable(TrackTable):
 
     @classmethod
     def of_buffers(cls, F: np.ndarray, I: np.ndarray, n: int, r: int, next_id: int,
-                   mode_prob_birth: np.ndarray | None) -> PackedTrackTable:
+                   mode_prob_birth: np.ndarray | None, modes: bool = True
+                   ) -> PackedTrackTable:
+        """The table of the buffers; ``modes=False``: ``F`` holds no per-model means and
+        covariances (its mode probabilities follow ``last_hit_t``; :meth:`concatenate`
+        with ``modes=False``)."""
         table = object.__new__(cls)
         d = table.__dict__
         d[_ATTR] = (F, I)
         d["_nr"] = (n, r)
+        d["_modes"] = modes
         d["next_id"] = next_id
         d["mode_prob_birth"] = mode_prob_birth
         return table
@@ -116,27 +128,43 @@ class PackedTrackTable(TrackTable):
             status = I[:, I_STATUS:I_STATUS + 1].view(np.int8)[:, 0]
         else:   # pragma: no cover - big-endian machines
             status = I[:, I_STATUS].astype(np.int8)
+        modes = r and d.get("_modes", True)
         d.update(
             x=F[:, :n], P=F[:, n:n + nn].reshape(N, n, n), track_id=I[:, I_ID],
             born_t=F[:, n + nn], hits=I[:, I_HITS], misses=I[:, I_MISSES], status=status,
             history=I[:, I_HISTORY], last_hit_t=F[:, n + nn + 1],
-            mode_x=F[:, o:o + r * n].reshape(N, r, n) if r else None,
-            mode_P=F[:, o + r * n:o + r * n + r * nn].reshape(N, r, n, n) if r else None,
-            mode_prob=F[:, o + r * n + r * nn:] if r else None)
+            mode_x=F[:, o:o + r * n].reshape(N, r, n) if modes else None,
+            mode_P=F[:, o + r * n:o + r * n + r * nn].reshape(N, r, n, n) if modes else None,
+            mode_prob=(F[:, o + r * n + r * nn:] if modes else F[:, o:o + r]) if r else None)
 
     @classmethod
-    def concatenate(cls, tables: Sequence[TrackTable]) -> TrackTable:
+    def concatenate(cls, tables: Sequence[TrackTable], modes: bool = True) -> TrackTable:
         """:meth:`TrackTable.concatenate`; of packed tables of one layout, by
-        concatenating their buffers (no view of each table is made)."""
+        concatenating their buffers (no view of each table is made). With
+        ``modes=False`` only the columns before the per-model means and the mode
+        probabilities are copied (an IMM(CT, stationary) row: 34 of 94 floats)."""
         bufs: list[tuple[np.ndarray, np.ndarray]] = [
             t.__dict__[_ATTR] for t in tables if _ATTR in t.__dict__]
-        layouts = {t.__dict__.get("_nr") for t in tables}
-        layout = layouts.pop() if len(layouts) == 1 else None
-        if layout is None or len(bufs) < len(tables):
-            return TrackTable.concatenate(tables)
+        layouts: set[tuple[tuple[int, int] | None, bool]] = {
+            (t.__dict__.get("_nr"), t.__dict__.get("_modes", True)) for t in tables}
+        nr, full = layouts.pop() if len(layouts) == 1 else (None, True)
+        if nr is None or len(bufs) < len(tables):
+            return TrackTable.concatenate(tables, modes)
+        n, r = nr
         last = tables[-1]
-        return unpack(np.concatenate([F for F, _ in bufs]), np.concatenate([I for _, I in bufs]),
-                      layout[0], layout[1], last.next_id, last.mode_prob_birth)
+        I_all = np.concatenate([I for _, I in bufs])
+        if modes or not full or not r:
+            return unpack(np.concatenate([F for F, _ in bufs]), I_all, n, r, last.next_id,
+                          last.mode_prob_birth, full)
+        head = n + n * n + 2
+        F_all = np.empty((I_all.shape[0], head + r))
+        at = 0
+        for F, _ in bufs:
+            to = at + F.shape[0]
+            F_all[at:to, :head] = F[:, :head]
+            F_all[at:to, head:] = F[:, F.shape[1] - r:]
+            at = to
+        return unpack(F_all, I_all, n, r, last.next_id, last.mode_prob_birth, False)
 
     def take(self, index: np.ndarray) -> TrackTable:
         """:meth:`TrackTable.take`, by taking rows of the buffers (one copy each)."""
@@ -145,7 +173,7 @@ class PackedTrackTable(TrackTable):
             return super().take(index)
         n, r = self.__dict__["_nr"]
         return unpack(bufs[0][index], bufs[1][index], n, r, self.next_id,
-                      self.mode_prob_birth)
+                      self.mode_prob_birth, self.__dict__.get("_modes", True))
 
     @property
     def N(self) -> int:
@@ -173,12 +201,14 @@ for _name in _VIEWS:
 
 
 def unpack(F: np.ndarray, I: np.ndarray, n: int, r: int, next_id: int,
-           mode_prob_birth: np.ndarray | None) -> TrackTable:
+           mode_prob_birth: np.ndarray | None, modes: bool = True) -> TrackTable:
     """A :class:`TrackTable` of views of the buffers ``F``, ``I`` (remembered on it;
-    the views are made when first read, :class:`PackedTrackTable`)."""
+    the views are made when first read, :class:`PackedTrackTable`; ``modes=False``: no
+    per-model means and covariances in ``F``, :meth:`PackedTrackTable.concatenate`)."""
     if _LITTLE:
-        return PackedTrackTable.of_buffers(F, I, n, r, next_id, mode_prob_birth)
-    table = PackedTrackTable.of_buffers(F, I, n, r, next_id, mode_prob_birth)  # pragma: no cover
+        return PackedTrackTable.of_buffers(F, I, n, r, next_id, mode_prob_birth, modes)
+    table = PackedTrackTable.of_buffers(F, I, n, r, next_id, mode_prob_birth,  # pragma: no cover
+                                        modes)
     table._views()  # pragma: no cover
     del table.__dict__[_ATTR]  # pragma: no cover - status is a copy: not the buffers
     return table  # pragma: no cover
