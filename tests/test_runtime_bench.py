@@ -143,3 +143,21 @@ def test_best_cycle_compiled_equals_numpy(n: int) -> None:
     assert ref.n_continuing > 0 and ref.key.size > ref.n_continuing
     assert compare(run_impl("trackfw_numpy", scene, "predicted"),
                    run_impl("trackfw", scene, "predicted"), atol=1e-9) is None
+
+
+@pytest.mark.parametrize("name", ["trackfw_mht", "trackfw_pmbm", "trackfw_gmphd"])
+def test_deferred_cycle_starts_from_a_warm_state_and_leaves_it_unchanged(name: str) -> None:
+    """The deferred-decision trackers' benchmark frame: the warm-up makes a track of every
+    vehicle, and each timed frame starts from a copy of that state (so every repetition
+    times the same frame)."""
+    scene = scene_for(12, 0, "predicted")
+    impl = IMPLEMENTATIONS[name](paper_settings("predicted"))
+    warm = impl.warm_state(scene)    # type: ignore[attr-defined]
+    assert warm.tracks.N == scene.N
+    ids = warm.tracks.track_id.copy()
+    first = impl.run(scene)
+    second = impl.run(scene)
+    assert compare(first, second, atol=0.0) is None
+    assert np.array_equal(impl.warm_state(scene).tracks.track_id, ids)   # type: ignore[attr-defined]
+    assert first.key.size > 0
+    assert set(first.key.tolist()) & set(ids.tolist())   # the warmed tracks continue

@@ -469,6 +469,101 @@ class TrackfwBestNumpyImpl(TrackfwBestImpl):
         self.tracker = self.tracker.model_copy(update={"path": "numpy"})
 
 
+def composed_tracker(name: str) -> Tracker:
+    """``tracker=NAME`` as ``trackfw-run`` composes it, lidar only."""
+    from omegaconf import OmegaConf
+
+    from trackfw.cli.compose import compose
+
+    node = compose([f"tracker={name}"]).tracker
+    tracker = build_tracker(OmegaConf.to_container(node, resolve=True))
+    assert isinstance(tracker, Tracker)
+    return tracker.model_copy(update={"sensors": {SENSOR: tracker.sensor_model(SENSOR)}})
+
+
+#: frames of the deferred-decision trackers' warm-up before the timed cycle
+WARM_UP_FRAMES = 8
+
+
+class DeferredImpl(Implementation):
+    """A frame of a deferred-decision tracker (``tracker=mht``, ``pmbm``, ``gmphd``, as
+    shipped, lidar only) on the same scene. Their state is not a track table (trees of
+    track hypotheses, a multi-Bernoulli mixture, an intensity), so the scene's tracks
+    cannot be handed over: ``WARM_UP_FRAMES`` frames before the scene's detections
+    (every vehicle detected, at the scene's track means moved back along their
+    velocities, with the scene's measurement noise from a generator seeded by the
+    scene's seed) build the state, untimed and once per scene; the timed cycle is the
+    scene's frame on a copy of it. Each is a family of its own: its outputs are not
+    compared with the reference cycle's (another algorithm)."""
+
+    tracker_name: ClassVar[str]
+
+    def __init__(self, settings: Settings) -> None:
+        super().__init__(settings)
+        self.tracker = composed_tracker(self.tracker_name)
+        self._warm: dict[tuple[int, int, int], TrackerState] = {}
+
+    def warm_state(self, scene: Scene) -> TrackerState:
+        key = (scene.seed, scene.N, scene.M)
+        if key not in self._warm:
+            rng = np.random.default_rng(scene.seed + 1)
+            L = np.linalg.cholesky(scene.R)
+            state = self.tracker.initial_state()
+            for k in range(WARM_UP_FRAMES, 0, -1):
+                back = scene.x.copy()
+                back[:, :2] -= k * scene.dt * scene.x[:, 2:4]
+                z = back + rng.standard_normal(back.shape) @ L.T
+                frame = SensorFrame(t=scene.t - k * scene.dt, sensor=SENSOR, frame=-k, z=z,
+                                    measures=MEASURES,
+                                    object_id=np.full(scene.N, -1, dtype=np.int64),
+                                    speed_mps=0.0, yaw_rate_rps=0.0, kind=SENSOR)
+                state = self.tracker.update(state, frame)
+            self._warm[key] = state
+        return self._warm[key]
+
+    def prepare(self, scene: Scene) -> tuple[TrackerState, SensorFrame]:
+        import copy
+
+        return copy.deepcopy(self.warm_state(scene)), scene_frame(scene)
+
+    def cycle(self, inputs: tuple[TrackerState, SensorFrame]) -> TrackerState:
+        state, frame = inputs
+        return self.tracker.update(state, frame)
+
+    def canonical(self, output: TrackerState, scene: Scene) -> CycleOutput:
+        tracks = output.tracks
+        return CycleOutput.sorted(tracks.track_id.copy(), tracks.x[:, :4], tracks.P[:, :4, :4])
+
+
+class MhtImpl(DeferredImpl):
+    """``tracker=mht``: track-oriented MHT (trackfw.rfs.TrackOrientedMHT)."""
+
+    name = "trackfw_mht"
+    family = "mht"
+    tracker_name = "mht"
+
+
+class PmbmImpl(DeferredImpl):
+    """``tracker=pmbm``: the PMBM filter (trackfw.rfs.PoissonMultiBernoulliMixture)."""
+
+    name = "trackfw_pmbm"
+    family = "pmbm"
+    tracker_name = "pmbm"
+
+
+class GmphdImpl(DeferredImpl):
+    """``tracker=gmphd``: the GM-PHD filter (trackfw.rfs.GaussianMixturePHD)."""
+
+    name = "trackfw_gmphd"
+    family = "gmphd"
+    tracker_name = "gmphd"
+
+
 IMPLEMENTATIONS: dict[str, type[Implementation]] = {
     cls.name: cls for cls in (TrackfwImpl, TrackfwNumpyImpl, StoneSoupImpl, FilterpyLoopImpl,
-                              TrackfwBestImpl, TrackfwBestNumpyImpl)}
+                              TrackfwBestImpl, TrackfwBestNumpyImpl, MhtImpl, PmbmImpl,
+                              GmphdImpl)}
+#: what run.py times without --impls (the deferred-decision trackers on request:
+#: experiments/runtime/DEFERRED.md)
+DEFAULT_IMPLS: tuple[str, ...] = ("trackfw", "trackfw_numpy", "stonesoup", "filterpy_loop",
+                                  "trackfw_best", "trackfw_best_numpy")

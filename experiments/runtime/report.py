@@ -147,9 +147,9 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
     args = argparse.Namespace(**{k: run[k] for k in ("seed", "covariance", "budget_s",
                                                       "min_reps")})
     covariance = "H P H^T" if args.covariance == "predicted" else "S = H P H^T + R"
+    impls = list(dict.fromkeys(str(r["impl"]) for r in cycles))
     lines = [
-        "# Runtime of one fusion cycle: trackfw (compiled and numpy), Stone Soup, a "
-        "filterpy loop",
+        "# Runtime of one fusion cycle: " + ", ".join(f"`{name}`" for name in impls),
         "",
         "Written by `experiments/runtime/run.py`; regenerate with:",
         "",
@@ -241,7 +241,7 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
         "- `x trackfw`: the median time divided by trackfw's at the same size.",
         "",
     ]
-    analysis = Path(__file__).with_name("analysis.md")
+    analysis = path.parent / "analysis.md"
     if analysis.is_file():   # the hand-written reading of the numbers (profile, gaps)
         lines += ["", analysis.read_text()]
     path.parent.mkdir(parents=True, exist_ok=True)

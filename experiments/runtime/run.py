@@ -41,6 +41,7 @@ from scipy.optimize import nnls
 
 from experiments.runtime import report
 from experiments.runtime.impls import (
+    DEFAULT_IMPLS,
     IMPLEMENTATIONS,
     Implementation,
     Settings,
@@ -58,7 +59,9 @@ DEFAULT_SIZES = (10, 50, 200, 1000, 10000)
 # Tracker.dense_pair_limit pairs) and small enough to cost seconds.
 CALIBRATION_SIZES = {"trackfw": (1024, 2048), "trackfw_numpy": (1024, 2048),
                      "filterpy_loop": (1024, 2048), "stonesoup": (96, 192),
-                     "trackfw_best": (1024, 2048), "trackfw_best_numpy": (1024, 2048)}
+                     "trackfw_best": (1024, 2048), "trackfw_best_numpy": (1024, 2048),
+                     "trackfw_mht": (48, 96), "trackfw_pmbm": (48, 96),
+                     "trackfw_gmphd": (48, 96)}
 MEMORY_SAFETY = 1.5       # untraced native buffers (LAPACK, scipy's assignment), fragmentation
 TRACED_SLOWDOWN = 3.0     # a cycle under tracemalloc, for the run-time estimate
 MB = 1e6
@@ -145,7 +148,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="with --drives, also the frames per second on the KITTI tracking "
                         "sequences of PATH (label_02/, poses/; default $TRACKFW_KITTI)")
     p.add_argument("--impls", nargs="+", choices=list(IMPLEMENTATIONS),
-                   default=list(IMPLEMENTATIONS), help="implementations to run")
+                   default=list(DEFAULT_IMPLS), help="implementations to run (default: "
+                   f"{' '.join(DEFAULT_IMPLS)})")
     p.add_argument("--covariance", choices=("predicted", "innovation"), default="predicted",
                    help="covariance of cost and gate: H P H^T (the paper's) or S")
     p.add_argument("--seed", type=int, default=0, help="scene seed")
