@@ -214,7 +214,8 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     dropped = DroppedFrames(bad, first_bad)
     # Every frame's list at once: the rows the manager reports at each frame's time, at
     # the frame's odometry (Tracker.report_rows: report's values, batched); an IMM's
-    # per-model states are not reported, so not copied
+    # per-model states are not reported, so not copied (one tracker=best highway drive:
+    # 35 MB instead of 97 MB; as fast, about 15 ms, on an idle machine)
     everything = type(tables[0]).concatenate(tables, modes=False) if tables else None
     if everything is None or not everything.N:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
