@@ -817,9 +817,9 @@ def estimate_noise(recordings: Sequence[Recording], config: EvaluationConfig | N
             error_frame=error_frame, equivalent_white=equivalent_white)
         if process_horizon == "memory":
             hx, hy = memory_horizons(proc, noise.velocity_noise_var)
-            horizons = (hx, hy, hx, hy)
-            var = np.array([long_run_var(proc, h)[k] for k, h in enumerate(horizons)])
-            noise = replace(noise, process_var=var, process_horizon_steps=horizons)
+            on_x, on_y = long_run_var(proc, hx), long_run_var(proc, hy)
+            var = np.array([on_x[0], on_y[1], on_x[2], on_y[3]])
+            noise = replace(noise, process_var=var, process_horizon_steps=(hx, hy, hx, hy))
         out[name] = noise
     return Calibration(sensors=out, inflation=float(inflation),
                        recordings=[(r.name, r.duration_s) for r in recordings],

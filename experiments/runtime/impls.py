@@ -416,14 +416,13 @@ class TrackfwNumpyImpl(TrackfwImpl):
         self.tracker = self.tracker.model_copy(update={"path": "numpy"})
 
 
-def best_tracker() -> Tracker:
-    """``tracker=best`` as ``trackfw-run`` composes it (IMM of CV and CT, exact ego,
-    gate-first GNN on S, M-of-N), lidar only."""
+def composed_tracker(name: str) -> Tracker:
+    """``tracker=NAME`` as ``trackfw-run`` composes it, lidar only."""
     from omegaconf import OmegaConf
 
     from trackfw.cli.compose import compose
 
-    node = compose(["tracker=best"]).tracker
+    node = compose([f"tracker={name}"]).tracker
     tracker = build_tracker(OmegaConf.to_container(node, resolve=True))
     assert isinstance(tracker, Tracker)
     return tracker.model_copy(update={"sensors": {SENSOR: tracker.sensor_model(SENSOR)}})
@@ -439,7 +438,7 @@ class TrackfwBestImpl(TrackfwImpl):
 
     def __init__(self, settings: Settings) -> None:
         Implementation.__init__(self, settings)
-        self.tracker = best_tracker()
+        self.tracker = composed_tracker("best")   # IMM, exact ego, gate-first GNN, M-of-N
 
     def prepare(self, scene: Scene) -> tuple[TrackerState, SensorFrame]:
         from dataclasses import replace
@@ -467,18 +466,6 @@ class TrackfwBestNumpyImpl(TrackfwBestImpl):
     def __init__(self, settings: Settings) -> None:
         super().__init__(settings)
         self.tracker = self.tracker.model_copy(update={"path": "numpy"})
-
-
-def composed_tracker(name: str) -> Tracker:
-    """``tracker=NAME`` as ``trackfw-run`` composes it, lidar only."""
-    from omegaconf import OmegaConf
-
-    from trackfw.cli.compose import compose
-
-    node = compose([f"tracker={name}"]).tracker
-    tracker = build_tracker(OmegaConf.to_container(node, resolve=True))
-    assert isinstance(tracker, Tracker)
-    return tracker.model_copy(update={"sensors": {SENSOR: tracker.sensor_model(SENSOR)}})
 
 
 #: frames of the deferred-decision trackers' warm-up before the timed cycle
