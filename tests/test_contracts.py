@@ -47,11 +47,13 @@ ERRORS = [GaussMarkovError(columns=("x", "y"), variance=(0.3, 0.1), time_constan
                            mean=(-0.4, 0.0)),
           GaussMarkovError(columns=("x", "y", "vx", "vy"), variance=(0.3, 0.1, 0.2, 0.2),
                            time_constant_s=(1.0,) * 4, frame="line_of_sight"),
+          GaussMarkovError(columns=("vx", "vy"), variance=(0.1, 1.5e-4),
+                           time_constant_s=(1.1, 1.4), frame="angular"),
           RandomWalkBias(columns=("azimuth",), initial_var=(1e-4,)),
           RandomWalkBias(columns=("y", "vy"), initial_var=(0.5, 0.2), walk_var_per_s=(0.01, 0.0))]
 MOTIONS += [m.with_error_states(tuple(f"err_s_{c}" for c in e.columns), (e,))
-            for m, e in ((MOTIONS[2], ERRORS[0]), (MOTIONS[5], ERRORS[3]),
-                         (MOTIONS[6], ERRORS[1]))]
+            for m, e in ((MOTIONS[2], ERRORS[0]), (MOTIONS[5], ERRORS[4]),
+                         (MOTIONS[6], ERRORS[1]), (MOTIONS[5], ERRORS[2]))]
 MANAGERS = [PaperManagement(), MOfNManagement(), MOfNManagement(min_hit_probability=0.5)]
 
 
@@ -205,7 +207,7 @@ class TestSensorErrorContract:
 
     def test_restriction_keeps_the_law_of_the_columns_kept(self, error) -> None:
         kept = error.restricted(error.columns[:1])
-        if error.frame == "line_of_sight":
+        if error.frame != "sensor":
             assert kept is None                     # half a pair: no state
             return
         assert kept is not None and kept.columns == error.columns[:1]

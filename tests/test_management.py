@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pytest
+from pydantic import ValidationError
 
 from trackfw.association import Association
 from trackfw.management import FrameOutcome, MOfNManagement
@@ -191,3 +193,61 @@ def test_birth_gate_cap_needs_the_gate() -> None:
 
     with pytest.raises(ValidationError, match="birth_gate_max_m"):
         MOfNManagement(birth_gate_max_m=3.0)
+
+
+def _lost_and_new(new_x, lost_x=(50.0, 0.0, 15.0, 0.0), lost_last_hit=1.0, new_born=3.0,
+                  extra_lost=None):
+    """A table: lost confirmed track(s) (id 7, last hit ``lost_last_hit``) and one track
+    just confirmed (id 9, born ``new_born``); wide covariances (a long coast)."""
+    xs = [lost_x] + ([extra_lost] if extra_lost is not None else []) + [new_x]
+    N = len(xs)
+    P = np.broadcast_to(np.diag([400.0, 400.0, 25.0, 25.0]), (N, 4, 4)).copy()
+    tracks = TrackTable.empty(4).append_new(np.array(xs, float), P, 0.0, status=CONFIRMED)
+    ids = np.array([7, 8, 9][-N:] if N == 3 else [7, 9], np.int64)
+    last = np.array([lost_last_hit] * (N - 1) + [new_born + 0.2])
+    born = np.array([0.0] * (N - 1) + [new_born])
+    return replace(tracks, track_id=ids, last_hit_t=last, born_t=born)
+
+
+def test_reidentified_gives_a_confirmed_track_the_identity_of_its_lost_track() -> None:
+    from trackfw.management.m_of_n import reidentified
+
+    tracks = _lost_and_new((80.0, 20.0, 12.0, 6.0))           # 36 m off, turned
+    new = np.array([False, True])
+    out = reidentified(tracks, new, ~new, 13.28, 3.0)          # chi2(0.99, 4)
+    assert out.track_id.tolist() == [7] and out.born_t.tolist() == [0.0]
+    np.testing.assert_array_equal(out.x[0], tracks.x[1])       # the new track's state
+    # no re-identification: too far for the gate, a post, an old track hit after the
+    # new one's birth, or two lost candidates
+    assert reidentified(_lost_and_new((400.0, 20.0, 12.0, 6.0)), new, ~new, 13.28,
+                        3.0).track_id.tolist() == [7, 9]
+    slow = _lost_and_new((52.0, 1.0, 0.5, 0.0), lost_x=(50.0, 0.0, 0.2, 0.0))
+    assert reidentified(slow, new, ~new, 13.28, 3.0).track_id.tolist() == [7, 9]
+    late = _lost_and_new((80.0, 20.0, 12.0, 6.0), lost_last_hit=3.1)
+    assert reidentified(late, new, ~new, 13.28, 3.0).track_id.tolist() == [7, 9]
+    two = _lost_and_new((80.0, 20.0, 12.0, 6.0), extra_lost=(70.0, 10.0, 14.0, 2.0))
+    new3 = np.array([False, False, True])
+    assert reidentified(two, new3, ~new3, 13.28, 3.0).track_id.tolist() == [7, 8, 9]
+
+
+def test_manage_reidentifies_at_confirmation_only_a_track_no_longer_output() -> None:
+    m = MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50, max_coast_s=20.0,
+                       report_coast_s=0.5, reidentify_probability=0.99)
+    old = replace(TrackTable.empty(4).append_new(
+        np.array([[50.0, 0.0, 15.0, 0.0]]), np.diag([400.0, 400.0, 25.0, 25.0])[None], 0.0,
+        status=CONFIRMED), last_hit_t=np.array([1.0]))
+    tr = m.manage(FrameOutcome(                               # a detection 30 m off: born
+        t=3.0, predicted=old, association=Association.none(), x_updated=np.zeros((0, 4)),
+        P_updated=np.zeros((0, 4, 4)), x_birth=np.array([[75.0, 15.0, 12.0, 5.0]]),
+        P_birth=np.diag([0.5, 0.5, 2.0, 2.0])[None], in_coverage=np.array([False])))
+    assert tr.track_id.tolist() == [0, 1] and tr.status.tolist() == [CONFIRMED, TENTATIVE]
+    idx = np.array([1], np.intp)
+    tr = m.manage(FrameOutcome(                               # its second hit: confirmed
+        t=3.1, predicted=tr, association=Association(idx, np.array([0], np.intp)),
+        x_updated=tr.x[idx], P_updated=tr.P[idx], x_birth=np.zeros((0, 4)),
+        P_birth=np.zeros((0, 4, 4)), in_coverage=np.array([False, True])))
+    assert tr.track_id.tolist() == [0] and tr.status.tolist() == [CONFIRMED]
+    assert tr.x[0, 0] == 75.0 and tr.born_t.tolist() == [0.0]
+    assert m.kernel() is None                 # the numpy path runs it
+    with pytest.raises(ValidationError, match="reidentify_probability needs report_coast_s"):
+        MOfNManagement(reidentify_probability=0.99)

@@ -257,3 +257,78 @@ def test_a_recording_without_the_sensor_tracks_without_its_error_states() -> Non
     assert len(a) > 50
     np.testing.assert_array_equal(a[["x", "y", "vx", "vy"]].to_numpy(),
                                   b[["x", "y", "vx", "vy"]].to_numpy())
+
+
+def test_angular_errors_scale_the_across_states_with_range() -> None:
+    """frame='angular': B is the line-of-sight rotation with its across columns times the
+    range of each track's sensor position (an angle's effect), the along columns as they
+    are."""
+    los = GaussMarkovError(columns=("x", "y", "vx", "vy"), variance=(0.3, 1e-4, 0.1, 2e-4),
+                           time_constant_s=(1.0,) * 4, frame="line_of_sight")
+    ang = los.model_copy(update={"frame": "angular"})
+    radar = LinearSensor(process_noise_var=PS, measurement_noise_var=NS_R)
+    s = np.array([[30.0, 40.0, 1.0, 0.0], [-150.0, 0.0, 0.0, 2.0]])
+    B = {}
+    for name, error in (("los", los), ("ang", ang)):
+        tracker = Tracker(sensors={"radar": radar.model_copy(update={"error": error})})
+        fe = tracker._frame_errors("radar", frame(0.0, "radar", s))
+        assert fe is not None and fe.angular is (name == "ang")
+        B[name] = fe.at(s)
+    r = np.hypot(s[:, 0], s[:, 1])                       # 50 m and 150 m
+    along, across = [0, 2], [1, 3]
+    np.testing.assert_array_equal(B["ang"][:, :, along], B["los"][:, :, along])
+    np.testing.assert_allclose(B["ang"][:, :, across], B["los"][:, :, across] * r[:, None, None],
+                               rtol=1e-15)
+    assert B["ang"][0, 1, 1] == pytest.approx(0.6 * 50.0)    # cos(azimuth) * range
+
+
+def test_an_angular_rate_error_keeps_a_far_post_stationary() -> None:
+    """A post 150 m ahead, seen by a radar whose cross-range velocity is a slowly varying
+    azimuth-rate error times the range (AR(1), 0.7 deg/s, 1.5 s), tracked by an IMM of a
+    coordinated turn and a stationary model (tracker=best's stages): with the error as
+    white noise of the same variance, every frame's sideways velocity counts as fresh
+    evidence and the turn keeps a sizeable probability (the post may move); with the
+    angular error state the stationary mode holds nearly all of it, on the track born
+    at the first frame."""
+    from trackfw.association import GlobalNearestNeighbour, MahalanobisCost
+    from trackfw.gating import ChiSquareGate
+    from trackfw.motion import Stationary
+
+    rng = np.random.default_rng(5)
+    sigma, tau, dt, r = np.deg2rad(0.7), 1.5, 1 / 15, 150.0
+    a = np.exp(-dt / tau)
+    e, frames = rng.normal(scale=sigma), []
+    for k in range(150):                                   # 10 s at 15 Hz
+        e = a * e + rng.normal(scale=sigma * np.sqrt(1 - a * a))
+        z = np.array([r + rng.normal(scale=0.3), rng.normal(scale=1.5),
+                      rng.normal(scale=0.2), r * e])
+        frames.append(frame(k * dt, "radar", z, speed=0.0, omega=0.0))
+    motion = InteractingMultipleModel(
+        models=(ConstantTurn(process_noise="continuous_white_noise", accel_noise_psd=0.5,
+                             turn_rate_noise_psd=0.05),
+                Stationary(process_noise="continuous_white_noise", accel_noise_psd=0.1,
+                           velocity_var=1e-4)),
+        transition_matrix=((0.999999, 0.000001), (0.000001, 0.999999)),
+        initial_probabilities=(0.5, 0.5), unmodelled_var=0.01)
+    white = (0.09, 2.25, 0.04, 0.05 + (r * sigma) ** 2)
+    error = GaussMarkovError(columns=("vx", "vy"), variance=(1e-3, sigma ** 2),
+                             time_constant_s=(tau, tau), frame="angular")
+    p_stationary = {}
+    for name, sensor in (
+            ("white", LinearSensor(process_noise_var=PS, measurement_noise_var=white)),
+            ("angular", LinearSensor(process_noise_var=PS, error=error,
+                                     measurement_noise_var=(*white[:3], 0.05)))):
+        tracker = Tracker(sensors={"radar": sensor}, motion=motion, path="numpy",
+                          manager=MOfNManagement(),
+                          cost=MahalanobisCost(covariance="innovation"),
+                          gate=ChiSquareGate(probability=0.99, covariance="innovation"),
+                          associator=GlobalNearestNeighbour(gate="before"))
+        state = tracker.initial_state()
+        for f in frames:
+            state = tracker.update(state, f)
+        assert state.tracks.N == 1
+        p_stationary[name] = float(state.tracks.mode_prob[0, 1])
+        if name == "angular":
+            assert state.tracks.track_id[0] == 0
+    assert p_stationary["angular"] > 0.999, p_stationary
+    assert 1 - p_stationary["white"] > 100 * (1 - p_stationary["angular"]), p_stationary

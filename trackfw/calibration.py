@@ -99,9 +99,9 @@ def measurement_residuals(recording: Recording, sensor: str,
     Returns
     -------
     DataFrame
-        Columns ``t, x, y, vx, vy`` (residuals, ``relative_rate`` velocities) and
-        ``azimuth`` (of the target's true position from the ego origin, rad), one row per
-        frame where the target was found.
+        Columns ``t, x, y, vx, vy`` (residuals, ``relative_rate`` velocities),
+        ``azimuth`` and ``range`` (of the target's true position from the ego origin, rad
+        and m), one row per frame where the target was found.
     """
     _require_ground_truth(recording)
     pf = evaluate_sensors(recording, [sensor], config, target_id)
@@ -111,6 +111,8 @@ def measurement_residuals(recording: Recording, sensor: str,
         out[c] = pf[c].to_numpy(dtype=np.float64) - pf[f"gt_{c}"].to_numpy(dtype=np.float64)
     out["azimuth"] = np.arctan2(pf["gt_y"].to_numpy(dtype=np.float64),
                                 pf["gt_x"].to_numpy(dtype=np.float64))
+    out["range"] = np.hypot(pf["gt_x"].to_numpy(dtype=np.float64),
+                            pf["gt_y"].to_numpy(dtype=np.float64))
     return out
 
 
@@ -118,7 +120,7 @@ def object_residuals(recording: Recording, sensor: str,
                      min_speed_mps: float = 0.0) -> list[pd.DataFrame]:
     """Residuals ``z - truth`` of every object the sensor reports with a ``truth_id`` that
     has a ground-truth track (``target_rtk``), one table per object as
-    :func:`measurement_residuals` (``t, x, y, vx, vy, azimuth``); objects whose median
+    :func:`measurement_residuals` (``t, x, y, vx, vy, azimuth, range``); objects whose median
     over-ground speed is below ``min_speed_mps`` are left out (roadside objects)."""
     _require_ground_truth(recording)
     det = recording.detections
@@ -145,6 +147,7 @@ def object_residuals(recording: Recording, sensor: str,
         for k, c in enumerate(COMPONENTS):
             res[c] = g[c].to_numpy(dtype=np.float64) - gt[:, k]
         res["azimuth"] = np.arctan2(gt[:, 1], gt[:, 0])
+        res["range"] = np.hypot(gt[:, 0], gt[:, 1])
         finite = np.isfinite(res[list(COMPONENTS)].to_numpy()).all(axis=1)
         if finite.any():
             out.append(res.loc[finite].reset_index(drop=True))

@@ -53,7 +53,8 @@ class FrameErrors:
     ``B`` (m, d) puts the states on the measured columns (its ``sensor`` frame);
     ``idx`` (d,) is their place in the tracking state; ``mean``, ``birth_var`` (d,)
     their prior; ``line_of_sight`` the (along, across) state pairs with the rows of the
-    measured ``x``-like and ``y``-like columns, rotated per track by :meth:`at`;
+    measured ``x``-like and ``y``-like columns, rotated per track by :meth:`at`
+    (with ``angular``, the across states scaled by the range);
     ``association_margin`` the error's ``SensorError.association_margin``.
     """
 
@@ -63,6 +64,7 @@ class FrameErrors:
     birth_var: Array
     line_of_sight: tuple[tuple[int, int, int, int], ...] = ()
     association_margin: float = 0.0
+    angular: bool = False
 
     def association_noise(self, R: Array, s: Array) -> Array:
         """The measurement noise the cost and the gate see: ``R`` plus
@@ -75,15 +77,17 @@ class FrameErrors:
 
     def at(self, s: Array) -> Array:
         """``B`` for objects at the sensor quantities ``s`` (N, 4): ``B`` itself, or one
-        (N, m, d) with every line-of-sight pair rotated by the azimuth of ``s``."""
+        (N, m, d) with every line-of-sight pair rotated by the azimuth of ``s`` (with
+        ``angular``, its across column times the range ``|s_xy|``: an angle's effect)."""
         if not self.line_of_sight:
             return self.B
         az = np.arctan2(s[:, 1], s[:, 0])
         c, sn = np.cos(az), np.sin(az)
+        r = np.hypot(s[:, 0], s[:, 1]) if self.angular else 1.0
         out = np.repeat(self.B[None], s.shape[0], axis=0)
         for ja, jc, rx, ry in self.line_of_sight:
             out[:, rx, ja], out[:, ry, ja] = c, sn          # along: (cos, sin)
-            out[:, rx, jc], out[:, ry, jc] = -sn, c         # across: (-sin, cos)
+            out[:, rx, jc], out[:, ry, jc] = -sn * r, c * r  # across: (-sin, cos) (x r)
         return out
 
 
@@ -428,7 +432,7 @@ class Tracker(Component):
                       frame.measures.index(error.columns[jc]))
                      for ja, jc in error.line_of_sight_pairs)
         return FrameErrors(B, self._error_index[key], error.prior_mean, error.birth_var, rows,
-                           error.association_margin)
+                           error.association_margin, error.frame == "angular")
 
     def _measurement(self, sensor: SensorModel, T: Array, c: Array, measures: tuple[str, ...],
                      x: Array, P: Array,

@@ -56,6 +56,18 @@ class MOfNManagement(TrackManager):
     (a jump of the sensor's velocity, a track in the wrong mode of an IMM) would
     otherwise get a second track on the same object, which then takes its detections:
     a duplicate, and an identity switch when the first one stops being output.
+
+    With ``reidentify_probability`` a track confirmed in this frame takes the identity of
+    a *lost* track of the same object (:func:`reidentified`): a kept track no longer
+    output (its last hit more than ``report_coast_s`` old, before the new track's birth),
+    both moving at ``reidentify_min_speed_mps`` or more, their states ``x, y, vx, vy``
+    within the chi-square gate (4 dof, covariance the two tracks' summed) of each other,
+    and each the other's only candidate; the lost track is then deleted. An oncoming car
+    that leaves the radar's cone in a bend comes back, seconds later, tens of metres from
+    its coasting track's prediction, beyond any gate a tracker can afford in traffic, but
+    inside that track's own grown covariance: this keeps its identity. Posts and parked
+    cars (below the speed) are never re-identified, and an ambiguous pair never is. The
+    compiled cycle has no kernel for it (the numpy path runs, and says so).
     """
 
     confirm_hits: int = Field(default=3, ge=1, le=HISTORY_BITS)
@@ -83,8 +95,22 @@ class MOfNManagement(TrackManager):
                     "wide covariance would otherwise keep every detection near it from "
                     "starting one); None: no cap")
 
+    reidentify_probability: float | None = Field(
+        default=None, gt=0, lt=1,
+        description="a track confirmed in this frame takes the identity of the only lost "
+                    "track (kept, no longer output, last hit before its birth), both moving, "
+                    "within this chi-square gate (4 dof: x, y, vx, vy, the two "
+                    "covariances summed); None: never")
+    reidentify_min_speed_mps: float = Field(
+        default=3.0, ge=0,
+        description="with reidentify_probability: both tracks must move at least this fast "
+                    "(the state's velocity, m/s): roadside objects are never re-identified")
+
     @model_validator(mode="after")
     def _check(self) -> MOfNManagement:
+        if self.reidentify_probability is not None and self.report_coast_s is None:
+            raise ValueError("reidentify_probability needs report_coast_s (a lost track is "
+                             "one no longer output)")
         if self.confirm_hits > self.confirm_window:
             raise ValueError(f"confirm_hits ({self.confirm_hits}) must not exceed "
                              f"confirm_window ({self.confirm_window})")
@@ -132,6 +158,14 @@ class MOfNManagement(TrackManager):
             (misses < self.max_misses) & (outcome.t - last_hit_t <= self.max_coast_s))
         new = replace(tracks, x=x, P=P, hits=tracks.hits + hit, misses=misses, status=status,
                       history=history, last_hit_t=last_hit_t).take(keep)
+        if self.reidentify_probability is not None and new.N > 1:
+            confirmed_now = (tentative & (status == CONFIRMED))[keep]
+            assert self.report_coast_s is not None
+            lost = ((new.status != TENTATIVE) & ~hit[keep]
+                    & (outcome.t - new.last_hit_t > self.report_coast_s))
+            new = reidentified(new, confirmed_now, lost,
+                               chi2_threshold(self.reidentify_probability, 4),
+                               self.reidentify_min_speed_mps)
         # a birth is the track's first hit: with confirm_hits=1 it is confirmed already
         born = CONFIRMED if self.confirm_hits == 1 else TENTATIVE
         x_birth, P_birth = outcome.x_birth, outcome.P_birth
@@ -147,7 +181,8 @@ class MOfNManagement(TrackManager):
         gate's threshold (0: none) and cap (0: none) (with a hard association every
         updated track counts a hit, so ``min_hit_probability`` has no part in the
         compiled cycle)."""
-        if not unchanged_verbs(self, MOfNManagement, ("manage",)):
+        if not unchanged_verbs(self, MOfNManagement, ("manage",)) or (
+                self.reidentify_probability is not None):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
                  else chi2_threshold(self.birth_gate_probability, 2))
@@ -171,3 +206,32 @@ def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.n
     if max_m is not None:
         near &= (e ** 2).sum(axis=2) <= max_m * max_m
     return np.asarray(near.any(axis=1))
+
+
+def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: float,
+                 min_speed_mps: float) -> TrackTable:
+    """``tracks`` after each track of ``new`` (N,) took the identity of its lost track:
+    among the tracks of ``lost`` (N,) whose last hit precedes its birth, both moving at
+    ``min_speed_mps`` or more (``|(vx, vy)|``, state rows 2 and 3), the one within
+    ``y^T (P_new + P_lost)^-1 y <= gamma`` on ``x, y, vx, vy`` (rows 0-3), when it is the
+    only one and the new track is the only one for it. The lost track is removed; the
+    new track keeps its state and takes the lost one's ``track_id`` and ``born_t``."""
+    speed = np.hypot(tracks.x[:, 2], tracks.x[:, 3])
+    moving = speed >= min_speed_mps
+    ni = np.flatnonzero(new & moving)
+    li = np.flatnonzero(lost & moving & ~new)
+    if not ni.size or not li.size:
+        return tracks
+    y = tracks.x[ni, None, :4] - tracks.x[None, li, :4]                  # (a, b, 4)
+    S = tracks.P[ni, None, :4, :4] + tracks.P[None, li, :4, :4]
+    d2 = np.einsum("abi,abi->ab", y, np.linalg.solve(S, y[..., None])[..., 0])
+    ok = (d2 <= gamma) & (tracks.last_hit_t[None, li] < tracks.born_t[ni, None])
+    pick = ok & (ok.sum(axis=1, keepdims=True) == 1) & (ok.sum(axis=0, keepdims=True) == 1)
+    a, b = np.nonzero(pick)
+    if not a.size:
+        return tracks
+    track_id, born_t = tracks.track_id.copy(), tracks.born_t.copy()
+    track_id[ni[a]], born_t[ni[a]] = tracks.track_id[li[b]], tracks.born_t[li[b]]
+    drop = np.zeros(tracks.N, dtype=bool)
+    drop[li[b]] = True
+    return replace(tracks, track_id=track_id, born_t=born_t).take(~drop)

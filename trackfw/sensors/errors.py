@@ -40,7 +40,11 @@ default: each state adds to its column), or ``line_of_sight``: the position pair
 the line of sight from the sensor to the object, ``B = R(azimuth)`` per track, with the
 azimuth of the track's predicted position: a reference point that slides along the
 line of sight or a cross-range glint has the same law for every object, ahead,
-beside or behind. ``trackfw-calibrate errors=true`` estimates all of
+beside or behind; or ``angular``: as ``line_of_sight``, but the *across* states are
+angles, rad (and rad/s for ``vx, vy``), entering the measurement times the range of the
+track's predicted position: an azimuth error or a drifting azimuth rate (a radar that
+derives the cross-range velocity from angle changes) moves a target 150 m away ten times
+as far as one 15 m away. ``trackfw-calibrate errors=true`` estimates all of
 it from drives with ground truth (:func:`trackfw.calibration.fit_gauss_markov`).
 """
 
@@ -82,9 +86,10 @@ class SensorError(Component):
         description="share of the error's stationary covariance B Sigma B^T added to the "
         "noise the cost and the gate see (not the correction): 1 = associate as if the "
         "error state were unknown, 0 = with the filter's own innovation covariance")
-    frame: Literal["sensor", "line_of_sight"] = Field(
+    frame: Literal["sensor", "line_of_sight", "angular"] = Field(
         default="sensor", description="sensor: each state adds to its column; "
-        "line_of_sight: the x, y (vx, vy) states lie along and across the line of sight")
+        "line_of_sight: the x, y (vx, vy) states lie along and across the line of sight; "
+        "angular: as line_of_sight, the across states in rad (rad/s) times the range")
 
     @model_validator(mode="after")
     def _check_columns(self) -> SensorError:
@@ -92,11 +97,11 @@ class SensorError(Component):
             raise ValueError("columns: at least one measured column is needed")
         if len(set(self.columns)) != len(self.columns):
             raise ValueError(f"columns must be distinct, got {list(self.columns)}")
-        if self.frame == "line_of_sight":
+        if self.frame != "sensor":
             pairs = (("x", "y"), ("vx", "vy"))
             if not set(self.columns) <= {"x", "y", "vx", "vy"} or any(
                     (a in self.columns) != (b in self.columns) for a, b in pairs):
-                raise ValueError(f"frame='line_of_sight' needs whole pairs of x, y and vx, vy "
+                raise ValueError(f"frame={self.frame!r} needs whole pairs of x, y and vx, vy "
                                  f"(along and across the line of sight), got columns "
                                  f"{list(self.columns)}")
         if self.mean is not None:
@@ -114,7 +119,7 @@ class SensorError(Component):
         """This error on the columns it shares with ``columns`` (a sensor whose frames
         report fewer columns), or None when it shares none."""
         keep = [i for i, c in enumerate(self.columns) if c in columns]
-        if self.frame == "line_of_sight":      # only whole pairs
+        if self.frame != "sensor":      # only whole pairs
             mate = {"x": "y", "y": "x", "vx": "vy", "vy": "vx"}
             keep = [i for i in keep if mate[self.columns[i]] in columns]
         if len(keep) == self.d:
@@ -128,9 +133,9 @@ class SensorError(Component):
 
     @property
     def line_of_sight_pairs(self) -> tuple[tuple[int, int], ...]:
-        """With ``frame='line_of_sight'``: the (along, across) state pairs, as indices
-        into ``columns`` (position first); empty otherwise."""
-        if self.frame != "line_of_sight":
+        """With ``frame='line_of_sight'`` or ``'angular'``: the (along, across) state
+        pairs, as indices into ``columns`` (position first); empty otherwise."""
+        if self.frame == "sensor":
             return ()
         return tuple((self.columns.index(a), self.columns.index(b))
                      for a, b in (("x", "y"), ("vx", "vy")) if a in self.columns)
