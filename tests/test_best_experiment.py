@@ -31,8 +31,11 @@ def _scores() -> pd.DataFrame:
 def test_report_counts_the_components_and_states_each_target(tmp_path: Path) -> None:
     _scores().to_csv(tmp_path / "scores.csv", index=False)
     text = report.main(tmp_path).read_text()
-    assert "tracker=best is below the better raw sensor on 7 of 8 components." in text
-    assert "- MSE: 7 of 8 components (met)." in text
-    assert "- bend: IDF1 0.95 (met); identity switches 0.5 per minute (met)" in text
+    assert ("Below the better raw sensor: tracker=best on 7 of 8 components, tracker=paper "
+            "on 0 of 8 components." in text)
+    assert "- tracker=best, MSE: 7 of 8 components (7 of 8 met; all 8 missed)." in text
+    assert ("- tracker=best, bend: IDF1 0.95 (met); identity switches 0.5 per minute (met)"
+            in text)
+    assert "tracker=paper, bend" not in text          # the targets are stated for best only
     assert "No sweep has run" in text
     assert "| best | highway | 0.9 | 0.95 | 0.7 | 3 | 30 |" in text     # fp_per_min = 60 * 60 / 120

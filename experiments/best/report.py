@@ -30,12 +30,13 @@ MOT_SHOWN = ("mota", "idf1", "hota", "gospa", "fp_per_min", "idsw_per_min",
 
 
 
-def mse_table(scores: pd.DataFrame) -> tuple[pd.DataFrame, int, int]:
+def mse_table(scores: pd.DataFrame) -> tuple[pd.DataFrame, dict[str, int], int]:
     """Fused MSE of each tracker beside the better raw sensor's; how many of the 8
-    components tracker=best has below it."""
+    components each tracker has below it (``wins``, by tracker)."""
     mse = scores[scores["metric"].str.startswith("mse_")].assign(
         component=lambda d: d["metric"].str[4:])
-    rows, wins = [], 0
+    rows: list[dict[str, object]] = []
+    wins: dict[str, int] = {}
     for (tracker, scen), sub in mse.groupby(["tracker", "scenario"], sort=False):
         row: dict[str, object] = {"tracker": tracker, "scenario": scen}
         for comp in COMPONENTS:
@@ -44,8 +45,7 @@ def mse_table(scores: pd.DataFrame) -> tuple[pd.DataFrame, int, int]:
             better = float(sensors.min())
             row[comp] = float(c["fusion"])
             row[f"better_sensor_{comp}"] = f"{better:.4g} ({sensors.idxmin()})"
-            if tracker == "best" and c["fusion"] < better:
-                wins += 1
+            wins[str(tracker)] = wins.get(str(tracker), 0) + int(c["fusion"] < better)
         rows.append(row)
     return pd.DataFrame(rows), wins, 4 * mse["scenario"].nunique()
 
@@ -152,6 +152,43 @@ def births_section(births: pd.DataFrame | None) -> list[str]:
             markdown_table(wide.reset_index()), ""]
 
 
+def radar_errors_section(study: pd.DataFrame | None, fit: pd.DataFrame | None) -> list[str]:
+    """The radar's velocity error state and re-identification (``radar_errors.py``:
+    ``radar_errors.csv``, ``radar_errors_fit.csv``), the study behind tracker=best_reid."""
+    if study is None or not len(study):
+        return []
+    wide = study.pivot_table(index="candidate", columns="scenario", sort=False,
+                             values=["idsw_per_min", "idsw_reentry_per_min", "idf1", "hota",
+                                     "gospa", "mse_ratio", "ratio_y"])
+    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
+    wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+    lines = ["## The radar's velocity error and re-identification (tracker=best_reid)", "",
+             "What was left on the seed-1 bend after the birth gate: posts 100-150 m ahead "
+             "that only the radar sees, whose track the IMM's coordinated turn takes (the "
+             "radar's cross-range velocity is a slowly varying azimuth-rate error times the "
+             "range, which a white-noise filter counts afresh every frame), and that drift "
+             "15-75 m while out of view; and oncoming cars that leave the radar's cone in "
+             "a bend and come back, seconds later, 12-150 m from their coasting track's "
+             "prediction. `radar_errors.py` fits the radar's velocity error on the seed-1 "
+             "drives (its residuals of every object beyond 100 m; along the line of sight "
+             "in m/s, across it divided by the range, in rad/s) and scores tracker=best "
+             "with it as a Gauss-Markov state in the `angular` frame, with "
+             "`MOfNManagement.reidentify_probability` (a track confirmed now takes the "
+             "identity of the only lost moving track within a 4-dof gate of it), and "
+             "both, on the seed-1 drives (7 highway and 7 bend runs; `ratio_y`: fused / "
+             "the better raw sensor's MSE of y). Two picks. `conf/tracker/best_reid.yaml`: "
+             "the fitted law with re-identification at 0.99999, the fewest switches on the "
+             "bend of the rows that keep tracker=best's HOTA and GOSPA (1 - 1e-7 "
+             "re-identified one wrong pair). `conf/tracker/best_errors.yaml`: the same "
+             "with the lidar's reference-point error state of conf/tracker/correlated.yaml "
+             "(the last row), the only row below the better sensor on all 8 components "
+             "and the fewest switches on the bend, at the cost of the other objects' "
+             "localisation (HOTA, GOSPA).", ""]
+    if fit is not None:
+        lines += ["The fit (`radar_errors_fit.csv`):", "", markdown_table(fit), ""]
+    return lines + [markdown_table(wide.reset_index()), ""]
+
+
 def write_results(directory: Path) -> Path:
     scores = pd.read_csv(directory / "scores.csv")
     trials_path = directory / "trials.csv"
@@ -160,9 +197,11 @@ def write_results(directory: Path) -> Path:
     reentry = pd.read_csv(reentry_path) if reentry_path.is_file() else None
     births_path = directory / "births.csv"
     births = pd.read_csv(births_path) if births_path.is_file() else None
+    study_path, fit_path = directory / "radar_errors.csv", directory / "radar_errors_fit.csv"
+    study = pd.read_csv(study_path) if study_path.is_file() else None
+    fit = pd.read_csv(fit_path) if fit_path.is_file() else None
     mse, wins, total = mse_table(scores)
     mot = mot_table(scores)
-    best = mot[mot["tracker"] == "best"].set_index("scenario")
     lines = [
         "# tracker=best: tuned by search for identity and MSE, scored on other drives",
         "",
@@ -171,18 +210,21 @@ def write_results(directory: Path) -> Path:
         "also runs the sweep below again):",
         "",
         "    python experiments/best/reentry.py && python experiments/best/births.py && "
-        "python experiments/best/run.py --skip-sweep",
+        "python experiments/best/radar_errors.py && python experiments/best/run.py "
+        "--skip-sweep",
         "",
         *search_section(trials),
         *reentry_section(reentry),
         *births_section(births),
+        *radar_errors_section(study, fit),
         "## Scored on the seed-0 drives (7 runs per scenario)",
         "",
         "Fused MSE of the target (the paper's score) beside the better raw sensor:",
         "",
         markdown_table(mse),
         "",
-        f"tracker=best is below the better raw sensor on {wins} of {total} components.",
+        "Below the better raw sensor: " + ", ".join(
+            f"tracker={k} on {v} of {total} components" for k, v in wins.items()) + ".",
         "",
         "Every scored object (docs/evaluation.md; `idsw_reentry_per_min`: switches after "
         "the object left every sensor's coverage for at least 1 s, `idsw_in_view_per_min`: "
@@ -190,18 +232,26 @@ def write_results(directory: Path) -> Path:
         "",
         markdown_table(mot),
         "",
-        "Against issue 11's targets for tracker=best (IDF1 >= 0.90, at most 1 identity "
-        "switch per minute, MSE below the better sensor on at least 7 of 8 components):",
+        "Against issue 11's targets (IDF1 >= 0.90, at most 1 identity switch per minute, "
+        "MSE below the better sensor on at least 7 of 8 components; issue 11 asks them of "
+        "tracker=best) and issue 17's (all 8):",
         "",
     ]
-    for scen, row in best.iterrows():
-        lines.append(f"- {scen}: IDF1 {row['idf1']:.4g} "
-                     f"({'met' if row['idf1'] >= 0.90 else 'missed'}); identity switches "
-                     f"{row['idsw_per_min']:.4g} per minute "
-                     f"({'met' if row['idsw_per_min'] <= 1.0 else 'missed'}), of which "
-                     f"{row['idsw_in_view_per_min']:.4g} in view.")
-    lines += [f"- MSE: {wins} of {total} components "
-              f"({'met' if wins >= total - 1 else 'missed'}).", ""]
+    for tracker in ("best", "best_reid", "best_errors"):
+        sub = mot[mot["tracker"] == tracker].set_index("scenario")
+        if not len(sub):
+            continue
+        for scen, row in sub.iterrows():
+            lines.append(f"- tracker={tracker}, {scen}: IDF1 {row['idf1']:.4g} "
+                         f"({'met' if row['idf1'] >= 0.90 else 'missed'}); identity switches "
+                         f"{row['idsw_per_min']:.4g} per minute "
+                         f"({'met' if row['idsw_per_min'] <= 1.0 else 'missed'}), of which "
+                         f"{row['idsw_in_view_per_min']:.4g} in view.")
+        won = wins.get(tracker, 0)
+        lines.append(f"- tracker={tracker}, MSE: {won} of {total} components "
+                     f"({'7 of 8 met' if won >= total - 1 else '7 of 8 missed'}; "
+                     f"{'all 8 met' if won == total else 'all 8 missed'}).")
+    lines.append("")
     return write_keeping_analysis(directory / "RESULTS.md", "\n".join(lines) + "\n")
 
 

@@ -35,6 +35,8 @@ from experiments.best import report
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 SCENARIOS = ("highway", "bend")
+#: the configurations scored on the seed-0 drives (conf/tracker/*.yaml)
+TRACKERS = ("paper", "best", "best_reid", "best_errors")
 CAL_SEED, CAL_REPS = 1, 2
 SCORE_METRICS = ("mota", "idf1", "hota", "gospa", "fp", "duration_s", "idsw",
                  "idsw_in_view", "idsw_reentry", "idsw_per_min", "idsw_in_view_per_min",
@@ -91,10 +93,10 @@ def trials_table(sweep: Path) -> pd.DataFrame:
 
 
 def score(out: Path) -> pd.DataFrame:
-    """tracker=paper and tracker=best on the seed-0 drives: MSE rows and fused
+    """tracker=paper, best, best_reid and best_errors on the seed-0 drives: MSE rows and fused
     multi-object rows, long."""
     parts = []
-    for tracker in ("paper", "best"):
+    for tracker in TRACKERS:
         for scen in SCENARIOS:
             job = out / f"{tracker}_{scen}"
             _call([_exe("trackfw-run"), f"tracker={tracker}", f"scenario={scen}", "seed=0",

@@ -1,0 +1,24 @@
+# tracker=best_reid with the lidar's reference-point error as a per-track Gauss-Markov
+# state along and across the line of sight (the block of conf/tracker/correlated.yaml,
+# calibrated and tuned on seed-1 drives by experiments/correlated/run.py: the box's
+# reference point wanders along the car for seconds), its white N_S on x and y, and
+# tracker=best's velocity noise. Issue 17's candidate: on the seed-1 drives it is the
+# only row of experiments/best/radar_errors.py below the better raw sensor on all 8
+# components, with the fewest identity switches on the bend; it localises the other
+# objects less well (HOTA, GOSPA: the lidar's error law is the followed car's). Scored on
+# seed 0 in experiments/best/RESULTS.md. The numpy path, as tracker=best_reid.
+defaults:
+  - best_reid
+  - _self_
+
+sensors:
+  lidar:
+    measurement_noise_var: [0.003284, 0.0009152, 1.3401, 1.2942]
+    error:
+      _target_: trackfw.sensors.GaussMarkovError
+      frame: line_of_sight
+      columns: [x, y]
+      mean: [-0.3129, 0.05501]
+      variance: [0.1689, 0.04706]
+      time_constant_s: [5.458, 3.356]
+      association_margin: 17.4

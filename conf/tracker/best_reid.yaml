@@ -1,0 +1,30 @@
+# tracker=best with two additions for the identity of objects that leave every sensor's
+# coverage (experiments/best/radar_errors.py chose them on seed-1 drives; scored on
+# seed 0 in experiments/best/RESULTS.md):
+# - the radar's velocity error as a Gauss-Markov state per track, in the angular frame:
+#   along the line of sight in m/s, across it an azimuth rate in rad/s times the range
+#   (docs/algorithm.md "Correlated sensor errors"); the law fitted on the seed-1 drives'
+#   radar residuals beyond 100 m (experiments/best/radar_errors_fit.csv). A post 150 m
+#   ahead that only the radar sees then stays in the IMM's stationary mode, instead of
+#   "moving" sideways with the radar's slowly varying error and drifting away while it is
+#   out of view;
+# - re-identification of moving tracks (MOfNManagement.reidentify_probability): a track
+#   confirmed in this frame takes the identity of the only lost track (kept, no longer
+#   output) of a moving object within a 4-dof chi-square gate of it: an oncoming car
+#   that leaves the radar's cone in a bend and comes back elsewhere keeps its identity.
+# Both run on the numpy path (no compiled kernel yet): slower than tracker=best.
+defaults:
+  - best
+  - _self_
+
+manager:
+  reidentify_probability: 0.99999
+  reidentify_min_speed_mps: 3.0
+sensors:
+  radar:
+    error:
+      _target_: trackfw.sensors.GaussMarkovError
+      frame: angular
+      columns: [vx, vy]
+      variance: [0.1444, 0.000154]       # (m/s)^2 along, (rad/s)^2 across
+      time_constant_s: [1.089, 1.449]
