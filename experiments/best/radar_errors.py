@@ -35,6 +35,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from experiments.best.switches import build_tracker
+
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
 METRICS = ("idf1", "hota", "gospa", "mota", "fp", "fn", "idsw_per_min",
@@ -144,9 +146,7 @@ def score(name: str, overrides: list[str], scenario: str) -> dict[str, Any]:
 
 
 def _tracker(overrides: list[str]) -> Any:
-    import trackfw
-    from trackfw.cli.compose import tracker_node
-    return trackfw.build(tracker_node(["tracker=best", *overrides]))
+    return build_tracker("best", overrides)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -20,7 +20,8 @@ import numpy as np
 import pandas as pd
 
 
-def _tracker(name: str, overrides: list[str]) -> Any:
+def build_tracker(name: str, overrides: list[str]) -> Any:
+    """``tracker=<name>`` with further Hydra overrides of the tracker node, built."""
     import trackfw
     from trackfw.cli.compose import tracker_node
     return trackfw.build(tracker_node([f"tracker={name}", *overrides]))
@@ -82,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     from trackfw.evaluation.mot.config import MotConfig
     from trackfw.simulate import load_scenario, simulate
 
-    tracker = _tracker(args.tracker, args.overrides)
+    tracker = build_tracker(args.tracker, args.overrides)
     cfg = MotConfig()
     recs = simulate(load_scenario(args.scenario, {"repetitions": args.runs}), args.seed)
     table = pd.concat([switches(tracker, r, cfg.max_distance_m, cfg.reentry_s) for r in recs],
