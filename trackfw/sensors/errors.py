@@ -44,8 +44,11 @@ beside or behind; or ``angular``: as ``line_of_sight``, but the *across* states 
 angles, rad (and rad/s for ``vx, vy``), entering the measurement times the range of the
 track's predicted position: an azimuth error or a drifting azimuth rate (a radar that
 derives the cross-range velocity from angle changes) moves a target 150 m away ten times
-as far as one 15 m away. ``trackfw-calibrate errors=true`` estimates all of
-it from drives with ground truth (:func:`trackfw.calibration.fit_gauss_markov`).
+as far as one 15 m away. ``trackfw-calibrate errors=true`` estimates the ``sensor``
+and ``line_of_sight`` laws from drives with ground truth
+(:func:`trackfw.calibration.fit_gauss_markov`); the ``angular`` law of a radar's velocity
+is fitted the same way by ``experiments/best/radar_errors.py`` (the across residuals
+divided by the range).
 """
 
 from __future__ import annotations
