@@ -18,6 +18,7 @@ from trackfw.evaluation.objective import (
     TuningConfig,
     idf1_loss,
     mse_ratio,
+    mse_ratios,
     nees_band,
     objective,
     objective_from_dir,
@@ -58,6 +59,7 @@ def test_mse_ratio_is_fused_over_the_better_sensor_per_component() -> None:
     # better sensor: x 1.0, y 1.0, vx 0.5, vy 0.25 -> ratios 0.5, 0.5, 1.0, 2.0
     assert mse_ratio(m, "mean") == pytest.approx(1.0)
     assert mse_ratio(m, "max") == pytest.approx(2.0)
+    assert mse_ratios(m) == pytest.approx({"x": 0.5, "y": 0.5, "vx": 1.0, "vy": 2.0})
 
 
 def test_mse_ratio_pools_scenarios_by_count() -> None:
@@ -74,6 +76,7 @@ def test_mse_ratio_without_fused_frames_is_infinite() -> None:
     m = metrics_table()
     m.loc[m["source"] == "fusion", "n"] = 0
     assert mse_ratio(m) == math.inf
+    assert mse_ratios(m) == dict.fromkeys(("x", "y", "vx", "vy"), math.inf)
     with pytest.raises(TrackfwError, match="no raw sensor"):
         mse_ratio(m[m["source"] == "fusion"].assign(n=5))
 

@@ -20,13 +20,11 @@ comparison chose: the fewest switches per minute on the bend without more on the
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
-from typing import Any
 
 import pandas as pd
 
-from experiments.best.switches import build_tracker
+from experiments.best.scoring import score_row
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
@@ -45,12 +43,6 @@ CANDIDATES: dict[str, list[str]] = {
     "gate, p0 0.7": [*BEFORE, *GATE, "tracker.motion.initial_probabilities=[0.3,0.7]"],
     "gate, p0 0.5, coast 20 s (shipped)": [],
 }
-METRICS = ("idf1", "hota", "gospa", "mota", "fp", "fn", "idsw_per_min",
-           "idsw_in_view_per_min", "idsw_reentry_per_min")
-
-
-def _tracker(overrides: list[str]) -> Any:
-    return build_tracker("best", overrides)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,31 +50,13 @@ def main(argv: list[str] | None = None) -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--only", nargs="*", help="candidate names (default: all)")
     args = ap.parse_args(argv)
-    from trackfw.evaluation.objective import mse_ratio
-    from trackfw.pipeline import track_and_score
     from trackfw.simulate import load_scenario, simulate
 
     recordings = {s: simulate(load_scenario(s, {"repetitions": RUNS}), SEED)
                   for s in ("highway", "bend")}
-    rows = []
-    for name, overrides in CANDIDATES.items():
-        if args.only and name not in args.only:
-            continue
-        tracker = _tracker(overrides)
-        for scenario, recs in recordings.items():
-            t0 = time.perf_counter()
-            res = track_and_score(tracker, recs, scenario)
-            mot = res.mot[(res.mot["source"] == "fusion") & (res.mot["run"] == "all")
-                          ].set_index("metric")["value"]
-            row = {"candidate": name, "scenario": scenario, "overrides": " ".join(overrides),
-                   **{m: float(mot[m]) for m in METRICS},
-                   "mse_ratio": float(mse_ratio(res.metrics, "mean")),
-                   "seconds": time.perf_counter() - t0}
-            rows.append(row)
-            print(f"{name:36s} {scenario:8s} idf1 {row['idf1']:.4f} idsw/min "
-                  f"{row['idsw_per_min']:.2f} (in view {row['idsw_in_view_per_min']:.2f}, "
-                  f"re-entry {row['idsw_reentry_per_min']:.2f}) hota {row['hota']:.4f} "
-                  f"gospa {row['gospa']:.3f} mse ratio {row['mse_ratio']:.4f}", flush=True)
+    rows = [score_row(name, overrides, scenario, recs)
+            for name, overrides in CANDIDATES.items() if not args.only or name in args.only
+            for scenario, recs in recordings.items()]
     pd.DataFrame(rows).to_csv(HERE / "births.csv", index=False)
     return 0
 

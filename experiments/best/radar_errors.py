@@ -28,19 +28,16 @@ beside this file.
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from experiments.best.switches import build_tracker
+from experiments.best.scoring import score_row
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
-METRICS = ("idf1", "hota", "gospa", "mota", "fp", "fn", "idsw_per_min",
-           "idsw_in_view_per_min", "idsw_reentry_per_min")
 
 
 def fit_radar_velocity_error(recordings: list[Any], min_range_m: float) -> pd.DataFrame:
@@ -84,15 +81,6 @@ LIDAR_ERRORS = [
     "time_constant_s:[5.458,3.356],association_margin:17.4}"]
 
 
-def component_ratios(metrics: pd.DataFrame) -> dict[str, float]:
-    """Fused MSE over the better raw sensor's, per component (pooled over the runs)."""
-    m = metrics[metrics["n"] > 0]
-    sse = (m["mse"] * m["n"]).groupby([m["source"], m["component"]]).sum()
-    pooled = (sse / m["n"].groupby([m["source"], m["component"]]).sum()).unstack("component")
-    raw = pooled.drop(index="fusion")
-    return {c: float(pooled.loc["fusion", c] / raw[c].min()) for c in ("x", "y", "vx", "vy")}
-
-
 def candidates(fit: pd.DataFrame) -> dict[str, list[str]]:
     """name -> Hydra overrides of tracker=best."""
     a, c = fit.iloc[0], fit.iloc[1]
@@ -121,32 +109,12 @@ def candidates(fit: pd.DataFrame) -> dict[str, list[str]]:
 
 
 def score(name: str, overrides: list[str], scenario: str) -> dict[str, Any]:
-    """One candidate on one scenario's seed-1 drives (simulated again: seeded)."""
-    from trackfw.evaluation.objective import mse_ratio
-    from trackfw.pipeline import track_and_score
+    """One candidate on one scenario's seed-1 drives (simulated again: seeded), with the
+    per-component MSE ratios."""
     from trackfw.simulate import load_scenario, simulate
 
     recs = simulate(load_scenario(scenario, {"repetitions": RUNS}), SEED)
-    t0 = time.perf_counter()
-    res = track_and_score(_tracker(overrides), recs, scenario)
-    mot = res.mot[(res.mot["source"] == "fusion") & (res.mot["run"] == "all")
-                  ].set_index("metric")["value"]
-    per = component_ratios(res.metrics)
-    row = {"candidate": name, "scenario": scenario, "overrides": " ".join(overrides),
-           **{m: float(mot[m]) for m in METRICS},
-           "mse_ratio": float(mse_ratio(res.metrics, "mean")),
-           **{f"ratio_{k}": v for k, v in per.items()},
-           "seconds": time.perf_counter() - t0}
-    print(f"{name:32s} {scenario:8s} idf1 {row['idf1']:.4f} idsw/min "
-          f"{row['idsw_per_min']:.2f} (in view {row['idsw_in_view_per_min']:.2f}, "
-          f"re-entry {row['idsw_reentry_per_min']:.2f}) hota {row['hota']:.4f} "
-          f"gospa {row['gospa']:.3f} mse ratio {row['mse_ratio']:.4f} "
-          + " ".join(f"{k} {v:.3f}" for k, v in per.items()), flush=True)
-    return row
-
-
-def _tracker(overrides: list[str]) -> Any:
-    return build_tracker("best", overrides)
+    return score_row(name, overrides, scenario, recs, components=True)
 
 
 def main(argv: list[str] | None = None) -> int:

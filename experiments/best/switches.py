@@ -19,12 +19,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-
-def build_tracker(name: str, overrides: list[str]) -> Any:
-    """``tracker=<name>`` with further Hydra overrides of the tracker node, built."""
-    import trackfw
-    from trackfw.cli.compose import tracker_node
-    return trackfw.build(tracker_node([f"tracker={name}", *overrides]))
+from experiments.best.scoring import build_tracker
 
 
 def switches(tracker: Any, rec: Any, max_distance_m: float, reentry_s: float) -> pd.DataFrame:

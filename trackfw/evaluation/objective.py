@@ -33,8 +33,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from trackfw.errors import TrackfwError
 
-__all__ = ["TERMS", "TuningConfig", "idf1_loss", "mse_ratio", "nees_band", "objective",
-           "objective_from_dir", "objective_terms"]
+__all__ = ["TERMS", "TuningConfig", "idf1_loss", "mse_ratio", "mse_ratios", "nees_band",
+           "objective", "objective_from_dir", "objective_terms"]
 
 TERMS: tuple[str, ...] = ("mse_ratio", "idf1", "nees_band")
 """The terms an objective can be made of (``weighted`` sums them)."""
@@ -75,20 +75,20 @@ class TuningConfig(BaseModel):
 
 
 
-def mse_ratio(metrics: pd.DataFrame, reduce: str = "mean") -> float:
-    """Fused MSE over the better raw sensor's, per component, reduced (``mean``/``max``).
+def mse_ratios(metrics: pd.DataFrame) -> dict[str, float]:
+    """Fused MSE over the better raw sensor's, for each of ``x, y, vx, vy``.
 
     Parameters
     ----------
     metrics : DataFrame
         ``metrics.csv``: ``scenario, source, component, mse, n``. Rows of several
         scenarios are pooled (each MSE weighted by its count ``n``).
-    reduce : {"mean", "max"}
 
     Returns
     -------
-    float
-        ``inf`` when the fusion has no scored frame of some component.
+    dict
+        Component -> ratio; ``inf`` for a component the fusion has no scored frame of
+        (every component when the fusion has none).
     """
     need = {"source", "component", "mse", "n"}
     if not need <= set(metrics.columns):
@@ -99,19 +99,31 @@ def mse_ratio(metrics: pd.DataFrame, reduce: str = "mean") -> float:
     n = m["n"].groupby([m["source"], m["component"]]).sum()
     pooled = (sse / n).unstack("component")
     if FUSION not in pooled.index:
-        return math.inf
+        return dict.fromkeys(_COMPONENTS, math.inf)
     sensors = [s for s in pooled.index if s != FUSION]
     if not sensors:
         raise TrackfwError("metrics table: no raw sensor to compare the fusion with")
-    ratios = []
+    ratios = {}
     for c in _COMPONENTS:
-        if c not in pooled.columns:
-            return math.inf
-        fused = float(pooled[c][FUSION])
-        best = float(pooled.loc[sensors, c].min())
-        if not math.isfinite(fused) or not best > 0:
-            return math.inf
-        ratios.append(fused / best)
+        fused = float(pooled[c][FUSION]) if c in pooled.columns else math.nan
+        best = float(pooled.loc[sensors, c].min()) if c in pooled.columns else math.nan
+        ratios[c] = fused / best if math.isfinite(fused) and best > 0 else math.inf
+    return ratios
+
+
+def mse_ratio(metrics: pd.DataFrame, reduce: str = "mean") -> float:
+    """:func:`mse_ratios` reduced (``mean``/``max``); ``inf`` when the fusion has no
+    scored frame of some component.
+
+    Parameters
+    ----------
+    metrics : DataFrame
+        ``metrics.csv`` (see :func:`mse_ratios`).
+    reduce : {"mean", "max"}
+    """
+    ratios = list(mse_ratios(metrics).values())
+    if not all(math.isfinite(r) for r in ratios):
+        return math.inf
     if reduce == "max":
         return max(ratios)
     if reduce == "mean":

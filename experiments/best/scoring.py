@@ -1,0 +1,46 @@
+"""What the seed-1 studies of experiments/best share: the tracker of a candidate (a
+shipped configuration plus Hydra overrides of its tracker node) and one row of fused
+scores per candidate and scenario."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+#: the fused multi-object metrics each row keeps (pooled over the runs)
+METRICS = ("idf1", "hota", "gospa", "mota", "fp", "fn", "idsw_per_min",
+           "idsw_in_view_per_min", "idsw_reentry_per_min")
+
+
+def build_tracker(name: str, overrides: list[str]) -> Any:
+    """``tracker=<name>`` with further Hydra overrides of the tracker node, built."""
+    import trackfw
+    from trackfw.cli.compose import tracker_node
+    return trackfw.build(tracker_node([f"tracker={name}", *overrides]))
+
+
+def score_row(name: str, overrides: list[str], scenario: str, recordings: list[Any],
+              components: bool = False) -> dict[str, Any]:
+    """tracker=best plus ``overrides`` on ``recordings``: :data:`METRICS` of the fusion,
+    its ``mse_ratio`` (the followed car's fused MSE over the better raw sensor's, the
+    mean over x, y, vx, vy), with ``components`` each component's ratio
+    (``ratio_<c>``), and the seconds it took; printed in one line."""
+    from trackfw.evaluation.objective import mse_ratio, mse_ratios
+    from trackfw.pipeline import track_and_score
+
+    t0 = time.perf_counter()
+    res = track_and_score(build_tracker("best", overrides), recordings, scenario)
+    mot = res.mot[(res.mot["source"] == "fusion") & (res.mot["run"] == "all")
+                  ].set_index("metric")["value"]
+    per = mse_ratios(res.metrics) if components else {}
+    row = {"candidate": name, "scenario": scenario, "overrides": " ".join(overrides),
+           **{m: float(mot[m]) for m in METRICS},
+           "mse_ratio": float(mse_ratio(res.metrics, "mean")),
+           **{f"ratio_{k}": v for k, v in per.items()},
+           "seconds": time.perf_counter() - t0}
+    print(f"{name:36s} {scenario:8s} idf1 {row['idf1']:.4f} idsw/min "
+          f"{row['idsw_per_min']:.2f} (in view {row['idsw_in_view_per_min']:.2f}, "
+          f"re-entry {row['idsw_reentry_per_min']:.2f}) hota {row['hota']:.4f} "
+          f"gospa {row['gospa']:.3f} mse ratio {row['mse_ratio']:.4f}"
+          + "".join(f" {k} {v:.3f}" for k, v in per.items()), flush=True)
+    return row
