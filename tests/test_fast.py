@@ -385,3 +385,80 @@ def test_a_capped_gate_after_the_assignment_runs_the_numpy_path() -> None:
     assert path.startswith("numpy"), path
     if available():
         assert "max_distance_m after the assignment" in path, path
+
+
+def _run_both(tracker: Tracker, frames: list, monkeypatch: pytest.MonkeyPatch,  # type: ignore[type-arg]
+              numpy_lane: str | None = None) -> tuple[tuple, tuple]:  # type: ignore[type-arg]
+    """``_run_tracker`` many frames per compiled call (chunks of 37 frames, so that a
+    drive spans several) and frame by frame (every frame's lane taken as numpy's);
+    ``numpy_lane``: that sensor's frames frame by frame in both."""
+    from trackfw import pipeline
+
+    original = Tracker.frame_assembly
+
+    def lanes(self: Tracker, frame) -> object:  # type: ignore[no-untyped-def]
+        return None if frame.sensor == numpy_lane else original(self, frame)
+
+    monkeypatch.setattr(pipeline, "_CHUNK_FRAMES", 37)
+    monkeypatch.setattr(Tracker, "frame_assembly", lanes)
+    batched = pipeline._run_tracker(tracker, frames)
+    monkeypatch.setattr(Tracker, "frame_assembly", lambda self, frame: None)
+    framewise = pipeline._run_tracker(tracker, frames)
+    return batched, framewise
+
+
+def _assert_same_run(a: tuple, b: tuple) -> None:  # type: ignore[type-arg]
+    import pandas as pd
+
+    for x, y in zip(a[:3], b[:3], strict=True):     # tracks, output frames, NIS: the same bits
+        pd.testing.assert_frame_equal(x, y, check_exact=True)
+    assert a[3] == b[3]
+    assert len(a[0]) > 0 and len(a[2]) > 0
+
+
+@pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
+@pytest.mark.parametrize("overrides", [["tracker=paper"], ["tracker=best"]],
+                         ids=lambda o: " ".join(o))
+def test_run_tracker_many_frames_a_call_equals_frame_by_frame(
+        overrides: list[str], drives: dict, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[type-arg]
+    """run_tracker's chunks (trackfw.fast.path.compiled_frames: one compiled call for
+    many frames) give what Tracker.update frame by frame gives, bit for bit, also when
+    one sensor's frames take the frame-by-frame path in between."""
+    tracker = composed_tracker(overrides)
+    for frames in drives.values():
+        _assert_same_run(*_run_both(tracker, frames, monkeypatch))
+        _assert_same_run(*_run_both(tracker, frames, monkeypatch, numpy_lane="radar"))
+
+
+@pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
+def test_a_chunk_that_fails_runs_again_frame_by_frame(
+        drives: dict, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[type-arg]
+    """A chunk whose compiled call raises (what a frame the update drops raises) runs
+    again frame by frame: the same output as without chunks."""
+    from trackfw.fast import path
+
+    tracker = composed_tracker(["tracker=best"])
+    frames = drives["bend"]
+    good = path.compiled_frames
+    calls = []
+
+    def second_fails(*args, **kwargs):  # type: ignore[no-untyped-def]
+        calls.append(1)
+        if len(calls) == 2:
+            raise ZeroDivisionError("float division by zero")
+        return good(*args, **kwargs)
+
+    monkeypatch.setattr(path, "compiled_frames", second_fails)
+    _assert_same_run(*_run_both(tracker, frames, monkeypatch))
+    assert len(calls) >= 3
+
+
+def test_run_tracker_refuses_frames_out_of_order_as_update_does() -> None:
+    from trackfw.pipeline import run_tracker
+
+    tracker = composed_tracker(["tracker=paper"])
+    rec = simulate(load_scenario("highway", {"repetitions": 1, "duration_s": 2.0}), 0)[0]
+    frames = list(iter_frames(rec))[:20]
+    frames.insert(13, frames[3])    # back in time
+    with pytest.raises(trackfw.ConfigError, match="time order"):
+        run_tracker(tracker, frames)

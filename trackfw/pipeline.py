@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence, Sized
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -34,6 +34,7 @@ from trackfw.evaluation.mot import (
 )
 from trackfw.evaluation.source import evaluate_sensors, evaluate_source
 from trackfw.evaluation.target import evaluation_target
+from trackfw.fast.spec import Assembly
 from trackfw.frames import SensorFrame
 from trackfw.geometry import POLAR_COLUMNS
 from trackfw.kalman import Array
@@ -141,6 +142,11 @@ def run_tracker(tracker: Tracker, frames: Iterable[SensorFrame],
     output_frames : DataFrame
         One row per output frame (one per input frame, also when the list is empty):
         ``output_frame, t, sensor, frame``.
+
+    The frames of sensors on the compiled path run many at a time (one compiled call per
+    chunk of :data:`_CHUNK_FRAMES`, the same cycle as ``Tracker.update``'s and the same
+    output); the others, and every frame of a tracker class that overrides ``update``,
+    frame by frame.
     """
     tracks, output_frames, _, dropped = _run_tracker(tracker, frames, progress)
     if dropped.count:
@@ -158,6 +164,10 @@ class DroppedFrames:
     first: str = ""      # the first one: sensor, frame, t and the error
 
 
+#: frames per compiled call of run_tracker (a chunk that fails runs again frame by frame)
+_CHUNK_FRAMES = 512
+
+
 def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool = False,
                  ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, DroppedFrames]:
     """:func:`run_tracker`, the NIS of every update (``TrackerState.nis``) as a table
@@ -173,18 +183,30 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     state = tracker.initial_state()
     bad = 0
     first_bad = ""
-    nis_parts: list[tuple[int, str, int, Array]] = []
-    tables: list[TrackTable] = []     # the list after each frame (kept, not copied)
+    nis_parts: list[tuple[Array, Array, Array, Array]] = []   # frame, sensor, dof, nis
+    tables: list[TrackTable] = []     # the lists after the frames (kept, not copied)
+    counts: list[Array] = []          # their rows per frame
     out_t: list[float] = []
     out_sensor: list[str] = []
     out_frame: list[int] = []
     speed: list[float] = []
     yaw_rate: list[float] = []
     iterator: Iterable[SensorFrame] = frames
+    bar = None
     if progress:
         from tqdm import tqdm
-        iterator = tqdm(frames, desc="tracking", unit="frame", leave=False)
-    for frame in iterator:
+        bar = tqdm(desc="tracking", unit="frame", leave=False,
+                   total=len(frames) if isinstance(frames, Sized) else None)
+
+    def output(chunk: Sequence[SensorFrame]) -> None:
+        out_t.extend(f.t for f in chunk)
+        out_sensor.extend(f.sensor for f in chunk)
+        out_frame.extend(f.frame for f in chunk)
+        speed.extend(f.speed_mps for f in chunk)
+        yaw_rate.extend(f.yaw_rate_rps for f in chunk)
+
+    def one(frame: SensorFrame) -> None:
+        nonlocal state, bad, first_bad
         try:
             state = tracker.update(state, frame)
         except (ValueError, ArithmeticError) as err:
@@ -193,24 +215,97 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
                 first_bad = (f"sensor {clip(frame.sensor)} frame {frame.frame} at t = "
                              f"{frame.t!r}: {type(err).__name__}: {clip(str(err), 80)}")
             bad += 1
-            continue
+            return
         k = len(out_t)
         if state.nis.size:
-            nis_parts.append((k, frame.sensor, len(frame.measures), state.nis))
-        out_t.append(frame.t)
-        out_sensor.append(frame.sensor)
-        out_frame.append(frame.frame)
-        speed.append(frame.speed_mps)
-        yaw_rate.append(frame.yaw_rate_rps)
+            L = state.nis.size
+            nis_parts.append((np.full(L, k), np.full(L, frame.sensor, dtype=object),
+                              np.full(L, len(frame.measures)), state.nis))
+        output((frame,))
         tables.append(state.tracks)
+        counts.append(np.array([state.tracks.N]))
+
+    # Frames of compiled sensors run many at a time (one compiled call per chunk, the
+    # same cycle as Tracker.update's: trackfw.fast.path.compiled_frames); a chunk that
+    # fails (a frame the update would drop) runs again frame by frame, as any other.
+    batch = type(tracker).update is Tracker.update
+    chunk: list[SensorFrame] = []
+    lanes: dict[int, int] = {}
+    assemblies: list[Assembly] = []
+    lane: list[int] = []
+
+    def flush() -> None:
+        nonlocal state
+        if not chunk:
+            return
+        times = np.fromiter((f.t for f in chunk), float, len(chunk))
+        ordered = bool(np.all(np.diff(times) >= 0)) and (state.t is None
+                                                         or times[0] >= state.t)
+        result = None
+        if ordered:
+            from trackfw.fast.path import compiled_frames
+            try:
+                result = compiled_frames(assemblies, np.asarray(lane), state.tracks, chunk,
+                                         state.t)
+            except (ValueError, ArithmeticError):
+                result = None
+        if result is None:
+            for frame in chunk:
+                one(frame)
+        else:
+            k0 = len(out_t)
+            output(chunk)
+            tables.append(result.reported)
+            counts.append(result.counts)
+            if result.nis.size:
+                nc = result.nis_counts
+                ks = np.arange(k0, k0 + len(chunk))
+                nis_parts.append((np.repeat(ks, nc),
+                                  np.repeat(np.array([f.sensor for f in chunk], object), nc),
+                                  np.repeat([len(f.measures) for f in chunk], nc),
+                                  result.nis))
+            last = int(result.nis_counts[-1])
+            state = TrackerState(tracks=result.tracks, t=chunk[-1].t,
+                                 nis=result.nis[result.nis.size - last:])
+        if bar is not None:
+            bar.update(len(chunk))
+        chunk.clear()
+        lane.clear()
+
+    for frame in iterator:
+        compiled = None
+        if batch:
+            try:
+                compiled = tracker.frame_assembly(frame)
+            except Exception:
+                flush()   # the update raises it, after the frames before it
+                raise
+        if compiled is None:
+            flush()
+            one(frame)
+            if bar is not None:
+                bar.update(1)
+            continue
+        g = lanes.setdefault(id(compiled), len(assemblies))
+        if g == len(assemblies):
+            assemblies.append(compiled)
+        chunk.append(frame)
+        lane.append(g)
+        if len(chunk) == _CHUNK_FRAMES:
+            flush()
+    flush()
+    if bar is not None:
+        bar.close()
     output_frames = pd.DataFrame({"output_frame": np.arange(len(out_t)), "t": out_t,
                                   "sensor": out_sensor, "frame": out_frame})
-    sizes = [v.size for *_, v in nis_parts]
     nis = pd.DataFrame({
-        "output_frame": np.repeat([k for k, *_ in nis_parts], sizes).astype(np.int64),
-        "sensor": np.repeat([s for _, s, *_ in nis_parts], sizes).astype(object),
-        "nis": np.concatenate([v for *_, v in nis_parts]) if nis_parts else np.zeros(0),
-        "dof": np.repeat([m for _, _, m, _ in nis_parts], sizes).astype(np.int64)})
+        "output_frame": (np.concatenate([p[0] for p in nis_parts]).astype(np.int64)
+                         if nis_parts else np.zeros(0, np.int64)),
+        "sensor": (np.concatenate([p[1] for p in nis_parts]) if nis_parts
+                   else np.zeros(0, object)),
+        "nis": np.concatenate([p[3] for p in nis_parts]) if nis_parts else np.zeros(0),
+        "dof": (np.concatenate([p[2] for p in nis_parts]).astype(np.int64)
+                if nis_parts else np.zeros(0, np.int64))})
     dropped = DroppedFrames(bad, first_bad)
     # Every frame's list at once: the rows the manager reports at each frame's time, at
     # the frame's odometry (Tracker.report_rows: report's values, batched); an IMM's
@@ -219,7 +314,7 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     everything = type(tables[0]).concatenate(tables, modes=False) if tables else None
     if everything is None or not everything.N:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
-    k_all = np.repeat(np.arange(len(tables)), [t.N for t in tables])
+    k_all = np.repeat(np.arange(len(out_t)), np.concatenate(counts))
     t_of = np.asarray(out_t)
     shown = np.flatnonzero(tracker.manager.reported(everything, t_of[k_all]))
     k_row = k_all[shown]

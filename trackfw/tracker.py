@@ -342,6 +342,14 @@ class Tracker(Component):
                                         self._frame_errors(name, frame))
         return found
 
+    def frame_assembly(self, frame: SensorFrame) -> Assembly | None:
+        """The compiled configuration of ``frame``'s sensor (its lane), or None when
+        its frames take the numpy path (``trackfw.pipeline.run_tracker`` runs the
+        compiled ones many at a time)."""
+        found = self._lanes.get((id(self), frame.sensor, frame.kind, frame.measures))
+        compiled = (self._lane(frame) if found is None else found)[1]
+        return compiled if compiled.ci is not None else None
+
     def initial_state(self) -> TrackerState:
         """An empty track list (the motion model's table)."""
         return TrackerState(tracks=self.filter_motion.initial_tracks())

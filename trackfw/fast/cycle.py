@@ -1163,3 +1163,85 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         Io[row, I_HISTORY] = 1
         Io[row, I_STATUS] = ci[CI_BIRTH_STATUS]
     return Fo, Io, next_id + n_born, of[0], oi[0], nis
+
+
+@njit
+def run_frames(ci_all: np.ndarray, cf_all: np.ndarray, lane: np.ndarray, Fin: np.ndarray,
+               Iin: np.ndarray, zflat: np.ndarray, zstart: np.ndarray, zrows: np.ndarray,
+               frame: np.ndarray, next_id: int, ws: np.ndarray, wi: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                          np.ndarray, np.ndarray, int, np.ndarray, np.ndarray]:
+    """:func:`run_cycle` over ``K`` frames in one call (a whole drive without a Python
+    call per frame: ``trackfw.pipeline.run_tracker``).
+
+    Frame ``k`` is of the lane ``lane[k]`` (its configuration ``ci_all[lane[k]]``,
+    ``cf_all[lane[k]]``: read-only rows, the type of ``Tracker.update``'s, so that
+    both call the one compiled :func:`run_cycle`); its detections are the
+    ``zrows[k]`` rows of ``m`` columns from ``zflat[zstart[k]]``; ``frame[k]`` holds its
+    ``dt, t, speed, yaw, fov_lo, fov_hi, max_range``. Returns the reported part of every
+    frame's table (each row's columns up to ``last_hit_t`` and its mode probabilities:
+    ``PackedTrackTable.concatenate(modes=False)``'s layout) with the rows per frame, the
+    NIS of every frame with their number per frame, the table after the last frame
+    (whole), the next track id and the workspaces (grown when a frame needed more).
+    """
+    K = lane.shape[0]
+    ci0 = ci_all[0]
+    n, r = ci0[CI_N], ci0[CI_R]
+    head = n + n * n + 2
+    width = float_width(n, r)
+    wout = head + r
+    cap = max(64, K * (Fin.shape[0] + 8))
+    F_out = np.empty((cap, wout))
+    I_out = np.empty((cap, INT_WIDTH), np.int64)
+    counts = np.empty(K, np.int64)
+    nis_cap = max(64, 4 * K)
+    nis_out = np.empty(nis_cap)
+    nis_counts = np.empty(K, np.int64)
+    F, I = Fin, Iin
+    at = 0
+    nat = 0
+    for k in range(K):
+        g = lane[k]
+        ci, cf = ci_all[g], cf_all[g]
+        m = ci[CI_M]
+        z = zflat[zstart[k]:zstart[k] + zrows[k] * m].reshape(zrows[k], m)
+        Fo, Io, next_id, need_f, need_i, nis = run_cycle(
+            ci, cf, F, I, z, frame[k, 0], frame[k, 1], frame[k, 2], frame[k, 3],
+            frame[k, 4], frame[k, 5], frame[k, 6], next_id, ws, wi)
+        if need_f > ws.shape[0]:
+            ws = np.empty(2 * need_f)
+        if need_i > wi.shape[0]:
+            wi = np.empty(2 * need_i, np.int64)
+        rows = Fo.shape[0]
+        if at + rows > cap:
+            cap = 2 * cap + rows
+            grown = np.empty((cap, wout))
+            grown[:at] = F_out[:at]
+            F_out = grown
+            grown_i = np.empty((cap, INT_WIDTH), np.int64)
+            grown_i[:at] = I_out[:at]
+            I_out = grown_i
+        for p in range(rows):
+            for c in range(head):
+                F_out[at + p, c] = Fo[p, c]
+            for c in range(r):
+                F_out[at + p, head + c] = Fo[p, width - r + c]
+            for c in range(INT_WIDTH):
+                I_out[at + p, c] = Io[p, c]
+        at += rows
+        counts[k] = rows
+        L = nis.shape[0]
+        if nat + L > nis_cap:
+            nis_cap = 2 * nis_cap + L
+            grown_n = np.empty(nis_cap)
+            grown_n[:nat] = nis_out[:nat]
+            nis_out = grown_n
+        for p in range(L):
+            nis_out[nat + p] = nis[p]
+        nat += L
+        nis_counts[k] = L
+        F, I = Fo, Io
+    if 4 * at < 3 * cap:   # not a buffer much larger than its rows
+        F_out, I_out = F_out[:at].copy(), I_out[:at].copy()
+    return (F_out[:at], I_out[:at], counts, nis_out[:nat], nis_counts, F, I, next_id, ws,
+            wi)

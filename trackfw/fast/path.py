@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import threading
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
-from trackfw.fast.cycle import run_cycle
+from trackfw.fast.cycle import run_cycle, run_frames
 from trackfw.fast.spec import Assembly
 from trackfw.fast.table import packed, unpack
 from trackfw.frames import SensorFrame
@@ -44,3 +46,60 @@ def compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
     if need_i > ws[1].shape[0]:
         ws[1] = np.empty(2 * need_i, np.int64)
     return unpack(Fo, Io, tracks.n, r, next_id, tracks.mode_prob_birth), nis
+
+
+def _given(vector: np.ndarray | None) -> np.ndarray:
+    """A compiled configuration's vector (present: the caller took the compiled path)."""
+    assert vector is not None
+    return vector
+
+
+@dataclass(frozen=True)
+class FramesResult:
+    """What :func:`compiled_frames` returns: the reported part of every frame's table
+    (``PackedTrackTable.concatenate(modes=False)``: no per-model means and covariances)
+    and its rows per frame, the NIS of every frame (``TrackerState.nis``, concatenated)
+    and their number per frame, and the whole table after the last frame."""
+
+    reported: TrackTable
+    counts: np.ndarray
+    nis: np.ndarray
+    nis_counts: np.ndarray
+    tracks: TrackTable
+
+
+def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: TrackTable,
+                    frames: Sequence[SensorFrame], t_prev: float | None) -> FramesResult:
+    """The tracks after each of ``frames`` (frame ``k`` of the configuration
+    ``assemblies[lane[k]]``, all of one tracker; the last frame before them at
+    ``t_prev``, None for none), by one :func:`~trackfw.fast.cycle.run_frames` call: the
+    same compiled cycle as :func:`compiled_update` frame by frame, without a Python call
+    per frame. Frames must be in time order (the caller checks)."""
+    r = assemblies[0].r
+    ci_all = np.stack([_given(a.ci) for a in assemblies])   # read only: as Tracker.update's
+    cf_all = np.stack([_given(a.cf) for a in assemblies])
+    ci_all.flags.writeable = cf_all.flags.writeable = False
+    F, I = packed(tracks, r)
+    K = len(frames)
+    zrows = np.fromiter((f.z.shape[0] for f in frames), np.int64, K)
+    sizes = np.fromiter((f.z.size for f in frames), np.int64, K)
+    zstart = np.zeros(K, np.int64)
+    np.cumsum(sizes[:-1], out=zstart[1:])
+    zflat = (np.concatenate([f.z.ravel() for f in frames]).astype(np.float64, copy=False)
+             if K else np.zeros(0))
+    frame = np.empty((K, 7))
+    frame[:, 1] = [f.t for f in frames]
+    frame[0, 0] = 0.0 if t_prev is None else frame[0, 1] - t_prev
+    frame[1:, 0] = frame[1:, 1] - frame[:-1, 1]
+    frame[:, 2] = [f.speed_mps for f in frames]
+    frame[:, 3] = [f.yaw_rate_rps for f in frames]
+    frame[:, 4:6] = [f.fov_deg for f in frames]
+    frame[:, 6] = [f.max_range_m for f in frames]
+    ws = getattr(_WORK, "arrays", None) or _workspaces()
+    F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1] = run_frames(
+        ci_all, cf_all, np.ascontiguousarray(lane, np.int64), F, I, zflat, zstart, zrows,
+        frame, tracks.next_id, ws[0], ws[1])
+    n = tracks.n
+    return FramesResult(
+        unpack(F_rep, I_rep, n, r, next_id, tracks.mode_prob_birth, modes=False),
+        counts, nis, nis_counts, unpack(Fo, Io, n, r, next_id, tracks.mode_prob_birth))
