@@ -134,14 +134,19 @@ f = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
 s = t.update(t.initial_state(), f)
 t1 = time.perf_counter()
 t.update(s, f)
-print(t1 - t0, time.perf_counter() - t1)
+t2 = time.perf_counter()
+from trackfw.pipeline import run_tracker
+run_tracker(t, [f])
+print(t1 - t0, t2 - t1, time.perf_counter() - t2)
 """
 
 
 def start_up_times() -> dict[str, float]:
     """Seconds from a fresh interpreter to the first compiled frame done: with an empty
     numba cache (cold compilation of the cycle) and again with the cache it left
-    (``NUMBA_CACHE_DIR`` a temporary directory), and the second frame's time."""
+    (``NUMBA_CACHE_DIR`` a temporary directory), the second frame's time, and the first
+    ``run_tracker`` call's after them (its many-frame driver, ``run_frames``, compiled
+    or loaded on first use)."""
     import os
     import subprocess
     import sys
@@ -153,9 +158,10 @@ def start_up_times() -> dict[str, float]:
         for label in ("cold", "cached"):
             proc = subprocess.run([sys.executable, "-c", _START.format(name="paper")],
                                   capture_output=True, text=True, env=env, check=True)
-            first, second = proc.stdout.split()
+            first, second, chunk = proc.stdout.split()
             out[f"{label}_start_s"] = float(first)
             out[f"{label}_second_frame_s"] = float(second)
+            out[f"{label}_first_run_tracker_s"] = float(chunk)
     return out
 
 

@@ -108,13 +108,17 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
         lines += [
             "Start-up of the compiled path (`drives.py: start_up_times`: a fresh "
             "interpreter importing trackfw, building `tracker=paper` and tracking one "
-            "frame, with an empty numba cache, then again with the cache it wrote):",
+            "frame with `Tracker.update`, then a second, then one frame with `run_tracker`, "
+            "whose many-frame driver `run_frames` compiles or loads on first use; with an "
+            "empty numba cache, then again with the cache it wrote):",
             "",
-            "| numba cache | first frame done after (s) | second frame (s) |",
-            "|---|---|---|",
+            "| numba cache | first frame done after (s) | second frame (s) | first "
+            "run_tracker (s) |",
+            "|---|---|---|---|",
             *[f"| {label} | {_fmt(start_up[f'{label}_start_s'])} | "
-              f"{_fmt(start_up[f'{label}_second_frame_s'])} |" for label in ("cold", "cached")
-              if f"{label}_start_s" in start_up],
+              f"{_fmt(start_up[f'{label}_second_frame_s'])} | "
+              f"{_fmt(start_up.get(f'{label}_first_run_tracker_s', float('nan')))} |"
+              for label in ("cold", "cached") if f"{label}_start_s" in start_up],
             "",
         ]
     return lines
