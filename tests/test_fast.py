@@ -146,6 +146,21 @@ CONFIGS = [
      "++tracker.manager.birth_gate_max_m=9.34"],
     ["management=m_of_n", "ego=exact", "++tracker.manager.birth_gate_probability=0.9"],
     ["velocity=relative_rate"],
+    # the sensors' error states (state augmentation): the angular frame and the
+    # re-identification (best_reid), with the lidar's line-of-sight error too
+    # (best_errors, 9 states), an IMM of CV and CT with a prior mean (correlated), and
+    # the sensor frame's constant B on a single CV with a bias and a coloured error
+    ["tracker=best_reid"],
+    ["tracker=best_errors"],
+    ["tracker=correlated"],
+    ["tracker=paper", "+tracker.sensors.radar.error={_target_:trackfw.sensors."
+     "RandomWalkBias,columns:[vx,vy],initial_var:[0.1,0.05],walk_var_per_s:[0.01,0.02]}",
+     "+tracker.sensors.lidar.error={_target_:trackfw.sensors.GaussMarkovError,columns:[x],"
+     "mean:[0.2],variance:[0.3],time_constant_s:[2.0],association_margin:0.5}"],
+    ["motion=ct", "management=m_of_n", "ego=exact", "+tracker.sensors.radar.error="
+     "{_target_:trackfw.sensors.GaussMarkovError,frame:angular,columns:[x,y,vx,vy],"
+     "variance:[0.2,0.0001,0.1,0.0002],time_constant_s:[1.0,2.0,1.5,1.2],"
+     "association_margin:0.0}"],
 ]
 
 

@@ -248,6 +248,7 @@ def test_manage_reidentifies_at_confirmation_only_a_track_no_longer_output() -> 
         P_birth=np.zeros((0, 4, 4)), in_coverage=np.array([False, True])))
     assert tr.track_id.tolist() == [0] and tr.status.tolist() == [CONFIRMED]
     assert tr.x[0, 0] == 75.0 and tr.born_t.tolist() == [0.0]
-    assert m.kernel() is None                 # the numpy path runs it
+    spec = m.kernel()                         # the compiled cycle runs it too
+    assert spec is not None and spec.ints[3] == 1 and spec.floats[5] == 0.5
     with pytest.raises(ValidationError, match="reidentify_probability needs report_coast_s"):
         MOfNManagement(reidentify_probability=0.99)

@@ -185,11 +185,25 @@ def test_a_bias_state_removes_a_radar_bias_that_pulls_the_white_noise_tracker() 
     assert error(aware, 1.0) < 1.2 * unbiased
 
 
-def test_the_error_state_runs_on_the_numpy_path_and_says_so() -> None:
+def test_the_error_states_take_the_compiled_path_and_a_users_own_law_does_not() -> None:
+    from trackfw.fast.jit import available
+
     radar = LinearSensor(process_noise_var=PS, measurement_noise_var=NS_R, error=RADAR_ERR)
     tracker = Tracker(sensors={"radar": radar})
-    assert tracker.path_for("radar", "radar", CART) == (
-        "numpy (error states of sensors ['radar'] have no compiled kernel)")
+    expected = "compiled" if available() else "numpy"
+    assert tracker.path_for("radar", "radar", CART).startswith(expected)
+
+    class Drifting(GaussMarkovError):       # a law of its own: the kernel has not got it
+        def transition(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+            a, q = super().transition(dt)
+            return a, 2.0 * q
+
+    own = Drifting(columns=("x", "y"), variance=(0.1, 0.1), time_constant_s=(1.0, 1.0))
+    tracker = Tracker(sensors={"radar": LinearSensor(process_noise_var=PS,
+                                                     measurement_noise_var=NS_R, error=own)})
+    if available():
+        assert tracker.path_for("radar", "radar", CART) == (
+            "numpy (the error Drifting has no compiled kernel)")
     assert Tracker(sensors={"radar": LinearSensor(process_noise_var=PS,
                                                   measurement_noise_var=NS_R)}
                    ).filter_motion.n == 4

@@ -31,14 +31,15 @@ from trackfw.association import (
 from trackfw.components import Component
 from trackfw.ego import EgoCompensation, PaperEgoCompensation
 from trackfw.errors import ConfigError
-from trackfw.fast.spec import Assembly, assemble
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import Assembly, ErrorStates, assemble
 from trackfw.frames import SensorFrame
 from trackfw.gating import ChiSquareGate, Gate
 from trackfw.geometry import VelocityFrame, affine_to_over_ground, affine_to_relative_rate
 from trackfw.kalman import Array
 from trackfw.management import FrameOutcome, PaperManagement, TrackManager
 from trackfw.motion import ConstantVelocity, MotionModel, PredictedMeasurement
-from trackfw.sensors import SensorError, SensorModel
+from trackfw.sensors import GaussMarkovError, RandomWalkBias, SensorError, SensorModel
 from trackfw.tracks import TrackTable
 
 log = logging.getLogger(__name__)
@@ -303,22 +304,74 @@ class Tracker(Component):
     def _assemble(self, sensor: SensorModel, measures: tuple[str, ...]) -> Assembly:
         if self.path == "numpy":
             return Assembly(None, None, "path='numpy'")
-        if self.error_layout:
-            return Assembly(None, None, f"error states of sensors {sorted(self.error_layout)} "
-                                        f"have no compiled kernel")
         from trackfw.fast.jit import available
         if not available():
             return Assembly(None, None, "numba is not installed or is disabled "
                                         "(NUMBA_DISABLE_JIT)")
+        errors = None
+        if self.error_layout:
+            errors, why = self._error_states(sensor, measures)
+            if errors is None:
+                return Assembly(None, None, why)
+        motion = self.filter_motion
+        noise = None
+        if motion.uses_sensor_noise and sensor.process_noise_var is not None:
+            pad = max(0, motion.n - len(sensor.process_noise_var))   # no P_S on error states
+            noise = (*sensor.process_noise_var, *(0.0,) * pad)
         return assemble(
-            motion=self.motion.kernel(), ego=self.ego.kernel(),
+            motion=motion.kernel(), ego=self.ego.kernel(),
             sensor=sensor.kernel(measures), cost=self.cost.kernel(),
             gate=self.active_gate.kernel(len(measures)), associator=self.associator.kernel(),
-            manager=self.manager.kernel(), state_names=self.motion.state_names,
-            measures=measures,
-            process_noise_var=sensor.process_noise_var if self.motion.uses_sensor_noise
-            else None, birth_var=self.motion.birth_var,
-            over_ground=self.velocity == "over_ground", dense_pair_limit=self.dense_pair_limit)
+            manager=self.manager.kernel(), state_names=motion.state_names,
+            measures=measures, process_noise_var=noise, birth_var=self.motion.birth_var,
+            over_ground=self.velocity == "over_ground", dense_pair_limit=self.dense_pair_limit,
+            errors=errors)
+
+    def _error_states(self, sensor: SensorModel, measures: tuple[str, ...]
+                      ) -> tuple[ErrorStates | None, str]:
+        """The error states for the compiled cycle with frames of ``sensor`` in the
+        columns ``measures`` (:class:`~trackfw.fast.spec.ErrorStates`), or None and why."""
+        idx: list[int] = []
+        kind: list[int] = []
+        tau: list[float] = []
+        q: list[float] = []
+        first: dict[str, int] = {}
+        for key, error in self.error_layout.items():
+            first[key] = len(idx)
+            idx += [int(i) for i in self._error_index[key]]
+            if type(error) is GaussMarkovError:
+                kind += [kernels.ERR_GAUSS_MARKOV] * error.d
+                tau += list(error.time_constant_s)
+                q += list(error.variance)
+            elif type(error) is RandomWalkBias:
+                kind += [kernels.ERR_RANDOM_WALK] * error.d
+                tau += [0.0] * error.d
+                q += list(error.walk_var_per_s or (0.0,) * error.d)
+            else:
+                return None, f"the error {type(error).__name__} has no compiled kernel"
+        mean = np.concatenate([e.prior_mean for e in self.error_layout.values()])
+        birth = np.concatenate([e.birth_var for e in self.error_layout.values()])
+        keys = [k for k, v in self.sensors.items() if v is sensor]
+        own = self.error_layout.get(keys[0]) if keys else None
+        lane: tuple[int, ...] = ()
+        columns: tuple[int, ...] = ()
+        pairs: tuple[tuple[int, int, int, int], ...] = ()
+        frame, margin = kernels.ERR_FRAME_SENSOR, 0.0
+        if own is not None:
+            if any(c not in measures for c in own.columns):
+                return None, "the frames lack a column of the sensor's error"
+            lane = tuple(range(first[keys[0]], first[keys[0]] + own.d))
+            columns = tuple(measures.index(c) for c in own.columns)
+            pairs = tuple((ja, jc, measures.index(own.columns[ja]),
+                           measures.index(own.columns[jc]))
+                          for ja, jc in own.line_of_sight_pairs)
+            frame = {"sensor": kernels.ERR_FRAME_SENSOR,
+                     "line_of_sight": kernels.ERR_FRAME_LINE_OF_SIGHT,
+                     "angular": kernels.ERR_FRAME_ANGULAR}[own.frame]
+            margin = own.association_margin
+        return ErrorStates(tuple(idx), tuple(kind), tuple(tau), tuple(q),
+                           tuple(float(v) for v in mean), tuple(float(v) for v in birth),
+                           lane, columns, frame, pairs, margin), ""
 
     def path_for(self, sensor: str, kind: str, measures: tuple[str, ...]) -> str:
         """``"compiled"`` or ``"numpy"`` with the reason: the path of this sensor's frames."""

@@ -6,7 +6,7 @@
 # only row of experiments/best/radar_errors.py below the better raw sensor on all 8
 # components, with the fewest identity switches on the bend; it localises the other
 # objects less well (HOTA, GOSPA: the lidar's error law is the followed car's). Scored on
-# seed 0 in experiments/best/RESULTS.md. The numpy path, as tracker=best_reid.
+# seed 0 in experiments/best/RESULTS.md. The compiled path, as tracker=best_reid.
 defaults:
   - best_reid
   - _self_

@@ -12,7 +12,7 @@
 #   confirmed in this frame takes the identity of the only lost track (kept, no longer
 #   output) of a moving object within a 4-dof chi-square gate of it: an oncoming car
 #   that leaves the radar's cone in a bend and comes back elsewhere keeps its identity.
-# Both run on the numpy path (no compiled kernel yet): slower than tracker=best.
+# Both run on the compiled path (trackfw.fast), a little slower than tracker=best.
 defaults:
   - best
   - _self_

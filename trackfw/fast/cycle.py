@@ -20,19 +20,25 @@ import math
 
 import numpy as np
 
-from trackfw.fast.algebra import sandwich
+from trackfw.fast.algebra import cholesky, sandwich, whitened_sq
 from trackfw.fast.jit import njit
 from trackfw.fast.layout import (
     ASSOC_GNN,
     CF_BIRTH_GATE,
     CF_BIRTH_GATE_MAX,
     CF_BIRTH_VAR,
+    CF_ERR_BIRTH,
+    CF_ERR_MU,
     CF_GATE,
     CF_GATE_CAP,
+    CF_LERR_MARGIN,
     CF_MAX_COAST_S,
     CF_MU0,
     CF_PI,
     CF_R,
+    CF_REID_GAMMA,
+    CF_REID_MIN_SPEED,
+    CF_REPORT_COAST,
     CF_UNMEASURED_VAR,
     CF_UNMODELLED_VAR,
     CI_ASSOC,
@@ -43,8 +49,12 @@ from trackfw.fast.layout import (
     CI_COST_COV,
     CI_DENSE_LIMIT,
     CI_E,
+    CI_ERR_D,
+    CI_ERR_IDX,
     CI_GATE,
     CI_GATE_COV,
+    CI_LERR_D,
+    CI_LERR_J,
     CI_M,
     CI_MANAGER,
     CI_MAX_MISSES,
@@ -56,6 +66,7 @@ from trackfw.fast.layout import (
     CI_POS_X,
     CI_POS_Y,
     CI_R,
+    CI_REID,
     CI_VELOCITY,
     COST_NLL,
     COV_INNOVATION,
@@ -67,22 +78,30 @@ from trackfw.fast.layout import (
     I_STATUS,
     INT_WIDTH,
     MANAGER_PAPER,
+    MAX_ERR,
+    MODEL_INTS,
+    MOTION_CT,
     MOTION_CV,
     MOTION_IMM,
     ORDER_AFTER,
+    SCRATCH,
     VELOCITY_OVER_GROUND,
 )
 from trackfw.fast.lsap import linear_sum_assignment
 from trackfw.fast.stages import (
+    add_error_columns,
     apply_ego,
     combine,
     ego_map,
+    error_matrix,
+    lane_errors_per_track,
     measure,
     measure_rows,
     mix,
     model_matrices,
     noise_at,
     predict_cv_packed,
+    predict_errors,
     predict_model,
     range_noise,
     row_entries,
@@ -92,6 +111,9 @@ from trackfw.fast.stages import (
 TENTATIVE, CONFIRMED, COASTING = 0, 1, 2
 HISTORY_MASK = (1 << 52) - 1
 LOG_2PI = math.log(2 * math.pi)
+
+
+SQ = SCRATCH * SCRATCH
 
 
 @njit
@@ -245,20 +267,13 @@ def _gate_first_dense4(z: np.ndarray, zp: np.ndarray, Lg: np.ndarray, Lc: np.nda
 
 
 @njit(inline="always")
-def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
-                 Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
-                 full: bool, Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool,
-                 n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
-                 W: np.ndarray) -> None:
-    """``kalman.gain_update`` with ``H``: ``S = Pzz + R`` (``R`` the diagonal ``Rd``, or
-    with ``full`` the matrix ``Rn[ir]``), ``K = Pxz S^-1``, ``x + K y`` and the Joseph form
-    ``(I - K H) P (I - K H)^T + K R K^T`` of ``X[i], P[i]`` (prediction row ``io``) into
-    ``XU[o], PU[o]``. In fewer products: with ``H P = Pxz^T``, ``B = P - K Pxz^T`` is
-    ``(I - K H) P``, and the Joseph form is ``B - (B H^T - K R) K^T``, symmetrised; with
-    ``h_rows`` ``B H^T`` takes the (at most two) entries of each row of ``H``, columns
-    ``Hc[j]`` and values ``Hv[j]`` (:func:`~trackfw.fast.stages.row_entries`). The
-    triangular solves multiply by the reciprocals of the factor's diagonal. Leaves the
-    Cholesky factor of ``S`` in ``W[0]`` (``W`` (5, 8, 8) scratch)."""
+def _gain_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+               Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
+               full: bool, n: int, m: int, XU: np.ndarray, o: int, W: np.ndarray) -> None:
+    """The part of ``kalman.gain_update`` both covariance forms share: the Cholesky
+    factor of ``S = Pzz + R`` into ``W[0]`` (the reciprocals of its diagonal in
+    ``W[4, 0]``), ``K = Pxz S^-1`` into ``W[1]``, ``x + K y`` into ``XU[o]`` and
+    ``P - K Pxz^T`` (``(I - K H) P`` for a linear ``H``) into ``W[2]``."""
     for a in range(m):          # S = L L^T, 1 / L_aa in W[4, 0, a]
         for b in range(a + 1):
             if full:
@@ -289,12 +304,30 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
         for j in range(m):
             acc += W[1, a, j] * y[j]
         XU[o, a] = X[i, a] + acc
-    for a in range(n):          # B = P - K H P
+    for a in range(n):          # P - K Pxz^T
         for c in range(n):
             acc = 0.0
             for j in range(m):
                 acc += W[1, a, j] * Pxz[io, c, j]
             W[2, a, c] = P[i, a, c] - acc
+
+
+@njit(inline="always")
+def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+                 Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
+                 full: bool, Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool,
+                 n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
+                 W: np.ndarray) -> None:
+    """``kalman.gain_update`` with ``H``: ``S = Pzz + R`` (``R`` the diagonal ``Rd``, or
+    with ``full`` the matrix ``Rn[ir]``), ``K = Pxz S^-1``, ``x + K y`` and the Joseph form
+    ``(I - K H) P (I - K H)^T + K R K^T`` of ``X[i], P[i]`` (prediction row ``io``) into
+    ``XU[o], PU[o]``. In fewer products: with ``H P = Pxz^T``, ``B = P - K Pxz^T`` is
+    ``(I - K H) P``, and the Joseph form is ``B - (B H^T - K R) K^T``, symmetrised; with
+    ``h_rows`` ``B H^T`` takes the (at most two) entries of each row of ``H``, columns
+    ``Hc[j]`` and values ``Hv[j]`` (:func:`~trackfw.fast.stages.row_entries`). The
+    triangular solves multiply by the reciprocals of the factor's diagonal. Leaves the
+    Cholesky factor of ``S`` in ``W[0]`` (``W`` (5, SCRATCH, SCRATCH) scratch)."""
+    _gain_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, full, n, m, XU, o, W)
     for a in range(n):          # D = B H^T - K R
         for j in range(m):
             if h_rows:
@@ -355,6 +388,23 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
     else:
         _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, n, m,
                      XU, PU, o, W)
+
+
+@njit
+def _general_update(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+                    Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
+                    full: bool, n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
+                    W: np.ndarray) -> None:
+    """``kalman.gain_update`` without ``H`` (a measurement matrix per track: the
+    line-of-sight error states): ``x + K y`` and ``P - K S K^T = P - K Pxz^T``,
+    symmetrised, as :func:`_joseph_body` leaves them (the factor of ``S`` in ``W[0]``, the
+    reciprocals of its diagonal in ``W[4, 0]``, ``K`` in ``W[1]``)."""
+    _gain_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, full, n, m, XU, o, W)
+    for a in range(n):
+        for b in range(a, n):
+            v = 0.5 * (W[2, a, b] + W[2, b, a])
+            PU[o, a, b] = v
+            PU[o, b, a] = v
 
 
 @njit
@@ -608,6 +658,91 @@ def _birth_covariance(ci: np.ndarray, cf: np.ndarray, Ps: np.ndarray, A: np.ndar
 
 
 @njit
+def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
+                hit: np.ndarray, last: np.ndarray, Iin: np.ndarray, Fin: np.ndarray,
+                o_born: int, row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray,
+                X: np.ndarray, P: np.ndarray, t: float, new_id: np.ndarray,
+                new_born: np.ndarray) -> int:
+    """M-of-N's re-identification (:func:`trackfw.management.m_of_n.reidentified`) over
+    the kept tracks: a track confirmed this frame takes the id and birth time of the only
+    lost moving track within the 4-dof gate of it (and the only one for it), which is
+    dropped (``keep`` 0). Returns the number dropped."""
+    gamma, floor, coast = cf[CF_REID_GAMMA], cf[CF_REID_MIN_SPEED], cf[CF_REPORT_COAST]
+    ni = np.empty(N, np.int64)
+    li = np.empty(N, np.int64)
+    a_n = 0
+    b_n = 0
+    for i in range(N):
+        if keep[i] == 0:
+            continue
+        p = row_of[i]
+        vx = XU[p, 2] if p >= 0 else X[i, 2]
+        vy = XU[p, 3] if p >= 0 else X[i, 3]
+        if not math.hypot(vx, vy) >= floor:
+            continue
+        if Iin[i, I_STATUS] == TENTATIVE and stat[i] == CONFIRMED:
+            ni[a_n] = i
+            a_n += 1
+        elif stat[i] != TENTATIVE and hit[i] == 0 and t - last[i] > coast:
+            li[b_n] = i
+            b_n += 1
+    if a_n == 0 or b_n == 0:
+        return 0
+    ok = np.zeros((a_n, b_n), np.bool_)
+    Sm = np.empty((4, 4))
+    Lm = np.empty((4, 4))
+    y = np.empty(4)
+    w = np.empty(4)
+    for u in range(a_n):
+        ia = ni[u]
+        pa = row_of[ia]
+        for v in range(b_n):
+            ib = li[v]
+            if not last[ib] < Fin[ia, o_born]:
+                continue
+            pb = row_of[ib]
+            for c in range(4):
+                y[c] = (XU[pa, c] if pa >= 0 else X[ia, c]) - (XU[pb, c] if pb >= 0
+                                                              else X[ib, c])
+                for e in range(4):
+                    Sm[c, e] = ((PU[pa, c, e] if pa >= 0 else P[ia, c, e])
+                                + (PU[pb, c, e] if pb >= 0 else P[ib, c, e]))
+            if cholesky(Sm, Lm, 4) and whitened_sq(y, Lm, 4, w) <= gamma:
+                ok[u, v] = True
+    dropped = 0
+    for u in range(a_n):
+        pick = -1
+        count = 0
+        for v in range(b_n):
+            if ok[u, v]:
+                pick = v
+                count += 1
+        if count != 1:
+            continue
+        others = 0
+        for u2 in range(a_n):
+            if ok[u2, pick]:
+                others += 1
+        if others != 1:
+            continue
+        ia, ib = ni[u], li[pick]
+        new_id[ia] = Iin[ib, I_ID]
+        new_born[ia] = Fin[ib, o_born]
+        keep[ib] = 0
+        dropped += 1
+    return dropped
+
+
+@njit
+def _error_prior(ci: np.ndarray, cf: np.ndarray, Pb: np.ndarray, k: int) -> None:
+    """Every sensor's error states of a new track at their prior variance (their means:
+    the caller's), uncorrelated with each other (``Tracker._births``)."""
+    for d in range(ci[CI_ERR_D]):
+        e = ci[CI_ERR_IDX + d]
+        Pb[k, e, e] = cf[CF_ERR_BIRTH + d]
+
+
+@njit
 def _birth_gated(xb: np.ndarray, Pb: np.ndarray, b: int, kb: int, X: np.ndarray,
                  P: np.ndarray, i: int, gamma: float, cap: float) -> bool:
     """Whether the birth ``xb[b]`` (covariance ``Pb[kb]``) lies inside the position gate
@@ -695,8 +830,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     o_mu = o_mp + r * nn
     of = np.zeros(1, np.int64)   # bump offsets into the workspaces
     oi = np.zeros(1, np.int64)
-    S = _fw(ws, of, 4 * 64).reshape(4, 8, 8)
-    W = _fw(ws, of, 5 * 64).reshape(5, 8, 8)
+    S = _fw(ws, of, 4 * SQ).reshape(4, SCRATCH, SCRATCH)
+    W = _fw(ws, of, 5 * SQ).reshape(5, SCRATCH, SCRATCH)
     # -- prediction and ego compensation ----------------------------------------------
     X = _fw(ws, of, N * n).reshape(N, n)
     P = _fw(ws, of, N * nn).reshape(N, n, n)
@@ -707,8 +842,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     X0 = _fw(ws, of, R1 * n).reshape(R1, n)
     P0 = _fw(ws, of, R1 * nn).reshape(R1, n, n)
     wmix = _fw(ws, of, R1 * R1).reshape(R1, R1)
-    Fm = _fw(ws, of, R1 * 64).reshape(R1, 8, 8)
-    Qm = _fw(ws, of, R1 * 64).reshape(R1, 8, 8)
+    Fm = _fw(ws, of, R1 * SQ).reshape(R1, SCRATCH, SCRATCH)
+    Qm = _fw(ws, of, R1 * SQ).reshape(R1, SCRATCH, SCRATCH)
     for j in range(R1):
         model_matrices(ci, cf, j, dt, Fm[j], Qm[j])
     Te = _fw(ws, of, nn).reshape(n, n)
@@ -724,6 +859,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         for b in range(r):
             Pi[a, b] = cf[CF_PI + a * r + b]
     Q0 = Qm[0]
+    D = ci[CI_ERR_D]    # the sensors' error states in the state
+    Fj = _fw(ws, of, SQ).reshape(SCRATCH, SCRATCH)
+    ea = _fw(ws, of, 2 * MAX_ERR).reshape(2, MAX_ERR)
     lone_cv = (not imm and ci[CI_MODELS] == MOTION_CV and n == 4 and ci[CI_MODELS + 3] == 0
                and ci[CI_MODELS + 4] == 1 and ci[CI_MODELS + 5] == 2
                and ci[CI_MODELS + 6] == 3)
@@ -738,7 +876,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             mix(MU, Pi, MX, MP, i, r, n, C, X0, P0, wmix)
             for j in range(r):
                 predict_model(ci, j, dt, Fm[j], Qm[j], X0, P0, MX, MP, i, n, unmodelled,
-                              True, S)
+                              True, S, Fj)
+                if D > 0:
+                    predict_errors(ci, cf, j, dt, Fj if ci[CI_MODELS + j * MODEL_INTS]
+                                   == MOTION_CT else Fm[j], X0, P0, MX, MP, i, ea)
                 if has_ego:
                     apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
             combine(C, i, MX, MP, i, r, n, X, P, i)
@@ -760,7 +901,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 for b in range(n):
                     P0[0, a, b] = Fin[i, n + a * n + b]
             predict_model(ci, 0, dt, Fm[0], Qm[0], X0, P0, MX, MP, i, n, unmodelled, False,
-                          S)
+                          S, Fj)
+            if D > 0:
+                predict_errors(ci, cf, 0, dt, Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
+                               X0, P0, MX, MP, i, ea)
             if has_ego:
                 apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
             for a in range(n):
@@ -779,9 +923,26 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Pxz = _fw(ws, of, N * n * m).reshape(N, n, m)
     Hc = _iw(wi, oi, 2 * m).reshape(m, 2)
     Hv = _fw(ws, of, 2 * m).reshape(m, 2)
+    # the reporting sensor's error states: z = H s + B e (H += B on their columns), B
+    # constant (sensor frame) or per track at its predicted position (line of sight)
+    d_l = ci[CI_LERR_D]
+    los = lane_errors_per_track(ci)
+    e0, e1 = ci[CI_E], ci[CI_E + 1]
+    Bl = _fw(ws, of, m * MAX_ERR).reshape(m, MAX_ERR)
+    Hl = _fw(ws, of, m * n).reshape(m, n)
+    if d_l > 0 and not los:
+        error_matrix(ci, 0.0, 0.0, Bl)
+        add_error_columns(ci, Hf, Bl, m, Hl)
+        for a in range(m):
+            for b in range(n):
+                Hf[a, b] = Hl[a, b]
     h_rows = row_entries(Hf, m, n, Hc, Hv)   # H by its (one or two) entries per row
     for i in range(N):
-        if h_rows:
+        if los:
+            error_matrix(ci, X[i, e0], X[i, e1], Bl)
+            add_error_columns(ci, Hf, Bl, m, Hl)
+            measure(Hl, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+        elif h_rows:
             measure_rows(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
         else:
             measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
@@ -791,11 +952,27 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Rn = _fw(ws, of, (N if per_track else 1) * m * m).reshape(N if per_track else 1, m, m)
     if per_track:
         for i in range(N):
-            noise_at(ci, cf, m, zp[i, px], zp[i, py], Rn, i)
+            noise_at(ci, cf, m, X[i, e0], X[i, e1], Rn, i)
     else:
         Rn[0, :, :] = 0.0
         for j in range(m):
             Rn[0, j, j] = Rd[j]
+    # what the cost and the gate see: R plus association_margin B Sigma B^T (the error
+    # states' stationary covariance, FrameErrors.association_noise), else R itself
+    margin = cf[CF_LERR_MARGIN] if d_l > 0 else 0.0
+    assoc_extra = margin > 0.0
+    ra_per = per_track or assoc_extra
+    Ra = Rn
+    if assoc_extra:
+        Ra = _fw(ws, of, N * m * m).reshape(N, m, m)
+        for i in range(N):
+            error_matrix(ci, X[i, e0], X[i, e1], Bl)
+            for a in range(m):
+                for b in range(m):
+                    acc = 0.0
+                    for k in range(d_l):
+                        acc += Bl[a, k] * cf[CF_ERR_BIRTH + ci[CI_LERR_J + k]] * Bl[b, k]
+                    Ra[i, a, b] = Rn[i if per_track else 0, a, b] + margin * acc
     cost_cov, gate_cov = ci[CI_COST_COV], ci[CI_GATE_COV]
     is_chi2 = ci[CI_GATE] == GATE_CHI2
     need_pred = cost_cov != COV_INNOVATION or (is_chi2 and gate_cov != COV_INNOVATION)
@@ -807,12 +984,12 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             if need_pred:
                 _chol4(Pzz, i, Rn[0], False, Lp)
             if need_innov:
-                _chol4(Pzz, i, Rn[i if per_track else 0], True, Li)
+                _chol4(Pzz, i, Ra[i if ra_per else 0], True, Li)
             continue
         if need_pred:
             _chol_at(Pzz, i, Rn, 0, False, Lp, m)
         if need_innov:
-            _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
+            _chol_at(Pzz, i, Ra, i if ra_per else 0, True, Li, m)
     Lc = Li if cost_cov == COV_INNOVATION else Lp
     Lg = Li if gate_cov == COV_INNOVATION else Lp
     nll = ci[CI_COST] == COST_NLL
@@ -833,8 +1010,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             if is_chi2:
                 a, b, c = Pzz[i, px, px], Pzz[i, px, py], Pzz[i, py, py]
                 if gate_cov == COV_INNOVATION:
-                    ir = i if per_track else 0
-                    a, b, c = a + Rn[ir, px, px], b + Rn[ir, px, py], c + Rn[ir, py, py]
+                    ir = i if ra_per else 0
+                    a, b, c = a + Ra[ir, px, px], b + Ra[ir, px, py], c + Ra[ir, py, py]
                 lam = 0.5 * (a + c) + math.sqrt(0.25 * (a - c) ** 2 + b * b)
                 radius[i] = math.sqrt(gamma * lam) * (1 + 1e-9)
             else:
@@ -920,7 +1097,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     nis = np.empty(L)
     for p in range(L):
         i, j = chosen_t[p], chosen_d[p]
-        if not need_innov:    # Li is carved but unused: factor the updated tracks' S
+        if not need_innov or assoc_extra:   # factor the updated tracks' S (with R)
             if m == 4:
                 _chol4(Pzz, i, Rn[i if per_track else 0], True, Li)
             else:
@@ -948,29 +1125,41 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         if not imm:
             for a in range(m):
                 yv[a] = z[j, a] - zp[i, a]
-            _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track, Hf,
-                    Hc, Hv, h_rows, n, m, XU, PU, p, W)
+            if los:
+                _general_update(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0,
+                                per_track, n, m, XU, PU, p, W)
+            else:
+                _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track,
+                        Hf, Hc, Hv, h_rows, n, m, XU, PU, p, W)
             continue
         mxi, mpi = MX[i], MP[i]
         for q in range(r):
-            if h_rows:
+            if los:     # B at the mode's own state, as the numpy path's measure(modes)
+                error_matrix(ci, mxi[q, e0], mxi[q, e1], Bl)
+                add_error_columns(ci, Hf, Bl, m, Hl)
+                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            elif h_rows:
                 measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
             else:
                 measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
             for a in range(m):
                 yv[a] = z[j, a] - zq[0, a]
             if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
-                noise_at(ci, cf, m, zq[0, px], zq[0, py], Rq, 0)
-            _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0, per_track,
-                    Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
+                noise_at(ci, cf, m, mxi[q, e0], mxi[q, e1], Rq, 0)
+            if los:
+                _general_update(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
+                                per_track, n, m, xq, Pq, 0, W)
+            else:
+                _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
+                        per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
             d2 = 0.0
             det_l = 1.0           # whitening by the factor of S left in W[0] (and
             for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
                 s = 0.0
                 for b in range(a):
-                    s += W[0, a, b] * W[1, 7, b]
-                W[1, 7, a] = (yv[a] - s) * W[4, 0, a]
-                d2 += W[1, 7, a] * W[1, 7, a]
+                    s += W[0, a, b] * W[1, SCRATCH - 1, b]
+                W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
+                d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
                 det_l *= W[0, a, a]
             ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
             for a in range(n):
@@ -995,7 +1184,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             B += 1
     xb = _fw(ws, of, B * n).reshape(B, n)
     xb[:, :] = 0.0
-    nb = B if per_track else 1    # one birth covariance, or one per detection with R_i
+    # one birth covariance, or one per detection (with R_i, or the reporting sensor's
+    # error states: Tracker._births)
+    per_birth = per_track or d_l > 0
+    nb = B if per_birth else 1
     Pb = _fw(ws, of, nb * nn).reshape(nb, n, n)
     Pb[:, :, :] = 0.0
     Ps0 = _fw(ws, of, 16).reshape(4, 4)
@@ -1019,26 +1211,67 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     P4 = _fw(ws, of, 16).reshape(4, 4)
     Ps = _fw(ws, of, 16).reshape(4, 4)
     E = ci[CI_E:CI_E + 4]
-    if not per_track:
+    if not per_birth:
         _birth_covariance(ci, cf, Ps0, A, over_ground, n, Pb, 0, Pt, Ps)
+        _error_prior(ci, cf, Pb, 0)
     s0 = _fw(ws, of, 4)
+    zj = _fw(ws, of, m)
+    Pse = _fw(ws, of, 4 * MAX_ERR).reshape(4, MAX_ERR)
     q = 0
     for j in range(M):
         if used[j] != 0:
             continue
+        for a in range(m):
+            zj[a] = z[j, a]
+        if d_l > 0:     # z - B mu, B at the detection (its initiate's position)
+            error_matrix(ci, z[j, px] if px >= 0 else 0.0, z[j, py] if py >= 0 else 0.0,
+                         Bl)
+            for a in range(m):
+                acc = 0.0
+                for k in range(d_l):
+                    acc += Bl[a, k] * cf[CF_ERR_MU + ci[CI_LERR_J + k]]
+                zj[a] = zj[a] - acc
         for k in range(4):
             s0[k] = 0.0
         for a in range(m):
-            s0[ci[CI_MEAS + a]] = z[j, a]
-        if per_track:   # initiate: P0 + H^T (R_i - N_S) H, R_i at the detection
-            noise_at(ci, cf, m, z[j, px], z[j, py], Rq, 0)
+            s0[ci[CI_MEAS + a]] = zj[a]
+        if per_birth:
             P4[:, :] = Ps0
-            for a in range(m):
-                for b in range(m):
-                    ns = cf[CF_R + a] if a == b else 0.0
-                    P4[ci[CI_MEAS + a], ci[CI_MEAS + b]] = (Ps0[ci[CI_MEAS + a], ci[CI_MEAS + b]]
-                                                            + (Rq[0, a, b] - ns))
+            if per_track:   # initiate: P0 + H^T (R_i - N_S) H, R_i at the detection
+                noise_at(ci, cf, m, zj[px], zj[py], Rq, 0)
+                for a in range(m):
+                    for b in range(m):
+                        ns = cf[CF_R + a] if a == b else 0.0
+                        P4[ci[CI_MEAS + a], ci[CI_MEAS + b]] = (
+                            Ps0[ci[CI_MEAS + a], ci[CI_MEAS + b]] + (Rq[0, a, b] - ns))
+            if d_l > 0:     # + J B Sigma B^T J^T, and Cov(s, e) = -J B Sigma
+                for a in range(m):
+                    for b in range(m):
+                        acc = 0.0
+                        for k in range(d_l):
+                            acc += Bl[a, k] * cf[CF_ERR_BIRTH + ci[CI_LERR_J + k]] * Bl[b, k]
+                        P4[ci[CI_MEAS + a], ci[CI_MEAS + b]] += acc
+                for a in range(4):
+                    for k in range(d_l):
+                        Pse[a, k] = 0.0
+                for a in range(m):
+                    for k in range(d_l):
+                        Pse[ci[CI_MEAS + a], k] = -(Bl[a, k]
+                                                    * cf[CF_ERR_BIRTH + ci[CI_LERR_J + k]])
             _birth_covariance(ci, cf, P4, A, over_ground, n, Pb, q, Pt, Ps)
+            _error_prior(ci, cf, Pb, q)
+            if d_l > 0:
+                for a in range(4):
+                    for k in range(d_l):
+                        if over_ground:
+                            acc = 0.0
+                            for c in range(4):
+                                acc += A[a, c] * Pse[c, k]
+                        else:
+                            acc = Pse[a, k]
+                        e = ci[CI_ERR_IDX + ci[CI_LERR_J + k]]
+                        Pb[q, E[a], e] += acc
+                        Pb[q, e, E[a]] += acc
         for a in range(4):
             if over_ground:
                 acc = 0.0
@@ -1047,6 +1280,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 xb[q, E[a]] = acc + bvec[a]
             else:
                 xb[q, E[a]] = s0[a]
+        for k in range(D):
+            xb[q, ci[CI_ERR_IDX + k]] = cf[CF_ERR_MU + k]
         q += 1
     # -- track management ---------------------------------------------------------------
     width = float_width(n, r)
@@ -1107,10 +1342,18 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             keep[i] = 1 if ok else 0
             if ok:
                 n_keep += 1
+        new_id = _iw(wi, oi, N)
+        new_born = _fw(ws, of, N)
+        for i in range(N):
+            new_id[i] = Iin[i, I_ID]
+            new_born[i] = Fin[i, o_born]
+        if ci[CI_REID] == 1 and n_keep > 1:
+            n_keep -= _reidentify(cf, N, keep, stat, hit, last, Iin, Fin, o_born, row_of, XU,
+                                  PU, X, P, t, new_id, new_born)
         birth_gamma, birth_cap = cf[CF_BIRTH_GATE], cf[CF_BIRTH_GATE_MAX]
         if birth_gamma > 0:   # no birth inside the position gate of a kept track
             for b in range(B):
-                kb = b if per_track else 0
+                kb = b if per_birth else 0
                 for i in range(N):
                     if keep[i] == 0:
                         continue
@@ -1130,10 +1373,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 continue
             p = row_of[i]
             if p >= 0:
-                _write_row(Fo, o, n, r, XU, PU, p, Fin[i, o_born], last[i], MX, MP, C, i)
+                _write_row(Fo, o, n, r, XU, PU, p, new_born[i], last[i], MX, MP, C, i)
             else:
-                _write_row(Fo, o, n, r, X, P, i, Fin[i, o_born], last[i], MX, MP, C, i)
-            Io[o, I_ID] = Iin[i, I_ID]
+                _write_row(Fo, o, n, r, X, P, i, new_born[i], last[i], MX, MP, C, i)
+            Io[o, I_ID] = new_id[i]
             Io[o, I_HITS] = Iin[i, I_HITS] + hit[i]
             Io[o, I_MISSES] = miss[i]
             Io[o, I_HISTORY] = hist[i]
@@ -1144,7 +1387,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         if born[b] == 0:
             continue
         row += 1
-        kb = b if per_track else 0
+        kb = b if per_birth else 0
         for a in range(n):
             Fo[row, a] = xb[b, a]
             for c in range(n):

@@ -27,8 +27,13 @@ NOISE_KINDS = {"sensor": NOISE_SENSOR, "continuous_white_noise": NOISE_CONTINUOU
                "discrete_white_noise": NOISE_DISCRETE}
 COVARIANCE_KINDS = {"predicted": COV_PREDICTED, "innovation": COV_INNOVATION}
 
-#: largest state, measurement and number of models the kernels handle
-MAX_N, MAX_M, MAX_MODELS = 8, 4, 4
+#: largest state, measurement, number of models and of error states the kernels handle
+MAX_N, MAX_M, MAX_MODELS, MAX_ERR = 12, 4, 4, 8
+#: the side of the per-track scratch matrices (one more row than the largest state)
+SCRATCH = MAX_N + 1
+#: error state laws (trackfw.sensors.errors) and frames
+ERR_GAUSS_MARKOV, ERR_RANDOM_WALK = 1, 2
+ERR_FRAME_SENSOR, ERR_FRAME_LINE_OF_SIGHT, ERR_FRAME_ANGULAR = 0, 1, 2
 
 # -- ci: int64 configuration vector -------------------------------------------------------
 CI_MOTION = 0        # MOTION_IMM, or the single model's kind
@@ -56,7 +61,18 @@ CI_E = 24            # 4: state index of x, y, vx, vy
 CI_PAIRS = 28        # 6: state indices of the planar pairs (x, y), (vx, vy), (ax, ay); -1
 CI_MODELS = 34       # MAX_MODELS blocks of MODEL_INTS: kind, noise, k, k state indices
 MODEL_INTS = 10
-CI_LEN = CI_MODELS + MAX_MODELS * MODEL_INTS
+# the error states of every sensor (trackfw.motion.ErrorAugmented), D of them: their
+# state indices and laws; and the reporting sensor's own (d of the D) in this lane
+CI_ERR_D = CI_MODELS + MAX_MODELS * MODEL_INTS
+CI_ERR_IDX = CI_ERR_D + 1        # MAX_ERR: state index of each error state
+CI_ERR_KIND = CI_ERR_IDX + MAX_ERR   # MAX_ERR: ERR_GAUSS_MARKOV or ERR_RANDOM_WALK
+CI_LERR_D = CI_ERR_KIND + MAX_ERR    # d: the reporting sensor's error states (0: none)
+CI_LERR_J = CI_LERR_D + 1        # MAX_ERR: which of the D each one is
+CI_LERR_COL = CI_LERR_J + MAX_ERR    # MAX_ERR: its measured column
+CI_LERR_FRAME = CI_LERR_COL + MAX_ERR   # ERR_FRAME_*
+CI_LERR_PAIRS = CI_LERR_FRAME + 1   # 2 x 4: (along, across) of the d, rows of x-, y-like
+CI_REID = CI_LERR_PAIRS + 8   # M-of-N's re-identification of lost moving tracks (1: on)
+CI_LEN = CI_REID + 1
 
 # -- cf: float64 configuration vector -----------------------------------------------------
 CF_GATE = 0          # chi-square threshold gamma, or the Euclidean distance (m)
@@ -70,14 +86,22 @@ CF_GATE_CAP = 7      # the chi-square gate's cap on the position distance, m (0:
 CF_BIRTH_GATE = 8    # M-of-N's birth gate: chi-square threshold, 2 dof (0: none)
 CF_BIRTH_GATE_MAX = 9  # its cap on the distance, m (0: none)
 CF_R = 10            # MAX_M: diagonal of the sensor noise
-CF_PS = 14           # MAX_N: diagonal of the sensor's P_S over the state
-CF_BIRTH_VAR = 22    # MAX_N: birth variance per state component (NaN: not set)
-CF_PI = 30           # MAX_MODELS^2: IMM transition matrix, row major
-CF_MU0 = 46          # MAX_MODELS: IMM initial probabilities
-CF_MODELS = 50       # MAX_MODELS blocks of MODEL_FLOATS: accel_noise_psd and a second noise
-                     # parameter (CT: turn_rate_noise_psd; stationary: velocity_var)
+CF_PS = CF_R + MAX_M   # MAX_N: diagonal of the sensor's P_S over the state
+CF_BIRTH_VAR = CF_PS + MAX_N   # MAX_N: birth variance per state component (NaN: not set)
+CF_PI = CF_BIRTH_VAR + MAX_N   # MAX_MODELS^2: IMM transition matrix, row major
+CF_MU0 = CF_PI + MAX_MODELS * MAX_MODELS   # MAX_MODELS: IMM initial probabilities
+CF_MODELS = CF_MU0 + MAX_MODELS   # MAX_MODELS blocks of MODEL_FLOATS: accel_noise_psd and a
+                     # second noise parameter (CT: turn_rate_noise_psd; stationary: velocity_var)
 MODEL_FLOATS = 2
-CF_LEN = CF_MODELS + MAX_MODELS * MODEL_FLOATS
+CF_ERR_TAU = CF_MODELS + MAX_MODELS * MODEL_FLOATS   # MAX_ERR: Gauss-Markov time constant
+CF_ERR_Q = CF_ERR_TAU + MAX_ERR      # MAX_ERR: its variance, or the walk's variance per s
+CF_ERR_MU = CF_ERR_Q + MAX_ERR       # MAX_ERR: prior mean
+CF_ERR_BIRTH = CF_ERR_MU + MAX_ERR   # MAX_ERR: birth variance (Sigma)
+CF_LERR_MARGIN = CF_ERR_BIRTH + MAX_ERR   # the reporting sensor's association_margin
+CF_REID_GAMMA = CF_LERR_MARGIN + 1   # its chi-square threshold (4 dof)
+CF_REID_MIN_SPEED = CF_REID_GAMMA + 1   # m/s
+CF_REPORT_COAST = CF_REID_MIN_SPEED + 1   # M-of-N's report_coast_s (with re-identification)
+CF_LEN = CF_REPORT_COAST + 1
 
 # -- the packed track table: one float64 and one int64 row per track ----------------------
 # floats: x (n), P (n n), born_t, last_hit_t, mode_x (r n), mode_P (r n n), mode_prob (r)

@@ -21,8 +21,14 @@ sensor (linear)    s index of each measured column       R diagonal (m), unmeasu
 cost               covariance (0 predicted, 1 innov.)    --
 gate               covariance                            threshold (gamma, or metres)
 associator         gate order (GNN: 0 after, 1 before)   --
-manager            confirm_hits, window, max_misses      max_coast_s
+manager            confirm_hits, window, max_misses,     max_coast_s, birth gate gamma and
+                   re-identification (0/1)               cap, re-identification gamma,
+                                                         min speed, report_coast_s
 =================  ====================================  ==================================
+
+The sensors' error states (:class:`ErrorStates`, from the tracker's error layout: they are
+the state's, not one component's) fill the ``CI_ERR_*`` / ``CF_ERR_*`` entries, the
+reporting sensor's own the ``*_LERR_*`` ones.
 """
 
 from __future__ import annotations
@@ -53,6 +59,29 @@ def unchanged_verbs(component: object, defined_by: type, verbs: tuple[str, ...])
 
 
 @dataclass(frozen=True)
+class ErrorStates:
+    """The error states of a tracker's state for the compiled cycle: per error state
+    (all sensors', in state order of ``idx``) its state index, law
+    (``ERR_GAUSS_MARKOV``: ``tau`` and the stationary variance ``q``; ``ERR_RANDOM_WALK``:
+    ``tau`` 0 and the walk's variance per second ``q``), prior mean and birth variance;
+    and the reporting sensor's: which of them (``lane``), their measured columns, the
+    frame (``ERR_FRAME_*``), the (along, across, x-like row, y-like row) pairs and the
+    association margin."""
+
+    idx: tuple[int, ...]
+    kind: tuple[int, ...]
+    tau: tuple[float, ...]
+    q: tuple[float, ...]
+    mean: tuple[float, ...]
+    birth_var: tuple[float, ...]
+    lane: tuple[int, ...] = ()
+    columns: tuple[int, ...] = ()
+    frame: int = 0
+    pairs: tuple[tuple[int, int, int, int], ...] = ()
+    margin: float = 0.0
+
+
+@dataclass(frozen=True)
 class Assembly:
     """The vectors of one compiled configuration (``r`` models), or why there is none."""
 
@@ -70,8 +99,10 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
              associator: KernelSpec | None, manager: KernelSpec | None,
              state_names: tuple[str, ...], measures: tuple[str, ...],
              process_noise_var: tuple[float, ...] | None, birth_var: dict[str, float],
-             over_ground: bool, dense_pair_limit: int) -> Assembly:
-    """``ci, cf`` for these components, or an :class:`Assembly` with a reason."""
+             over_ground: bool, dense_pair_limit: int,
+             errors: ErrorStates | None = None) -> Assembly:
+    """``ci, cf`` for these components (and the sensors' error states), or an
+    :class:`Assembly` with a reason."""
     specs = {"motion": motion, "ego": ego, "sensor": sensor, "cost": cost, "gate": gate,
              "associator": associator, "manager": manager}
     missing = [k for k, v in specs.items() if v is None]
@@ -145,7 +176,47 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
         ci[L.CI_BIRTH_STATUS] = 1 if manager.ints[0] == 1 else 0
     else:
         ci[L.CI_BIRTH_STATUS] = 1
+    if manager.kernel == L.MANAGER_M_OF_N and len(manager.ints) > 3 and manager.ints[3]:
+        ci[L.CI_REID] = 1
+        cf[L.CF_REID_GAMMA], cf[L.CF_REID_MIN_SPEED], cf[L.CF_REPORT_COAST] = \
+            manager.floats[3:6]
+        if not all(state_names.index(c) == k for k, c in enumerate(("x", "y", "vx", "vy"))):
+            return Assembly(None, None, "re-identification needs x, y, vx, vy first in the "
+                                        "state")
     ci[L.CI_VELOCITY] = L.VELOCITY_OVER_GROUND if over_ground else L.VELOCITY_RELATIVE_RATE
     ci[L.CI_DENSE_LIMIT] = dense_pair_limit
+    if errors is not None:
+        why = _errors_into(errors, ci, cf, m)
+        if why:
+            return Assembly(None, None, why)
     ci.flags.writeable = cf.flags.writeable = False
     return Assembly(ci, cf, r=int(ci[L.CI_R]))
+
+
+def _errors_into(errors: ErrorStates, ci: np.ndarray, cf: np.ndarray, m: int) -> str:
+    """Write ``errors`` into ``ci, cf``; the reason when the kernels cannot run them."""
+    D, d = len(errors.idx), len(errors.lane)
+    if D > L.MAX_ERR:
+        return f"{D} error states (at most {L.MAX_ERR})"
+    if errors.frame != L.ERR_FRAME_SENSOR and (ci[L.CI_POS_X] < 0 or ci[L.CI_POS_Y] < 0):
+        return "line-of-sight error states need the x and y columns"
+    ci[L.CI_ERR_D] = D
+    for k in range(D):
+        ci[L.CI_ERR_IDX + k] = errors.idx[k]
+        ci[L.CI_ERR_KIND + k] = errors.kind[k]
+        cf[L.CF_ERR_TAU + k] = errors.tau[k]
+        cf[L.CF_ERR_Q + k] = errors.q[k]
+        cf[L.CF_ERR_MU + k] = errors.mean[k]
+        cf[L.CF_ERR_BIRTH + k] = errors.birth_var[k]
+    ci[L.CI_LERR_D] = d
+    for k in range(d):
+        ci[L.CI_LERR_J + k] = errors.lane[k]
+        ci[L.CI_LERR_COL + k] = errors.columns[k]
+        if not 0 <= errors.columns[k] < m:
+            return f"error column {errors.columns[k]} not measured"
+    ci[L.CI_LERR_FRAME] = errors.frame
+    ci[L.CI_LERR_PAIRS:L.CI_LERR_PAIRS + 8] = -1
+    for p, pair in enumerate(errors.pairs[:2]):
+        ci[L.CI_LERR_PAIRS + 4 * p:L.CI_LERR_PAIRS + 4 * p + 4] = pair
+    cf[L.CF_LERR_MARGIN] = errors.margin
+    return ""

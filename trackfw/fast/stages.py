@@ -18,17 +18,31 @@ from trackfw.fast.jit import njit
 from trackfw.fast.layout import (
     CF_AZIMUTH_RATE_VAR,
     CF_AZIMUTH_VAR,
+    CF_ERR_MU,
+    CF_ERR_Q,
+    CF_ERR_TAU,
     CF_MODELS,
     CF_PS,
     CF_R,
     CI_E,
     CI_EGO,
+    CI_ERR_D,
+    CI_ERR_IDX,
+    CI_ERR_KIND,
+    CI_LERR_COL,
+    CI_LERR_D,
+    CI_LERR_FRAME,
+    CI_LERR_J,
+    CI_LERR_PAIRS,
     CI_MEAS,
     CI_MODELS,
     CI_PAIRS,
     CI_VELOCITY,
     EGO_NONE,
     EGO_PAPER,
+    ERR_FRAME_ANGULAR,
+    ERR_FRAME_SENSOR,
+    ERR_GAUSS_MARKOV,
     MODEL_FLOATS,
     MODEL_INTS,
     MOTION_CA,
@@ -120,12 +134,14 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
 @njit
 def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndarray,
                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
-                  n: int, unmodelled_var: float, embed: bool, S: np.ndarray) -> None:
+                  n: int, unmodelled_var: float, embed: bool, S: np.ndarray,
+                  Fj: np.ndarray) -> None:
     """:func:`_predict_body` with constant loop bounds for models of 4, 5 or 6
-    components (the compiler unrolls them); the CT model by :func:`_predict_ct`."""
+    components (the compiler unrolls them); the CT model by :func:`_predict_ct`, which
+    leaves its Jacobian in ``Fj`` (a linear model's is ``Fm``)."""
     k = ci[CI_MODELS + j * MODEL_INTS + 2]
     if ci[CI_MODELS + j * MODEL_INTS] == MOTION_CT:   # always five components
-        _predict_ct(ci, j, dt, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S)
+        _predict_ct(ci, j, dt, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, Fj)
     elif k == 4:
         _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 4)
     elif k == 5:
@@ -141,7 +157,7 @@ def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                   n: int, unmodelled_var: float, embed: bool, S: np.ndarray, k: int) -> None:
     """Predict ``X0[j], P0[j]`` (common state, n) with model block ``j`` (a linear
-    model) into ``MX[i, j], MP[i, j]`` (``S`` (4, 8, 8) scratch): ``x = F x``,
+    model) into ``MX[i, j], MP[i, j]`` (``S`` (4, SCRATCH, SCRATCH) scratch): ``x = F x``,
     ``P = sym(F P F^T + Q)``.
 
     ``embed`` (an IMM mode): the components the model lacks are reset to zero mean,
@@ -198,10 +214,11 @@ def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
 @njit
 def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarray,
                 P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, n: int,
-                unmodelled_var: float, embed: bool, S: np.ndarray) -> None:
+                unmodelled_var: float, embed: bool, S: np.ndarray, Fj: np.ndarray) -> None:
     """:func:`_predict_body` for the CT model block ``j`` ``[x, y, vx, vy, omega]``:
     ``f(x)`` and ``P = sym(F P F^T + Q)`` with the Jacobian ``F`` at ``x`` in scalars,
-    its structural zeros left out (the dense products' sums, in their order)."""
+    its structural zeros left out (the dense products' sums, in their order); ``F`` into
+    ``Fj`` (5, 5) too, for the error states' cross-covariance."""
     base = CI_MODELS + j * MODEL_INTS
     for a in range(5):
         ia = ci[base + 3 + a]
@@ -218,6 +235,13 @@ def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarra
     f14 = dt * dt * (dcosc * vx + dsinc * vy)
     f24 = dt * (-s * vx - c * vy)
     f34 = dt * (c * vx - s * vy)
+    for a in range(5):
+        for b in range(5):
+            Fj[a, b] = 1.0 if a == b else 0.0
+    Fj[0, 2], Fj[0, 3], Fj[0, 4] = f02, f03, f04
+    Fj[1, 2], Fj[1, 3], Fj[1, 4] = f12, f13, f14
+    Fj[2, 2], Fj[2, 3], Fj[2, 4] = c, -s, f24
+    Fj[3, 2], Fj[3, 3], Fj[3, 4] = s, c, f34
     S[3, 1, 0] = S[3, 0, 0] + dt * (sinc * vx - cosc * vy)
     S[3, 1, 1] = S[3, 0, 1] + dt * (cosc * vx + sinc * vy)
     S[3, 1, 2] = c * vx - s * vy
@@ -540,3 +564,97 @@ def noise_at(ci: np.ndarray, cf: np.ndarray, m: int, x: float, y: float, Rn: np.
     for a in range(m):
         for b in range(m):
             Rn[k, a, b] = (cf[CF_R + a] if a == b else 0.0) + cross_range(ci, cf, a, b, x, y)
+
+
+@njit
+def error_law(ci: np.ndarray, cf: np.ndarray, d: int, dt: float) -> tuple[float, float]:
+    """``(a, q)`` of error state ``d`` over ``dt`` (``SensorError.transition``):
+    Gauss-Markov ``exp(-dt / tau)``, ``var (1 - a^2)``; random walk ``1``, ``walk dt``."""
+    if ci[CI_ERR_KIND + d] == ERR_GAUSS_MARKOV:
+        a = math.exp(-dt / cf[CF_ERR_TAU + d])
+        return a, cf[CF_ERR_Q + d] * (1.0 - a * a)
+    return 1.0, cf[CF_ERR_Q + d] * dt
+
+
+@njit
+def predict_errors(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndarray,
+                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
+                   ea: np.ndarray) -> None:
+    """The error states' part of model ``j``'s prediction of ``X0[j], P0[j]`` into
+    ``MX[i, j], MP[i, j]`` (``ErrorAugmented.predict``): ``e' = mu + a (e - mu)``,
+    ``P_ee' = P_ee a a^T + diag(q)`` (symmetrised), ``P_ke' = F P_ke a`` with the model's
+    Jacobian ``F`` over its ``k`` components; ``ea`` (2, MAX_ERR) scratch."""
+    D = ci[CI_ERR_D]
+    base = CI_MODELS + j * MODEL_INTS
+    k = ci[base + 2]
+    for d in range(D):
+        ea[0, d], ea[1, d] = error_law(ci, cf, d, dt)
+    for d in range(D):
+        e = ci[CI_ERR_IDX + d]
+        mu = cf[CF_ERR_MU + d]
+        MX[i, j, e] = mu + ea[0, d] * (X0[j, e] - mu)
+        for d2 in range(D):
+            e2 = ci[CI_ERR_IDX + d2]
+            MP[i, j, e, e2] = P0[j, e, e2] * (ea[0, d] * ea[0, d2]) + (
+                ea[1, d] if d == d2 else 0.0)
+        for a in range(k):
+            acc = 0.0
+            for c in range(k):
+                acc += F[a, c] * P0[j, ci[base + 3 + c], e]
+            v = acc * ea[0, d]
+            ia = ci[base + 3 + a]
+            MP[i, j, ia, e] = v
+            MP[i, j, e, ia] = v
+    for d in range(D):
+        e = ci[CI_ERR_IDX + d]
+        for d2 in range(d + 1, D):
+            e2 = ci[CI_ERR_IDX + d2]
+            v = 0.5 * (MP[i, j, e, e2] + MP[i, j, e2, e])
+            MP[i, j, e, e2] = v
+            MP[i, j, e2, e] = v
+
+
+@njit
+def lane_errors_per_track(ci: np.ndarray) -> bool:
+    """Whether the reporting sensor's error states enter through a ``B`` per track (the
+    line-of-sight and angular frames), not a constant one (the sensor frame)."""
+    return ci[CI_LERR_D] > 0 and ci[CI_LERR_FRAME] != ERR_FRAME_SENSOR
+
+
+@njit
+def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
+    """``B`` (m, d) of the reporting sensor's error states at the position ``x, y``
+    (``FrameErrors.at``): each state on its column; a line-of-sight pair rotated by the
+    azimuth, its across column times the range in the angular frame."""
+    d = ci[CI_LERR_D]
+    for a in range(Bl.shape[0]):
+        for k in range(d):
+            Bl[a, k] = 0.0
+    for k in range(d):
+        Bl[ci[CI_LERR_COL + k], k] = 1.0
+    if ci[CI_LERR_FRAME] == ERR_FRAME_SENSOR:
+        return
+    az = math.atan2(y, x)
+    c, sn = math.cos(az), math.sin(az)
+    rng = math.hypot(x, y) if ci[CI_LERR_FRAME] == ERR_FRAME_ANGULAR else 1.0
+    for p in range(2):
+        o = CI_LERR_PAIRS + 4 * p
+        ja, jc, rx, ry = ci[o], ci[o + 1], ci[o + 2], ci[o + 3]
+        if ja < 0:
+            continue
+        Bl[rx, ja], Bl[ry, ja] = c, sn
+        Bl[rx, jc], Bl[ry, jc] = -sn * rng, c * rng
+
+
+@njit
+def add_error_columns(ci: np.ndarray, Hf: np.ndarray, Bl: np.ndarray, m: int,
+                      Hl: np.ndarray) -> None:
+    """``Hl = Hf`` with ``B`` (``Bl``) added on the error states' columns: the
+    measurement matrix in the augmented state (``H += B``)."""
+    for a in range(m):
+        for b in range(Hf.shape[1]):
+            Hl[a, b] = Hf[a, b]
+    for k in range(ci[CI_LERR_D]):
+        e = ci[CI_ERR_IDX + ci[CI_LERR_J + k]]
+        for a in range(m):
+            Hl[a, e] += Bl[a, k]

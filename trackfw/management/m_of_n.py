@@ -67,7 +67,7 @@ class MOfNManagement(TrackManager):
     its coasting track's prediction, beyond any gate a tracker can afford in traffic, but
     inside that track's own grown covariance: this keeps its identity. Posts and parked
     cars (below the speed) are never re-identified, and an ambiguous pair never is. The
-    compiled cycle has no kernel for it (the numpy path runs, and says so).
+    compiled cycle runs it too (the same test, in the same place: before the birth gate).
     """
 
     confirm_hits: int = Field(default=3, ge=1, le=HISTORY_BITS)
@@ -180,15 +180,20 @@ class MOfNManagement(TrackManager):
         """``confirm_hits, confirm_window, max_misses``, ``max_coast_s`` and the birth
         gate's threshold (0: none) and cap (0: none) (with a hard association every
         updated track counts a hit, so ``min_hit_probability`` has no part in the
-        compiled cycle)."""
-        if not unchanged_verbs(self, MOfNManagement, ("manage",)) or (
-                self.reidentify_probability is not None):
+        compiled cycle); with ``reidentify_probability`` its 4-dof threshold, the speed
+        floor and ``report_coast_s`` (:func:`reidentified`, compiled)."""
+        if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
                  else chi2_threshold(self.birth_gate_probability, 2))
+        reid = self.reidentify_probability is not None
         return KernelSpec(kernels.MANAGER_M_OF_N,
-                          ints=(self.confirm_hits, self.confirm_window, self.max_misses),
-                          floats=(self.max_coast_s, gamma, self.birth_gate_max_m or 0.0))
+                          ints=(self.confirm_hits, self.confirm_window, self.max_misses,
+                                int(reid)),
+                          floats=(self.max_coast_s, gamma, self.birth_gate_max_m or 0.0,
+                                  chi2_threshold(self.reidentify_probability, 4) if reid
+                                  else 0.0, self.reidentify_min_speed_mps,
+                                  self.report_coast_s or 0.0))
 
 
 def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.ndarray,

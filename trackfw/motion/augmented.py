@@ -25,7 +25,7 @@ import numpy as np
 from pydantic import model_validator
 
 from trackfw import kalman
-from trackfw.fast.spec import KernelSpec
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.motion.base import MotionModel
 from trackfw.sensors.errors import SensorError
@@ -33,8 +33,8 @@ from trackfw.sensors.errors import SensorError
 
 class ErrorAugmented(MotionModel):
     """``model`` with the error states ``error_names`` appended, one per column of each
-    of ``errors`` in order (see the module notes). It has no compiled kernel: a tracker
-    with error states runs the numpy path."""
+    of ``errors`` in order (see the module notes); the compiled cycle runs it when the
+    wrapped model has a kernel (:meth:`kernel`)."""
 
     model: MotionModel
     error_names: tuple[str, ...]
@@ -121,4 +121,11 @@ class ErrorAugmented(MotionModel):
         return out_x, kalman.symmetrize(out_P)
 
     def kernel(self, state_names: tuple[str, ...] | None = None) -> KernelSpec | None:
-        return None
+        """The wrapped model's kernel over its components of ``state_names`` (default:
+        this model's): the compiled cycle predicts the error states itself, with the
+        laws the tracker hands it (:class:`~trackfw.fast.spec.ErrorStates`), and the
+        cross-covariance with the wrapped model's Jacobian, as :meth:`predict`."""
+        if not unchanged_verbs(self, ErrorAugmented,
+                               (*self._KERNEL_VERBS, "jacobian", "dynamics")):
+            return None
+        return self.model.kernel(state_names or self.state_names)
