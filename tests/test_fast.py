@@ -477,3 +477,50 @@ def test_run_tracker_refuses_frames_out_of_order_as_update_does() -> None:
     frames.insert(13, frames[3])    # back in time
     with pytest.raises(trackfw.ConfigError, match="time order"):
         run_tracker(tracker, frames)
+
+
+def test_reidentification_on_both_paths() -> None:
+    """A car tracked for 1 s, out of sight for 2 s, back 3 m from its prediction (beyond
+    the capped gate: a new track): once confirmed, the new track takes the lost one's
+    identity, on the compiled path as on the numpy path (same tables within 1e-9)."""
+    from trackfw import SensorFrame
+    from trackfw.association import GlobalNearestNeighbour
+    from trackfw.ego import ExactEgoCompensation
+    from trackfw.gating import ChiSquareGate
+    from trackfw.management import MOfNManagement
+    from trackfw.motion import ConstantVelocity
+    from trackfw.sensors import LinearSensor
+
+    tracker = Tracker(
+        sensors={"lidar": LinearSensor(process_noise_var=(0.01, 0.01, 0.05, 0.05),
+                                       measurement_noise_var=(0.3, 0.3, 0.5, 0.5))},
+        motion=ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=0.5),
+        ego=ExactEgoCompensation(), associator=GlobalNearestNeighbour(gate="before"),
+        gate=ChiSquareGate(probability=0.99, covariance="innovation", max_distance_m=1.0),
+        manager=MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50,
+                               max_coast_s=20.0, report_coast_s=0.5,
+                               reidentify_probability=0.99))
+    frames = []
+    for k in range(41):                  # 10 Hz; seen for 1 s, unseen 2 s, seen again
+        t = 0.1 * k
+        seen = k <= 10 or k >= 31
+        x = 20.0 + 5.0 * t + (3.0 if k >= 31 else 0.0)   # 15 m/s, ego at 10
+        z = np.array([[x, 2.0, 15.0 - 10.0, 0.0]]) if seen else np.zeros((0, 4))
+        frames.append(SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=CART4,
+                                  object_id=np.zeros(len(z), np.int64), speed_mps=10.0,
+                                  yaw_rate_rps=0.0, kind="lidar", fov_deg=(-60.0, 60.0),
+                                  max_range_m=200.0))
+    numpy_twin = tracker.model_copy(update={"path": "numpy"})
+    ref, got = numpy_twin.initial_state(), tracker.initial_state()
+    ids = []
+    for k, f in enumerate(frames):
+        ref, got = numpy_twin.update(ref, f), tracker.update(got, f)
+        assert_same_tracks(ref.tracks, got.tracks, f"frame {k}")
+        ids.append(sorted(got.tracks.track_id.tolist()))
+    assert ids[31] == [0, 1]              # the new track, tentative, beside the lost one
+    assert ids[-1] == [0]                 # confirmed: it took the identity 0
+    if available():
+        assert tracker.path_for("lidar", "lidar", CART4) == "compiled"
+
+
+CART4 = ("x", "y", "vx", "vy")
