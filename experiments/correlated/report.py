@@ -156,8 +156,7 @@ def write_results(directory: Path) -> Path:
     cons.columns = [f"{s} {m}" for s, m in cons.columns]
     lines += [markdown_table(cons.reset_index(), ".3f"), "",
               "## Cost", "",
-              "Tracking time per frame (wall clock, in-process, over the 14 runs; every "
-              "tracker on the compiled path, the error states included):", "",
+              "Tracking time per frame (wall clock, in-process, over the 14 runs):", "",
               markdown_table(pivot(scores, ("us_per_frame",)), ".0f"), ""]
     hours = {label: json.loads((directory / name).read_text())
              for label, name in (("equivalent white", "hour.json"),
