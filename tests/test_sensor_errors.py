@@ -346,3 +346,11 @@ def test_an_angular_rate_error_keeps_a_far_post_stationary() -> None:
             assert state.tracks.track_id[0] == 0
     assert p_stationary["angular"] > 0.999, p_stationary
     assert 1 - p_stationary["white"] > 100 * (1 - p_stationary["angular"]), p_stationary
+
+
+def test_one_sensor_model_under_two_keys_takes_the_numpy_path() -> None:
+    """The compiled lane of a model object shared by two keys could not tell whose error
+    states a frame has (the numpy path asks the frame's key): it is not compiled."""
+    shared = LinearSensor(process_noise_var=PS, measurement_noise_var=NS_R, error=RADAR_ERR)
+    tracker = Tracker(sensors={"radar": shared, "lidar": shared})
+    assert tracker.path_for("radar", "radar", CART).startswith("numpy")

@@ -352,6 +352,8 @@ class Tracker(Component):
         mean = np.concatenate([e.prior_mean for e in self.error_layout.values()])
         birth = np.concatenate([e.birth_var for e in self.error_layout.values()])
         keys = [k for k, v in self.sensors.items() if v is sensor]
+        if len(keys) > 1:     # one model object under several keys: whose error states?
+            return None, f"one sensor model under the keys {keys} with error states"
         own = self.error_layout.get(keys[0]) if keys else None
         lane: tuple[int, ...] = ()
         columns: tuple[int, ...] = ()
