@@ -362,15 +362,14 @@ class Tracker(Component):
         if own is not None:
             if any(c not in measures for c in own.columns):
                 return None, "the frames lack a column of the sensor's error"
+            fe = self._errors_in(keys[0], own, measures)
             lane = tuple(range(first[keys[0]], first[keys[0]] + own.d))
-            columns = tuple(measures.index(c) for c in own.columns)
-            pairs = tuple((ja, jc, measures.index(own.columns[ja]),
-                           measures.index(own.columns[jc]))
-                          for ja, jc in own.line_of_sight_pairs)
-            frame = {"sensor": kernels.ERR_FRAME_SENSOR,
-                     "line_of_sight": kernels.ERR_FRAME_LINE_OF_SIGHT,
-                     "angular": kernels.ERR_FRAME_ANGULAR}[own.frame]
-            margin = own.association_margin
+            columns = tuple(int(row) for row in np.argmax(fe.B, axis=0))
+            pairs = fe.line_of_sight
+            frame = (kernels.ERR_FRAME_SENSOR if not pairs else
+                     kernels.ERR_FRAME_ANGULAR if fe.angular else
+                     kernels.ERR_FRAME_LINE_OF_SIGHT)
+            margin = fe.association_margin
         return ErrorStates(tuple(idx), tuple(kind), tuple(tau), tuple(q),
                            tuple(float(v) for v in mean), tuple(float(v) for v in birth),
                            lane, columns, frame, pairs, margin), ""
@@ -401,8 +400,7 @@ class Tracker(Component):
         """The compiled configuration of ``frame``'s sensor (its lane), or None when
         its frames take the numpy path (``trackfw.pipeline.run_tracker`` runs the
         compiled ones many at a time)."""
-        found = self._lanes.get((id(self), frame.sensor, frame.kind, frame.measures))
-        compiled = (self._lane(frame) if found is None else found)[1]
+        compiled = self._lane(frame)[1]
         return compiled if compiled.ci is not None else None
 
     def initial_state(self) -> TrackerState:
@@ -488,11 +486,17 @@ class Tracker(Component):
             raise ConfigError(
                 f"tracker.sensors.{key}.error.columns: {unknown} not measured by sensor "
                 f"'{frame.sensor}' (its frames have {list(frame.measures)})")
-        B = np.zeros((len(frame.measures), error.d))
+        return self._errors_in(key, error, frame.measures)
+
+    def _errors_in(self, key: str, error: SensorError, measures: tuple[str, ...]
+                   ) -> FrameErrors:
+        """``error`` (sensor model ``key``'s, every column in ``measures``) in the
+        columns ``measures``: what the numpy path and the compiled assembly both use."""
+        B = np.zeros((len(measures), error.d))
         for j, column in enumerate(error.columns):
-            B[frame.measures.index(column), j] = 1.0
-        rows = tuple((ja, jc, frame.measures.index(error.columns[ja]),
-                      frame.measures.index(error.columns[jc]))
+            B[measures.index(column), j] = 1.0
+        rows = tuple((ja, jc, measures.index(error.columns[ja]),
+                      measures.index(error.columns[jc]))
                      for ja, jc in error.line_of_sight_pairs)
         return FrameErrors(B, self._error_index[key], error.prior_mean, error.birth_var, rows,
                            error.association_margin, error.frame == "angular")

@@ -734,6 +734,16 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
 
 
 @njit
+def _error_cov(ci: np.ndarray, cf: np.ndarray, Bl: np.ndarray, a: int, b: int) -> float:
+    """Entry ``(a, b)`` of ``B Sigma B^T``: the reporting sensor's error states'
+    stationary covariance in its measured columns (``Bl`` its ``B``)."""
+    acc = 0.0
+    for k in range(ci[CI_LERR_D]):
+        acc += Bl[a, k] * cf[CF_ERR_BIRTH + ci[CI_LERR_J + k]] * Bl[b, k]
+    return acc
+
+
+@njit
 def _error_prior(ci: np.ndarray, cf: np.ndarray, Pb: np.ndarray, k: int) -> None:
     """Every sensor's error states of a new track at their prior variance (their means:
     the caller's), uncorrelated with each other (``Tracker._births``)."""
@@ -969,10 +979,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             error_matrix(ci, X[i, e0], X[i, e1], Bl)
             for a in range(m):
                 for b in range(m):
-                    acc = 0.0
-                    for k in range(d_l):
-                        acc += Bl[a, k] * cf[CF_ERR_BIRTH + ci[CI_LERR_J + k]] * Bl[b, k]
-                    Ra[i, a, b] = Rn[i if per_track else 0, a, b] + margin * acc
+                    Ra[i, a, b] = (Rn[i if per_track else 0, a, b]
+                                   + margin * _error_cov(ci, cf, Bl, a, b))
     cost_cov, gate_cov = ci[CI_COST_COV], ci[CI_GATE_COV]
     is_chi2 = ci[CI_GATE] == GATE_CHI2
     need_pred = cost_cov != COV_INNOVATION or (is_chi2 and gate_cov != COV_INNOVATION)
@@ -1247,10 +1255,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             if d_l > 0:     # + J B Sigma B^T J^T, and Cov(s, e) = -J B Sigma
                 for a in range(m):
                     for b in range(m):
-                        acc = 0.0
-                        for k in range(d_l):
-                            acc += Bl[a, k] * cf[CF_ERR_BIRTH + ci[CI_LERR_J + k]] * Bl[b, k]
-                        P4[ci[CI_MEAS + a], ci[CI_MEAS + b]] += acc
+                        P4[ci[CI_MEAS + a], ci[CI_MEAS + b]] += _error_cov(ci, cf, Bl, a, b)
                 for a in range(4):
                     for k in range(d_l):
                         Pse[a, k] = 0.0
