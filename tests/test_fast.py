@@ -479,10 +479,15 @@ def test_run_tracker_refuses_frames_out_of_order_as_update_does() -> None:
         run_tracker(tracker, frames)
 
 
-def test_reidentification_on_both_paths() -> None:
-    """A car tracked for 1 s, out of sight for 2 s, back 3 m from its prediction (beyond
-    the capped gate: a new track): once confirmed, the new track takes the lost one's
-    identity, on the compiled path as on the numpy path (same tables within 1e-9)."""
+@pytest.mark.parametrize(("turn_mps2", "accel_mps2", "reidentified"),
+                         [(0.0, 0.0, True), (4.0, 0.0, False), (4.0, 3.0, True)])
+def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float,
+                                        reidentified: bool) -> None:
+    """A car tracked for 1 s, out of sight for 2 s, back 3 m ahead of its prediction and,
+    when it accelerated sideways at ``turn_mps2`` while unseen, 8 m and 8 m/s across
+    (beyond the capped gate: a new track): once confirmed, the new track takes the lost
+    one's identity when the 4-dof gate holds it, after the turn only with the manoeuvre's
+    acceleration, on the compiled path as on the numpy path (same tables within 1e-9)."""
     from trackfw import SensorFrame
     from trackfw.association import GlobalNearestNeighbour
     from trackfw.ego import ExactEgoCompensation
@@ -499,13 +504,16 @@ def test_reidentification_on_both_paths() -> None:
         gate=ChiSquareGate(probability=0.99, covariance="innovation", max_distance_m=1.0),
         manager=MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50,
                                max_coast_s=20.0, report_coast_s=0.5,
-                               reidentify_probability=0.99))
+                               reidentify_probability=0.99,
+                               reidentify_accel_mps2=accel_mps2))
     frames = []
     for k in range(41):                  # 10 Hz; seen for 1 s, unseen 2 s, seen again
         t = 0.1 * k
         seen = k <= 10 or k >= 31
         x = 20.0 + 5.0 * t + (3.0 if k >= 31 else 0.0)   # 15 m/s, ego at 10
-        z = np.array([[x, 2.0, 15.0 - 10.0, 0.0]]) if seen else np.zeros((0, 4))
+        turned = max(t - 1.0, 0.0)                       # the turn began at t = 1 s
+        y, vy = 2.0 + 0.5 * turn_mps2 * turned**2, turn_mps2 * turned
+        z = np.array([[x, y, 15.0 - 10.0, vy]]) if seen else np.zeros((0, 4))
         frames.append(SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=CART4,
                                   object_id=np.zeros(len(z), np.int64), speed_mps=10.0,
                                   yaw_rate_rps=0.0, kind="lidar", fov_deg=(-60.0, 60.0),
@@ -518,7 +526,8 @@ def test_reidentification_on_both_paths() -> None:
         assert_same_tracks(ref.tracks, got.tracks, f"frame {k}")
         ids.append(sorted(got.tracks.track_id.tolist()))
     assert ids[31] == [0, 1]              # the new track, tentative, beside the lost one
-    assert ids[-1] == [0]                 # confirmed: it took the identity 0
+    # confirmed: it took the identity 0, or stays a track of its own beside the lost one
+    assert ids[-1] == ([0] if reidentified else [0, 1])
     if available():
         assert tracker.path_for("lidar", "lidar", CART4) == "compiled"
 

@@ -230,6 +230,29 @@ def test_reidentified_gives_a_confirmed_track_the_identity_of_its_lost_track() -
     assert reidentified(two, new3, ~new3, 13.28, 3.0).track_id.tolist() == [7, 8, 9]
 
 
+def test_reidentified_with_a_manoeuvre_widens_the_gate_by_the_lost_tracks_gap() -> None:
+    from trackfw.management.m_of_n import reidentified
+
+    # the lost track coasted straight for 8 s; the car accelerated 3 m/s^2 sideways
+    tracks = _lost_and_new((50.0, 96.0, 15.0, 24.0))           # 96 m and 24 m/s off
+    new = np.array([False, True])
+    assert reidentified(tracks, new, ~new, 13.28, 3.0).track_id.tolist() == [7, 9]
+    # the lost track's last hit at t = 1, now t = 9: tau = 8 s; a = 2 m/s^2 per axis
+    tau, a = 8.0, 2.0
+    q = a * a * np.array([[tau**4 / 4, tau**3 / 2], [tau**3 / 2, tau**2]])
+    S = tracks.P[0, :4, :4] + tracks.P[1, :4, :4] + np.kron(q, np.eye(2))
+    y = tracks.x[1, :4] - tracks.x[0, :4]
+    d2 = float(y @ np.linalg.solve(S, y))
+    assert d2 < 13.28                                          # inside: re-identified
+    out = reidentified(tracks, new, ~new, 13.28, 3.0, t=9.0, accel_mps2=a)
+    assert out.track_id.tolist() == [7]
+    # the same gate just too narrow for it: no re-identification
+    assert reidentified(tracks, new, ~new, d2 * 0.999, 3.0, t=9.0,
+                        accel_mps2=a).track_id.tolist() == [7, 9]
+    assert reidentified(tracks, new, ~new, d2 * 1.001, 3.0, t=9.0,
+                        accel_mps2=a).track_id.tolist() == [7]
+
+
 def test_manage_reidentifies_at_confirmation_only_a_track_no_longer_output() -> None:
     m = MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50, max_coast_s=20.0,
                        report_coast_s=0.5, reidentify_probability=0.99)

@@ -11,7 +11,10 @@
 # - re-identification of moving tracks (MOfNManagement.reidentify_probability): a track
 #   confirmed in this frame takes the identity of the only lost track (kept, no longer
 #   output) of a moving object within a 4-dof chi-square gate of it: an oncoming car
-#   that leaves the radar's cone in a bend and comes back elsewhere keeps its identity.
+#   that leaves the radar's cone in a bend and comes back elsewhere keeps its identity;
+#   the lost track's covariance widened by an unknown constant acceleration of 1 m/s^2
+#   per axis over its gap (reidentify_accel_mps2: the car followed the road's curve while
+#   unseen; chosen on seed-1 drives by experiments/best/reid_reach.py).
 # Both run on the compiled path (trackfw.fast), a little slower than tracker=best.
 defaults:
   - best
@@ -20,6 +23,7 @@ defaults:
 manager:
   reidentify_probability: 0.99999
   reidentify_min_speed_mps: 3.0
+  reidentify_accel_mps2: 1.0
 sensors:
   radar:
     error:

@@ -20,20 +20,21 @@ def build_tracker(name: str, overrides: list[str]) -> Any:
 
 
 def score_row(name: str, overrides: list[str], scenario: str, recordings: list[Any],
-              components: bool = False) -> dict[str, Any]:
-    """tracker=best plus ``overrides`` on ``recordings``: :data:`METRICS` of the fusion,
-    its ``mse_ratio`` (the followed car's fused MSE over the better raw sensor's, the
-    mean over x, y, vx, vy), with ``components`` each component's ratio
+              components: bool = False, tracker: str = "best") -> dict[str, Any]:
+    """``tracker=<tracker>`` (default best) plus ``overrides`` on ``recordings``:
+    :data:`METRICS` of the fusion, its ``mse_ratio`` (the followed car's fused MSE over
+    the better raw sensor's, the mean over x, y, vx, vy), with ``components`` each component's ratio
     (``ratio_<c>``), and the seconds it took; printed in one line."""
     from trackfw.evaluation.objective import mse_ratio, mse_ratios
     from trackfw.pipeline import track_and_score
 
     t0 = time.perf_counter()
-    res = track_and_score(build_tracker("best", overrides), recordings, scenario)
+    res = track_and_score(build_tracker(tracker, overrides), recordings, scenario)
     mot = res.mot[(res.mot["source"] == "fusion") & (res.mot["run"] == "all")
                   ].set_index("metric")["value"]
     per = mse_ratios(res.metrics) if components else {}
-    row = {"candidate": name, "scenario": scenario, "overrides": " ".join(overrides),
+    row = {"candidate": name, "scenario": scenario, "tracker": tracker,
+           "overrides": " ".join(overrides),
            **{m: float(mot[m]) for m in METRICS},
            "mse_ratio": float(mse_ratio(res.metrics, "mean")),
            **{f"ratio_{k}": v for k, v in per.items()},

@@ -36,6 +36,7 @@ from trackfw.fast.layout import (
     CF_MU0,
     CF_PI,
     CF_R,
+    CF_REID_ACCEL,
     CF_REID_GAMMA,
     CF_REID_MIN_SPEED,
     CF_REPORT_COAST,
@@ -665,9 +666,11 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
                 new_born: np.ndarray) -> int:
     """M-of-N's re-identification (:func:`trackfw.management.m_of_n.reidentified`) over
     the kept tracks: a track confirmed this frame takes the id and birth time of the only
-    lost moving track within the 4-dof gate of it (and the only one for it), which is
+    lost moving track within the 4-dof gate of it (its covariance with the manoeuvre's
+    over its gap, ``CF_REID_ACCEL``; and the only one for it), which is
     dropped (``keep`` 0). Returns the number dropped."""
     gamma, floor, coast = cf[CF_REID_GAMMA], cf[CF_REID_MIN_SPEED], cf[CF_REPORT_COAST]
+    accel = cf[CF_REID_ACCEL]
     ni = np.empty(N, np.int64)
     li = np.empty(N, np.int64)
     a_n = 0
@@ -707,6 +710,14 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
                 for e in range(4):
                     Sm[c, e] = ((PU[pa, c, e] if pa >= 0 else P[ia, c, e])
                                 + (PU[pb, c, e] if pb >= 0 else P[ib, c, e]))
+            if accel > 0.0:     # an unknown constant acceleration since its last hit
+                tau = t - last[ib]
+                q2 = accel * accel * tau * tau
+                for c in range(2):
+                    Sm[c, c] += 0.25 * q2 * tau * tau
+                    Sm[c + 2, c + 2] += q2
+                    Sm[c, c + 2] += 0.5 * q2 * tau
+                    Sm[c + 2, c] += 0.5 * q2 * tau
             if cholesky(Sm, Lm, 4) and whitened_sq(y, Lm, 4, w) <= gamma:
                 ok[u, v] = True
     dropped = 0

@@ -105,6 +105,12 @@ class MOfNManagement(TrackManager):
         default=3.0, ge=0,
         description="with reidentify_probability: both tracks must move at least this fast "
                     "(the state's velocity, m/s): roadside objects are never re-identified")
+    reidentify_accel_mps2: float = Field(
+        default=0.0, ge=0,
+        description="with reidentify_probability: the standard deviation (m/s^2, per axis) "
+                    "of an unknown constant acceleration of a lost object since its track's "
+                    "last hit, added to the gate's covariance (a car that followed a bend "
+                    "while unseen); 0: the two tracks' covariances only")
 
     @model_validator(mode="after")
     def _check(self) -> MOfNManagement:
@@ -165,7 +171,8 @@ class MOfNManagement(TrackManager):
                     & (outcome.t - new.last_hit_t > self.report_coast_s))
             new = reidentified(new, confirmed_now, lost,
                                chi2_threshold(self.reidentify_probability, 4),
-                               self.reidentify_min_speed_mps)
+                               self.reidentify_min_speed_mps, outcome.t,
+                               self.reidentify_accel_mps2)
         # a birth is the track's first hit: with confirm_hits=1 it is confirmed already
         born = CONFIRMED if self.confirm_hits == 1 else TENTATIVE
         x_birth, P_birth = outcome.x_birth, outcome.P_birth
@@ -181,7 +188,8 @@ class MOfNManagement(TrackManager):
         gate's threshold (0: none) and cap (0: none) (with a hard association every
         updated track counts a hit, so ``min_hit_probability`` has no part in the
         compiled cycle); with ``reidentify_probability`` its 4-dof threshold, the speed
-        floor and ``report_coast_s`` (:func:`reidentified`, compiled)."""
+        floor, ``report_coast_s`` and the manoeuvre's acceleration (:func:`reidentified`,
+        compiled)."""
         if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
@@ -193,7 +201,7 @@ class MOfNManagement(TrackManager):
                           floats=(self.max_coast_s, gamma, self.birth_gate_max_m or 0.0,
                                   chi2_threshold(self.reidentify_probability, 4) if reid
                                   else 0.0, self.reidentify_min_speed_mps,
-                                  self.report_coast_s or 0.0))
+                                  self.report_coast_s or 0.0, self.reidentify_accel_mps2))
 
 
 def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.ndarray,
@@ -214,13 +222,17 @@ def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.n
 
 
 def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: float,
-                 min_speed_mps: float) -> TrackTable:
+                 min_speed_mps: float, t: float = 0.0, accel_mps2: float = 0.0) -> TrackTable:
     """``tracks`` after each track of ``new`` (N,) took the identity of its lost track:
     among the tracks of ``lost`` (N,) whose last hit precedes its birth, both moving at
     ``min_speed_mps`` or more (``|(vx, vy)|``, state rows 2 and 3), the one within
     ``y^T (P_new + P_lost)^-1 y <= gamma`` on ``x, y, vx, vy`` (rows 0-3), when it is the
-    only one and the new track is the only one for it. The lost track is removed; the
-    new track keeps its state and takes the lost one's ``track_id`` and ``born_t``."""
+    only one and the new track is the only one for it. With ``accel_mps2`` (``a``) the
+    lost track's covariance gains that of an unknown constant acceleration of standard
+    deviation ``a`` per axis over ``tau = t - last_hit_t``: ``a^2 tau^4 / 4`` on each
+    position, ``a^2 tau^2`` on each velocity, ``a^2 tau^3 / 2`` between them. The lost
+    track is removed; the new track keeps its state and takes the lost one's
+    ``track_id`` and ``born_t``."""
     speed = np.hypot(tracks.x[:, 2], tracks.x[:, 3])
     moving = speed >= min_speed_mps
     ni = np.flatnonzero(new & moving)
@@ -229,6 +241,12 @@ def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: f
         return tracks
     y = tracks.x[ni, None, :4] - tracks.x[None, li, :4]                  # (a, b, 4)
     S = tracks.P[ni, None, :4, :4] + tracks.P[None, li, :4, :4]
+    if accel_mps2 > 0:
+        tau = t - tracks.last_hit_t[li]
+        q = accel_mps2 * accel_mps2
+        Q = np.kron(np.array([[0.25, 0.5], [0.5, 1.0]]), np.eye(2))        # (4, 4)
+        powers = np.array([[4, 3], [3, 2]]).repeat(2, 0).repeat(2, 1)
+        S = S + q * Q[None, None] * tau[None, :, None, None] ** powers
     d2 = np.einsum("abi,abi->ab", y, np.linalg.solve(S, y[..., None])[..., 0])
     ok = (d2 <= gamma) & (tracks.last_hit_t[None, li] < tracks.born_t[ni, None])
     pick = ok & (ok.sum(axis=1, keepdims=True) == 1) & (ok.sum(axis=0, keepdims=True) == 1)
