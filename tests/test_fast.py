@@ -129,7 +129,7 @@ def drives(whole_drives: dict) -> dict[str, list]:  # type: ignore[type-arg]
 
 CONFIGS = [
     ["tracker=paper"],
-    ["tracker=best"],
+    ["tracker=best_white"],
     ["association=nn"],
     ["gating=euclidean"],
     ["association=gnn_nll"],
@@ -138,19 +138,19 @@ CONFIGS = [
     ["motion=ct"],
     ["motion=imm_cv_ca"],
     ["motion=imm_ct_stationary", "management=m_of_n", "ego=exact"],
-    ["tracker=best", "++tracker.gate.max_distance_m=3.0"],
+    ["tracker=best_white", "++tracker.gate.max_distance_m=3.0"],
     ["association=gnn_gate_first", "gating=chi2_innovation", "++tracker.gate.max_distance_m=1.5"],
     ["management=m_of_n", "ego=exact"],
     # M-of-N's birth gate, with and without its distance cap
-    ["tracker=best", "++tracker.manager.birth_gate_probability=0.99",
+    ["tracker=best_white", "++tracker.manager.birth_gate_probability=0.99",
      "++tracker.manager.birth_gate_max_m=9.34"],
     ["management=m_of_n", "ego=exact", "++tracker.manager.birth_gate_probability=0.9"],
     ["velocity=relative_rate"],
     # the sensors' error states (state augmentation): the angular frame and the
-    # re-identification (best_reid), with the lidar's line-of-sight error too
+    # re-identification (best), with the lidar's line-of-sight error too
     # (best_errors, 9 states), an IMM of CV and CT with a prior mean (correlated), and
     # the sensor frame's constant B on a single CV with a bias and a coloured error
-    ["tracker=best_reid"],
+    ["tracker=best"],
     ["tracker=best_errors"],
     ["tracker=correlated"],
     ["tracker=paper", "+tracker.sensors.radar.error={_target_:trackfw.sensors."
@@ -176,7 +176,7 @@ def test_compiled_cycle_equals_numpy_on_drives(overrides: list[str], drives: dic
 RANGE_NOISE = ["++tracker.sensors.radar.azimuth_noise_var=0.000149",
                "++tracker.sensors.radar.azimuth_rate_noise_var=0.0015"]
 RANGE_CONFIGS = [
-    ["tracker=best"],      # IMM CV + CT, M-of-N, gate-first GNN on S, exact ego
+    ["tracker=best_white"],      # IMM CV + CT, M-of-N, gate-first GNN on S, exact ego
     ["tracker=paper"],     # CV, the paper's ego, assign then gate on H P H^T
     ["motion=ca", "association=gnn_gate_first", "gating=chi2_innovation"],
     ["motion=ct", "management=m_of_n", "ego=exact", "association=gnn_nll"],
@@ -196,7 +196,7 @@ def test_compiled_cycle_equals_numpy_with_range_dependent_noise(
     """The radar's R_i (association at the predicted state, each IMM mode's correction
     at the mode's state, births at the detection) on both paths: same tracks; for
     tracker=best over the whole drives."""
-    if overrides == ["tracker=best"] and available():
+    if overrides == ["tracker=best_white"] and available():
         drives = whole_drives
     tracker = composed_tracker(overrides + RANGE_NOISE)
     assert tracker.sensors["radar"].range_dependent
@@ -308,7 +308,7 @@ def test_packed_table_is_a_table() -> None:
 def test_compiled_tables_and_numpy_tables_mix(drives: dict) -> None:  # type: ignore[type-arg]
     """A table of packed views is an ordinary TrackTable to the numpy path, and a numpy
     table is packed for the compiled one: switching paths mid-drive changes nothing."""
-    tracker = composed_tracker(["tracker=best"])
+    tracker = composed_tracker(["tracker=best_white"])
     numpy_twin = tracker.model_copy(update={"path": "numpy"})
     frames = drives["highway"][:30]
     ref, mixed = numpy_twin.initial_state(), tracker.initial_state()
@@ -432,7 +432,7 @@ def _assert_same_run(a: tuple, b: tuple) -> None:  # type: ignore[type-arg]
 
 
 @pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
-@pytest.mark.parametrize("overrides", [["tracker=paper"], ["tracker=best"]],
+@pytest.mark.parametrize("overrides", [["tracker=paper"], ["tracker=best_white"]],
                          ids=lambda o: " ".join(o))
 def test_run_tracker_many_frames_a_call_equals_frame_by_frame(
         overrides: list[str], drives: dict, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[type-arg]
@@ -452,7 +452,7 @@ def test_a_chunk_that_fails_runs_again_frame_by_frame(
     again frame by frame: the same output as without chunks."""
     from trackfw.fast import path
 
-    tracker = composed_tracker(["tracker=best"])
+    tracker = composed_tracker(["tracker=best_white"])
     frames = drives["bend"]
     good = path.compiled_frames
     calls = []

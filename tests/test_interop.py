@@ -20,7 +20,7 @@ def result():  # type: ignore[no-untyped-def]
     from trackfw.simulate import load_scenario, simulate
 
     recs = simulate(load_scenario("highway", {"repetitions": 1, "duration_s": 3.0}), 0)
-    tracker = trackfw.build_tracker(compose(["tracker=best"]).tracker)
+    tracker = trackfw.build_tracker(compose(["tracker=best_white"]).tracker)
     return recs[0].name, track_and_score(tracker, recs, "highway")
 
 

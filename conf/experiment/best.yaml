@@ -1,6 +1,6 @@
 # @package _global_
-# The reference against the winner (and tracker=best_reid, best_errors, its variants with error
-# states and re-identification): trackfw-run experiment=best   (a multirun; local parallel jobs with
+# The reference against the winner (and tracker=best_white, its base with white sensor noise, and
+# best_errors, with the lidar's error state too): trackfw-run experiment=best   (a multirun; local parallel jobs with
 # joblib; on a SLURM cluster add hydra/launcher=submitit_slurm). Collect the results with
 # trackfw-collect multirun/ablations/best
 defaults:
@@ -15,4 +15,4 @@ hydra:
   sweeper:
     params:
       scenario: highway,bend
-      tracker: paper,best,best_reid,best_errors
+      tracker: paper,best_white,best,best_errors

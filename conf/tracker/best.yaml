@@ -1,73 +1,39 @@
-# The configuration that beats the paper (experiments/ablations/RESULTS.md, "best"): the
-# paper's calibrated sensor noise, with M-of-N management and coasting, gate-first GNN on
-# the innovation covariance, the exact ego motion, and an IMM of a coordinated turn and a
-# stationary model (posts, signs and parked cars keep their place while out of every
-# sensor's coverage); the radar's noise grows with range (its azimuth and azimuth-rate
-# noise), the gate is capped at 9.34 m, a detection inside a kept track's position gate
-# starts no track (no duplicates), and tracks out of every sensor's coverage are kept
-# 20 s (output only within 0.89 s of a hit). Tuned on seed-1 drives for identity and MSE
-# together (conf/tune/best.yaml, experiments/best/RESULTS.md).
-# It states its stages itself (tracker comes after the stage groups in conf/config.yaml),
-# so change them here or with tracker.<field>=... overrides.
+# The configuration that beats the paper (experiments/ablations/RESULTS.md, "best") and
+# that users run: tracker=best_white (the paper's calibrated sensor noise with M-of-N
+# management and coasting, gate-first GNN on the innovation covariance, the exact ego
+# motion, an IMM of a coordinated turn and a stationary model, the radar's noise growing
+# with range, a capped gate, a birth gate) with two additions for the identity of objects
+# that leave every sensor's coverage (experiments/best/radar_errors.py and reid_reach.py
+# chose them on seed-1 drives; scored on seed 0 in experiments/best/RESULTS.md):
+# - the radar's velocity error as a Gauss-Markov state per track, in the angular frame:
+#   along the line of sight in m/s, across it an azimuth rate in rad/s times the range
+#   (docs/algorithm.md "Correlated sensor errors"); the law fitted on the seed-1 drives'
+#   radar residuals beyond 100 m (experiments/best/radar_errors_fit.csv). A post 150 m
+#   ahead that only the radar sees then stays in the IMM's stationary mode, instead of
+#   "moving" sideways with the radar's slowly varying error and drifting away while it is
+#   out of view;
+# - re-identification of moving tracks (MOfNManagement.reidentify_probability): a track
+#   confirmed in this frame takes the identity of the only lost track (kept, no longer
+#   output) of a moving object within a 4-dof chi-square gate of it: an oncoming car
+#   that leaves the radar's cone in a bend and comes back elsewhere keeps its identity;
+#   the lost track's covariance widened by an unknown constant acceleration of 1 m/s^2
+#   per axis over its gap (reidentify_accel_mps2: the car followed the road's curve while
+#   unseen; chosen on seed-1 drives by experiments/best/reid_reach.py).
+# Both run on the compiled path (trackfw.fast), about twice tracker=best_white's time a
+# frame (experiments/runtime). Was tracker=best_reid.
 defaults:
-  - paper
+  - best_white
   - _self_
 
-cost:
-  _target_: trackfw.association.MahalanobisCost
-  covariance: innovation
-gate:
-  _target_: trackfw.gating.ChiSquareGate
-  probability: 0.99
-  covariance: innovation
-  max_distance_m: 9.34    # a long-coasting track's ellipsoid would take the next post of a
-                          # row (experiments/best/reentry.py)
-associator:
-  _target_: trackfw.association.GlobalNearestNeighbour
-  gate: before
 manager:
-  _target_: trackfw.management.MOfNManagement
-  confirm_hits: 3
-  confirm_window: 5
-  max_misses: 37          # consecutive misses inside the reporting sensor's coverage
-  max_coast_s: 20.0       # without a hit (outside every coverage no frame counts a miss;
-                          # experiments/best/births.py)
-  report_coast_s: 0.89    # output a track only within this long of its last hit
-  # a detection that no track took starts none inside a kept track's 2-dof position gate
-  # (a track in the wrong IMM mode that missed its gate once would get a duplicate; the
-  # cap as the gate's: experiments/best/births.py)
-  birth_gate_probability: 0.99
-  birth_gate_max_m: 9.34
-ego:
-  _target_: trackfw.ego.ExactEgoCompensation
+  reidentify_probability: 0.99999
+  reidentify_min_speed_mps: 3.0
+  reidentify_accel_mps2: 1.0
 sensors:
-  lidar:
-    # the calibrated N_S with the velocity variances x3 (its held, jumping velocities),
-    # chosen on seed-1 drives by the grid this search replaced (git: experiments/best/tune.py)
-    measurement_noise_var: [0.8277, 0.2111, 1.3401, 1.2942]
   radar:
-    # the calibrated N_S plus the cross-range noise of an angle-measuring sensor, r^2 times:
-    # the values of the trial experiments/best picks from the sweep of conf/tune/best.yaml
-    azimuth_noise_var: 0.00035        # rad^2: (1.07 deg)^2 (the simulated radar's: 0.7 deg)
-    azimuth_rate_noise_var: 0.00075   # (rad/s)^2: (1.57 deg/s)^2 (the simulated radar's
-                                      # 0.7 deg/s, a slowly varying error: averages out less)
-motion:
-  # an IMM of a coordinated turn (moving objects) and a stationary model (posts, signs,
-  # parked cars: experiments/best/RESULTS.md); they almost never switch. The stationary
-  # model's random walk (with the gate's cap): the pick (trial 16 of 20) of the seeded
-  # study of experiments/best/reentry.py on the seed-1 drives; its probability at birth,
-  # 0.5 with the birth gate (the study's 0.0216 was chosen without it, when a likelier
-  # stationary mode cost duplicates): experiments/best/births.py on seed-1 drives
-  _target_: trackfw.motion.InteractingMultipleModel
-  models:
-    - _target_: trackfw.motion.ConstantTurn
-      process_noise: continuous_white_noise
-      accel_noise_psd: 0.5
-      turn_rate_noise_psd: 0.05
-    - _target_: trackfw.motion.Stationary
-      process_noise: continuous_white_noise
-      accel_noise_psd: 0.09639   # m^2/s
-      velocity_var: 0.0001      # (m/s)^2
-  transition_matrix: [[0.999999, 0.000001], [0.000001, 0.999999]]
-  initial_probabilities: [0.5, 0.5]
-  unmodelled_var: 0.01
+    error:
+      _target_: trackfw.sensors.GaussMarkovError
+      frame: angular
+      columns: [vx, vy]
+      variance: [0.1444, 0.000154]       # (m/s)^2 along, (rad/s)^2 across
+      time_constant_s: [1.089, 1.449]

@@ -1,4 +1,4 @@
-# tracker=best_reid with the lidar's reference-point error as a per-track Gauss-Markov
+# tracker=best with the lidar's reference-point error as a per-track Gauss-Markov
 # state along and across the line of sight (the block of conf/tracker/correlated.yaml,
 # calibrated and tuned on seed-1 drives by experiments/correlated/run.py: the box's
 # reference point wanders along the car for seconds), its white N_S on x and y, and
@@ -6,9 +6,9 @@
 # only row of experiments/best/radar_errors.py below the better raw sensor on all 8
 # components, with the fewest identity switches on the bend; it localises the other
 # objects less well (HOTA, GOSPA: the lidar's error law is the followed car's). Scored on
-# seed 0 in experiments/best/RESULTS.md. The compiled path, as tracker=best_reid.
+# seed 0 in experiments/best/RESULTS.md. The compiled path, as tracker=best.
 defaults:
-  - best_reid
+  - best
   - _self_
 
 sensors:

@@ -1,4 +1,4 @@
-# tracker=best with correlated sensor errors (issue 17, docs/algorithm.md
+# tracker=best_white with correlated sensor errors (issue 17, docs/algorithm.md
 # "Correlated sensor errors"): per track, Gauss-Markov error states of the lidar's
 # and the radar's reference point along / across the line of sight, from
 # trackfw-calibrate errors=true error_frame=line_of_sight on seed-1 drives, scaled by
@@ -6,7 +6,7 @@
 #   python experiments/correlated/run.py     (experiments/correlated/RESULTS.md)
 # scales: error_var_scale 0.514213, time_constant_scale 1.58583, lidar_velocity_var_scale 1.80002, association_margin 17.4002
 defaults:
-  - best
+  - best_white
   - _self_
 motion:
   _target_: trackfw.motion.InteractingMultipleModel

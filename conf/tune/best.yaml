@@ -1,5 +1,5 @@
 # @package _global_
-# Search-based tuning of tracker=best for identity and MSE together (issue 11: "does not
+# Search-based tuning of tracker=best's base (tracker=best_white) for identity and MSE together (issue 11: "does not
 # trade identity for MSE"), with Optuna (TPE, seeded) through Hydra's Optuna sweeper.
 # Needs the tune extra (pip install -e '.[tune]'). The calibration drives are seed-1
 # highway and bend recordings (never the seed-0 drives the results report):
@@ -9,7 +9,7 @@
 # of fused MSE / the better raw sensor's MSE, both pooled over every recording of DIR.
 # Searched: the radar's range-dependent noise, and the M-of-N deletion and output rules.
 defaults:
-  - override /tracker: best
+  - override /tracker: best_white
   - override /hydra/sweeper: optuna
 
 figures: false

@@ -93,7 +93,7 @@ def best_tracker_config() -> dict[str, Any]:
     (:func:`experiments.best.earlier.with_earlier_stages`: the IMM of CV and CT is the
     `IMM CV+CT shipped` reference, no gate cap, `max_coast_s` 14.6); a question about
     moving targets in bends is answered without tracker=best's later re-entry changes."""
-    return with_earlier_stages(tracker_node(["tracker=best"]))
+    return with_earlier_stages(tracker_node(["tracker=best_white"]))
 
 
 def tracker_config(base: dict[str, Any], model: str, p: dict[str, float]) -> dict[str, Any]:

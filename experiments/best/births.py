@@ -1,4 +1,4 @@
-"""The birth gate and the stationary mode's birth probability of tracker=best, compared on
+"""The birth gate and the stationary mode's birth probability of tracker=best_white, compared on
 seed-1 drives (7 highway and 7 bend runs: never the seed-0 drives the results report).
 
 After the stationary mode and the gate's cap, most identity switches left on the seed-1
@@ -7,11 +7,11 @@ IMM (a post believed moving at 1 m/s) misses its full gate once, the detection s
 second track, and the identity switches when the first one stops being output.
 ``MOfNManagement.birth_gate_probability`` keeps such a detection from starting a track;
 with it, a stationary mode more likely at birth no longer costs duplicates. This script
-scores each candidate below (every one tracker=best plus the overrides listed) on the
+scores each candidate below (every one tracker=best_white plus the overrides listed) on the
 seed-1 drives and writes ``births.csv`` beside it: per scenario, the fused multi-object
 metrics over every scored object and the paper's MSE ratio (fused / the better raw
-sensor's, the mean over x, y, vx, vy). The first candidate is tracker=best as reentry.py
-chose it; the last is tracker=best as shipped (conf/tracker/best.yaml), the one this
+sensor's, the mean over x, y, vx, vy). The first candidate is tracker=best_white as reentry.py
+chose it; the last is tracker=best_white as shipped (conf/tracker/best_white.yaml), the one this
 comparison chose: the fewest switches per minute on the bend without more on the highway.
 
     python experiments/best/births.py        # about 10 min on two cores
@@ -28,13 +28,13 @@ from experiments.best.scoring import score_row
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
-#: tracker=best as reentry.py chose it, before the birth gate
+#: tracker=best_white as reentry.py chose it, before the birth gate
 BEFORE = ["tracker.manager.birth_gate_probability=null",
           "tracker.manager.birth_gate_max_m=null",
           "tracker.motion.initial_probabilities=[0.97839,0.02161]",
           "tracker.manager.max_coast_s=16.89"]
 GATE = ["tracker.manager.birth_gate_probability=0.99", "tracker.manager.birth_gate_max_m=9.34"]
-#: name -> Hydra overrides of tracker=best (each later one overrides the earlier)
+#: name -> Hydra overrides of tracker=best_white (each later one overrides the earlier)
 CANDIDATES: dict[str, list[str]] = {
     "before (reentry.py's pick)": BEFORE,
     "gate": [*BEFORE, *GATE],

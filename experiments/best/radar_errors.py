@@ -1,9 +1,9 @@
-"""A Gauss-Markov error state for the radar's velocity in tracker=best, fitted and compared
+"""A Gauss-Markov error state for the radar's velocity in tracker=best_white, fitted and compared
 on seed-1 drives (7 highway and 7 bend runs: never the seed-0 drives the results report).
 
 The simulated radar, like a real one, derives the velocity across the line of sight from
 angle changes: its error is a slowly varying azimuth rate times the range (1.8 m/s at
-150 m for 0.7 deg/s), with a correlation time of its own. tracker=best takes it as white
+150 m for 0.7 deg/s), with a correlation time of its own. tracker=best_white takes it as white
 (its ``azimuth_rate_noise_var``, range-dependent), so a post 150 m ahead that the radar
 alone sees "moves" sideways for seconds at a time, every frame counted as fresh
 evidence: the IMM's coordinated turn wins over its stationary mode, and when the post
@@ -16,7 +16,7 @@ The law is fitted here, on the same seed-1 drives, from the radar's residuals of
 object it reports beyond ``--min-range-m`` (100 m: there the angular part dominates the
 range-independent one): the along velocity (m/s) and the across velocity divided by the
 range (rad/s), each split into white noise and a Gauss-Markov part
-(``trackfw.calibration.fit_gauss_markov``). Then each candidate below (tracker=best
+(``trackfw.calibration.fit_gauss_markov``). Then each candidate below (tracker=best_white
 plus its overrides) is scored on the seed-1 drives: the fused multi-object metrics over
 every scored object and the paper's MSE of the followed car per component against the
 better raw sensor's. Writes ``radar_errors.csv`` (and the fit, ``radar_errors_fit.csv``)
@@ -73,7 +73,7 @@ def fit_radar_velocity_error(recordings: list[Any], min_range_m: float) -> pd.Da
 
 #: the lidar's reference-point error state of conf/tracker/correlated.yaml (calibrated and
 #: tuned on seed-1 drives by experiments/correlated/run.py), with its white N_S on x, y
-#: and tracker=best's velocity noise
+#: and tracker=best_white's velocity noise
 LIDAR_ERRORS = [
     "tracker.sensors.lidar.measurement_noise_var=[0.003284,0.0009152,1.3401,1.2942]",
     "+tracker.sensors.lidar.error={_target_:trackfw.sensors.GaussMarkovError,"
@@ -82,7 +82,7 @@ LIDAR_ERRORS = [
 
 
 def candidates(fit: pd.DataFrame) -> dict[str, list[str]]:
-    """name -> Hydra overrides of tracker=best."""
+    """name -> Hydra overrides of tracker=best_white."""
     a, c = fit.iloc[0], fit.iloc[1]
 
     def error(scale: float, tau_scale: float = 1.0) -> str:

@@ -1,6 +1,6 @@
-"""What decides an object's re-entry in tracker=best: a seeded study on seed-1 drives.
+"""What decides an object's re-entry in tracker=best_white: a seeded study on seed-1 drives.
 
-tracker=best's motion is an IMM of a coordinated turn and a
+tracker=best_white's motion is an IMM of a coordinated turn and a
 :class:`~trackfw.motion.Stationary` model (conf/tracker/best.yaml), so that a post keeps
 its prediction while it is out of every sensor's coverage; whether it comes back on its
 track then depends on how long the track is kept and how far its gate reaches. This study
@@ -10,7 +10,7 @@ chooses four values together: the stationary model's position random walk
 calibration drives of ``run.py`` (2 highway and 2 bend recordings, seed 1: never the
 seed-0 drives the results report), with the objective of ``conf/tune/best.yaml`` (1 -
 IDF1 over every scored object + the mean over x, y, vx, vy of fused MSE / the better raw
-sensor's, pooled over the four recordings). The rest of tracker=best stays as shipped,
+sensor's, pooled over the four recordings). The rest of tracker=best_white stays as shipped,
 but for M-of-N's birth gate, which came after (births.py chose it, and the stationary
 mode's probability at birth and max_coast_s with it): the candidates have none.
 Every trial goes to ``reentry_trials.csv`` beside this file; the pick is printed (copy it
@@ -34,7 +34,7 @@ HERE = Path(__file__).resolve().parent
 SPACE = {"psd": (1e-3, 1.0), "p0": (0.02, 0.6), "max_distance_m": (4.0, 40.0),
          "max_coast_s": (8.0, 30.0)}
 #: first tried: the stationary mode's first values without a cap (40 m: beyond every gate
-#: of tracker=best in view) and the coast of the CV + CT tuning; then the values a look at
+#: of tracker=best_white in view) and the coast of the CV + CT tuning; then the values a look at
 #: one seed-1 bend run suggested (experiments/best/switches.py)
 STARTS = [{"psd": 0.01, "p0": 0.2, "max_distance_m": 40.0, "max_coast_s": 14.6},
           {"psd": 0.004429, "p0": 0.02458, "max_distance_m": 10.0, "max_coast_s": 22.0}]
@@ -43,7 +43,7 @@ STARTS = [{"psd": 0.01, "p0": 0.2, "max_distance_m": 40.0, "max_coast_s": 14.6},
 def candidate(psd: float, p0: float, max_distance_m: float,
               max_coast_s: float) -> dict[str, Any]:
     from trackfw.cli.compose import tracker_node
-    node = tracker_node(["tracker=best"])
+    node = tracker_node(["tracker=best_white"])
     node["motion"]["models"][1]["accel_noise_psd"] = psd
     node["motion"]["initial_probabilities"] = [1.0 - p0, p0]
     node["gate"]["max_distance_m"] = max_distance_m

@@ -2,8 +2,9 @@
 chosen on seed-1 drives (7 highway and 7 bend runs: never the seed-0 drives the results
 report).
 
-What was left on the seed-1 bend with tracker=best_reid (``experiments/best/switches.py
---scenario bend --seed 1 --runs 7 --tracker best_reid``): six identity switches, five of
+What was left on the seed-1 bend with tracker=best_reid (today's tracker=best without
+this; ``experiments/best/switches.py --scenario bend --seed 1 --runs 7 --tracker best
+++tracker.manager.reidentify_accel_mps2=0``): six identity switches, five of
 them oncoming cars that left every sensor's coverage for 2-8 s and came back 20-150 m from
 their coasting track's prediction. The track coasts straight (in the ground frame) while
 the car follows the road's curve, and its covariance, grown by a process noise meant for
@@ -15,7 +16,7 @@ and turned its velocity consistently with such an acceleration, a different car,
 rule, has not. The gate stays one-to-one (each the other's only candidate), so a wider
 one can also lose re-identifications to ambiguity.
 
-Each base configuration (tracker=best with re-identification, tracker=best_reid,
+Each base configuration (tracker=best_white with re-identification, tracker=best_reid,
 tracker=best_errors) is scored with each acceleration on the seed-1 drives. The pick,
 per base, stated before the run: the fewest identity switches per minute summed over
 highway and bend, ties to the smaller acceleration, among the values whose HOTA on
@@ -38,10 +39,12 @@ from experiments.best.scoring import score_row
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
 ACCELS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0)
-#: base name -> (tracker config, overrides)
+#: base name -> (tracker config, overrides); the names as the study first ran, when
+#: tracker=best was today's tracker=best_white and tracker=best_reid today's tracker=best
+#: (which ships this study's pick)
 BASES = {
-    "best + re-id": ("best", ["+tracker.manager.reidentify_probability=0.99999"]),
-    "best_reid": ("best_reid", []),
+    "best + re-id": ("best_white", ["+tracker.manager.reidentify_probability=0.99999"]),
+    "best_reid": ("best", []),
     "best_errors": ("best_errors", []),
 }
 
@@ -54,7 +57,7 @@ def score(base: str, accel: float, scenario: str) -> dict[str, Any]:
     tracker, overrides = BASES[base]
     recs = simulate(load_scenario(scenario, {"repetitions": RUNS}), SEED)
     row = score_row(f"{base}, a {accel:g}",
-                    [*overrides, f"+tracker.manager.reidentify_accel_mps2={accel}"],
+                    [*overrides, f"++tracker.manager.reidentify_accel_mps2={accel}"],
                     scenario, recs, components=True, tracker=tracker)
     return {"base": base, "accel_mps2": accel, **row}
 

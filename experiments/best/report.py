@@ -70,7 +70,7 @@ def search_section(trials: pd.DataFrame | None) -> list[str]:
              "object plus the mean over x, y, vx, vy of fused MSE / the better raw sensor's "
              "MSE (docs/tuning.md). Searched:", ""]
     lines += [f"- `{k}`: `{v}`" for k, v in sweeper["params"].items()]
-    lines += ["", "(The sweep ran with tracker=best's earlier motion, an IMM of CV and CT; "
+    lines += ["", "(The sweep ran with tracker=best_white's earlier motion, an IMM of CV and CT; "
               "its values are kept with the stationary mode below, but for max_coast_s.)"]
     lines.append("")
     if trials is None or not len(trials):
@@ -80,7 +80,7 @@ def search_section(trials: pd.DataFrame | None) -> list[str]:
     trials = trials.assign(pick=trials["objective"] + IDSW_WEIGHT * trials["idsw_per_min"])
     best = trials.sort_values("pick").iloc[0]
     top = trials.sort_values("objective").iloc[0]
-    shipped = yaml.safe_load((ROOT / "conf" / "tracker" / "best.yaml").read_text())
+    shipped = yaml.safe_load((ROOT / "conf" / "tracker" / "best_white.yaml").read_text())
     ship = {"tracker.sensors.radar.azimuth_noise_var":
             shipped["sensors"]["radar"]["azimuth_noise_var"],
             "tracker.sensors.radar.azimuth_rate_noise_var":
@@ -95,7 +95,7 @@ def search_section(trials: pd.DataFrame | None) -> list[str]:
               "their identity switches per minute differ threefold, so the pick is the trial "
               f"with the least objective + {IDSW_WEIGHT} x identity switches per minute "
               f"(`pick`): trial {int(best['trial'])} (objective {best['objective']:.4g}, "
-              f"pick {best['pick']:.4g}). conf/tracker/best.yaml ships "
+              f"pick {best['pick']:.4g}). conf/tracker/best_white.yaml ships "
               + ("its values (to 2 %)." if same else
                  "values that are NOT this trial's: " + ", ".join(
                      f"`{k.split('.')[-1]}` {v}" for k, v in ship.items())), "",
@@ -110,7 +110,7 @@ def reentry_section(trials: pd.DataFrame | None) -> list[str]:
         return []
     best = trials.loc[trials["objective"].idxmin()]
     return ["## The stationary mode, the coast and the gate's cap", "",
-            "tracker=best's motion is an IMM of a coordinated turn and a stationary model "
+            "tracker=best_white's motion is an IMM of a coordinated turn and a stationary model "
             "(`trackfw.motion.Stationary`: zero velocity, the position a random walk; the "
             "two switch with probability 1e-6 per frame). `reentry.py` chose, on the same "
             "seed-1 drives with the same objective and the rest of tracker=best as shipped, "
@@ -121,7 +121,7 @@ def reentry_section(trials: pd.DataFrame | None) -> list[str]:
             f"{int(best['trial'])} (objective {best['objective']:.4g}: psd "
             f"{best['psd']:.4g}, p0 {best['p0']:.4g}, max_distance_m "
             f"{best['max_distance_m']:.4g}, max_coast_s {best['max_coast_s']:.4g}); "
-            "conf/tracker/best.yaml ships its psd and cap; its p0 and max_coast_s "
+            "conf/tracker/best_white.yaml ships its psd and cap; its p0 and max_coast_s "
             "were chosen again with the birth gate below (every trial is in "
             "reentry_trials.csv).", "",
             "The eight best trials:", "",
@@ -154,7 +154,8 @@ def births_section(births: pd.DataFrame | None) -> list[str]:
 
 def radar_errors_section(study: pd.DataFrame | None, fit: pd.DataFrame | None) -> list[str]:
     """The radar's velocity error state and re-identification (``radar_errors.py``:
-    ``radar_errors.csv``, ``radar_errors_fit.csv``), the study behind tracker=best_reid."""
+    ``radar_errors.csv``, ``radar_errors_fit.csv``), the study behind tracker=best (was
+    best_reid)."""
     if study is None or not len(study):
         return []
     wide = study.pivot_table(index="candidate", columns="scenario", sort=False,
@@ -162,7 +163,8 @@ def radar_errors_section(study: pd.DataFrame | None, fit: pd.DataFrame | None) -
                                      "gospa", "mse_ratio", "ratio_y"])
     wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
     wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
-    lines = ["## The radar's velocity error and re-identification (tracker=best_reid)", "",
+    lines = ["## The radar's velocity error and re-identification (tracker=best, was "
+             "best_reid)", "",
              "What was left on the seed-1 bend after the birth gate: posts 100-150 m ahead "
              "that only the radar sees, whose track the IMM's coordinated turn takes (the "
              "radar's cross-range velocity is a slowly varying azimuth-rate error times the "
@@ -176,9 +178,10 @@ def radar_errors_section(study: pd.DataFrame | None, fit: pd.DataFrame | None) -
              "`MOfNManagement.reidentify_probability` (a track confirmed now takes the "
              "identity of the only lost moving track within a 4-dof gate of it), and "
              "both, on the seed-1 drives (7 highway and 7 bend runs; `ratio_y`: fused / "
-             "the better raw sensor's MSE of y). Two picks. `conf/tracker/best_reid.yaml`: "
+             "the better raw sensor's MSE of y). Two picks. `conf/tracker/best.yaml` "
+             "(was best_reid.yaml): "
              "the fitted law with re-identification at 0.99999, the fewest switches on the "
-             "bend of the rows that keep tracker=best's HOTA and GOSPA (1 - 1e-7 "
+             "bend of the rows that keep tracker=best_white's HOTA and GOSPA (1 - 1e-7 "
              "re-identified one wrong pair). `conf/tracker/best_errors.yaml`: the same "
              "with the lidar's reference-point error state of conf/tracker/correlated.yaml "
              "(the last row), the only row below the better sensor on all 8 components "
@@ -187,6 +190,36 @@ def radar_errors_section(study: pd.DataFrame | None, fit: pd.DataFrame | None) -
     if fit is not None:
         lines += ["The fit (`radar_errors_fit.csv`):", "", markdown_table(fit), ""]
     return lines + [markdown_table(wide.reset_index()), ""]
+
+
+def reid_reach_section(study: pd.DataFrame | None) -> list[str]:
+    """The re-identification gate's manoeuvre (``reid_reach.py``: ``reid_reach.csv``)."""
+    if study is None or not len(study):
+        return []
+    wide = study.pivot_table(index=["base", "accel_mps2"], columns="scenario", sort=False,
+                             values=["idsw_per_min", "idsw_reentry_per_min", "idf1", "hota",
+                                     "gospa"])
+    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
+    wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+    from experiments.best.reid_reach import picks
+    pick = picks(study)
+    chosen = ", ".join(f"{r.base} {r.accel_mps2:g} m/s^2 ({r.idsw_per_min_both:.3g} switches "
+                       f"a minute, highway and bend summed, against "
+                       f"{r.idsw_per_min_both_at_0:.3g} without)" for r in pick.itertuples())
+    return ["## The re-identification gate's manoeuvre (tracker=best)", "",
+            "What was left on the seed-1 bend with the re-identification above: oncoming "
+            "cars that left every sensor's coverage for 2-8 s and came back 20-150 m from "
+            "their coasting track's prediction (the track coasts straight while the car "
+            "follows the road's curve). `MOfNManagement.reidentify_accel_mps2` widens the "
+            "lost track's covariance in the re-identification gate by that of an unknown "
+            "constant acceleration of that standard deviation per axis over its gap. "
+            "`reid_reach.py` scores each base with each acceleration on the seed-1 drives "
+            "(7 highway and 7 bend runs; `best_reid` is today's tracker=best, `best + re-id` "
+            "tracker=best_white with re-identification). Its rule, stated before the run: "
+            "per base the fewest switches summed over both scenarios, ties to the smaller "
+            "acceleration, among the values that keep HOTA within 0.005 of the base's. "
+            f"Picks: {chosen}. conf/tracker/best.yaml and best_errors.yaml ship 1 m/s^2.",
+            "", markdown_table(wide.reset_index()), ""]
 
 
 def write_results(directory: Path) -> Path:
@@ -200,23 +233,31 @@ def write_results(directory: Path) -> Path:
     study_path, fit_path = directory / "radar_errors.csv", directory / "radar_errors_fit.csv"
     study = pd.read_csv(study_path) if study_path.is_file() else None
     fit = pd.read_csv(fit_path) if fit_path.is_file() else None
+    reach_path = directory / "reid_reach.csv"
+    reach = pd.read_csv(reach_path) if reach_path.is_file() else None
     mse, wins, total = mse_table(scores)
     mot = mot_table(scores)
     lines = [
         "# tracker=best: tuned by search for identity and MSE, scored on other drives",
         "",
-        "Regenerate (the re-entry study, the birth gate's comparison, then the seed-0 "
-        "scoring and this file, which is what wrote it; `run.py` without `--skip-sweep` "
-        "also runs the sweep below again):",
+        "Regenerate (the re-entry study, the birth gate's comparison, the radar's error "
+        "state, the re-identification's manoeuvre, then the seed-0 scoring and this file, "
+        "which is what wrote it; `run.py` without `--skip-sweep` also runs the sweep below "
+        "again):",
         "",
         "    python experiments/best/reentry.py && python experiments/best/births.py && "
-        "python experiments/best/radar_errors.py && python experiments/best/run.py "
-        "--skip-sweep",
+        "python experiments/best/radar_errors.py && python experiments/best/reid_reach.py "
+        "&& python experiments/best/run.py --skip-sweep",
+        "",
+        "tracker=best is tracker=best_white (the sections up to the birth gate tuned it; "
+        "the base of every study here) with the radar's velocity error state and "
+        "M-of-N's re-identification (the last two sections; it was tracker=best_reid).",
         "",
         *search_section(trials),
         *reentry_section(reentry),
         *births_section(births),
         *radar_errors_section(study, fit),
+        *reid_reach_section(reach),
         "## Scored on the seed-0 drives (7 runs per scenario)",
         "",
         "Fused MSE of the target (the paper's score) beside the better raw sensor:",
@@ -237,7 +278,7 @@ def write_results(directory: Path) -> Path:
         "tracker=best) and issue 17's (all 8):",
         "",
     ]
-    for tracker in ("best", "best_reid", "best_errors"):
+    for tracker in ("best_white", "best", "best_errors"):
         sub = mot[mot["tracker"] == tracker].set_index("scenario")
         if not len(sub):
             continue

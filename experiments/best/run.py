@@ -7,7 +7,7 @@ The compute step (then ``report.py`` writes RESULTS.md from what it wrote):
 2. runs the Optuna sweep of ``conf/tune/best.yaml`` on them
    (``trackfw-run tune=best data.path=...``: seeded TPE, 20 trials; the sweep directory
    ``multirun/tune/best`` is fixed, so running again resumes it);
-3. scores ``tracker=paper`` and ``tracker=best`` (as shipped in conf/tracker/best.yaml)
+3. scores ``tracker=paper``, ``best_white``, ``best`` and ``best_errors`` (as shipped)
    on the seed-0 highway and bend drives (7 runs each) into ``multirun/best_score``;
 
 and writes ``trials.csv`` (every trial: its parameters, objective and terms) and
@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 SCENARIOS = ("highway", "bend")
 #: the configurations scored on the seed-0 drives (conf/tracker/*.yaml)
-TRACKERS = ("paper", "best", "best_reid", "best_errors")
+TRACKERS = ("paper", "best_white", "best", "best_errors")
 CAL_SEED, CAL_REPS = 1, 2
 SCORE_METRICS = ("mota", "idf1", "hota", "gospa", "fp", "duration_s", "idsw",
                  "idsw_in_view", "idsw_reentry", "idsw_per_min", "idsw_in_view_per_min",
@@ -93,7 +93,7 @@ def trials_table(sweep: Path) -> pd.DataFrame:
 
 
 def score(out: Path) -> pd.DataFrame:
-    """tracker=paper, best, best_reid and best_errors on the seed-0 drives: MSE rows and fused
+    """tracker=paper, best_white, best and best_errors on the seed-0 drives: MSE rows and fused
     multi-object rows, long."""
     parts = []
     for tracker in TRACKERS:

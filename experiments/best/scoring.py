@@ -20,11 +20,12 @@ def build_tracker(name: str, overrides: list[str]) -> Any:
 
 
 def score_row(name: str, overrides: list[str], scenario: str, recordings: list[Any],
-              components: bool = False, tracker: str = "best") -> dict[str, Any]:
-    """``tracker=<tracker>`` (default best) plus ``overrides`` on ``recordings``:
-    :data:`METRICS` of the fusion, its ``mse_ratio`` (the followed car's fused MSE over
-    the better raw sensor's, the mean over x, y, vx, vy), with ``components`` each component's ratio
-    (``ratio_<c>``), and the seconds it took; printed in one line."""
+              components: bool = False, tracker: str = "best_white") -> dict[str, Any]:
+    """``tracker=<tracker>`` (default best_white: the base of the seed-1 studies) plus
+    ``overrides`` on ``recordings``: :data:`METRICS` of the fusion, its ``mse_ratio``
+    (the followed car's fused MSE over the better raw sensor's, the mean over x, y, vx,
+    vy), with ``components`` each component's ratio (``ratio_<c>``), and the seconds it
+    took; printed in one line."""
     from trackfw.evaluation.objective import mse_ratio, mse_ratios
     from trackfw.pipeline import track_and_score
 

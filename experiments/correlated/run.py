@@ -67,7 +67,7 @@ def calibrate(drives: Path, frame: str = "line_of_sight") -> Path:
 
 def best_node() -> dict[str, Any]:
     from trackfw.cli.compose import tracker_node
-    return tracker_node(["tracker=best"])
+    return tracker_node(["tracker=best_white"])
 
 
 def candidate(calibrated: Path, scales: dict[str, float]) -> dict[str, Any]:
@@ -144,7 +144,7 @@ def tune(calibrated: Path, drives: Path, n_trials: int) -> dict[str, float]:
 
 def write_shipped(node: dict[str, Any], scales: dict[str, float]) -> None:
     lines = [
-        "# tracker=best with correlated sensor errors (issue 17, docs/algorithm.md",
+        "# tracker=best_white with correlated sensor errors (issue 17, docs/algorithm.md",
         "# \"Correlated sensor errors\"): per track, Gauss-Markov error states of the lidar's",
         "# and the radar's reference point along / across the line of sight, from",
         "# trackfw-calibrate errors=true error_frame=line_of_sight on seed-1 drives, scaled by",
@@ -152,7 +152,7 @@ def write_shipped(node: dict[str, Any], scales: dict[str, float]) -> None:
         "#   python experiments/correlated/run.py     (experiments/correlated/RESULTS.md)",
         "# scales: " + ", ".join(f"{k} {v:.6g}" for k, v in scales.items()),
         "defaults:",
-        "  - best",
+        "  - best_white",
         "  - _self_",
     ]
     body = {**earlier_stages(), "sensors": node["sensors"]}

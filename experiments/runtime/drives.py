@@ -28,7 +28,7 @@ def _tracker(name: str = "paper") -> trackfw.Tracker:
     return trackfw.build_tracker(tracker_node([f"tracker={name}"]))
 
 
-def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best", "best_reid")
+def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best_white", "best")
                 ) -> pd.DataFrame:
     """One row per tracker and drive of the highway and bend scenarios (7 each):
     duration, frames, tracking time (frames already in memory), x real time, path. The

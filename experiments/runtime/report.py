@@ -85,13 +85,13 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
     per["x_real_time"] = per["duration_s"] / per["tracking_s"]
     per["us_per_frame"] = 1e6 * per["tracking_s"] / per["frames"]
     lines = [
-        "## Whole drives (`tracker=paper`, `tracker=best` and `tracker=best_reid`)",
+        "## Whole drives (`tracker=paper`, `tracker=best_white` and `tracker=best`)",
         "",
         "Each scenario's 7 simulated drives, frames in memory, through `run_tracker` with "
         "every sensor (which runs a compiled sensor's frames 512 at a time through one "
         "compiled call); the trackers take each drive in turn (`drives.py: drive_times`; "
-        "`path`: which path the tracker took, compiled or numpy; `best_reid` adds the "
-        "radar's angular error states and the re-identification to `best`):",
+        "`path`: which path the tracker took, compiled or numpy; `best` adds the "
+        "radar's angular error states and the re-identification to `best_white`):",
         "",
         *_md(per.reset_index()),
         "",
