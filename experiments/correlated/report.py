@@ -76,7 +76,7 @@ def write_results(directory: Path) -> Path:
     scales = next(x for x in shipped.splitlines() if x.startswith("# scales: "))[10:]
     sensors = yaml.safe_load(shipped)["sensors"]
     lines = [
-        "# Correlated sensor errors: error states against tracker=best (issue 17)",
+        "# Correlated sensor errors: error states against tracker=best_white (issue 17)",
         "",
         "Regenerate (about 2 h on two shared cores: the study 30 min, the scoring "
         "12, each hour 20-30, the block diagnoses 2 each):",
@@ -98,13 +98,14 @@ def write_results(directory: Path) -> Path:
         "## What was tuned, on what",
         "",
         "Calibration and tuning drives: 2 highway and 2 bend recordings of seed 1 (the "
-        "drives tracker=best was tuned on); scoring: the seed-0 drives, 7 runs per "
+        "drives tracker=best_white was tuned on; `best` below is tracker=best_white, "
+        "tracker=best when this ran); scoring: the seed-0 drives, 7 runs per "
         "scenario (the paper's tables). `trackfw-calibrate errors=true "
-        "error_frame=line_of_sight inflation=1 base=best` on the seed-1 drives gives each "
+        "error_frame=line_of_sight inflation=1 base=best_white` on the seed-1 drives gives each "
         "sensor's error states (the lidar: x, y; its velocities, a held-and-redrawn value, "
         "stay white; the radar: x, y, vx, vy; along / across the line of sight). "
-        "`tracker=correlated` is tracker=best with them and, on their columns, the white "
-        "`N_S`; the other columns keep tracker=best's.",
+        "`tracker=correlated` is tracker=best_white with them and, on their columns, the "
+        "white `N_S`; the other columns keep tracker=best_white's.",
         "",
     ]
     if trials is not None:

@@ -1,24 +1,24 @@
 """Correlated sensor errors (issue 17): error states calibrated and tuned on seed-1
-drives, scored on the seed-0 drives against tracker=best.
+drives, scored on the seed-0 drives against tracker=best_white (tracker=best when it ran).
 
 The compute step (then ``report.py`` writes RESULTS.md from what it wrote):
 
 1. simulates the calibration drives: 2 highway and 2 bend recordings, seed 1 (the drives
-   experiments/best tuned tracker=best on; never the seed-0 drives reported), into
+   experiments/best tuned tracker=best_white on; never the seed-0 drives reported), into
    ``multirun/correlated/drives``;
 2. ``trackfw-calibrate data.path=... errors=true error_frame=line_of_sight inflation=1
-   base=best``: each sensor's white N_S and Gauss-Markov error states (mean, variance,
+   base=best_white``: each sensor's white N_S and Gauss-Markov error states (mean, variance,
    time constant per component, along / across the line of sight) from the target's
    residuals, into ``multirun/correlated/conf/tracker/calibrated.yaml``;
-3. builds the candidate: tracker=best with those error states and, on their columns, the
-   white N_S; the columns without an error state keep tracker=best's N_S; then a seeded
+3. builds the candidate: tracker=best_white with those error states and, on their columns, the
+   white N_S; the columns without an error state keep tracker=best_white's N_S; then a seeded
    Optuna TPE study (``--trials``, default 16; the first trial is the calibration as
    written) over four scale factors: the error variances, their time constants, the
    lidar's velocity variance (no error state: a held-and-redrawn value) and the
    association margin, minimising, per scenario and averaged, the largest of the four
    fused / better-raw-sensor MSE ratios plus (1 - IDF1); writes ``trials.csv`` and the
    pick into ``conf/tracker/correlated.yaml`` (shipped: ``tracker=correlated``);
-4. scores, on the seed-0 highway and bend drives (7 runs each), tracker=best, the
+4. scores, on the seed-0 highway and bend drives (7 runs each), tracker=best_white, the
    shipped tracker=correlated and two ablations of it (association margin 0; error
    states in the sensor's own axes instead of the line of sight); writes ``scores.csv``
    (MSE per source and component, NEES / NIS, fused multi-object metrics, tracking time
@@ -61,7 +61,7 @@ NEUTRAL = {"error_var_scale": 1.0, "time_constant_scale": 1.0,
 def calibrate(drives: Path, frame: str = "line_of_sight") -> Path:
     out = WORK / "conf" / "tracker" / f"calibrated_{frame}.yaml"
     _call([_exe("trackfw-calibrate"), f"data.path={drives}", "errors=true",
-           f"error_frame={frame}", "inflation=1", "base=best", f"out={out}"])
+           f"error_frame={frame}", "inflation=1", "base=best_white", f"out={out}"])
     return out
 
 
