@@ -195,7 +195,7 @@ def test_compiled_cycle_equals_numpy_with_range_dependent_noise(
         overrides: list[str], drives: dict, whole_drives: dict) -> None:  # type: ignore[type-arg]
     """The radar's R_i (association at the predicted state, each IMM mode's correction
     at the mode's state, births at the detection) on both paths: same tracks; for
-    tracker=best over the whole drives."""
+    tracker=best_white over the whole drives."""
     if overrides == ["tracker=best_white"] and available():
         drives = whole_drives
     tracker = composed_tracker(overrides + RANGE_NOISE)
