@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from trackfw.fast.algebra import cholesky, sandwich, whitened_sq
-from trackfw.fast.jit import njit
+from trackfw.fast.jit import njit, view
 from trackfw.fast.layout import (
     ASSOC_GNN,
     CF_BIRTH_GATE,
@@ -140,16 +140,19 @@ def _chol_at(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool, L:
 
 
 @njit
-def _chol4(A: np.ndarray, i: int, R: np.ndarray, add_noise: bool, L: np.ndarray) -> None:
+def _chol4(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
+           L: np.ndarray) -> None:
     """:func:`_chol_at` for ``m = 4``, the entries in scalars (the same operations in
-    the same order)."""
+    the same order). The noise by its row ``ir`` (not a view ``Rn[ir]``: a view per track
+    costs reference counts)."""
     a00, a10, a11 = A[i, 0, 0], A[i, 1, 0], A[i, 1, 1]
     a20, a21, a22 = A[i, 2, 0], A[i, 2, 1], A[i, 2, 2]
     a30, a31, a32, a33 = A[i, 3, 0], A[i, 3, 1], A[i, 3, 2], A[i, 3, 3]
     if add_noise:
-        a00, a10, a11 = a00 + R[0, 0], a10 + R[1, 0], a11 + R[1, 1]
-        a20, a21, a22 = a20 + R[2, 0], a21 + R[2, 1], a22 + R[2, 2]
-        a30, a31, a32, a33 = a30 + R[3, 0], a31 + R[3, 1], a32 + R[3, 2], a33 + R[3, 3]
+        a00, a10, a11 = a00 + Rn[ir, 0, 0], a10 + Rn[ir, 1, 0], a11 + Rn[ir, 1, 1]
+        a20, a21, a22 = a20 + Rn[ir, 2, 0], a21 + Rn[ir, 2, 1], a22 + Rn[ir, 2, 2]
+        a30, a31 = a30 + Rn[ir, 3, 0], a31 + Rn[ir, 3, 1]
+        a32, a33 = a32 + Rn[ir, 3, 2], a33 + Rn[ir, 3, 3]
     l00 = math.sqrt(a00) if a00 > 0.0 else math.nan
     l10 = a10 / l00
     s = a11 - l10 * l10
@@ -794,25 +797,34 @@ def _bit_length(v: int) -> int:
     return b
 
 
-@njit
-def _fw(ws: np.ndarray, off: np.ndarray, size: int) -> np.ndarray:
-    """``size`` floats of the workspace at the bump offset ``off[0]`` (allocated when the
-    workspace is too small; the offset still advances, so the caller learns the need)."""
+@njit(inline="always")
+def _fw(ws: np.ndarray, off: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """A float array of ``shape`` carved from the workspace at the bump offset ``off[0]``
+    (allocated when the workspace is too small; the offset still advances, so the
+    caller learns the need). Inlined and made by :func:`~trackfw.fast.jit.view`, without
+    ``reshape``: the cycle carves some 70 arrays, and a slice returned by a call plus a
+    ``reshape`` cost about 30 ns each (a helper call and reference counts)."""
+    size = 1
+    for k in shape:
+        size *= k
     o = off[0]
     off[0] = o + size
     if o + size <= ws.shape[0]:
-        return ws[o:o + size]
-    return np.empty(size)
+        return view(ws, o, shape)
+    return np.empty(shape)
 
 
-@njit
-def _iw(wi: np.ndarray, off: np.ndarray, size: int) -> np.ndarray:
-    """``size`` int64 of the int workspace (as :func:`_fw`)."""
+@njit(inline="always")
+def _iw(wi: np.ndarray, off: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """An int64 array of ``shape`` carved from the int workspace (as :func:`_fw`)."""
+    size = 1
+    for k in shape:
+        size *= k
     o = off[0]
     off[0] = o + size
     if o + size <= wi.shape[0]:
-        return wi[o:o + size]
-    return np.empty(size, np.int64)
+        return view(wi, o, shape)
+    return np.empty(shape, np.int64)
 
 
 @njit
@@ -840,38 +852,37 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     o_mu = o_mp + r * nn
     of = np.zeros(1, np.int64)   # bump offsets into the workspaces
     oi = np.zeros(1, np.int64)
-    S = _fw(ws, of, 4 * SQ).reshape(4, SCRATCH, SCRATCH)
-    W = _fw(ws, of, 5 * SQ).reshape(5, SCRATCH, SCRATCH)
+    S = _fw(ws, of, (4, SCRATCH, SCRATCH))
+    W = _fw(ws, of, (5, SCRATCH, SCRATCH))
     # -- prediction and ego compensation ----------------------------------------------
-    X = _fw(ws, of, N * n).reshape(N, n)
-    P = _fw(ws, of, N * nn).reshape(N, n, n)
-    MX = _fw(ws, of, N * R1 * n).reshape(N, R1, n)
-    MP = _fw(ws, of, N * R1 * nn).reshape(N, R1, n, n)
-    MU = _fw(ws, of, N * R1).reshape(N, R1)
-    C = _fw(ws, of, N * R1).reshape(N, R1)
-    X0 = _fw(ws, of, R1 * n).reshape(R1, n)
-    P0 = _fw(ws, of, R1 * nn).reshape(R1, n, n)
-    wmix = _fw(ws, of, R1 * R1).reshape(R1, R1)
-    Fm = _fw(ws, of, R1 * SQ).reshape(R1, SCRATCH, SCRATCH)
-    Qm = _fw(ws, of, R1 * SQ).reshape(R1, SCRATCH, SCRATCH)
+    X = _fw(ws, of, (N, n))
+    P = _fw(ws, of, (N, n, n))
+    MX = _fw(ws, of, (N, R1, n))
+    MP = _fw(ws, of, (N, R1, n, n))
+    MU = _fw(ws, of, (N, R1))
+    C = _fw(ws, of, (N, R1))
+    X0 = _fw(ws, of, (R1, n))
+    P0 = _fw(ws, of, (R1, n, n))
+    wmix = _fw(ws, of, (R1, R1))
+    Fm = _fw(ws, of, (R1, SCRATCH, SCRATCH))
+    Qm = _fw(ws, of, (R1, SCRATCH, SCRATCH))
     for j in range(R1):
         model_matrices(ci, cf, j, dt, Fm[j], Qm[j])
-    Te = _fw(ws, of, nn).reshape(n, n)
-    shift = _fw(ws, of, n)
+    Te = _fw(ws, of, (n, n))
+    shift = _fw(ws, of, (n,))
     has_ego = ego_map(ci, n, speed, yaw, dt, Te, shift)
-    Tc = _iw(wi, oi, 2 * n).reshape(n, 2)
-    Tv = _fw(ws, of, 2 * n).reshape(n, 2)
+    Tc = _iw(wi, oi, (n, 2))
+    Tv = _fw(ws, of, (n, 2))
     if has_ego:
         row_entries(Te, n, n, Tc, Tv)
     unmodelled = cf[CF_UNMODELLED_VAR]
-    Pi = _fw(ws, of, R1 * R1).reshape(R1, R1)
+    Pi = _fw(ws, of, (R1, R1))
     for a in range(r):
         for b in range(r):
             Pi[a, b] = cf[CF_PI + a * r + b]
-    Q0 = Qm[0]
     D = ci[CI_ERR_D]    # the sensors' error states in the state
-    Fj = _fw(ws, of, SQ).reshape(SCRATCH, SCRATCH)
-    ea = _fw(ws, of, 2 * MAX_ERR).reshape(2, MAX_ERR)
+    Fj = _fw(ws, of, (SCRATCH, SCRATCH))
+    ea = _fw(ws, of, (2, MAX_ERR))
     lone_cv = (not imm and ci[CI_MODELS] == MOTION_CV and n == 4 and ci[CI_MODELS + 3] == 0
                and ci[CI_MODELS + 4] == 1 and ci[CI_MODELS + 5] == 2
                and ci[CI_MODELS + 6] == 3)
@@ -885,7 +896,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                         MP[i, j, a, b] = Fin[i, o_mp + j * nn + a * n + b]
             mix(MU, Pi, MX, MP, i, r, n, C, X0, P0, wmix)
             for j in range(r):
-                predict_model(ci, j, dt, Fm[j], Qm[j], X0, P0, MX, MP, i, n, unmodelled,
+                predict_model(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled,
                               True, S, Fj)
                 if D > 0:
                     predict_errors(ci, cf, j, dt, Fj if ci[CI_MODELS + j * MODEL_INTS]
@@ -894,7 +905,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                     apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
             combine(C, i, MX, MP, i, r, n, X, P, i)
         elif lone_cv:
-            predict_cv_packed(Fin, i, dt, Q0, X, P, S)
+            predict_cv_packed(Fin, i, dt, Qm, X, P, S)
             if has_ego:
                 for a in range(n):
                     MX[i, 0, a] = X[i, a]
@@ -910,7 +921,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 X0[0, a] = Fin[i, a]
                 for b in range(n):
                     P0[0, a, b] = Fin[i, n + a * n + b]
-            predict_model(ci, 0, dt, Fm[0], Qm[0], X0, P0, MX, MP, i, n, unmodelled, False,
+            predict_model(ci, 0, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled, False,
                           S, Fj)
             if D > 0:
                 predict_errors(ci, cf, 0, dt, Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
@@ -922,24 +933,24 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 for b in range(n):
                     P[i, a, b] = MP[i, 0, a, b]
     # -- measurement prediction --------------------------------------------------------
-    Hf = _fw(ws, of, m * n).reshape(m, n)
-    zc = _fw(ws, of, m)
+    Hf = _fw(ws, of, (m, n))
+    zc = _fw(ws, of, (m,))
     sensor_map(ci, n, m, speed, yaw, Hf, zc)
-    Rd = _fw(ws, of, m)
+    Rd = _fw(ws, of, (m,))
     for j in range(m):
         Rd[j] = cf[CF_R + j]
-    zp = _fw(ws, of, N * m).reshape(N, m)
-    Pzz = _fw(ws, of, N * m * m).reshape(N, m, m)
-    Pxz = _fw(ws, of, N * n * m).reshape(N, n, m)
-    Hc = _iw(wi, oi, 2 * m).reshape(m, 2)
-    Hv = _fw(ws, of, 2 * m).reshape(m, 2)
+    zp = _fw(ws, of, (N, m))
+    Pzz = _fw(ws, of, (N, m, m))
+    Pxz = _fw(ws, of, (N, n, m))
+    Hc = _iw(wi, oi, (m, 2))
+    Hv = _fw(ws, of, (m, 2))
     # the reporting sensor's error states: z = H s + B e (H += B on their columns), B
     # constant (sensor frame) or per track at its predicted position (line of sight)
     d_l = ci[CI_LERR_D]
     los = lane_errors_per_track(ci)
     e0, e1 = ci[CI_E], ci[CI_E + 1]
-    Bl = _fw(ws, of, m * MAX_ERR).reshape(m, MAX_ERR)
-    Hl = _fw(ws, of, m * n).reshape(m, n)
+    Bl = _fw(ws, of, (m, MAX_ERR))
+    Hl = _fw(ws, of, (m, n))
     if d_l > 0 and not los:
         error_matrix(ci, 0.0, 0.0, Bl)
         add_error_columns(ci, Hf, Bl, m, Hl)
@@ -959,7 +970,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     # the sensor noise: N_S shared (Rn[0]), or R_i per track at its predicted position
     px, py = ci[CI_POS_X], ci[CI_POS_Y]
     per_track = range_noise(cf)
-    Rn = _fw(ws, of, (N if per_track else 1) * m * m).reshape(N if per_track else 1, m, m)
+    Rn = _fw(ws, of, (N if per_track else 1, m, m))
     if per_track:
         for i in range(N):
             noise_at(ci, cf, m, X[i, e0], X[i, e1], Rn, i)
@@ -974,7 +985,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     ra_per = per_track or assoc_extra
     Ra = Rn
     if assoc_extra:
-        Ra = _fw(ws, of, N * m * m).reshape(N, m, m)
+        Ra = _fw(ws, of, (N, m, m))
         for i in range(N):
             error_matrix(ci, X[i, e0], X[i, e1], Bl)
             for a in range(m):
@@ -985,14 +996,14 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     is_chi2 = ci[CI_GATE] == GATE_CHI2
     need_pred = cost_cov != COV_INNOVATION or (is_chi2 and gate_cov != COV_INNOVATION)
     need_innov = cost_cov == COV_INNOVATION or (is_chi2 and gate_cov == COV_INNOVATION)
-    Lp = _fw(ws, of, N * m * m).reshape(N, m, m)
-    Li = _fw(ws, of, N * m * m).reshape(N, m, m)
+    Lp = _fw(ws, of, (N, m, m))
+    Li = _fw(ws, of, (N, m, m))
     for i in range(N):
         if m == 4:
             if need_pred:
-                _chol4(Pzz, i, Rn[0], False, Lp)
+                _chol4(Pzz, i, Rn, 0, False, Lp)
             if need_innov:
-                _chol4(Pzz, i, Ra[i if ra_per else 0], True, Li)
+                _chol4(Pzz, i, Ra, i if ra_per else 0, True, Li)
             continue
         if need_pred:
             _chol_at(Pzz, i, Rn, 0, False, Lp, m)
@@ -1001,7 +1012,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Lc = Li if cost_cov == COV_INNOVATION else Lp
     Lg = Li if gate_cov == COV_INNOVATION else Lp
     nll = ci[CI_COST] == COST_NLL
-    logdet = _fw(ws, of, N)
+    logdet = _fw(ws, of, (N,))
     if nll:
         for i in range(N):
             s = 0.0
@@ -1012,7 +1023,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     gamma = cf[CF_GATE]
     cap = cf[CF_GATE_CAP] if is_chi2 else 0.0   # only reached through the reach below
     has_reach = px >= 0 and py >= 0
-    radius = _fw(ws, of, N)
+    radius = _fw(ws, of, (N,))
     if has_reach:
         for i in range(N):
             if is_chi2:
@@ -1032,17 +1043,17 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     gnn = ci[CI_ASSOC] == ASSOC_GNN
     every_pair = gnn and ci[CI_ORDER] == ORDER_AFTER   # the assignment sees every candidate
     # -- cost, gate and association ------------------------------------------------------
-    chosen_t = _iw(wi, oi, min(N, M))
-    chosen_d = _iw(wi, oi, min(N, M))
+    chosen_t = _iw(wi, oi, (min(N, M),))
+    chosen_d = _iw(wi, oi, (min(N, M),))
     L = 0
     if every_pair and not sparse:
         # the paper's full Hungarian over every pair, then the gate
-        Cf = _fw(ws, of, N * M)
+        Cf = _fw(ws, of, (N * M,))
         for i in range(N):
             _cost_row(z, zp, Lc, i, M, m, Cf, i * M, logdet[i], nll)
         Cm = Cf.reshape(N, M)
-        rows = _iw(wi, oi, min(N, M))
-        cols = _iw(wi, oi, min(N, M))
+        rows = _iw(wi, oi, (min(N, M),))
+        cols = _iw(wi, oi, (min(N, M),))
         q = linear_sum_assignment(Cm, rows, cols)
         for p in range(q):
             i, j = rows[p], cols[p]
@@ -1057,10 +1068,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             cand_t = np.empty(0, np.int64)
             cand_d = np.empty(0, np.int64)
         K = cand_t.shape[0] if sparse else N * M
-        pt = _iw(wi, oi, K)
-        pd = _iw(wi, oi, K)
-        pc = _fw(ws, of, K)
-        pa = _iw(wi, oi, K)
+        pt = _iw(wi, oi, (K,))
+        pd = _iw(wi, oi, (K,))
+        pc = _fw(ws, of, (K,))
+        pa = _iw(wi, oi, (K,))
         q = 0
         i, j = 0, -1
         if not sparse and not every_pair and m == 4 and is_chi2:
@@ -1089,7 +1100,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             pt[q] = i
             pd[q] = j
             q += 1
-        pick = _iw(wi, oi, max(q, 1))
+        pick = _iw(wi, oi, (max(q, 1),))
         if gnn:
             n_pick = _cluster_assign(N, M, pt[:q], pd[:q], pc[:q], pick)
         else:
@@ -1107,25 +1118,25 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         i, j = chosen_t[p], chosen_d[p]
         if not need_innov or assoc_extra:   # factor the updated tracks' S (with R)
             if m == 4:
-                _chol4(Pzz, i, Rn[i if per_track else 0], True, Li)
+                _chol4(Pzz, i, Rn, i if per_track else 0, True, Li)
             else:
                 _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
         nis[p] = _d2(z, j, zp, i, Li, m)
     # -- correction --------------------------------------------------------------------
-    hit = _iw(wi, oi, N)
+    hit = _iw(wi, oi, (N,))
     hit[:] = 0
-    used = _iw(wi, oi, M)
+    used = _iw(wi, oi, (M,))
     used[:] = 0
-    XU = _fw(ws, of, L * n).reshape(L, n)
-    PU = _fw(ws, of, L * nn).reshape(L, n, n)
-    zq = _fw(ws, of, m).reshape(1, m)
-    Pzq = _fw(ws, of, m * m).reshape(1, m, m)
-    Pxq = _fw(ws, of, n * m).reshape(1, n, m)
-    xq = _fw(ws, of, n).reshape(1, n)
-    Pq = _fw(ws, of, nn).reshape(1, n, n)
-    yv = _fw(ws, of, m)
-    ll = _fw(ws, of, R1)
-    Rq = _fw(ws, of, m * m).reshape(1, m, m)
+    XU = _fw(ws, of, (L, n))
+    PU = _fw(ws, of, (L, n, n))
+    zq = _fw(ws, of, (1, m))
+    Pzq = _fw(ws, of, (1, m, m))
+    Pxq = _fw(ws, of, (1, n, m))
+    xq = _fw(ws, of, (1, n))
+    Pq = _fw(ws, of, (1, n, n))
+    yv = _fw(ws, of, (m,))
+    ll = _fw(ws, of, (R1,))
+    Rq = _fw(ws, of, (1, m, m))
     for p in range(L):
         i, j = chosen_t[p], chosen_d[p]
         hit[i] = 1
@@ -1190,41 +1201,41 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     for j in range(M):
         if used[j] == 0:
             B += 1
-    xb = _fw(ws, of, B * n).reshape(B, n)
+    xb = _fw(ws, of, (B, n))
     xb[:, :] = 0.0
     # one birth covariance, or one per detection (with R_i, or the reporting sensor's
     # error states: Tracker._births)
     per_birth = per_track or d_l > 0
     nb = B if per_birth else 1
-    Pb = _fw(ws, of, nb * nn).reshape(nb, n, n)
+    Pb = _fw(ws, of, (nb, n, n))
     Pb[:, :, :] = 0.0
-    Ps0 = _fw(ws, of, 16).reshape(4, 4)
+    Ps0 = _fw(ws, of, (4, 4))
     Ps0[:, :] = 0.0
     for k in range(4):
         Ps0[k, k] = cf[CF_UNMEASURED_VAR]
     for a in range(m):
         Ps0[ci[CI_MEAS + a], ci[CI_MEAS + a]] = cf[CF_R + a]
-    A = _fw(ws, of, 16).reshape(4, 4)
+    A = _fw(ws, of, (4, 4))
     A[:, :] = 0.0
     for k in range(4):
         A[k, k] = 1.0
-    bvec = _fw(ws, of, 4)
+    bvec = _fw(ws, of, (4,))
     bvec[:] = 0.0
     over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND
     if over_ground:   # affine_to_over_ground
         A[2, 1] = -yaw
         A[3, 0] = yaw
         bvec[2] = speed
-    Pt = _fw(ws, of, 16).reshape(4, 4)
-    P4 = _fw(ws, of, 16).reshape(4, 4)
-    Ps = _fw(ws, of, 16).reshape(4, 4)
+    Pt = _fw(ws, of, (4, 4))
+    P4 = _fw(ws, of, (4, 4))
+    Ps = _fw(ws, of, (4, 4))
     E = ci[CI_E:CI_E + 4]
     if not per_birth:
         _birth_covariance(ci, cf, Ps0, A, over_ground, n, Pb, 0, Pt, Ps)
         _error_prior(ci, cf, Pb, 0)
-    s0 = _fw(ws, of, 4)
-    zj = _fw(ws, of, m)
-    Pse = _fw(ws, of, 4 * MAX_ERR).reshape(4, MAX_ERR)
+    s0 = _fw(ws, of, (4,))
+    zj = _fw(ws, of, (m,))
+    Pse = _fw(ws, of, (4, MAX_ERR))
     q = 0
     for j in range(M):
         if used[j] != 0:
@@ -1290,7 +1301,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         q += 1
     # -- track management ---------------------------------------------------------------
     width = float_width(n, r)
-    born = _iw(wi, oi, B)   # which births start a track
+    born = _iw(wi, oi, (B,))   # which births start a track
     born[:] = 1
     n_born = B
     if ci[CI_MANAGER] == MANAGER_PAPER:
@@ -1306,18 +1317,18 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             Io[p, I_HISTORY] = (Iin[i, I_HISTORY] << 1) | 1
             Io[p, I_STATUS] = Iin[i, I_STATUS]
     else:
-        keep = _iw(wi, oi, N)
-        row_of = _iw(wi, oi, N)
+        keep = _iw(wi, oi, (N,))
+        row_of = _iw(wi, oi, (N,))
         row_of[:] = -1
         for p in range(L):
             row_of[chosen_t[p]] = p
         window = ci[CI_CONFIRM_WINDOW]
         confirm = ci[CI_CONFIRM_HITS]
         max_coast = cf[CF_MAX_COAST_S]
-        hist = _iw(wi, oi, N)
-        miss = _iw(wi, oi, N)
-        last = _fw(ws, of, N)
-        stat = _iw(wi, oi, N)
+        hist = _iw(wi, oi, (N,))
+        miss = _iw(wi, oi, (N,))
+        last = _fw(ws, of, (N,))
+        stat = _iw(wi, oi, (N,))
         n_keep = 0
         for i in range(N):
             h = hit[i] != 0
@@ -1347,8 +1358,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             keep[i] = 1 if ok else 0
             if ok:
                 n_keep += 1
-        new_id = _iw(wi, oi, N)
-        new_born = _fw(ws, of, N)
+        new_id = _iw(wi, oi, (N,))
+        new_born = _fw(ws, of, (N,))
         for i in range(N):
             new_id[i] = Iin[i, I_ID]
             new_born[i] = Fin[i, o_born]

@@ -107,3 +107,51 @@ def njit(fn: F | None = None, *, inline: str = "never") -> Any:
             return f
         return _numba.njit(cache=True, nogil=True, inline=inline)(f)  # type: ignore[no-any-return]
     return wrap if fn is None else wrap(fn)
+
+
+def view(ws: Any, o: int, shape: tuple[int, ...]) -> Any:
+    """The C-contiguous array of ``shape`` over ``ws[o:]`` (1-d, contiguous; the caller
+    checks that it fits): ``ws[o:o + size].reshape(shape)``. Compiled, it is one array
+    header over the workspace's memory (an intrinsic below): numba's ``reshape`` calls a
+    C helper for every array, which the compiled cycle felt, carving some 70 per frame."""
+    size = 1
+    for k in shape:
+        size *= k
+    return ws[o:o + size].reshape(shape)
+
+
+if _numba is not None:
+    from numba.core import cgutils, types
+    from numba.core.imputils import impl_ret_borrowed
+    from numba.extending import intrinsic, overload
+    from numba.np.arrayobj import make_array, populate_array
+
+    @intrinsic
+    def _view(typingctx: Any, ws: Any, o: Any, shape: Any) -> Any:
+        """``view``'s array: ``ws``'s data from element ``o``, ``shape``'s C strides, the
+        workspace's meminfo (a borrowed view: the workspace stays alive)."""
+        ndim = len(shape)
+        array_type = types.Array(ws.dtype, ndim, "C")
+
+        def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
+            src = make_array(sig.args[0])(context, builder, value=args[0])
+            dims = [context.cast(builder, d, t, types.intp)
+                    for d, t in zip(cgutils.unpack_tuple(builder, args[2]), sig.args[2])]
+            itemsize = context.get_constant(
+                types.intp, context.get_abi_sizeof(context.get_data_type(sig.args[0].dtype)))
+            strides = [itemsize] * ndim
+            for k in range(ndim - 2, -1, -1):
+                strides[k] = builder.mul(strides[k + 1], dims[k + 1])
+            start = context.cast(builder, args[1], sig.args[1], types.intp)
+            out = make_array(array_type)(context, builder)
+            populate_array(out, data=cgutils.gep_inbounds(builder, src.data, start),
+                           shape=dims, strides=strides, itemsize=itemsize, meminfo=src.meminfo)
+            return impl_ret_borrowed(context, builder, array_type, out._getvalue())
+
+        return array_type(ws, o, shape), codegen
+
+    @overload(view, inline="always")
+    def _view_overload(ws: Any, o: Any, shape: Any) -> Any:
+        def impl(ws: Any, o: Any, shape: Any) -> Any:   # pragma: no cover - compiled
+            return _view(ws, o, shape)
+        return impl

@@ -138,7 +138,9 @@ def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
                   Fj: np.ndarray) -> None:
     """:func:`_predict_body` with constant loop bounds for models of 4, 5 or 6
     components (the compiler unrolls them); the CT model by :func:`_predict_ct`, which
-    leaves its Jacobian in ``Fj`` (a linear model's is ``Fm``)."""
+    leaves its Jacobian in ``Fj`` (a linear model's is ``Fm[j]``). ``Fm``, ``Qm``: every
+    model's blocks (``model_matrices``), indexed by ``j`` rather than passed as views (a
+    view per track and model costs reference counts)."""
     k = ci[CI_MODELS + j * MODEL_INTS + 2]
     if ci[CI_MODELS + j * MODEL_INTS] == MOTION_CT:   # always five components
         _predict_ct(ci, j, dt, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, Fj)
@@ -180,34 +182,33 @@ def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
             S[2, 2, c_] = S[0, 2, c_]
             S[2, 3, c_] = S[0, 3, c_]
         for a in range(4):      # (F P) F^T + Q
-            S[1, a, 0] = S[2, a, 0] + S[2, a, 2] * dt + Qm[a, 0]
-            S[1, a, 1] = S[2, a, 1] + S[2, a, 3] * dt + Qm[a, 1]
-            S[1, a, 2] = S[2, a, 2] + Qm[a, 2]
-            S[1, a, 3] = S[2, a, 3] + Qm[a, 3]
+            S[1, a, 0] = S[2, a, 0] + S[2, a, 2] * dt + Qm[j, a, 0]
+            S[1, a, 1] = S[2, a, 1] + S[2, a, 3] * dt + Qm[j, a, 1]
+            S[1, a, 2] = S[2, a, 2] + Qm[j, a, 2]
+            S[1, a, 3] = S[2, a, 3] + Qm[j, a, 3]
         _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
         return
     else:
-        F = Fm
         for a in range(k):
             acc = 0.0
             for b in range(k):
-                if F[a, b] != 0.0:
-                    acc += S[3, 0, b] * F[a, b]
+                if Fm[j, a, b] != 0.0:
+                    acc += S[3, 0, b] * Fm[j, a, b]
             S[3, 1, a] = acc
     for a in range(k):          # F P
         for b in range(k):
             acc = 0.0
             for c_ in range(k):
-                if F[a, c_] != 0.0:
-                    acc += F[a, c_] * S[0, c_, b]
+                if Fm[j, a, c_] != 0.0:
+                    acc += Fm[j, a, c_] * S[0, c_, b]
             S[2, a, b] = acc
     for a in range(k):          # (F P) F^T + Q
         for b in range(k):
             acc = 0.0
             for c_ in range(k):
-                if F[b, c_] != 0.0:
-                    acc += S[2, a, c_] * F[b, c_]
-            S[1, a, b] = acc + Qm[a, b]
+                if Fm[j, b, c_] != 0.0:
+                    acc += S[2, a, c_] * Fm[j, b, c_]
+            S[1, a, b] = acc + Qm[j, a, b]
     _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
@@ -256,11 +257,11 @@ def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarra
         S[2, 4, b] = p4
     for a in range(5):          # (F P) F^T + Q
         t2, t3, t4 = S[2, a, 2], S[2, a, 3], S[2, a, 4]
-        S[1, a, 0] = S[2, a, 0] + t2 * f02 + t3 * f03 + t4 * f04 + Qm[a, 0]
-        S[1, a, 1] = S[2, a, 1] + t2 * f12 + t3 * f13 + t4 * f14 + Qm[a, 1]
-        S[1, a, 2] = t2 * c + t3 * -s + t4 * f24 + Qm[a, 2]
-        S[1, a, 3] = t2 * s + t3 * c + t4 * f34 + Qm[a, 3]
-        S[1, a, 4] = t4 + Qm[a, 4]
+        S[1, a, 0] = S[2, a, 0] + t2 * f02 + t3 * f03 + t4 * f04 + Qm[j, a, 0]
+        S[1, a, 1] = S[2, a, 1] + t2 * f12 + t3 * f13 + t4 * f14 + Qm[j, a, 1]
+        S[1, a, 2] = t2 * c + t3 * -s + t4 * f24 + Qm[j, a, 2]
+        S[1, a, 3] = t2 * s + t3 * c + t4 * f34 + Qm[j, a, 3]
+        S[1, a, 4] = t4 + Qm[j, a, 4]
     _scatter(ci, base, 5, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
@@ -510,24 +511,25 @@ def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
 def predict_cv_packed(Fin: np.ndarray, i: int, dt: float, Qm: np.ndarray, X: np.ndarray,
                       P: np.ndarray, S: np.ndarray) -> None:
     """Constant velocity on ``[x, y, vx, vy]`` straight from the packed row ``Fin[i]``
-    into ``X[i], P[i]`` (the closed form of :func:`predict_model` for a lone CV)."""
+    into ``X[i], P[i]`` (the closed form of :func:`predict_model` for a lone CV; ``Qm``
+    the model blocks, this model's the first). ``S[0]``, ``S[1]`` are indexed in place,
+    not taken as views: a view per track costs reference counts."""
     for a in range(2):
         X[i, a] = Fin[i, a] + Fin[i, a + 2] * dt
         X[i, a + 2] = Fin[i, a + 2]
-    T, U = S[0], S[1]
-    for c in range(4):          # F P
-        T[0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
-        T[1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
-        T[2, c] = Fin[i, 12 + c]
-        T[3, c] = Fin[i, 16 + c]
-    for a in range(4):          # (F P) F^T + Q
-        U[a, 0] = T[a, 0] + T[a, 2] * dt + Qm[a, 0]
-        U[a, 1] = T[a, 1] + T[a, 3] * dt + Qm[a, 1]
-        U[a, 2] = T[a, 2] + Qm[a, 2]
-        U[a, 3] = T[a, 3] + Qm[a, 3]
+    for c in range(4):          # T = F P
+        S[0, 0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
+        S[0, 1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
+        S[0, 2, c] = Fin[i, 12 + c]
+        S[0, 3, c] = Fin[i, 16 + c]
+    for a in range(4):          # U = (F P) F^T + Q
+        S[1, a, 0] = S[0, a, 0] + S[0, a, 2] * dt + Qm[0, a, 0]
+        S[1, a, 1] = S[0, a, 1] + S[0, a, 3] * dt + Qm[0, a, 1]
+        S[1, a, 2] = S[0, a, 2] + Qm[0, a, 2]
+        S[1, a, 3] = S[0, a, 3] + Qm[0, a, 3]
     for a in range(4):
         for b in range(4):
-            P[i, a, b] = 0.5 * (U[a, b] + U[b, a])
+            P[i, a, b] = 0.5 * (S[1, a, b] + S[1, b, a])
 
 
 @njit
