@@ -121,7 +121,7 @@ def float_width(n: int, r: int) -> int:
     return n + n * n + 2 + r * (n + n * n + 1)
 
 
-@njit
+@njit(refcounts=False)
 def _chol_at(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool, L: np.ndarray,
              m: int) -> None:
     """Lower Cholesky factor ``L[i]`` of ``A[i]`` (plus the noise ``Rn[ir]`` with
@@ -139,7 +139,7 @@ def _chol_at(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool, L:
             L[i, a, b] = 0.0
 
 
-@njit
+@njit(refcounts=False)
 def _chol4(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
            L: np.ndarray) -> None:
     """:func:`_chol_at` for ``m = 4``, the entries in scalars (the same operations in
@@ -172,7 +172,7 @@ def _chol4(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
     L[i, 3, 0], L[i, 3, 1], L[i, 3, 2], L[i, 3, 3] = l30, l31, l32, l33
 
 
-@njit
+@njit(refcounts=False)
 def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
     """``y^T C^-1 y`` of ``y = z[j] - zp[i]`` with ``C = L[i] L[i]^T``: forward
     substitution in scalars, in the order of ``kalman.whitened_sq``."""
@@ -208,7 +208,7 @@ def _d2_4(y0: float, y1: float, y2: float, y3: float, l00: float, l10: float, l1
     return d2
 
 
-@njit
+@njit(refcounts=False)
 def _cost_row(z: np.ndarray, zp: np.ndarray, L: np.ndarray, i: int, M: int, m: int,
               out: np.ndarray, k0: int, add: float, nll: bool) -> None:
     """``out[k0 + j]``: ``d2`` of track ``i`` and every detection ``j`` (plus ``add``
@@ -227,7 +227,7 @@ def _cost_row(z: np.ndarray, zp: np.ndarray, L: np.ndarray, i: int, M: int, m: i
         out[k0 + j] = d2 + add if nll else d2
 
 
-@njit
+@njit(refcounts=False)
 def _gate_first_dense4(z: np.ndarray, zp: np.ndarray, Lg: np.ndarray, Lc: np.ndarray,
                        same: bool, logdet: np.ndarray, nll: bool, radius: np.ndarray,
                        has_reach: bool, px: int, py: int, gamma: float, N: int, M: int,
@@ -364,7 +364,7 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
             PU[o, b, a] = v
 
 
-@njit
+@njit(refcounts=False)
 def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
             Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int, full: bool,
             Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool, n: int, m: int,
@@ -393,7 +393,7 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
                      XU, PU, o, W)
 
 
-@njit
+@njit(refcounts=False)
 def _general_update(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
                     Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
                     full: bool, n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
@@ -428,7 +428,7 @@ def _nearest(N: int, M: int, track: np.ndarray, det: np.ndarray, cost: np.ndarra
     return q
 
 
-@njit
+@njit(refcounts=False)
 def _admit(z: np.ndarray, j: int, zp: np.ndarray, i: int, Lg: np.ndarray, m: int,
            is_chi2: bool, gamma: float, px: int, py: int) -> bool:
     """The gate: ``d2 < gamma`` (chi-square) or the position distance ``<= gamma`` m."""
@@ -444,7 +444,7 @@ def _admit(z: np.ndarray, j: int, zp: np.ndarray, i: int, Lg: np.ndarray, m: int
     return math.sqrt(s) <= gamma
 
 
-@njit
+@njit(refcounts=False)
 def _write_row(out: np.ndarray, k: int, n: int, r: int, X: np.ndarray, P: np.ndarray,
                i: int, born: float, last: float, MX: np.ndarray, MP: np.ndarray,
                MU: np.ndarray, im: int) -> None:
@@ -755,7 +755,7 @@ def _error_prior(ci: np.ndarray, cf: np.ndarray, Pb: np.ndarray, k: int) -> None
         Pb[k, e, e] = cf[CF_ERR_BIRTH + d]
 
 
-@njit
+@njit(refcounts=False)
 def _birth_gated(xb: np.ndarray, Pb: np.ndarray, b: int, kb: int, X: np.ndarray,
                  P: np.ndarray, i: int, gamma: float, cap: float) -> bool:
     """Whether the birth ``xb[b]`` (covariance ``Pb[kb]``) lies inside the position gate

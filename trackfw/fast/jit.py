@@ -97,15 +97,23 @@ def available() -> bool:
     return not bool(_config.DISABLE_JIT)
 
 
-def njit(fn: F | None = None, *, inline: str = "never") -> Any:
+def njit(fn: F | None = None, *, inline: str = "never", refcounts: bool = True) -> Any:
     """``numba.njit(cache=True)`` when numba is installed, else the function itself.
 
     ``inline="always"`` inlines the function into its callers at numba's level, so that
-    constant arguments (matrix sizes) reach its loops and the compiler unrolls them."""
+    constant arguments (matrix sizes) reach its loops and the compiler unrolls them.
+
+    ``refcounts=False`` compiles the function without numba's reference counting (its
+    ``_nrt`` flag), for kernels that only read and write the arrays they are given (no
+    allocation, no array returned or kept): numba increfs a function's array arguments
+    on entry and decrefs each where it dies, which its pruning often leaves in place, two
+    atomic operations per array per call (a 4 x 4 Joseph update: about a fifth of its
+    time); the caller holds the arrays alive anyway."""
     def wrap(f: F) -> F:
         if _numba is None:
             return f
-        return _numba.njit(cache=True, nogil=True, inline=inline)(f)  # type: ignore[no-any-return]
+        return _numba.njit(cache=True, nogil=True, inline=inline,
+                           _nrt=refcounts)(f)  # type: ignore[no-any-return]
     return wrap if fn is None else wrap(fn)
 
 

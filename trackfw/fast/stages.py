@@ -131,7 +131,7 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
         Qm[4, 4] = second * (dt if noise == NOISE_CONTINUOUS else dt * dt)
 
 
-@njit
+@njit(refcounts=False)
 def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndarray,
                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                   n: int, unmodelled_var: float, embed: bool, S: np.ndarray,
@@ -212,7 +212,7 @@ def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
     _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
-@njit
+@njit(refcounts=False)
 def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarray,
                 P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, n: int,
                 unmodelled_var: float, embed: bool, S: np.ndarray, Fj: np.ndarray) -> None:
@@ -265,7 +265,7 @@ def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarra
     _scatter(ci, base, 5, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
-@njit
+@njit(refcounts=False)
 def _scatter(ci: np.ndarray, base: int, k: int, n: int, S: np.ndarray, MX: np.ndarray,
              MP: np.ndarray, i: int, j: int, unmodelled_var: float, embed: bool) -> None:
     """The predicted ``S[3, 1], S[1]`` (model components) into ``MX[i, j], MP[i, j]``,
@@ -342,7 +342,7 @@ def _apply_ego_body(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.nd
             MP[i, j, a, b] = 0.5 * (S[0, a, b] + S[0, b, a])
 
 
-@njit
+@njit(refcounts=False)
 def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
               MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
     """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
@@ -377,7 +377,7 @@ def sensor_map(ci: np.ndarray, n: int, m: int, speed: float, yaw: float, Hf: np.
             Hf[j, b] = T[row, b]
 
 
-@njit
+@njit(refcounts=False)
 def measure(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
             zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int, m: int) -> None:
     """``zp = Hf x + zc``, ``Pzz = Hf P Hf^T``, ``Pxz = P Hf^T`` of ``X[i], P[i]`` into
@@ -404,7 +404,7 @@ def measure(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int
             Pzz[o, a, j] = acc
 
 
-@njit
+@njit(refcounts=False)
 def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, r: int,
         n: int, C: np.ndarray, X0: np.ndarray, P0: np.ndarray, w: np.ndarray) -> None:
     """IMM mixing of track ``i`` (``InteractingMultipleModel.mix``): predicted model
@@ -446,7 +446,7 @@ def _combine_body(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: in
             P[o, b, a] = v
 
 
-@njit
+@njit(refcounts=False)
 def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
             X: np.ndarray, P: np.ndarray, o: int) -> None:
     """The moment-matched mixture ``X[o], P[o]`` of the modes ``MX[i], MP[i]`` with the
@@ -459,7 +459,7 @@ def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: 
         _combine_body(MU, iu, MX, MP, i, r, n, X, P, o)
 
 
-@njit
+@njit(refcounts=False)
 def row_entries(A: np.ndarray, rows: int, cols: int, C: np.ndarray, V: np.ndarray) -> bool:
     """The entries that are not zero of each row of ``A[:rows, :cols]``: ``C[a]`` (2)
     receives their columns in increasing order (-1: none) and ``V[a]`` their values (the
@@ -481,7 +481,7 @@ def row_entries(A: np.ndarray, rows: int, cols: int, C: np.ndarray, V: np.ndarra
     return ok
 
 
-@njit
+@njit(refcounts=False)
 def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
                  P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray,
                  o: int, n: int, m: int) -> None:
@@ -507,7 +507,7 @@ def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
             Pzz[o, a, j] = acc
 
 
-@njit
+@njit(refcounts=False)
 def predict_cv_packed(Fin: np.ndarray, i: int, dt: float, Qm: np.ndarray, X: np.ndarray,
                       P: np.ndarray, S: np.ndarray) -> None:
     """Constant velocity on ``[x, y, vx, vy]`` straight from the packed row ``Fin[i]``
@@ -558,7 +558,7 @@ def cross_range(ci: np.ndarray, cf: np.ndarray, a: int, b: int, x: float, y: flo
     return var * (y * y if sa == 0 else x * x)
 
 
-@njit
+@njit(refcounts=False)
 def noise_at(ci: np.ndarray, cf: np.ndarray, m: int, x: float, y: float, Rn: np.ndarray,
              k: int) -> None:
     """``Rn[k] = N_S + H G H^T`` (m, m) at the position ``x, y`` (``LinearSensor.
@@ -578,7 +578,7 @@ def error_law(ci: np.ndarray, cf: np.ndarray, d: int, dt: float) -> tuple[float,
     return 1.0, cf[CF_ERR_Q + d] * dt
 
 
-@njit
+@njit(refcounts=False)
 def predict_errors(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndarray,
                    X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                    ea: np.ndarray) -> None:
@@ -623,7 +623,7 @@ def lane_errors_per_track(ci: np.ndarray) -> bool:
     return ci[CI_LERR_D] > 0 and ci[CI_LERR_FRAME] != ERR_FRAME_SENSOR
 
 
-@njit
+@njit(refcounts=False)
 def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
     """``B`` (m, d) of the reporting sensor's error states at the position ``x, y``
     (``FrameErrors.at``): each state on its column; a line-of-sight pair rotated by the
@@ -648,7 +648,7 @@ def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
         Bl[rx, jc], Bl[ry, jc] = -sn * rng, c * rng
 
 
-@njit
+@njit(refcounts=False)
 def add_error_columns(ci: np.ndarray, Hf: np.ndarray, Bl: np.ndarray, m: int,
                       Hl: np.ndarray) -> None:
     """``Hl = Hf`` with ``B`` (``Bl``) added on the error states' columns: the
