@@ -131,14 +131,16 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
         Qm[4, 4] = second * (dt if noise == NOISE_CONTINUOUS else dt * dt)
 
 
-@njit
+@njit(refcounts=False)
 def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndarray,
                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                   n: int, unmodelled_var: float, embed: bool, S: np.ndarray,
                   Fj: np.ndarray) -> None:
     """:func:`_predict_body` with constant loop bounds for models of 4, 5 or 6
     components (the compiler unrolls them); the CT model by :func:`_predict_ct`, which
-    leaves its Jacobian in ``Fj`` (a linear model's is ``Fm``)."""
+    leaves its Jacobian in ``Fj`` (a linear model's is ``Fm[j]``). ``Fm``, ``Qm``: every
+    model's blocks (``model_matrices``), indexed by ``j`` rather than passed as views (a
+    view per track and model costs reference counts)."""
     k = ci[CI_MODELS + j * MODEL_INTS + 2]
     if ci[CI_MODELS + j * MODEL_INTS] == MOTION_CT:   # always five components
         _predict_ct(ci, j, dt, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, Fj)
@@ -180,38 +182,37 @@ def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
             S[2, 2, c_] = S[0, 2, c_]
             S[2, 3, c_] = S[0, 3, c_]
         for a in range(4):      # (F P) F^T + Q
-            S[1, a, 0] = S[2, a, 0] + S[2, a, 2] * dt + Qm[a, 0]
-            S[1, a, 1] = S[2, a, 1] + S[2, a, 3] * dt + Qm[a, 1]
-            S[1, a, 2] = S[2, a, 2] + Qm[a, 2]
-            S[1, a, 3] = S[2, a, 3] + Qm[a, 3]
+            S[1, a, 0] = S[2, a, 0] + S[2, a, 2] * dt + Qm[j, a, 0]
+            S[1, a, 1] = S[2, a, 1] + S[2, a, 3] * dt + Qm[j, a, 1]
+            S[1, a, 2] = S[2, a, 2] + Qm[j, a, 2]
+            S[1, a, 3] = S[2, a, 3] + Qm[j, a, 3]
         _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
         return
     else:
-        F = Fm
         for a in range(k):
             acc = 0.0
             for b in range(k):
-                if F[a, b] != 0.0:
-                    acc += S[3, 0, b] * F[a, b]
+                if Fm[j, a, b] != 0.0:
+                    acc += S[3, 0, b] * Fm[j, a, b]
             S[3, 1, a] = acc
     for a in range(k):          # F P
         for b in range(k):
             acc = 0.0
             for c_ in range(k):
-                if F[a, c_] != 0.0:
-                    acc += F[a, c_] * S[0, c_, b]
+                if Fm[j, a, c_] != 0.0:
+                    acc += Fm[j, a, c_] * S[0, c_, b]
             S[2, a, b] = acc
     for a in range(k):          # (F P) F^T + Q
         for b in range(k):
             acc = 0.0
             for c_ in range(k):
-                if F[b, c_] != 0.0:
-                    acc += S[2, a, c_] * F[b, c_]
-            S[1, a, b] = acc + Qm[a, b]
+                if Fm[j, b, c_] != 0.0:
+                    acc += S[2, a, c_] * Fm[j, b, c_]
+            S[1, a, b] = acc + Qm[j, a, b]
     _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
-@njit
+@njit(refcounts=False)
 def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarray,
                 P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, n: int,
                 unmodelled_var: float, embed: bool, S: np.ndarray, Fj: np.ndarray) -> None:
@@ -256,15 +257,15 @@ def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarra
         S[2, 4, b] = p4
     for a in range(5):          # (F P) F^T + Q
         t2, t3, t4 = S[2, a, 2], S[2, a, 3], S[2, a, 4]
-        S[1, a, 0] = S[2, a, 0] + t2 * f02 + t3 * f03 + t4 * f04 + Qm[a, 0]
-        S[1, a, 1] = S[2, a, 1] + t2 * f12 + t3 * f13 + t4 * f14 + Qm[a, 1]
-        S[1, a, 2] = t2 * c + t3 * -s + t4 * f24 + Qm[a, 2]
-        S[1, a, 3] = t2 * s + t3 * c + t4 * f34 + Qm[a, 3]
-        S[1, a, 4] = t4 + Qm[a, 4]
+        S[1, a, 0] = S[2, a, 0] + t2 * f02 + t3 * f03 + t4 * f04 + Qm[j, a, 0]
+        S[1, a, 1] = S[2, a, 1] + t2 * f12 + t3 * f13 + t4 * f14 + Qm[j, a, 1]
+        S[1, a, 2] = t2 * c + t3 * -s + t4 * f24 + Qm[j, a, 2]
+        S[1, a, 3] = t2 * s + t3 * c + t4 * f34 + Qm[j, a, 3]
+        S[1, a, 4] = t4 + Qm[j, a, 4]
     _scatter(ci, base, 5, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
-@njit
+@njit(refcounts=False)
 def _scatter(ci: np.ndarray, base: int, k: int, n: int, S: np.ndarray, MX: np.ndarray,
              MP: np.ndarray, i: int, j: int, unmodelled_var: float, embed: bool) -> None:
     """The predicted ``S[3, 1], S[1]`` (model components) into ``MX[i, j], MP[i, j]``,
@@ -341,7 +342,7 @@ def _apply_ego_body(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.nd
             MP[i, j, a, b] = 0.5 * (S[0, a, b] + S[0, b, a])
 
 
-@njit
+@njit(refcounts=False)
 def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
               MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
     """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
@@ -376,7 +377,7 @@ def sensor_map(ci: np.ndarray, n: int, m: int, speed: float, yaw: float, Hf: np.
             Hf[j, b] = T[row, b]
 
 
-@njit
+@njit(refcounts=False)
 def measure(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
             zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int, m: int) -> None:
     """``zp = Hf x + zc``, ``Pzz = Hf P Hf^T``, ``Pxz = P Hf^T`` of ``X[i], P[i]`` into
@@ -403,7 +404,7 @@ def measure(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int
             Pzz[o, a, j] = acc
 
 
-@njit
+@njit(refcounts=False)
 def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, r: int,
         n: int, C: np.ndarray, X0: np.ndarray, P0: np.ndarray, w: np.ndarray) -> None:
     """IMM mixing of track ``i`` (``InteractingMultipleModel.mix``): predicted model
@@ -445,7 +446,7 @@ def _combine_body(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: in
             P[o, b, a] = v
 
 
-@njit
+@njit(refcounts=False)
 def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
             X: np.ndarray, P: np.ndarray, o: int) -> None:
     """The moment-matched mixture ``X[o], P[o]`` of the modes ``MX[i], MP[i]`` with the
@@ -458,7 +459,7 @@ def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: 
         _combine_body(MU, iu, MX, MP, i, r, n, X, P, o)
 
 
-@njit
+@njit(refcounts=False)
 def row_entries(A: np.ndarray, rows: int, cols: int, C: np.ndarray, V: np.ndarray) -> bool:
     """The entries that are not zero of each row of ``A[:rows, :cols]``: ``C[a]`` (2)
     receives their columns in increasing order (-1: none) and ``V[a]`` their values (the
@@ -480,7 +481,7 @@ def row_entries(A: np.ndarray, rows: int, cols: int, C: np.ndarray, V: np.ndarra
     return ok
 
 
-@njit
+@njit(refcounts=False)
 def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
                  P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray,
                  o: int, n: int, m: int) -> None:
@@ -506,28 +507,29 @@ def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
             Pzz[o, a, j] = acc
 
 
-@njit
+@njit(refcounts=False)
 def predict_cv_packed(Fin: np.ndarray, i: int, dt: float, Qm: np.ndarray, X: np.ndarray,
                       P: np.ndarray, S: np.ndarray) -> None:
     """Constant velocity on ``[x, y, vx, vy]`` straight from the packed row ``Fin[i]``
-    into ``X[i], P[i]`` (the closed form of :func:`predict_model` for a lone CV)."""
+    into ``X[i], P[i]`` (the closed form of :func:`predict_model` for a lone CV; ``Qm``
+    the model blocks, this model's the first). ``S[0]``, ``S[1]`` are indexed in place,
+    not taken as views: a view per track costs reference counts."""
     for a in range(2):
         X[i, a] = Fin[i, a] + Fin[i, a + 2] * dt
         X[i, a + 2] = Fin[i, a + 2]
-    T, U = S[0], S[1]
-    for c in range(4):          # F P
-        T[0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
-        T[1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
-        T[2, c] = Fin[i, 12 + c]
-        T[3, c] = Fin[i, 16 + c]
-    for a in range(4):          # (F P) F^T + Q
-        U[a, 0] = T[a, 0] + T[a, 2] * dt + Qm[a, 0]
-        U[a, 1] = T[a, 1] + T[a, 3] * dt + Qm[a, 1]
-        U[a, 2] = T[a, 2] + Qm[a, 2]
-        U[a, 3] = T[a, 3] + Qm[a, 3]
+    for c in range(4):          # T = F P
+        S[0, 0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
+        S[0, 1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
+        S[0, 2, c] = Fin[i, 12 + c]
+        S[0, 3, c] = Fin[i, 16 + c]
+    for a in range(4):          # U = (F P) F^T + Q
+        S[1, a, 0] = S[0, a, 0] + S[0, a, 2] * dt + Qm[0, a, 0]
+        S[1, a, 1] = S[0, a, 1] + S[0, a, 3] * dt + Qm[0, a, 1]
+        S[1, a, 2] = S[0, a, 2] + Qm[0, a, 2]
+        S[1, a, 3] = S[0, a, 3] + Qm[0, a, 3]
     for a in range(4):
         for b in range(4):
-            P[i, a, b] = 0.5 * (U[a, b] + U[b, a])
+            P[i, a, b] = 0.5 * (S[1, a, b] + S[1, b, a])
 
 
 @njit
@@ -556,7 +558,7 @@ def cross_range(ci: np.ndarray, cf: np.ndarray, a: int, b: int, x: float, y: flo
     return var * (y * y if sa == 0 else x * x)
 
 
-@njit
+@njit(refcounts=False)
 def noise_at(ci: np.ndarray, cf: np.ndarray, m: int, x: float, y: float, Rn: np.ndarray,
              k: int) -> None:
     """``Rn[k] = N_S + H G H^T`` (m, m) at the position ``x, y`` (``LinearSensor.
@@ -576,7 +578,7 @@ def error_law(ci: np.ndarray, cf: np.ndarray, d: int, dt: float) -> tuple[float,
     return 1.0, cf[CF_ERR_Q + d] * dt
 
 
-@njit
+@njit(refcounts=False)
 def predict_errors(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndarray,
                    X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                    ea: np.ndarray) -> None:
@@ -621,7 +623,7 @@ def lane_errors_per_track(ci: np.ndarray) -> bool:
     return ci[CI_LERR_D] > 0 and ci[CI_LERR_FRAME] != ERR_FRAME_SENSOR
 
 
-@njit
+@njit(refcounts=False)
 def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
     """``B`` (m, d) of the reporting sensor's error states at the position ``x, y``
     (``FrameErrors.at``): each state on its column; a line-of-sight pair rotated by the
@@ -646,7 +648,7 @@ def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
         Bl[rx, jc], Bl[ry, jc] = -sn * rng, c * rng
 
 
-@njit
+@njit(refcounts=False)
 def add_error_columns(ci: np.ndarray, Hf: np.ndarray, Bl: np.ndarray, m: int,
                       Hl: np.ndarray) -> None:
     """``Hl = Hf`` with ``B`` (``Bl``) added on the error states' columns: the
