@@ -11,6 +11,9 @@ kernels called directly run as Python, which is slow, so the drives are short.
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment as scipy_lsa
@@ -533,3 +536,44 @@ def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float,
 
 
 CART4 = ("x", "y", "vx", "vy")
+
+
+@pytest.mark.skipif(not available(), reason="numba absent or disabled")
+def test_jit_falls_back_when_numbas_internals_moved(tmp_path: Path) -> None:
+    """``jit.view`` and ``njit(refcounts=False)`` use numba internals (an intrinsic, the
+    private ``_nrt`` option); with ``TRACKFW_NUMBA_INTERNALS=0`` (for a numba that
+    changed them) the kernels compile without: a kernel carving a view of a workspace
+    and filling it gives the same array."""
+    import subprocess
+    import sys
+
+    script = """
+import numpy as np
+from trackfw.fast import jit
+assert not jit._INTRINSIC_VIEW and not jit._NRT_OPTION
+
+@jit.njit(refcounts=False)
+def fill(a):
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            a[i, j] = 10 * i + j
+
+view = jit.view                        # as trackfw.fast.cycle imports it
+
+@jit.njit
+def carve(ws):
+    v = view(ws, 3, (2, 4))
+    fill(v)
+    return ws
+
+print(carve(np.zeros(12)).tolist())
+"""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
+           "TRACKFW_NUMBA_INTERNALS": "0"}
+    path = tmp_path / "carve.py"          # a file: numba caches only functions of one
+    path.write_text(script)
+    out = subprocess.run([sys.executable, str(path)], capture_output=True, text=True,
+                         env=env, timeout=300)
+    assert out.returncode == 0, out.stderr
+    expected = [0.0] * 3 + [0.0, 1.0, 2.0, 3.0, 10.0, 11.0, 12.0, 13.0] + [0.0]
+    assert eval(out.stdout.strip()) == expected

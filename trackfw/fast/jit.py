@@ -12,9 +12,14 @@ The on-disk cache: ``$NUMBA_CACHE_DIR`` if you set it; else ``numba-<stamp>`` in
 ``$XDG_CACHE_HOME/trackfw`` (default ``~/.cache/trackfw``) for an installed, read-only
 package. ``<stamp>`` hashes the sources of this package: numba invalidates a cached
 function when its own file changes but not when a kernel it calls from another file
-does, so an edit of any kernel starts a fresh cache. (Without ``NUMBA_CACHE_DIR`` of
-your own, trackfw sets it for the process, so other numba code of the process caches
-there too.)
+does, so an edit of any kernel starts a fresh cache (and ``TRACKFW_NUMBA_INTERNALS=0``,
+below, one of its own). (Without ``NUMBA_CACHE_DIR`` of your own, trackfw sets it for
+the process, so other numba code of the process caches there too.)
+
+Two speed-ups use numba internals: :func:`view`'s intrinsic (one array header over the
+workspace, where ``reshape`` calls a C helper per array) and ``njit(refcounts=False)``
+(numba's private ``_nrt`` option). ``TRACKFW_NUMBA_INTERNALS=0`` turns both off, for a
+numba release that changed them: the same results, a little slower.
 """
 
 from __future__ import annotations
@@ -58,6 +63,8 @@ def cache_dir() -> Path:
     if _USER_CACHE:
         return Path(_USER_CACHE)
     stamp = f"numba-{_source_stamp()}"
+    if os.environ.get("TRACKFW_NUMBA_INTERNALS", "1") == "0":   # compiled otherwise
+        stamp += "-public"
     if _writable(_HERE / "__pycache__"):
         return _HERE / "__pycache__" / stamp
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
@@ -112,9 +119,27 @@ def njit(fn: F | None = None, *, inline: str = "never", refcounts: bool = True) 
     def wrap(f: F) -> F:
         if _numba is None:
             return f
+        options: dict[str, Any] = {} if refcounts or not _NRT_OPTION else {"_nrt": False}
         return _numba.njit(cache=True, nogil=True, inline=inline,
-                           _nrt=refcounts)(f)  # type: ignore[no-any-return]
+                           **options)(f)  # type: ignore[no-any-return]
     return wrap if fn is None else wrap(fn)
+
+
+def _has_nrt_option() -> bool:
+    """Whether this numba takes the (private) ``_nrt`` target option: a numba without it
+    compiles every kernel with reference counting (correct, a little slower)."""
+    try:
+        from numba.core.cpu import CPUTargetOptions
+    except ImportError:     # pragma: no cover - a numba whose internals moved
+        return False
+    return hasattr(CPUTargetOptions, "_nrt")
+
+
+#: ``TRACKFW_NUMBA_INTERNALS=0`` turns off the two uses of numba internals (``view``'s
+#: intrinsic and ``_nrt``): the kernels compile with numba's public API only (a numba
+#: release that changed them; the same results, a little slower)
+_INTERNALS = os.environ.get("TRACKFW_NUMBA_INTERNALS", "1") != "0"
+_NRT_OPTION = _INTERNALS and _numba is not None and _has_nrt_option()
 
 
 def view(ws: Any, o: int, shape: tuple[int, ...]) -> Any:
@@ -128,12 +153,18 @@ def view(ws: Any, o: int, shape: tuple[int, ...]) -> Any:
     return ws[o:o + size].reshape(shape)
 
 
-if _numba is not None:
+try:    # numba internals: a numba that moved them compiles view's reshape instead
+    if _numba is None or not _INTERNALS:
+        raise ImportError("no numba, or its internals not to be used")
     from numba.core import cgutils, types
     from numba.core.imputils import impl_ret_borrowed
     from numba.extending import intrinsic, overload
     from numba.np.arrayobj import make_array, populate_array
+    _INTRINSIC_VIEW = True
+except ImportError:
+    _INTRINSIC_VIEW = False
 
+if _INTRINSIC_VIEW:
     @intrinsic
     def _view(typingctx: Any, ws: Any, o: Any, shape: Any) -> Any:
         """``view``'s array: ``ws``'s data from element ``o``, ``shape``'s C strides, the
@@ -144,7 +175,8 @@ if _numba is not None:
         def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
             src = make_array(sig.args[0])(context, builder, value=args[0])
             dims = [context.cast(builder, d, t, types.intp)
-                    for d, t in zip(cgutils.unpack_tuple(builder, args[2]), sig.args[2])]
+                    for d, t in zip(cgutils.unpack_tuple(builder, args[2]), sig.args[2],
+                                    strict=True)]
             itemsize = context.get_constant(
                 types.intp, context.get_abi_sizeof(context.get_data_type(sig.args[0].dtype)))
             strides = [itemsize] * ndim
@@ -161,5 +193,7 @@ if _numba is not None:
     @overload(view, inline="always")
     def _view_overload(ws: Any, o: Any, shape: Any) -> Any:
         def impl(ws: Any, o: Any, shape: Any) -> Any:   # pragma: no cover - compiled
-            return _view(ws, o, shape)
+            return _view(ws, o, shape)  # type: ignore[call-arg]
         return impl
+elif _numba is not None:
+    view = njit(view, inline="always")  # type: ignore[assignment]
