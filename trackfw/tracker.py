@@ -39,7 +39,7 @@ from trackfw.geometry import VelocityFrame, affine_to_over_ground, affine_to_rel
 from trackfw.kalman import Array
 from trackfw.management import FrameOutcome, PaperManagement, TrackManager
 from trackfw.motion import ConstantVelocity, MotionModel, PredictedMeasurement
-from trackfw.sensors import GaussMarkovError, RandomWalkBias, SensorError, SensorModel
+from trackfw.sensors import SensorError, SensorModel
 from trackfw.tracks import TrackTable
 
 log = logging.getLogger(__name__)
@@ -337,18 +337,14 @@ class Tracker(Component):
         q: list[float] = []
         first: dict[str, int] = {}
         for key, error in self.error_layout.items():
+            law = error.kernel()
+            if law is None:
+                return None, f"the error {type(error).__name__} has no compiled kernel"
             first[key] = len(idx)
             idx += [int(i) for i in self._error_index[key]]
-            if type(error) is GaussMarkovError:
-                kind += [kernels.ERR_GAUSS_MARKOV] * error.d
-                tau += list(error.time_constant_s)
-                q += list(error.variance)
-            elif type(error) is RandomWalkBias:
-                kind += [kernels.ERR_RANDOM_WALK] * error.d
-                tau += [0.0] * error.d
-                q += list(error.walk_var_per_s or (0.0,) * error.d)
-            else:
-                return None, f"the error {type(error).__name__} has no compiled kernel"
+            kind += [law.kernel] * error.d
+            tau += law.floats[:error.d]
+            q += law.floats[error.d:]
         mean = np.concatenate([e.prior_mean for e in self.error_layout.values()])
         birth = np.concatenate([e.birth_var for e in self.error_layout.values()])
         keys = [k for k, v in self.sensors.items() if v is sensor]

@@ -241,12 +241,14 @@ def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: f
         return tracks
     y = tracks.x[ni, None, :4] - tracks.x[None, li, :4]                  # (a, b, 4)
     S = tracks.P[ni, None, :4, :4] + tracks.P[None, li, :4, :4]
-    if accel_mps2 > 0:
+    if accel_mps2 > 0:      # per lost track b, over its gap tau (as the compiled cycle)
         tau = t - tracks.last_hit_t[li]
-        q = accel_mps2 * accel_mps2
-        Q = np.kron(np.array([[0.25, 0.5], [0.5, 1.0]]), np.eye(2))        # (4, 4)
-        powers = np.array([[4, 3], [3, 2]]).repeat(2, 0).repeat(2, 1)
-        S = S + q * Q[None, None] * tau[None, :, None, None] ** powers
+        q2 = (accel_mps2 * tau) ** 2                                          # a^2 tau^2
+        for c in (0, 1):
+            S[:, :, c, c] += 0.25 * q2 * tau * tau
+            S[:, :, c + 2, c + 2] += q2
+            S[:, :, c, c + 2] += 0.5 * q2 * tau
+            S[:, :, c + 2, c] += 0.5 * q2 * tau
     d2 = np.einsum("abi,abi->ab", y, np.linalg.solve(S, y[..., None])[..., 0])
     ok = (d2 <= gamma) & (tracks.last_hit_t[None, li] < tracks.born_t[ni, None])
     pick = ok & (ok.sum(axis=1, keepdims=True) == 1) & (ok.sum(axis=0, keepdims=True) == 1)

@@ -60,6 +60,8 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from trackfw.components import Component
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.kalman import Array
 from trackfw.physical import MAX_VARIANCE
 
@@ -163,6 +165,12 @@ class SensorError(Component):
         """``(a, q)``, each (d,): the error's decay factor and the variance of its
         increment over a step of ``dt`` seconds."""
 
+    def kernel(self) -> KernelSpec | None:
+        """The law for the compiled cycle: its kind (``ERR_GAUSS_MARKOV``,
+        ``ERR_RANDOM_WALK``) and ``floats`` the time constants then the variances (d
+        each); None for a law the kernels have not got (the numpy path runs)."""
+        return None
+
 
 class GaussMarkovError(SensorError):
     """First-order Gauss-Markov (exponentially correlated, AR(1)) measurement error.
@@ -190,6 +198,13 @@ class GaussMarkovError(SensorError):
         a = np.exp(-dt / np.asarray(self.time_constant_s, float))
         return a, np.asarray(self.variance, float) * (1.0 - a * a)
 
+    def kernel(self) -> KernelSpec | None:
+        """``tau`` and the stationary variance."""
+        if not unchanged_verbs(self, GaussMarkovError, ("transition",)):
+            return None
+        return KernelSpec(kernels.ERR_GAUSS_MARKOV,
+                          floats=(*self.time_constant_s, *self.variance))
+
 
 class RandomWalkBias(SensorError):
     """A bias: constant (``walk_var_per_s`` 0) or a random walk, with prior variance
@@ -215,3 +230,10 @@ class RandomWalkBias(SensorError):
         walk = np.zeros(self.d) if self.walk_var_per_s is None else np.asarray(
             self.walk_var_per_s, float)
         return np.ones(self.d), walk * dt
+
+    def kernel(self) -> KernelSpec | None:
+        """Time constants 0 (no decay) and the walk's variance per second."""
+        if not unchanged_verbs(self, RandomWalkBias, ("transition",)):
+            return None
+        return KernelSpec(kernels.ERR_RANDOM_WALK,
+                          floats=(*(0.0,) * self.d, *(self.walk_var_per_s or (0.0,) * self.d)))
