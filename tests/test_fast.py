@@ -482,15 +482,23 @@ def test_run_tracker_refuses_frames_out_of_order_as_update_does() -> None:
         run_tracker(tracker, frames)
 
 
-@pytest.mark.parametrize(("turn_mps2", "accel_mps2", "reidentified"),
-                         [(0.0, 0.0, True), (4.0, 0.0, False), (4.0, 3.0, True)])
-def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float,
-                                        reidentified: bool) -> None:
+@pytest.mark.parametrize(("turn_mps2", "accel_mps2", "choice", "distractor", "reidentified"),
+                         [(0.0, 0.0, "unique", False, True), (4.0, 0.0, "unique", False, False),
+                          (4.0, 3.0, "unique", False, True), (4.0, 3.0, "unique", True, False),
+                          (4.0, 3.0, "likeliest", True, True),
+                          (4.0, 0.0, "likeliest", True, False)])
+def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float, choice: str,
+                                        distractor: bool, reidentified: bool) -> None:
     """A car tracked for 1 s, out of sight for 2 s, back 3 m ahead of its prediction and,
     when it accelerated sideways at ``turn_mps2`` while unseen, 8 m and 8 m/s across
     (beyond the capped gate: a new track): once confirmed, the new track takes the lost
     one's identity when the 4-dof gate holds it, after the turn only with the manoeuvre's
-    acceleration, on the compiled path as on the numpy path (same tables within 1e-9)."""
+    acceleration, on the compiled path as on the numpy path (same tables within 1e-9).
+    With ``distractor`` a second car, 7 m to the side and moving across, was seen only for
+    its first 0.5 s: its lost track's gate, wider by the manoeuvre over its longer gap,
+    holds the new track too (d^2 6.7 against the first car's 7.8), so
+    ``choice="unique"`` re-identifies neither and ``"likeliest"`` the first car
+    (``d^2 + ln det S`` 16.0 against 16.6: the nearer in d^2 is the less likely)."""
     from trackfw import SensorFrame
     from trackfw.association import GlobalNearestNeighbour
     from trackfw.ego import ExactEgoCompensation
@@ -508,7 +516,7 @@ def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float,
         manager=MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50,
                                max_coast_s=20.0, report_coast_s=0.5,
                                reidentify_probability=0.99,
-                               reidentify_accel_mps2=accel_mps2))
+                               reidentify_accel_mps2=accel_mps2, reidentify_choice=choice))
     frames = []
     for k in range(41):                  # 10 Hz; seen for 1 s, unseen 2 s, seen again
         t = 0.1 * k
@@ -516,9 +524,12 @@ def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float,
         x = 20.0 + 5.0 * t + (3.0 if k >= 31 else 0.0)   # 15 m/s, ego at 10
         turned = max(t - 1.0, 0.0)                       # the turn began at t = 1 s
         y, vy = 2.0 + 0.5 * turn_mps2 * turned**2, turn_mps2 * turned
-        z = np.array([[x, y, 15.0 - 10.0, vy]]) if seen else np.zeros((0, 4))
+        rows = [[x, y, 15.0 - 10.0, vy]] if seen else []
+        if distractor and k <= 5:        # 7 m to the side at 4 m/s across, seen 0.5 s
+            rows.append([20.0 + 5.0 * t, -5.0 + 4.0 * t, 5.0, 4.0])
+        z = np.array(rows).reshape(-1, 4)
         frames.append(SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=CART4,
-                                  object_id=np.zeros(len(z), np.int64), speed_mps=10.0,
+                                  object_id=np.arange(len(z), dtype=np.int64), speed_mps=10.0,
                                   yaw_rate_rps=0.0, kind="lidar", fov_deg=(-60.0, 60.0),
                                   max_range_m=200.0))
     numpy_twin = tracker.model_copy(update={"path": "numpy"})
@@ -528,9 +539,11 @@ def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float,
         ref, got = numpy_twin.update(ref, f), tracker.update(got, f)
         assert_same_tracks(ref.tracks, got.tracks, f"frame {k}")
         ids.append(sorted(got.tracks.track_id.tolist()))
-    assert ids[31] == [0, 1]              # the new track, tentative, beside the lost one
+    old = [0, 1] if distractor else [0]   # the first car's track 0 (and the second's 1)
+    new = len(old)
+    assert ids[31] == [*old, new]         # the new track, tentative, beside the lost ones
     # confirmed: it took the identity 0, or stays a track of its own beside the lost one
-    assert ids[-1] == ([0] if reidentified else [0, 1])
+    assert ids[-1] == (old if reidentified else [*old, new])
     if available():
         assert tracker.path_for("lidar", "lidar", CART4) == "compiled"
 

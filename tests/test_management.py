@@ -253,6 +253,41 @@ def test_reidentified_with_a_manoeuvre_widens_the_gate_by_the_lost_tracks_gap() 
                         accel_mps2=a).track_id.tolist() == [7]
 
 
+def test_reidentified_likeliest_takes_the_lost_track_of_least_d2_plus_log_det() -> None:
+    from trackfw.management.m_of_n import reidentified
+
+    # two lost candidates in the gate: "unique" takes neither; "likeliest" the one of
+    # least d^2 + ln det S, computed here by hand; the wider one (longer gap) is nearer
+    # in d^2 but less likely
+    two = _lost_and_new((80.0, 20.0, 12.0, 6.0), extra_lost=(70.0, 10.0, 14.0, 2.0))
+    two = replace(two, P=two.P.copy())
+    two.P[1] *= 4.0                                            # id 8: four times wider
+    new3 = np.array([False, False, True])
+    cost = []
+    for b in (0, 1):
+        S = two.P[2, :4, :4] + two.P[b, :4, :4]
+        y = two.x[2, :4] - two.x[b, :4]
+        d2 = float(y @ np.linalg.solve(S, y))
+        assert d2 < 13.28
+        cost.append((d2, d2 + np.linalg.slogdet(S)[1]))
+    assert cost[1][0] < cost[0][0] and cost[0][1] < cost[1][1]
+    assert reidentified(two, new3, ~new3, 13.28, 3.0).track_id.tolist() == [7, 8, 9]
+    out = reidentified(two, new3, ~new3, 13.28, 3.0, choice="likeliest")
+    assert out.track_id.tolist() == [8, 7]                     # 9 took 7's identity
+    # two new tracks for one lost track: the likelier of the two takes it
+    both = replace(two, born_t=np.array([0.0, 3.0, 3.0]),      # 8 and 9 both just confirmed
+                   last_hit_t=np.array([1.0, 3.2, 3.2]))
+    new2 = np.array([False, True, True])
+    S8 = both.P[1, :4, :4] + both.P[0, :4, :4]
+    S9 = both.P[2, :4, :4] + both.P[0, :4, :4]
+    c8, c9 = ((y := both.x[r, :4] - both.x[0, :4]) @ np.linalg.solve(S, y)
+              + np.linalg.slogdet(S)[1] for r, S in ((1, S8), (2, S9)))
+    winner = 8 if c8 < c9 else 9
+    out = reidentified(both, new2, ~new2, 13.28, 3.0, choice="likeliest")
+    assert sorted(out.track_id.tolist()) == sorted({8, 9} - {winner} | {7})
+    assert reidentified(both, new2, ~new2, 13.28, 3.0).track_id.tolist() == [7, 8, 9]
+
+
 def test_manage_reidentifies_at_confirmation_only_a_track_no_longer_output() -> None:
     m = MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50, max_coast_s=20.0,
                        report_coast_s=0.5, reidentify_probability=0.99)

@@ -85,6 +85,8 @@ from trackfw.fast.layout import (
     MOTION_CV,
     MOTION_IMM,
     ORDER_AFTER,
+    REID_OFF,
+    REID_UNIQUE,
     SCRATCH,
     VELOCITY_OVER_GROUND,
 )
@@ -666,12 +668,14 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
                 hit: np.ndarray, last: np.ndarray, Iin: np.ndarray, Fin: np.ndarray,
                 o_born: int, row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray,
                 X: np.ndarray, P: np.ndarray, t: float, new_id: np.ndarray,
-                new_born: np.ndarray) -> int:
+                new_born: np.ndarray, choice: int) -> int:
     """M-of-N's re-identification (:func:`trackfw.management.m_of_n.reidentified`) over
-    the kept tracks: a track confirmed this frame takes the id and birth time of the only
-    lost moving track within the 4-dof gate of it (its covariance with the manoeuvre's
-    over its gap, ``CF_REID_ACCEL``; and the only one for it), which is
-    dropped (``keep`` 0). Returns the number dropped."""
+    the kept tracks: a track confirmed this frame takes the id and birth time of a lost
+    moving track within the 4-dof gate of it (its covariance with the manoeuvre's over
+    its gap, ``CF_REID_ACCEL``), which is dropped (``keep`` 0): with ``choice``
+    REID_UNIQUE the only one in its gate (and the only one for it), with REID_LIKELIEST
+    the likeliest in its gate (least ``d^2 + ln det S``) when it is also the likeliest
+    for that lost track. Returns the number dropped."""
     gamma, floor, coast = cf[CF_REID_GAMMA], cf[CF_REID_MIN_SPEED], cf[CF_REPORT_COAST]
     accel = cf[CF_REID_ACCEL]
     ni = np.empty(N, np.int64)
@@ -694,7 +698,7 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
             b_n += 1
     if a_n == 0 or b_n == 0:
         return 0
-    ok = np.zeros((a_n, b_n), np.bool_)
+    cost = np.full((a_n, b_n), np.inf)    # d^2 + ln det S inside the gate, else inf
     Sm = np.empty((4, 4))
     Lm = np.empty((4, 4))
     y = np.empty(4)
@@ -721,23 +725,31 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
                     Sm[c + 2, c + 2] += q2
                     Sm[c, c + 2] += 0.5 * q2 * tau
                     Sm[c + 2, c] += 0.5 * q2 * tau
-            if cholesky(Sm, Lm, 4) and whitened_sq(y, Lm, 4, w) <= gamma:
-                ok[u, v] = True
+            if cholesky(Sm, Lm, 4):
+                d2 = whitened_sq(y, Lm, 4, w)
+                if d2 <= gamma:
+                    cost[u, v] = d2 + 2.0 * (math.log(Lm[0, 0]) + math.log(Lm[1, 1])
+                                             + math.log(Lm[2, 2]) + math.log(Lm[3, 3]))
     dropped = 0
     for u in range(a_n):
         pick = -1
         count = 0
         for v in range(b_n):
-            if ok[u, v]:
-                pick = v
+            if cost[u, v] < np.inf:
                 count += 1
-        if count != 1:
+                if pick < 0 or cost[u, v] < cost[u, pick]:
+                    pick = v
+        if count == 0 or (choice == REID_UNIQUE and count != 1):
             continue
         others = 0
+        mine = True      # u is the likeliest for the lost track ``pick``
         for u2 in range(a_n):
-            if ok[u2, pick]:
+            if cost[u2, pick] < np.inf:
                 others += 1
-        if others != 1:
+                if u2 != u and (cost[u2, pick] < cost[u, pick]
+                                or (cost[u2, pick] == cost[u, pick] and u2 < u)):
+                    mine = False
+        if (others != 1) if choice == REID_UNIQUE else not mine:
             continue
         ia, ib = ni[u], li[pick]
         new_id[ia] = Iin[ib, I_ID]
@@ -1374,9 +1386,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         for i in range(N):
             new_id[i] = Iin[i, I_ID]
             new_born[i] = Fin[i, o_born]
-        if ci[CI_REID] == 1 and n_keep > 1:
+        if ci[CI_REID] != REID_OFF and n_keep > 1:
             n_keep -= _reidentify(cf, N, keep, stat, hit, last, Iin, Fin, o_born, row_of, XU,
-                                  PU, X, P, t, new_id, new_born)
+                                  PU, X, P, t, new_id, new_born, ci[CI_REID])
         birth_gamma, birth_cap = cf[CF_BIRTH_GATE], cf[CF_BIRTH_GATE_MAX]
         if birth_gamma > 0:   # no birth inside the position gate of a kept track
             for b in range(B):

@@ -177,7 +177,7 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     else:
         ci[L.CI_BIRTH_STATUS] = 1
     if manager.kernel == L.MANAGER_M_OF_N and len(manager.ints) > 3 and manager.ints[3]:
-        ci[L.CI_REID] = 1
+        ci[L.CI_REID] = manager.ints[3]     # REID_UNIQUE or REID_LIKELIEST
         cf[L.CF_REID_GAMMA], cf[L.CF_REID_MIN_SPEED], cf[L.CF_REPORT_COAST], \
             cf[L.CF_REID_ACCEL] = manager.floats[3:7]
         if not all(state_names.index(c) == k for k, c in enumerate(("x", "y", "vx", "vy"))):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -112,6 +113,14 @@ class MOfNManagement(TrackManager):
                     "last hit, added to the gate's covariance (a car that followed a bend "
                     "while unseen); 0: the two tracks' covariances only")
 
+    reidentify_choice: Literal["unique", "likeliest"] = Field(
+        default="unique",
+        description="with reidentify_probability: which lost track a confirmed track takes "
+                    "the identity of: 'unique', the only one in its gate when it is the only "
+                    "one for that lost track; 'likeliest', the likeliest in its gate (least "
+                    "d^2 + ln det S: a track lost long ago, its gate wide, weighs less) when "
+                    "it is also the likeliest confirmed track for that lost track")
+
     @model_validator(mode="after")
     def _check(self) -> MOfNManagement:
         if self.reidentify_probability is not None and self.report_coast_s is None:
@@ -172,7 +181,7 @@ class MOfNManagement(TrackManager):
             new = reidentified(new, confirmed_now, lost,
                                chi2_threshold(self.reidentify_probability, 4),
                                self.reidentify_min_speed_mps, outcome.t,
-                               self.reidentify_accel_mps2)
+                               self.reidentify_accel_mps2, self.reidentify_choice)
         # a birth is the track's first hit: with confirm_hits=1 it is confirmed already
         born = CONFIRMED if self.confirm_hits == 1 else TENTATIVE
         x_birth, P_birth = outcome.x_birth, outcome.P_birth
@@ -188,8 +197,8 @@ class MOfNManagement(TrackManager):
         gate's threshold (0: none) and cap (0: none) (with a hard association every
         updated track counts a hit, so ``min_hit_probability`` has no part in the
         compiled cycle); with ``reidentify_probability`` its 4-dof threshold, the speed
-        floor, ``report_coast_s`` and the manoeuvre's acceleration (:func:`reidentified`,
-        compiled)."""
+        floor, ``report_coast_s`` and the manoeuvre's acceleration, its choice as the
+        fourth int (:func:`reidentified`, compiled)."""
         if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
@@ -197,7 +206,8 @@ class MOfNManagement(TrackManager):
         reid = self.reidentify_probability is not None
         return KernelSpec(kernels.MANAGER_M_OF_N,
                           ints=(self.confirm_hits, self.confirm_window, self.max_misses,
-                                int(reid)),
+                                (kernels.REID_LIKELIEST if self.reidentify_choice == "likeliest"
+                                 else kernels.REID_UNIQUE) if reid else kernels.REID_OFF),
                           floats=(self.max_coast_s, gamma, self.birth_gate_max_m or 0.0,
                                   chi2_threshold(self.reidentify_probability, 4) if reid
                                   else 0.0, self.reidentify_min_speed_mps,
@@ -222,12 +232,17 @@ def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.n
 
 
 def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: float,
-                 min_speed_mps: float, t: float = 0.0, accel_mps2: float = 0.0) -> TrackTable:
+                 min_speed_mps: float, t: float = 0.0, accel_mps2: float = 0.0,
+                 choice: str = "unique") -> TrackTable:
     """``tracks`` after each track of ``new`` (N,) took the identity of its lost track:
     among the tracks of ``lost`` (N,) whose last hit precedes its birth, both moving at
-    ``min_speed_mps`` or more (``|(vx, vy)|``, state rows 2 and 3), the one within
-    ``y^T (P_new + P_lost)^-1 y <= gamma`` on ``x, y, vx, vy`` (rows 0-3), when it is the
-    only one and the new track is the only one for it. With ``accel_mps2`` (``a``) the
+    ``min_speed_mps`` or more (``|(vx, vy)|``, state rows 2 and 3), within the gate
+    ``d^2 = y^T S^-1 y <= gamma`` on ``x, y, vx, vy`` (rows 0-3, ``S = P_new +
+    P_lost``): with ``choice="unique"`` the one in the gate when it is the only one and
+    the new track is the only one for it; with ``choice="likeliest"`` the one of least
+    ``d^2 + ln det S`` in the gate (the largest Gaussian likelihood) when the new track is
+    also, among the new tracks in its gate, the one of least cost for it (ties to the
+    lower row). With ``accel_mps2`` (``a``) the
     lost track's covariance gains that of an unknown constant acceleration of standard
     deviation ``a`` per axis over ``tau = t - last_hit_t``: ``a^2 tau^4 / 4`` on each
     position, ``a^2 tau^2`` on each velocity, ``a^2 tau^3 / 2`` between them. The lost
@@ -251,7 +266,13 @@ def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: f
             S[:, :, c + 2, c] += 0.5 * q2 * tau
     d2 = np.einsum("abi,abi->ab", y, np.linalg.solve(S, y[..., None])[..., 0])
     ok = (d2 <= gamma) & (tracks.last_hit_t[None, li] < tracks.born_t[ni, None])
-    pick = ok & (ok.sum(axis=1, keepdims=True) == 1) & (ok.sum(axis=0, keepdims=True) == 1)
+    if choice == "unique":
+        pick = ok & (ok.sum(axis=1, keepdims=True) == 1) & (ok.sum(axis=0, keepdims=True) == 1)
+    else:
+        cost = np.where(ok, d2 + np.linalg.slogdet(S)[1], np.inf)
+        rows = np.arange(ni.size)[:, None]
+        pick = (ok & (np.arange(li.size)[None, :] == cost.argmin(axis=1)[:, None])
+                & (rows == cost.argmin(axis=0)[None, :]))
     a, b = np.nonzero(pick)
     if not a.size:
         return tracks
