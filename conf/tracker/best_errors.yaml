@@ -7,9 +7,17 @@
 # components, with the fewest identity switches on the bend; it localises the other
 # objects less well (HOTA, GOSPA: the lidar's error law is the followed car's). Scored on
 # seed 0 in experiments/best/RESULTS.md. The compiled path, as tracker=best.
+# Its re-identification takes the mutually likeliest lost track in its gate rather than
+# only a lost track alone in it (MOfNManagement.reidentify_choice; chosen by
+# experiments/best/reid_choice.py on the seed-1 drives: 0.94 -> 0.78 identity switches a
+# minute, highway and bend summed, HOTA within 0.0002; the same rule picks it for
+# tracker=best, 1.09 -> 0.94, which does not ship it yet: see experiments/best/RESULTS.md).
 defaults:
   - best
   - _self_
+
+manager:
+  reidentify_choice: likeliest
 
 sensors:
   lidar:

@@ -222,6 +222,39 @@ def reid_reach_section(study: pd.DataFrame | None) -> list[str]:
             "", markdown_table(wide.reset_index()), ""]
 
 
+def reid_choice_section(study: pd.DataFrame | None) -> list[str]:
+    """Which lost track the re-identification takes (``reid_choice.py``:
+    ``reid_choice.csv``)."""
+    if study is None or not len(study):
+        return []
+    wide = study.pivot_table(index=["base", "choice"], columns="scenario", sort=False,
+                             values=["idsw_per_min", "idsw_reentry_per_min", "idf1", "hota",
+                                     "gospa"])
+    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
+    wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+    from experiments.best.reid_choice import picks
+    pick = picks(study)
+    chosen = ", ".join(f"{r.base} {r.choice} ({r.idsw_per_min_both_likeliest:.3g} switches a "
+                       f"minute with likeliest, {r.idsw_per_min_both_unique:.3g} with unique, "
+                       f"highway and bend summed)" for r in pick.itertuples())
+    return ["## Which lost track the re-identification takes (tracker=best_errors)", "",
+            "What was left on the seed-1 bend with tracker=best_errors: two objects back in "
+            "view with their old track still kept; one an oncoming car whose lost track lay "
+            "well inside the re-identification gate (d^2 5.8 of 28.5) beside a second one, "
+            "a car lost 17 s earlier 300 m away whose gate the manoeuvre had widened to hold "
+            "it, so the rule \"the only lost track in the gate\" took neither. "
+            "`MOfNManagement.reidentify_choice=likeliest` takes the lost track of least "
+            "`d^2 + ln det S` in the gate when the new track is also the likeliest for it. "
+            "`reid_choice.py` scores tracker=best and tracker=best_errors with each choice "
+            "on the seed-1 drives (7 highway and 7 bend runs). Its rule, stated before the "
+            "run: likeliest when it gives fewer switches summed over both scenarios with "
+            "HOTA on neither more than 0.005 below unique's. "
+            f"Picks: {chosen}. conf/tracker/best_errors.yaml ships likeliest; "
+            "conf/tracker/best.yaml does not yet (the experiments run on it, the ablations, "
+            "KITTI and the runtime benchmark, were not re-run for it this time).",
+            "", markdown_table(wide.reset_index()), ""]
+
+
 def write_results(directory: Path) -> Path:
     scores = pd.read_csv(directory / "scores.csv")
     trials_path = directory / "trials.csv"
@@ -235,19 +268,23 @@ def write_results(directory: Path) -> Path:
     fit = pd.read_csv(fit_path) if fit_path.is_file() else None
     reach_path = directory / "reid_reach.csv"
     reach = pd.read_csv(reach_path) if reach_path.is_file() else None
+    choice_path = directory / "reid_choice.csv"
+    choice = pd.read_csv(choice_path) if choice_path.is_file() else None
     mse, wins, total = mse_table(scores)
     mot = mot_table(scores)
     lines = [
         "# tracker=best: tuned by search for identity and MSE, scored on other drives",
         "",
         "Regenerate (the re-entry study, the birth gate's comparison, the radar's error "
-        "state, the re-identification's manoeuvre, then the seed-0 scoring and this file, "
+        "state, the re-identification's manoeuvre and choice, then the seed-0 scoring and "
+        "this file, "
         "which is what wrote it; `run.py` without `--skip-sweep` also runs the sweep below "
         "again):",
         "",
         "    python experiments/best/reentry.py && python experiments/best/births.py && "
         "python experiments/best/radar_errors.py && python experiments/best/reid_reach.py "
-        "&& python experiments/best/run.py --skip-sweep",
+        "&& python experiments/best/reid_choice.py && python experiments/best/run.py "
+        "--skip-sweep",
         "",
         "tracker=best is tracker=best_white (the sections up to the birth gate tuned it; "
         "the base of every study here) with the radar's velocity error state and "
@@ -258,6 +295,7 @@ def write_results(directory: Path) -> Path:
         *births_section(births),
         *radar_errors_section(study, fit),
         *reid_reach_section(reach),
+        *reid_choice_section(choice),
         "## Scored on the seed-0 drives (7 runs per scenario)",
         "",
         "Fused MSE of the target (the paper's score) beside the better raw sensor:",

@@ -1,0 +1,87 @@
+"""Which lost track the re-identification takes (``MOfNManagement.reidentify_choice``),
+chosen on seed-1 drives (7 highway and 7 bend runs: never the seed-0 drives the results
+report).
+
+What was left on the seed-1 bend with tracker=best_errors (``experiments/best/switches.py
+--scenario bend --seed 1 --runs 7 --tracker best_errors``): two identity switches, both
+objects back in view with their old track still kept. One is an oncoming car back 17 m
+from its lost track after 5.6 s; at the new track's confirmation that lost track lies well
+inside the 4-dof gate (d^2 5.8 against 28.5), but so does a second lost track, a car last
+seen 17 s earlier and 300 m away, whose gate the manoeuvre's ``a^2 tau^4 / 4`` has widened
+to hold it (d^2 21.0), so the rule "the only one in the gate" re-identifies neither. The
+Gaussian likelihood ranks them as they should be: ``d^2 + ln det S`` 24.1 against 56.6.
+``reidentify_choice="likeliest"`` takes the lost track of least ``d^2 + ln det S`` in the
+gate when the new track is also the likeliest for it (mutually likeliest).
+
+Each base (tracker=best, tracker=best_errors) is scored with each choice on the seed-1
+drives. The pick, per base, stated before the run: "likeliest" when it gives fewer
+identity switches per minute summed over highway and bend than "unique" with HOTA on
+neither scenario more than 0.005 below unique's; else "unique". Writes
+``reid_choice.csv`` beside this file.
+
+    python experiments/best/reid_choice.py        # about 20 min on one core
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from experiments.best.scoring import score_row
+
+HERE = Path(__file__).resolve().parent
+SEED, RUNS = 1, 7
+CHOICES = ("unique", "likeliest")
+BASES = ("best", "best_errors")
+
+
+def score(base: str, choice: str, scenario: str) -> dict[str, Any]:
+    """One base with one choice on one scenario's seed-1 drives (simulated again:
+    seeded)."""
+    from trackfw.simulate import load_scenario, simulate
+
+    recs = simulate(load_scenario(scenario, {"repetitions": RUNS}), SEED)
+    row = score_row(f"{base}, {choice}", [f"++tracker.manager.reidentify_choice={choice}"],
+                    scenario, recs, components=True, tracker=base)
+    return {"base": base, "choice": choice, **row}
+
+
+def picks(table: pd.DataFrame) -> pd.DataFrame:
+    """Per base, the rule of the module's docstring: one row per base."""
+    wide = table.pivot_table(index=["base", "choice"], columns="scenario",
+                             values=["idsw_per_min", "hota"])
+    rows = []
+    for base, g in wide.groupby(level="base"):
+        g = g.droplevel("base")
+        u, lk = g.loc["unique"], g.loc["likeliest"]
+        better = (lk["idsw_per_min"].sum() < u["idsw_per_min"].sum()
+                  and bool((lk["hota"] >= u["hota"] - 0.005).all()))
+        rows.append({"base": base, "choice": "likeliest" if better else "unique",
+                     "idsw_per_min_both_unique": u["idsw_per_min"].sum(),
+                     "idsw_per_min_both_likeliest": lk["idsw_per_min"].sum()})
+    return pd.DataFrame(rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bases", nargs="*", default=list(BASES), choices=list(BASES))
+    ap.add_argument("--out", default=str(HERE / "reid_choice.csv"))
+    ap.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
+    args = ap.parse_args(argv)
+    from concurrent.futures import ProcessPoolExecutor
+
+    tasks = [(b, c, s) for b in args.bases for c in CHOICES for s in ("highway", "bend")]
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        rows = list(pool.map(score, *zip(*tasks, strict=True)))
+    table = pd.DataFrame(rows)
+    table.to_csv(args.out, index=False)
+    print(picks(table).to_string(index=False))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
