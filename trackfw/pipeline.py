@@ -164,6 +164,9 @@ class DroppedFrames:
     first: str = ""      # the first one: sensor, frame, t and the error
 
 
+#: frames tracked, untimed, before the first recording's timed run (track_and_score): they
+#: load the compiled cycle, whose first use compiles it
+WARM_FRAMES = 16
 #: frames per compiled call of run_tracker (a chunk that fails runs again frame by frame)
 _CHUNK_FRAMES = 512
 
@@ -553,6 +556,13 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
                         dropped[rec.name].duplicate)
         _announce_empty(rec, strict)
         fitted = fit_sensor_models(tracker, rec)
+        if not runtime:     # load (on first use: compile) the compiled cycle untimed
+            t0 = time.perf_counter()
+            _run_tracker(fitted, frames[:WARM_FRAMES])
+            if time.perf_counter() - t0 > 1.0:
+                log.info("compiled cycle loaded in %.1f s (its first use on a machine compiles "
+                         "it; numba's cache keeps it), not counted as tracking time",
+                         time.perf_counter() - t0)
         t0 = time.perf_counter()
         tracks, out_frames, innovations, bad = _run_tracker(fitted, frames, progress=progress)
         runtime[rec.name] = time.perf_counter() - t0
