@@ -102,3 +102,51 @@ def test_imm_with_soft_association_is_refused() -> None:
         Tracker(motion=make_imm(), gate=ChiSquareGate(covariance="innovation", probability=0.99),
                 associator=ProbabilisticDataAssociation(clutter_density=1e-3),
                 sensors={"lidar": LinearSensor(measurement_noise_var=(0.3, 0.3))})
+
+
+def _post_drive(per_model: bool) -> list[list[int]]:
+    """A post 60 m ahead, seen 1 s with a lidar velocity that says 2 m/s across (its held
+    value), unseen 4 s, seen again where it stands: the track ids after each frame of an
+    IMM of CV and a stationary model (as sticky as tracker=best's) with a 1.5 m gate cap."""
+    from trackfw.ego import ExactEgoCompensation
+    from trackfw.motion import Stationary
+
+    imm = InteractingMultipleModel(
+        models=[ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=0.5),
+                Stationary(process_noise="continuous_white_noise", accel_noise_psd=0.01,
+                           velocity_var=1e-4)],
+        transition_matrix=[[0.999999, 0.000001], [0.000001, 0.999999]],
+        initial_probabilities=[0.5, 0.5],
+        per_model_association=per_model)
+    tracker = Tracker(
+        sensors={"lidar": LinearSensor(process_noise_var=(0.01, 0.01, 0.05, 0.05),
+                                       measurement_noise_var=(0.1, 0.1, 1.0, 1.0))},
+        motion=imm, ego=ExactEgoCompensation(), associator=GlobalNearestNeighbour(gate="before"),
+        gate=ChiSquareGate(probability=0.99, covariance="innovation", max_distance_m=1.5),
+        manager=MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50,
+                               max_coast_s=20.0))
+    state, ids = tracker.initial_state(), []
+    for k in range(60):                   # 10 Hz, the ego at rest
+        t = 0.1 * k
+        seen = k <= 10 or k >= 51
+        z = np.array([[60.0, 0.0, 0.0, 2.0 if k <= 10 else 0.0]]) if seen else np.zeros((0, 4))
+        frame = SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=("x", "y", "vx", "vy"),
+                            object_id=np.zeros(len(z), np.int64), speed_mps=0.0,
+                            yaw_rate_rps=0.0, kind="lidar", fov_deg=(-60.0, 60.0),
+                            max_range_m=200.0)
+        state = tracker.update(state, frame)
+        ids.append(sorted(state.tracks.track_id.tolist()))
+    assert tracker.path_for("lidar", "lidar", ("x", "y", "vx", "vy")).startswith(
+        "numpy" if per_model else ("compiled", "numpy"))
+    return ids
+
+
+def test_per_model_association_finds_a_post_where_its_stationary_model_kept_it() -> None:
+    """The CV model takes the held velocity (1.1 m/s across, model probability 0.995) and
+    the mixture coasts with it: 4.9 m across after 4 s, beyond the 1.5 m cap, so the
+    post's return starts a new track; with ``per_model_association`` the stationary
+    model's prediction, still at the post (0.02 m), takes it and the track keeps its
+    identity (on the numpy path: the option has no compiled kernel)."""
+    mixture, per_model = _post_drive(False), _post_drive(True)
+    assert mixture[51] == [0, 1] and per_model[51] == [0]
+    assert per_model[-1] == [0]

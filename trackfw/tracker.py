@@ -12,6 +12,7 @@ A :class:`Tracker` holds its components (configuration only); the run-time state
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache, partial
 from typing import Literal
@@ -429,9 +430,14 @@ class Tracker(Component):
         z = frame.z
         R_assoc = pred.R if errors is None else errors.association_noise(
             pred.R, tracks.x @ T.T + c)
-        pairs = self._candidates(pred.z_pred, pred.Pzz, z, R_assoc, frame.measures, pred.angular)
-        assoc = self.associator.associate(pairs, self.cost.cost(pairs),
-                                          self.active_gate.admit(pairs))
+        if self.filter_motion.associates_per_model and tracks.N and frame.M:
+            pairs, cost, admit = self._per_model_pairs(tracks, measure, T, c, z, frame.measures,
+                                                       errors, pred, R_assoc)
+        else:
+            pairs = self._candidates(pred.z_pred, pred.Pzz, z, R_assoc, frame.measures,
+                                     pred.angular)
+            cost, admit = self.cost.cost(pairs), self.active_gate.admit(pairs)
+        assoc = self.associator.associate(pairs, cost, admit)
         nis = self._nis(pred, z, assoc.track_index, assoc.detection_index)
         tracks, x_upd, P_upd = self.filter_motion.correct_tracks(tracks, assoc, z, pred,
                                                                  measure)
@@ -615,6 +621,35 @@ class Tracker(Component):
         minus, _ = sensor.initiate((z[None] - steps).reshape(m * K, m), measures)
         d = (plus - minus).reshape(m, K, 4) / (2.0 * h.T[:, :, None])     # (m, K, 4)
         return np.transpose(d, (1, 2, 0))
+
+    def _per_model_pairs(self, tracks: TrackTable,
+                         measure: Callable[[Array, Array], PredictedMeasurement], T: Array,
+                         c: Array, z: Array, measures: tuple[str, ...],
+                         errors: FrameErrors | None, pred: PredictedMeasurement,
+                         R_assoc: Array) -> tuple[PairSet, Array, NDArray[np.bool_]]:
+        """The candidate pairs with each pair's cost and gate decision from the likeliest
+        of its track's per-model predictions (``associates_per_model``): each model's
+        prediction is a candidate of its own (``N r`` rows), scored by the cost and the
+        gate; a pair is admitted when some model's is, with the least cost among the
+        admitted ones (else among all). The pairs returned carry the mixture's
+        innovations (the associators read only their indices)."""
+        assert tracks.mode_x is not None and tracks.mode_P is not None
+        N, r, n = tracks.mode_x.shape
+        M = z.shape[0]
+        xs, Ps = tracks.mode_x.reshape(N * r, n), tracks.mode_P.reshape(N * r, n, n)
+        pm = measure(xs, Ps)
+        R_m = pm.R if errors is None else errors.association_noise(pm.R, xs @ T.T + c)
+        pp = self._candidates(pm.z_pred, pm.Pzz, z, R_m, measures, pm.angular)
+        cost_m, admit_m = self.cost.cost(pp), self.active_gate.admit(pp)
+        key = (pp.track // r) * M + pp.det
+        order = np.lexsort((cost_m, ~admit_m, key))    # per pair: admitted first, then cheapest
+        _, first = np.unique(key[order], return_index=True)
+        pick = order[first]                            # sorted by key: track, then detection
+        track, det = (pp.track[pick] // r).astype(np.intp), pp.det[pick]
+        y = kalman.wrap_angles(z[det] - pred.z_pred[track], pred.angular)
+        pairs = PairSet(N=N, M=M, track=track, det=det, y=y, HPHt=pred.Pzz, R=R_assoc,
+                        measures=measures)
+        return pairs, cost_m[pick], admit_m[pick]
 
     def _candidates(self, z_pred: Array, Pzz: Array, z: Array, R: Array,
                     measures: tuple[str, ...], angular: tuple[int, ...]) -> PairSet:

@@ -189,6 +189,13 @@ class MotionModel(Component):
     def uses_sensor_noise(self) -> bool:
         return self.process_noise == "sensor"
 
+    @property
+    def associates_per_model(self) -> bool:
+        """Whether the cost and the gate of a track/detection pair take the likeliest of
+        the track's per-model predictions (``mode_x, mode_P`` of the table) instead of
+        their mixture (``x, P``): a multiple-model filter may say so; False here."""
+        return False
+
     @abstractmethod
     def transition(self, dt: float) -> Array:
         """The (n, n) transition matrix for a step of ``dt`` seconds."""

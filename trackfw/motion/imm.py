@@ -64,6 +64,13 @@ class InteractingMultipleModel(MotionModel):
     transition_matrix: list[list[float]]
     initial_probabilities: list[float] | None = None
     unmodelled_var: float = Field(default=1.0, gt=0, le=MAX_VARIANCE)
+    per_model_association: bool = Field(
+        default=False,
+        description="the cost and the gate of a pair from the likeliest of the track's "
+                    "per-model predictions (admitted if any model's gate admits it; its "
+                    "least cost among those) instead of from their mixture: a post whose "
+                    "mixture drifted with the turn model's velocity while unseen is still "
+                    "where its stationary model keeps it. The numpy path only")
 
     @field_validator("models")
     @classmethod
@@ -120,6 +127,10 @@ class InteractingMultipleModel(MotionModel):
     @property
     def uses_sensor_noise(self) -> bool:
         return any(m.uses_sensor_noise for m in self.models)
+
+    @property
+    def associates_per_model(self) -> bool:
+        return self.per_model_association
 
     @cached_property
     def Pi(self) -> Array:
@@ -253,7 +264,8 @@ class InteractingMultipleModel(MotionModel):
         """The compiled IMM cycle when every model has a kernel: ``unmodelled_var``,
         the transition matrix and the initial probabilities; the models as parts."""
         verbs = (*self._KERNEL_VERBS, "mix", "combine", "posterior")
-        if not unchanged_verbs(self, InteractingMultipleModel, verbs):
+        if self.per_model_association or not unchanged_verbs(self, InteractingMultipleModel,
+                                                             verbs):
             return None
         parts = tuple(m.kernel(self.state_names) for m in self.models)
         if any(p is None for p in parts):
