@@ -104,7 +104,7 @@ def test_imm_with_soft_association_is_refused() -> None:
                 sensors={"lidar": LinearSensor(measurement_noise_var=(0.3, 0.3))})
 
 
-def _post_drive(per_model: bool) -> list[list[int]]:
+def _post_drive(per_model: bool, min_probability: float = 0.0) -> list[list[int]]:
     """A post 60 m ahead, seen 1 s with a lidar velocity that says 2 m/s across (its held
     value), unseen 4 s, seen again where it stands: the track ids after each frame of an
     IMM of CV and a stationary model (as sticky as tracker=best's) with a 1.5 m gate cap."""
@@ -117,7 +117,7 @@ def _post_drive(per_model: bool) -> list[list[int]]:
                            velocity_var=1e-4)],
         transition_matrix=[[0.999999, 0.000001], [0.000001, 0.999999]],
         initial_probabilities=[0.5, 0.5],
-        per_model_association=per_model)
+        per_model_association=per_model, per_model_min_probability=min_probability)
     tracker = Tracker(
         sensors={"lidar": LinearSensor(process_noise_var=(0.01, 0.01, 0.05, 0.05),
                                        measurement_noise_var=(0.1, 0.1, 1.0, 1.0))},
@@ -150,3 +150,16 @@ def test_per_model_association_finds_a_post_where_its_stationary_model_kept_it()
     mixture, per_model = _post_drive(False), _post_drive(True)
     assert mixture[51] == [0, 1] and per_model[51] == [0]
     assert per_model[-1] == [0]
+
+
+def test_per_model_association_leaves_out_the_models_too_unlikely() -> None:
+    """The stationary model's probability is 0.005 at the post's return: with
+    ``per_model_min_probability`` 0.5 only the CV model's prediction (4.9 m off) takes
+    part, a new track starts; with 0.001 the stationary one takes part, as with 0. More
+    than 1/r would leave a track without a model: refused."""
+    assert _post_drive(True, 0.5)[51] == [0, 1]
+    assert _post_drive(True, 0.001)[51] == [0]
+    with pytest.raises(ValueError, match="per_model_min_probability"):
+        InteractingMultipleModel(models=[ConstantVelocity(), ConstantAcceleration()],
+                                 transition_matrix=[[0.9, 0.1], [0.1, 0.9]],
+                                 per_model_association=True, per_model_min_probability=0.6)

@@ -631,7 +631,8 @@ class Tracker(Component):
         of its track's per-model predictions (``associates_per_model``): each model's
         prediction is a candidate of its own (``N r`` rows), scored by the cost and the
         gate; a pair is admitted when some model's is, with the least cost among the
-        admitted ones (else among all). The pairs returned carry the mixture's
+        admitted ones (else among all); with ``association_min_probability`` only the
+        models at least that likely take part. The pairs returned carry the mixture's
         innovations (the associators read only their indices)."""
         assert tracks.mode_x is not None and tracks.mode_P is not None
         N, r, n = tracks.mode_x.shape
@@ -641,6 +642,12 @@ class Tracker(Component):
         R_m = pm.R if errors is None else errors.association_noise(pm.R, xs @ T.T + c)
         pp = self._candidates(pm.z_pred, pm.Pzz, z, R_m, measures, pm.angular)
         cost_m, admit_m = self.cost.cost(pp), self.active_gate.admit(pp)
+        p_min = self.filter_motion.association_min_probability
+        if p_min > 0:       # the models too unlikely take no part (one always does)
+            assert tracks.mode_prob is not None
+            unlikely = tracks.mode_prob.reshape(N * r)[pp.track] < p_min
+            cost_m = np.where(unlikely, np.inf, cost_m)
+            admit_m = admit_m & ~unlikely
         key = (pp.track // r) * M + pp.det
         order = np.lexsort((cost_m, ~admit_m, key))    # per pair: admitted first, then cheapest
         _, first = np.unique(key[order], return_index=True)

@@ -18,10 +18,15 @@ compiled kernel yet).
 
 tracker=best_errors is scored with and without it on the seed-1 drives. The pick, stated
 before the run: on, when it gives fewer identity switches per minute summed over highway
-and bend with HOTA on neither more than 0.005 below off's; else off. Writes
-``per_model.csv`` beside this file.
+and bend with HOTA on neither more than 0.005 below off's; else off. It was off: more
+switches on both scenarios (bend 0.55 -> 2.78 a minute, 1.91 of them re-entries): a
+moving car's stationary model, all but impossible (probability ~1e-6) yet kept where the
+car was last seen, took what stood there. The second variant, stated before its run with
+the same rule, lets only the models of probability 0.1 or more take part
+(``per_model_min_probability``). Writes ``per_model.csv`` beside this file (a run of some
+``--variants`` replaces only their rows).
 
-    python experiments/best/per_model.py        # about 30 min on one core
+    python experiments/best/per_model.py        # about 45 min on one core
 """
 
 from __future__ import annotations
@@ -37,33 +42,41 @@ from experiments.best.scoring import score_row
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 20
 BASES = ("best_errors",)
+#: variant -> overrides of the base's tracker
+VARIANTS = {
+    "off": ["++tracker.motion.per_model_association=false"],
+    "on": ["++tracker.motion.per_model_association=true"],
+    "on, p >= 0.1": ["++tracker.motion.per_model_association=true",
+                     "++tracker.motion.per_model_min_probability=0.1"],
+}
 
 
-def score(base: str, on: bool, scenario: str) -> dict[str, Any]:
-    """One base with the option on or off on one scenario's seed-1 drives (simulated
-    again: seeded)."""
+def score(base: str, variant: str, scenario: str) -> dict[str, Any]:
+    """One base with one variant on one scenario's seed-1 drives (simulated again:
+    seeded)."""
     from trackfw.simulate import load_scenario, simulate
 
     recs = simulate(load_scenario(scenario, {"repetitions": RUNS}), SEED)
-    row = score_row(f"{base}, per-model {'on' if on else 'off'}",
-                    [f"++tracker.motion.per_model_association={str(on).lower()}"],
-                    scenario, recs, components=True, tracker=base)
-    return {"base": base, "per_model": on, **row}
+    row = score_row(f"{base}, per-model {variant}", VARIANTS[variant], scenario, recs,
+                    components=True, tracker=base)
+    return {"base": base, "variant": variant, **row}
 
 
 def picks(table: pd.DataFrame) -> pd.DataFrame:
     """Per base, the rule of the module's docstring: one row per base."""
-    wide = table.pivot_table(index=["base", "per_model"], columns="scenario",
+    wide = table.pivot_table(index=["base", "variant"], columns="scenario",
                              values=["idsw_per_min", "hota"])
     rows = []
     for base, g in wide.groupby(level="base"):
         g = g.droplevel("base")
-        off, on = g.loc[False], g.loc[True]
-        better = (on["idsw_per_min"].sum() < off["idsw_per_min"].sum()
-                  and bool((on["hota"] >= off["hota"] - 0.005).all()))
-        rows.append({"base": base, "per_model": bool(better),
-                     "idsw_per_min_both_off": off["idsw_per_min"].sum(),
-                     "idsw_per_min_both_on": on["idsw_per_min"].sum()})
+        off = g.loc["off"]
+        for variant in (v for v in VARIANTS if v != "off" and v in g.index):
+            on = g.loc[variant]
+            better = (on["idsw_per_min"].sum() < off["idsw_per_min"].sum()
+                      and bool((on["hota"] >= off["hota"] - 0.005).all()))
+            rows.append({"base": base, "variant": variant, "pick": bool(better),
+                         "idsw_per_min_both_off": off["idsw_per_min"].sum(),
+                         "idsw_per_min_both": on["idsw_per_min"].sum()})
     return pd.DataFrame(rows)
 
 
@@ -71,16 +84,22 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bases", nargs="*", default=list(BASES), choices=list(BASES))
+    ap.add_argument("--variants", nargs="*", default=list(VARIANTS), choices=list(VARIANTS))
     ap.add_argument("--out", default=str(HERE / "per_model.csv"))
     ap.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
     args = ap.parse_args(argv)
     from concurrent.futures import ProcessPoolExecutor
 
-    tasks = [(b, on, s) for b in args.bases for on in (False, True) for s in ("highway", "bend")]
+    tasks = [(b, v, s) for b in args.bases for v in args.variants for s in ("highway", "bend")]
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         rows = list(pool.map(score, *zip(*tasks, strict=True)))
     table = pd.DataFrame(rows)
-    table.to_csv(args.out, index=False)
+    out = Path(args.out)
+    if out.is_file():       # keep the rows of the variants not run now
+        old = pd.read_csv(out)
+        keep = ~(old["base"].isin(args.bases) & old["variant"].isin(args.variants))
+        table = pd.concat([old[keep], table], ignore_index=True)
+    table.to_csv(out, index=False)
     print(picks(table).to_string(index=False))
     return 0
 

@@ -196,6 +196,12 @@ class MotionModel(Component):
         their mixture (``x, P``): a multiple-model filter may say so; False here."""
         return False
 
+    @property
+    def association_min_probability(self) -> float:
+        """With :attr:`associates_per_model`: the least probability of a model whose
+        prediction takes part (0: every model's)."""
+        return 0.0
+
     @abstractmethod
     def transition(self, dt: float) -> Array:
         """The (n, n) transition matrix for a step of ``dt`` seconds."""

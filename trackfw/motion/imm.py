@@ -71,6 +71,12 @@ class InteractingMultipleModel(MotionModel):
                     "least cost among those) instead of from their mixture: a post whose "
                     "mixture drifted with the turn model's velocity while unseen is still "
                     "where its stationary model keeps it. The numpy path only")
+    per_model_min_probability: float = Field(
+        default=0.0, ge=0, le=0.5,
+        description="with per_model_association: only the models of a track whose "
+                    "probability is at least this take part (at most 1/r, so that one "
+                    "always does): a moving car's all but impossible stationary model does "
+                    "not take the detections of what stands where it was last seen")
 
     @field_validator("models")
     @classmethod
@@ -94,6 +100,9 @@ class InteractingMultipleModel(MotionModel):
     @model_validator(mode="after")
     def _check_matrix(self) -> InteractingMultipleModel:
         r = len(self.models)
+        if self.per_model_min_probability > 1.0 / r:
+            raise ValueError(f"per_model_min_probability ({self.per_model_min_probability}) "
+                             f"must be at most 1/{r} (one of the {r} models always takes part)")
         Pi = np.asarray(self.transition_matrix, dtype=float)
         if Pi.shape != (r, r):
             raise ValueError(f"transition_matrix must be {r}x{r} for {r} models, got shape "
@@ -131,6 +140,10 @@ class InteractingMultipleModel(MotionModel):
     @property
     def associates_per_model(self) -> bool:
         return self.per_model_association
+
+    @property
+    def association_min_probability(self) -> float:
+        return self.per_model_min_probability
 
     @cached_property
     def Pi(self) -> Array:
