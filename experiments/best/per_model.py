@@ -23,7 +23,8 @@ switches on both scenarios (bend 0.55 -> 2.78 a minute, 1.91 of them re-entries)
 moving car's stationary model, all but impossible (probability ~1e-6) yet kept where the
 car was last seen, took what stood there. The second variant, stated before its run with
 the same rule, lets only the models of probability 0.1 or more take part
-(``per_model_min_probability``). Writes ``per_model.csv`` beside this file (a run of some
+(``per_model_min_probability``); rejected too (bend 1.26 switches a minute, highway 0.82
+against 0.71). Writes ``per_model.csv`` beside this file (a run of some
 ``--variants`` replaces only their rows).
 
     python experiments/best/per_model.py        # about 45 min on one core

@@ -255,6 +255,36 @@ def reid_choice_section(study: pd.DataFrame | None) -> list[str]:
             "", markdown_table(wide.reset_index()), ""]
 
 
+def per_model_section(study: pd.DataFrame | None) -> list[str]:
+    """The IMM's per-model association (``per_model.py``: ``per_model.csv``)."""
+    if study is None or not len(study):
+        return []
+    wide = study.pivot_table(index=["base", "variant"], columns="scenario", sort=False,
+                             values=["idsw_per_min", "idsw_reentry_per_min", "idf1", "hota",
+                                     "gospa"])
+    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
+    wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+    from experiments.best.per_model import picks
+    verdicts = ", ".join(f"{r.variant}: {'picked' if r.pick else 'rejected'} "
+                         f"({r.idsw_per_min_both:.3g} switches a minute, highway and bend "
+                         f"summed, against {r.idsw_per_min_both_off:.3g} off)"
+                         for r in picks(study).itertuples())
+    return ["## The IMM's per-model association (tracker=best_errors)", "",
+            "What was left on the seed-1 bend over 20 runs (`switches.py --seed 1 --runs 20 "
+            "--tracker best_errors`): 10 switches, 8 of them posts and parked cars, 7 of "
+            "those back in view after 1-16 s unseen; in one, the post's IMM had gone 59 % "
+            "coordinated turn after a lidar hit with a held velocity, and its mixture coasted "
+            "10+ m from the post while the stationary model's prediction stayed on it, "
+            "beyond the capped gate. `InteractingMultipleModel.per_model_association` scores "
+            "each model's prediction as a candidate of its own (the union of the "
+            "model-matched gates); `per_model_min_probability` keeps the models less likely "
+            "than it out. `per_model.py` scores tracker=best_errors with each variant on "
+            "the seed-1 drives (20 highway and 20 bend runs). Its rule, stated before each "
+            "run: a variant is picked when it gives fewer switches summed over both "
+            f"scenarios than off with HOTA on neither more than 0.005 below. {verdicts}.",
+            "", markdown_table(wide.reset_index()), ""]
+
+
 def write_results(directory: Path) -> Path:
     scores = pd.read_csv(directory / "scores.csv")
     trials_path = directory / "trials.csv"
@@ -270,21 +300,23 @@ def write_results(directory: Path) -> Path:
     reach = pd.read_csv(reach_path) if reach_path.is_file() else None
     choice_path = directory / "reid_choice.csv"
     choice = pd.read_csv(choice_path) if choice_path.is_file() else None
+    per_model_path = directory / "per_model.csv"
+    per_model = pd.read_csv(per_model_path) if per_model_path.is_file() else None
     mse, wins, total = mse_table(scores)
     mot = mot_table(scores)
     lines = [
         "# tracker=best: tuned by search for identity and MSE, scored on other drives",
         "",
         "Regenerate (the re-entry study, the birth gate's comparison, the radar's error "
-        "state, the re-identification's manoeuvre and choice, then the seed-0 scoring and "
-        "this file, "
+        "state, the re-identification's manoeuvre and choice, the IMM's per-model "
+        "association, then the seed-0 scoring and this file, "
         "which is what wrote it; `run.py` without `--skip-sweep` also runs the sweep below "
         "again):",
         "",
         "    python experiments/best/reentry.py && python experiments/best/births.py && "
         "python experiments/best/radar_errors.py && python experiments/best/reid_reach.py "
-        "&& python experiments/best/reid_choice.py && python experiments/best/run.py "
-        "--skip-sweep",
+        "&& python experiments/best/reid_choice.py && python experiments/best/per_model.py "
+        "&& python experiments/best/run.py --skip-sweep",
         "",
         "tracker=best is tracker=best_white (the sections up to the birth gate tuned it; "
         "the base of every study here) with the radar's velocity error state and "
@@ -296,6 +328,7 @@ def write_results(directory: Path) -> Path:
         *radar_errors_section(study, fit),
         *reid_reach_section(reach),
         *reid_choice_section(choice),
+        *per_model_section(per_model),
         "## Scored on the seed-0 drives (7 runs per scenario)",
         "",
         "Fused MSE of the target (the paper's score) beside the better raw sensor:",
