@@ -192,15 +192,22 @@ def radar_errors_section(study: pd.DataFrame | None, fit: pd.DataFrame | None) -
     return lines + [markdown_table(wide.reset_index()), ""]
 
 
+def study_table(study: pd.DataFrame, knob: str) -> pd.DataFrame:
+    """A seed-1 study's rows (one per base, ``knob`` value and scenario) as one row per
+    base and value: the identity metrics and HOTA, GOSPA of each scenario, highway
+    first."""
+    wide = study.pivot_table(index=["base", knob], columns="scenario", sort=False,
+                             values=["idsw_per_min", "idsw_reentry_per_min", "idf1", "hota",
+                                     "gospa"])
+    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
+    return wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+
+
 def reid_reach_section(study: pd.DataFrame | None) -> list[str]:
     """The re-identification gate's manoeuvre (``reid_reach.py``: ``reid_reach.csv``)."""
     if study is None or not len(study):
         return []
-    wide = study.pivot_table(index=["base", "accel_mps2"], columns="scenario", sort=False,
-                             values=["idsw_per_min", "idsw_reentry_per_min", "idf1", "hota",
-                                     "gospa"])
-    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
-    wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+    wide = study_table(study, "accel_mps2")
     from experiments.best.reid_reach import picks
     pick = picks(study)
     chosen = ", ".join(f"{r.base} {r.accel_mps2:g} m/s^2 ({r.idsw_per_min_both:.3g} switches "
@@ -227,11 +234,7 @@ def reid_choice_section(study: pd.DataFrame | None) -> list[str]:
     ``reid_choice.csv``)."""
     if study is None or not len(study):
         return []
-    wide = study.pivot_table(index=["base", "choice"], columns="scenario", sort=False,
-                             values=["idsw_per_min", "idsw_reentry_per_min", "idf1", "hota",
-                                     "gospa"])
-    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
-    wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+    wide = study_table(study, "choice")
     from experiments.best.reid_choice import picks
     pick = picks(study)
     chosen = ", ".join(f"{r.base} {r.choice} ({r.idsw_per_min_both_likeliest:.3g} switches a "
@@ -259,11 +262,7 @@ def per_model_section(study: pd.DataFrame | None) -> list[str]:
     """The IMM's per-model association (``per_model.py``: ``per_model.csv``)."""
     if study is None or not len(study):
         return []
-    wide = study.pivot_table(index=["base", "variant"], columns="scenario", sort=False,
-                             values=["idsw_per_min", "idsw_reentry_per_min", "idf1", "hota",
-                                     "gospa"])
-    wide.columns = [f"{scen} {metric}" for metric, scen in wide.columns]
-    wide = wide[sorted(wide.columns, key=lambda c: (c.split(" ")[0] != "highway", c))]
+    wide = study_table(study, "variant")
     from experiments.best.per_model import picks
     verdicts = ", ".join(f"{r.variant}: {'picked' if r.pick else 'rejected'} "
                          f"({r.idsw_per_min_both:.3g} switches a minute, highway and bend "
