@@ -257,7 +257,10 @@ def _objective(compute: Any, name: str) -> float:
     except TrackfwError as err:
         print(f"tuning objective ({name}): n/a ({err})")
         return float("nan")
-    print(f"tuning objective ({name}): {value:.4g}")
+    why = (" (undefined on this run: a term of it lacks scored frames, e.g. no frame of the "
+           "followed target, or a raw sensor that measures a component; docs/tuning.md)"
+           if value == float("inf") else "")
+    print(f"tuning objective ({name}): {value:.4g}{why}")
     return value
 
 
