@@ -104,7 +104,8 @@ def test_imm_with_soft_association_is_refused() -> None:
                 sensors={"lidar": LinearSensor(measurement_noise_var=(0.3, 0.3))})
 
 
-def _post_drive(per_model: bool, min_probability: float = 0.0) -> list[list[int]]:
+def _post_drive(per_model: bool, min_probability: float = 0.0,
+                after_s: float = 0.0) -> list[list[int]]:
     """A post 60 m ahead, seen 1 s with a lidar velocity that says 2 m/s across (its held
     value), unseen 4 s, seen again where it stands: the track ids after each frame of an
     IMM of CV and a stationary model (as sticky as tracker=best's) with a 1.5 m gate cap."""
@@ -117,7 +118,8 @@ def _post_drive(per_model: bool, min_probability: float = 0.0) -> list[list[int]
                            velocity_var=1e-4)],
         transition_matrix=[[0.999999, 0.000001], [0.000001, 0.999999]],
         initial_probabilities=[0.5, 0.5],
-        per_model_association=per_model, per_model_min_probability=min_probability)
+        per_model_association=per_model, per_model_min_probability=min_probability,
+        per_model_after_s=after_s)
     tracker = Tracker(
         sensors={"lidar": LinearSensor(process_noise_var=(0.01, 0.01, 0.05, 0.05),
                                        measurement_noise_var=(0.1, 0.1, 1.0, 1.0))},
@@ -163,3 +165,10 @@ def test_per_model_association_leaves_out_the_models_too_unlikely() -> None:
         InteractingMultipleModel(models=[ConstantVelocity(), ConstantAcceleration()],
                                  transition_matrix=[[0.9, 0.1], [0.1, 0.9]],
                                  per_model_association=True, per_model_min_probability=0.6)
+
+
+def test_per_model_association_only_for_tracks_unseen_long_enough() -> None:
+    """``per_model_after_s``: the post was unseen 4 s; with 2 s its track associates per
+    model (keeps its identity), with 10 s by its mixture (a new track starts)."""
+    assert _post_drive(True, after_s=2.0)[51] == [0]
+    assert _post_drive(True, after_s=10.0)[51] == [0, 1]

@@ -431,7 +431,7 @@ class Tracker(Component):
         R_assoc = pred.R if errors is None else errors.association_noise(
             pred.R, tracks.x @ T.T + c)
         if self.filter_motion.associates_per_model and tracks.N and frame.M:
-            pairs, cost, admit = self._per_model_pairs(tracks, measure, T, c, z, frame.measures,
+            pairs, cost, admit = self._per_model_pairs(tracks, measure, T, c, z, frame,
                                                        errors, pred, R_assoc)
         else:
             pairs = self._candidates(pred.z_pred, pred.Pzz, z, R_assoc, frame.measures,
@@ -624,7 +624,7 @@ class Tracker(Component):
 
     def _per_model_pairs(self, tracks: TrackTable,
                          measure: Callable[[Array, Array], PredictedMeasurement], T: Array,
-                         c: Array, z: Array, measures: tuple[str, ...],
+                         c: Array, z: Array, frame: SensorFrame,
                          errors: FrameErrors | None, pred: PredictedMeasurement,
                          R_assoc: Array) -> tuple[PairSet, Array, NDArray[np.bool_]]:
         """The candidate pairs with each pair's cost and gate decision from the likeliest
@@ -632,11 +632,14 @@ class Tracker(Component):
         prediction is a candidate of its own (``N r`` rows), scored by the cost and the
         gate; a pair is admitted when some model's is, with the least cost among the
         admitted ones (else among all); with ``association_min_probability`` only the
-        models at least that likely take part. The pairs returned carry the mixture's
-        innovations (the associators read only their indices)."""
+        models at least that likely take part; with ``association_after_s`` only the
+        tracks whose last hit is at least that old, the others by their mixture. The
+        pairs returned carry the mixture's innovations (the associators read only their
+        indices)."""
         assert tracks.mode_x is not None and tracks.mode_P is not None
         N, r, n = tracks.mode_x.shape
         M = z.shape[0]
+        measures = frame.measures
         xs, Ps = tracks.mode_x.reshape(N * r, n), tracks.mode_P.reshape(N * r, n, n)
         pm = measure(xs, Ps)
         R_m = pm.R if errors is None else errors.association_noise(pm.R, xs @ T.T + c)
@@ -649,10 +652,19 @@ class Tracker(Component):
             cost_m = np.where(unlikely, np.inf, cost_m)
             admit_m = admit_m & ~unlikely
         key = (pp.track // r) * M + pp.det
+        after = self.filter_motion.association_after_s
+        if after > 0:       # the tracks hit lately: their mixture's pairs instead
+            recent = frame.t - tracks.last_hit_t < after
+            mixed = self._candidates(pred.z_pred, pred.Pzz, z, R_assoc, measures, pred.angular)
+            own = recent[mixed.track]
+            per = ~recent[pp.track // r]
+            key = np.concatenate([key[per], mixed.track[own] * M + mixed.det[own]])
+            cost_m = np.concatenate([cost_m[per], self.cost.cost(mixed)[own]])
+            admit_m = np.concatenate([admit_m[per], self.active_gate.admit(mixed)[own]])
         order = np.lexsort((cost_m, ~admit_m, key))    # per pair: admitted first, then cheapest
         _, first = np.unique(key[order], return_index=True)
         pick = order[first]                            # sorted by key: track, then detection
-        track, det = (pp.track[pick] // r).astype(np.intp), pp.det[pick]
+        track, det = (key[pick] // M).astype(np.intp), (key[pick] % M).astype(np.intp)
         y = kalman.wrap_angles(z[det] - pred.z_pred[track], pred.angular)
         pairs = PairSet(N=N, M=M, track=track, det=det, y=y, HPHt=pred.Pzz, R=R_assoc,
                         measures=measures)

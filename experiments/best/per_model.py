@@ -24,7 +24,10 @@ moving car's stationary model, all but impossible (probability ~1e-6) yet kept w
 car was last seen, took what stood there. The second variant, stated before its run with
 the same rule, lets only the models of probability 0.1 or more take part
 (``per_model_min_probability``); rejected too (bend 1.26 switches a minute, highway 0.82
-against 0.71). Writes ``per_model.csv`` beside this file (a run of some
+against 0.71), its in-view switches up too (0.16 -> 0.66 on the bend). The third,
+stated before its run with the same rule, keeps the in-view traffic on the mixture: only
+lost tracks (last hit 0.89 s ago or more, tracker=best's ``report_coast_s``) associate
+per model (``per_model_after_s``). Writes ``per_model.csv`` beside this file (a run of some
 ``--variants`` replaces only their rows).
 
     python experiments/best/per_model.py        # about 45 min on one core
@@ -49,6 +52,9 @@ VARIANTS = {
     "on": ["++tracker.motion.per_model_association=true"],
     "on, p >= 0.1": ["++tracker.motion.per_model_association=true",
                      "++tracker.motion.per_model_min_probability=0.1"],
+    "on, p >= 0.1, lost": ["++tracker.motion.per_model_association=true",
+                           "++tracker.motion.per_model_min_probability=0.1",
+                           "++tracker.motion.per_model_after_s=0.89"],
 }
 
 

@@ -202,6 +202,12 @@ class MotionModel(Component):
         prediction takes part (0: every model's)."""
         return 0.0
 
+    @property
+    def association_after_s(self) -> float:
+        """With :attr:`associates_per_model`: only tracks whose last hit is at least this
+        old (s) associate per model, the others by their mixture (0: every track)."""
+        return 0.0
+
     @abstractmethod
     def transition(self, dt: float) -> Array:
         """The (n, n) transition matrix for a step of ``dt`` seconds."""

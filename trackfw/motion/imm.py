@@ -77,6 +77,11 @@ class InteractingMultipleModel(MotionModel):
                     "probability is at least this take part (at most 1/r, so that one "
                     "always does): a moving car's all but impossible stationary model does "
                     "not take the detections of what stands where it was last seen")
+    per_model_after_s: float = Field(
+        default=0.0, ge=0,
+        description="with per_model_association: only tracks whose last hit is at least "
+                    "this old (s) associate per model; the others by their mixture (an "
+                    "object back in view, not the traffic in view)")
 
     @field_validator("models")
     @classmethod
@@ -144,6 +149,10 @@ class InteractingMultipleModel(MotionModel):
     @property
     def association_min_probability(self) -> float:
         return self.per_model_min_probability
+
+    @property
+    def association_after_s(self) -> float:
+        return self.per_model_after_s
 
     @cached_property
     def Pi(self) -> Array:
