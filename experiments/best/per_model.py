@@ -27,7 +27,8 @@ the same rule, lets only the models of probability 0.1 or more take part
 against 0.71), its in-view switches up too (0.16 -> 0.66 on the bend). The third,
 stated before its run with the same rule, keeps the in-view traffic on the mixture: only
 lost tracks (last hit 0.89 s ago or more, tracker=best's ``report_coast_s``) associate
-per model (``per_model_after_s``). Writes ``per_model.csv`` beside this file (a run of some
+per model (``per_model_after_s``); rejected too (bend 0.55 -> 0.71 switches a minute,
+highway unchanged at 0.71). Writes ``per_model.csv`` beside this file (a run of some
 ``--variants`` replaces only their rows).
 
     python experiments/best/per_model.py        # about 45 min on one core
