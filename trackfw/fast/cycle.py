@@ -92,12 +92,14 @@ from trackfw.fast.lsap import linear_sum_assignment
 from trackfw.fast.stages import (
     add_error_columns,
     apply_ego,
+    apply_ego_rows,
     combine,
     ego_map,
     error_matrix,
     lane_errors_per_track,
     measure,
     measure_rows,
+    measure_rows_all,
     mix,
     model_matrices,
     noise_at,
@@ -146,6 +148,22 @@ def _chol4(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
     """:func:`_chol_at` for ``m = 4``, the entries in scalars (the same operations in
     the same order). The noise by its row ``ir`` (not a view ``Rn[ir]``: a view per track
     costs reference counts)."""
+    _chol4_body(A, i, Rn, ir, add_noise, L)
+
+
+@njit(refcounts=False)
+def _chol4_rows(A: np.ndarray, N: int, Rn: np.ndarray, per_track: bool, add_noise: bool,
+                L: np.ndarray) -> None:
+    """:func:`_chol4` of every track ``i < N`` (the noise ``Rn[i]`` with ``per_track``,
+    else ``Rn[0]``), in one call: a call per track passes three array structures."""
+    for i in range(N):
+        _chol4_body(A, i, Rn, i if per_track else 0, add_noise, L)
+
+
+@njit(inline="always")
+def _chol4_body(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
+                L: np.ndarray) -> None:
+    """:func:`_chol4`'s arithmetic."""
     a00, a10, a11 = A[i, 0, 0], A[i, 1, 0], A[i, 1, 1]
     a20, a21, a22 = A[i, 2, 0], A[i, 2, 1], A[i, 2, 2]
     a30, a31, a32, a33 = A[i, 3, 0], A[i, 3, 1], A[i, 3, 2], A[i, 3, 3]
@@ -394,6 +412,43 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
                      XU, PU, o, W)
 
 
+@njit(inline="always")
+def _joseph_pairs(X: np.ndarray, P: np.ndarray, chosen_t: np.ndarray, chosen_d: np.ndarray,
+                  L: int, z: np.ndarray, zp: np.ndarray, y: np.ndarray, Pzz: np.ndarray,
+                  Pxz: np.ndarray, Rd: np.ndarray, Rn: np.ndarray, full: bool,
+                  Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool, n: int,
+                  m: int, XU: np.ndarray, PU: np.ndarray, W: np.ndarray) -> None:
+    """:func:`_joseph_rows`' loop."""
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        for a in range(m):
+            y[a] = z[j, a] - zp[i, a]
+        _joseph_body(X, P, i, y, Pzz, Pxz, i, Rd, Rn, i if full else 0, full, Hf, Hc, Hv,
+                     h_rows, n, m, XU, PU, p, W)
+
+
+@njit(refcounts=False)
+def _joseph_rows(X: np.ndarray, P: np.ndarray, chosen_t: np.ndarray, chosen_d: np.ndarray,
+                 L: int, z: np.ndarray, zp: np.ndarray, y: np.ndarray, Pzz: np.ndarray,
+                 Pxz: np.ndarray, Rd: np.ndarray, Rn: np.ndarray, full: bool,
+                 Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool, n: int,
+                 m: int, XU: np.ndarray, PU: np.ndarray, W: np.ndarray) -> None:
+    """:func:`_joseph` of every chosen pair ``p`` (track ``chosen_t[p]``, detection
+    ``chosen_d[p]``, ``y = z - zp``; the noise ``Rn[i]`` with ``full``) into ``XU[p],
+    PU[p]``, in one call: a call per pair passes thirteen array structures (some 130
+    words), which cost about as much as the update itself. Constant loop bounds for
+    4 states and 4 measured columns (a lone model's; the IMM updates per mode)."""
+    if n == 4 and m == 4 and not full:
+        _joseph_pairs(X, P, chosen_t, chosen_d, L, z, zp, y, Pzz, Pxz, Rd, Rn, False, Hf,
+                      Hc, Hv, h_rows, 4, 4, XU, PU, W)
+    elif n == 4 and m == 4:
+        _joseph_pairs(X, P, chosen_t, chosen_d, L, z, zp, y, Pzz, Pxz, Rd, Rn, True, Hf,
+                      Hc, Hv, h_rows, 4, 4, XU, PU, W)
+    else:
+        _joseph_pairs(X, P, chosen_t, chosen_d, L, z, zp, y, Pzz, Pxz, Rd, Rn, full, Hf,
+                      Hc, Hv, h_rows, n, m, XU, PU, W)
+
+
 @njit(refcounts=False)
 def _general_update(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
                     Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
@@ -446,9 +501,53 @@ def _admit(z: np.ndarray, j: int, zp: np.ndarray, i: int, Lg: np.ndarray, m: int
 
 
 @njit(refcounts=False)
-def _write_row(out: np.ndarray, k: int, n: int, r: int, X: np.ndarray, P: np.ndarray,
-               i: int, born: float, last: float, MX: np.ndarray, MP: np.ndarray,
-               MU: np.ndarray, im: int) -> None:
+def _write_updated(Fo: np.ndarray, Io: np.ndarray, L: int, n: int, r: int,
+                   XU: np.ndarray, PU: np.ndarray, chosen_t: np.ndarray, Fin: np.ndarray,
+                   Iin: np.ndarray, o_born: int, t: float, MX: np.ndarray, MP: np.ndarray,
+                   MU: np.ndarray) -> None:
+    """The paper management's rows of the updated tracks: row ``p`` from ``XU[p],
+    PU[p]`` of the track ``chosen_t[p]`` (one hit more, history shifted in a hit), in one
+    call (a call per row passes six array structures)."""
+    for p in range(L):
+        i = chosen_t[p]
+        _write_row_body(Fo, p, n, r, XU, PU, p, Fin[i, o_born], t, MX, MP, MU, i)
+        Io[p, I_ID] = Iin[i, I_ID]
+        Io[p, I_HITS] = Iin[i, I_HITS] + 1
+        Io[p, I_MISSES] = 0
+        Io[p, I_HISTORY] = (Iin[i, I_HISTORY] << 1) | 1
+        Io[p, I_STATUS] = Iin[i, I_STATUS]
+
+
+@njit(refcounts=False)
+def _write_kept(Fo: np.ndarray, Io: np.ndarray, N: int, n: int, r: int, keep: np.ndarray,
+                row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray, X: np.ndarray,
+                P: np.ndarray, new_born: np.ndarray, last: np.ndarray, MX: np.ndarray,
+                MP: np.ndarray, MU: np.ndarray, new_id: np.ndarray, Iin: np.ndarray,
+                hit: np.ndarray, miss: np.ndarray, hist: np.ndarray,
+                stat: np.ndarray) -> None:
+    """M-of-N's rows of the kept tracks (``keep[i]``), in track order: corrected
+    (``XU[row_of[i]]``) or predicted (``X[i]``), in one call."""
+    o = 0
+    for i in range(N):
+        if keep[i] == 0:
+            continue
+        p = row_of[i]
+        if p >= 0:
+            _write_row_body(Fo, o, n, r, XU, PU, p, new_born[i], last[i], MX, MP, MU, i)
+        else:
+            _write_row_body(Fo, o, n, r, X, P, i, new_born[i], last[i], MX, MP, MU, i)
+        Io[o, I_ID] = new_id[i]
+        Io[o, I_HITS] = Iin[i, I_HITS] + hit[i]
+        Io[o, I_MISSES] = miss[i]
+        Io[o, I_HISTORY] = hist[i]
+        Io[o, I_STATUS] = stat[i]
+        o += 1
+
+
+@njit(inline="always")
+def _write_row_body(out: np.ndarray, k: int, n: int, r: int, X: np.ndarray, P: np.ndarray,
+                    i: int, born: float, last: float, MX: np.ndarray, MP: np.ndarray,
+                    MU: np.ndarray, im: int) -> None:
     """Row ``k`` of the packed output from ``X[i], P[i]`` and the modes of ``im``."""
     for a in range(n):
         out[k, a] = X[i, a]
@@ -897,7 +996,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     lone_cv = (not imm and ci[CI_MODELS] == MOTION_CV and n == 4 and ci[CI_MODELS + 3] == 0
                and ci[CI_MODELS + 4] == 1 and ci[CI_MODELS + 5] == 2
                and ci[CI_MODELS + 6] == 3)
-    for i in range(N):
+    for i in range(0 if lone_cv else N):    # a lone CV: every track at once, below
         if imm:
             for j in range(r):
                 MU[i, j] = Fin[i, o_mu + j]
@@ -915,18 +1014,6 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 if has_ego:
                     apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
             combine(C, i, MX, MP, i, r, n, X, P, i)
-        elif lone_cv:
-            predict_cv_packed(Fin, i, dt, Qm, X, P, S)
-            if has_ego:
-                for a in range(n):
-                    MX[i, 0, a] = X[i, a]
-                    for b in range(n):
-                        MP[i, 0, a, b] = P[i, a, b]
-                apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
-                for a in range(n):
-                    X[i, a] = MX[i, 0, a]
-                    for b in range(n):
-                        P[i, a, b] = MP[i, 0, a, b]
         else:
             for a in range(n):
                 X0[0, a] = Fin[i, a]
@@ -943,6 +1030,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 X[i, a] = MX[i, 0, a]
                 for b in range(n):
                     P[i, a, b] = MP[i, 0, a, b]
+    if lone_cv:
+        predict_cv_packed(Fin, N, dt, Qm, X, P, S)
+        if has_ego:
+            apply_ego_rows(Tc, Tv, shift, X, P, MX, MP, N, n, S)
     # -- measurement prediction --------------------------------------------------------
     Hf = _fw(ws, of, (m, n))
     zc = _fw(ws, of, (m,))
@@ -969,13 +1060,13 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             for b in range(n):
                 Hf[a, b] = Hl[a, b]
     h_rows = row_entries(Hf, m, n, Hc, Hv)   # H by its (one or two) entries per row
-    for i in range(N):
+    if h_rows and not los:
+        measure_rows_all(Hc, Hv, zc, X, P, N, zp, Pzz, Pxz, n, m)
+    for i in range(N if los or not h_rows else 0):
         if los:
             error_matrix(ci, X[i, e0], X[i, e1], Bl)
             add_error_columns(ci, Hf, Bl, m, Hl)
             measure(Hl, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
-        elif h_rows:
-            measure_rows(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
         else:
             measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
     # the sensor noise: N_S shared (Rn[0]), or R_i per track at its predicted position
@@ -1009,13 +1100,12 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     need_innov = cost_cov == COV_INNOVATION or (is_chi2 and gate_cov == COV_INNOVATION)
     Lp = _fw(ws, of, (N, m, m))
     Li = _fw(ws, of, (N, m, m))
-    for i in range(N):
-        if m == 4:
-            if need_pred:
-                _chol4(Pzz, i, Rn, 0, False, Lp)
-            if need_innov:
-                _chol4(Pzz, i, Ra, i if ra_per else 0, True, Li)
-            continue
+    if m == 4:
+        if need_pred:
+            _chol4_rows(Pzz, N, Rn, False, False, Lp)
+        if need_innov:
+            _chol4_rows(Pzz, N, Ra, ra_per, True, Li)
+    for i in range(N if m != 4 else 0):
         if need_pred:
             _chol_at(Pzz, i, Rn, 0, False, Lp, m)
         if need_innov:
@@ -1149,18 +1239,19 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     ll = _fw(ws, of, (R1,))
     Rq = _fw(ws, of, (1, m, m))
     for p in range(L):
+        hit[chosen_t[p]] = 1
+        used[chosen_d[p]] = 1
+    if not imm and not los:
+        _joseph_rows(X, P, chosen_t, chosen_d, L, z, zp, yv, Pzz, Pxz, Rd, Rn, per_track, Hf,
+                     Hc, Hv, h_rows, n, m, XU, PU, W)
+    for p in range(L):
         i, j = chosen_t[p], chosen_d[p]
-        hit[i] = 1
-        used[j] = 1
         if not imm:
-            for a in range(m):
-                yv[a] = z[j, a] - zp[i, a]
             if los:
+                for a in range(m):
+                    yv[a] = z[j, a] - zp[i, a]
                 _general_update(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0,
                                 per_track, n, m, XU, PU, p, W)
-            else:
-                _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track,
-                        Hf, Hc, Hv, h_rows, n, m, XU, PU, p, W)
             continue
         mxi, mpi = MX[i], MP[i]
         for q in range(r):
@@ -1319,14 +1410,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         n_keep = L
         Fo = np.empty((L + B, width))
         Io = np.empty((L + B, INT_WIDTH), np.int64)
-        for p in range(L):
-            i = chosen_t[p]
-            _write_row(Fo, p, n, r, XU, PU, p, Fin[i, o_born], t, MX, MP, C, i)
-            Io[p, I_ID] = Iin[i, I_ID]
-            Io[p, I_HITS] = Iin[i, I_HITS] + 1
-            Io[p, I_MISSES] = 0
-            Io[p, I_HISTORY] = (Iin[i, I_HISTORY] << 1) | 1
-            Io[p, I_STATUS] = Iin[i, I_STATUS]
+        _write_updated(Fo, Io, L, n, r, XU, PU, chosen_t, Fin, Iin, o_born, t, MX, MP, C)
     else:
         keep = _iw(wi, oi, (N,))
         row_of = _iw(wi, oi, (N,))
@@ -1394,21 +1478,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                         break
         Fo = np.empty((n_keep + n_born, width))
         Io = np.empty((n_keep + n_born, INT_WIDTH), np.int64)
-        o = 0
-        for i in range(N):
-            if keep[i] == 0:
-                continue
-            p = row_of[i]
-            if p >= 0:
-                _write_row(Fo, o, n, r, XU, PU, p, new_born[i], last[i], MX, MP, C, i)
-            else:
-                _write_row(Fo, o, n, r, X, P, i, new_born[i], last[i], MX, MP, C, i)
-            Io[o, I_ID] = new_id[i]
-            Io[o, I_HITS] = Iin[i, I_HITS] + hit[i]
-            Io[o, I_MISSES] = miss[i]
-            Io[o, I_HISTORY] = hist[i]
-            Io[o, I_STATUS] = stat[i]
-            o += 1
+        _write_kept(Fo, Io, N, n, r, keep, row_of, XU, PU, X, P, new_born, last, MX, MP, C,
+                    new_id, Iin, hit, miss, hist, stat)
     row = n_keep - 1
     for b in range(B):
         if born[b] == 0:

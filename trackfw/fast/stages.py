@@ -356,6 +356,28 @@ def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
         _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, n, S)
 
 
+@njit(refcounts=False)
+def apply_ego_rows(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, X: np.ndarray,
+                   P: np.ndarray, MX: np.ndarray, MP: np.ndarray, N: int, n: int,
+                   S: np.ndarray) -> None:
+    """:func:`apply_ego` of every track's ``X[i], P[i]`` in place (through ``MX[i, 0],
+    MP[i, 0]``, as the cycle of a lone model does), in one call (constant loop bounds
+    for 4 components)."""
+    for i in range(N):
+        for a in range(n):
+            MX[i, 0, a] = X[i, a]
+            for b in range(n):
+                MP[i, 0, a, b] = P[i, a, b]
+        if n == 4:
+            _apply_ego_body(Tc, Tv, shift, MX, MP, i, 0, 4, S)
+        else:
+            _apply_ego_body(Tc, Tv, shift, MX, MP, i, 0, n, S)
+        for a in range(n):
+            X[i, a] = MX[i, 0, a]
+            for b in range(n):
+                P[i, a, b] = MP[i, 0, a, b]
+
+
 @njit
 def sensor_map(ci: np.ndarray, n: int, m: int, speed: float, yaw: float, Hf: np.ndarray,
                zc: np.ndarray) -> None:
@@ -481,12 +503,11 @@ def row_entries(A: np.ndarray, rows: int, cols: int, C: np.ndarray, V: np.ndarra
     return ok
 
 
-@njit(refcounts=False)
-def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
-                 P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray,
-                 o: int, n: int, m: int) -> None:
-    """:func:`measure` with ``Hf`` as its row entries (:func:`row_entries`): the same sums
-    over the entries that are not zero, in the same order."""
+@njit(inline="always")
+def _measure_rows_body(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
+                       P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray,
+                       Pxz: np.ndarray, o: int, n: int, m: int) -> None:
+    """:func:`measure_rows`' arithmetic."""
     for j in range(m):
         c0, c1, v0, v1 = Hc[j, 0], Hc[j, 1], Hv[j, 0], Hv[j, 1]
         acc = 0.0 + X[i, c0] * v0
@@ -508,28 +529,58 @@ def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
 
 
 @njit(refcounts=False)
-def predict_cv_packed(Fin: np.ndarray, i: int, dt: float, Qm: np.ndarray, X: np.ndarray,
+def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
+                 P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray,
+                 o: int, n: int, m: int) -> None:
+    """:func:`measure` with ``Hf`` as its row entries (:func:`row_entries`): the same sums
+    over the entries that are not zero, in the same order."""
+    _measure_rows_body(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, o, n, m)
+
+
+@njit(refcounts=False)
+def measure_rows_all(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
+                     P: np.ndarray, N: int, zp: np.ndarray, Pzz: np.ndarray,
+                     Pxz: np.ndarray, n: int, m: int) -> None:
+    """:func:`measure_rows` of every track ``X[i], P[i]`` into row ``i`` of the outputs,
+    in one call (a call per track passes a dozen array structures, which cost more
+    than the products), with constant loop bounds for states of 4 and 7 components and
+    4 measured columns."""
+    if n == 4 and m == 4:
+        for i in range(N):
+            _measure_rows_body(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, 4, 4)
+    elif n == 7 and m == 4:
+        for i in range(N):
+            _measure_rows_body(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, 7, 4)
+    else:
+        for i in range(N):
+            _measure_rows_body(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+
+
+@njit(refcounts=False)
+def predict_cv_packed(Fin: np.ndarray, N: int, dt: float, Qm: np.ndarray, X: np.ndarray,
                       P: np.ndarray, S: np.ndarray) -> None:
-    """Constant velocity on ``[x, y, vx, vy]`` straight from the packed row ``Fin[i]``
-    into ``X[i], P[i]`` (the closed form of :func:`predict_model` for a lone CV; ``Qm``
-    the model blocks, this model's the first). ``S[0]``, ``S[1]`` are indexed in place,
+    """Constant velocity on ``[x, y, vx, vy]`` straight from the packed rows ``Fin[i]``
+    into ``X[i], P[i]`` for the ``N`` tracks (the closed form of :func:`predict_model`
+    for a lone CV; ``Qm`` the model blocks, this model's the first), in one call: a call
+    per track passes seven array structures. ``S[0]``, ``S[1]`` are indexed in place,
     not taken as views: a view per track costs reference counts."""
-    for a in range(2):
-        X[i, a] = Fin[i, a] + Fin[i, a + 2] * dt
-        X[i, a + 2] = Fin[i, a + 2]
-    for c in range(4):          # T = F P
-        S[0, 0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
-        S[0, 1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
-        S[0, 2, c] = Fin[i, 12 + c]
-        S[0, 3, c] = Fin[i, 16 + c]
-    for a in range(4):          # U = (F P) F^T + Q
-        S[1, a, 0] = S[0, a, 0] + S[0, a, 2] * dt + Qm[0, a, 0]
-        S[1, a, 1] = S[0, a, 1] + S[0, a, 3] * dt + Qm[0, a, 1]
-        S[1, a, 2] = S[0, a, 2] + Qm[0, a, 2]
-        S[1, a, 3] = S[0, a, 3] + Qm[0, a, 3]
-    for a in range(4):
-        for b in range(4):
-            P[i, a, b] = 0.5 * (S[1, a, b] + S[1, b, a])
+    for i in range(N):
+        for a in range(2):
+            X[i, a] = Fin[i, a] + Fin[i, a + 2] * dt
+            X[i, a + 2] = Fin[i, a + 2]
+        for c in range(4):          # T = F P
+            S[0, 0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
+            S[0, 1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
+            S[0, 2, c] = Fin[i, 12 + c]
+            S[0, 3, c] = Fin[i, 16 + c]
+        for a in range(4):          # U = (F P) F^T + Q
+            S[1, a, 0] = S[0, a, 0] + S[0, a, 2] * dt + Qm[0, a, 0]
+            S[1, a, 1] = S[0, a, 1] + S[0, a, 3] * dt + Qm[0, a, 1]
+            S[1, a, 2] = S[0, a, 2] + Qm[0, a, 2]
+            S[1, a, 3] = S[0, a, 3] + Qm[0, a, 3]
+        for a in range(4):
+            for b in range(4):
+                P[i, a, b] = 0.5 * (S[1, a, b] + S[1, b, a])
 
 
 @njit
