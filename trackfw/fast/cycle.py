@@ -390,10 +390,13 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
             XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
     """:func:`_joseph_body` with the diagonal noise ``Rd`` or (``full``, a range-dependent
     sensor noise) the matrix ``Rn[ir]``, with constant loop bounds for the usual sizes
-    (4 or 5 states, 4 measured columns), which the compiler unrolls."""
+    (4, 5 or 7 states, 4 measured columns), which the compiler unrolls."""
     if full:
         if n == 4 and m == 4:
             _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 4, 4,
+                         XU, PU, o, W)
+        elif n == 7 and m == 4:
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 7, 4,
                          XU, PU, o, W)
         elif n == 5 and m == 4:
             _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 5, 4,
@@ -406,6 +409,9 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
                      XU, PU, o, W)
     elif n == 5 and m == 4:
         _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 5, 4,
+                     XU, PU, o, W)
+    elif n == 7 and m == 4:
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 7, 4,
                      XU, PU, o, W)
     else:
         _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, n, m,
@@ -457,7 +463,20 @@ def _general_update(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np
     """``kalman.gain_update`` without ``H`` (a measurement matrix per track: the
     line-of-sight error states): ``x + K y`` and ``P - K S K^T = P - K Pxz^T``,
     symmetrised, as :func:`_joseph_body` leaves them (the factor of ``S`` in ``W[0]``, the
-    reciprocals of its diagonal in ``W[4, 0]``, ``K`` in ``W[1]``)."""
+    reciprocals of its diagonal in ``W[4, 0]``, ``K`` in ``W[1]``); constant loop bounds
+    for 7 states and 4 measured columns with ``full`` (tracker=best's radar)."""
+    if full and n == 7 and m == 4:
+        _general_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, 7, 4, XU, PU, o, W)
+    else:
+        _general_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, full, n, m, XU, PU, o, W)
+
+
+@njit(inline="always")
+def _general_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+                  Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
+                  full: bool, n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
+                  W: np.ndarray) -> None:
+    """:func:`_general_update`'s arithmetic."""
     _gain_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, full, n, m, XU, o, W)
     for a in range(n):
         for b in range(a, n):
@@ -526,13 +545,19 @@ def _write_kept(Fo: np.ndarray, Io: np.ndarray, N: int, n: int, r: int, keep: np
                 hit: np.ndarray, miss: np.ndarray, hist: np.ndarray,
                 stat: np.ndarray) -> None:
     """M-of-N's rows of the kept tracks (``keep[i]``), in track order: corrected
-    (``XU[row_of[i]]``) or predicted (``X[i]``), in one call."""
+    (``XU[row_of[i]]``) or predicted (``X[i]``), in one call (constant loop bounds for
+    two models of 7 components, tracker=best)."""
     o = 0
     for i in range(N):
         if keep[i] == 0:
             continue
         p = row_of[i]
-        if p >= 0:
+        if n == 7 and r == 2:
+            if p >= 0:
+                _write_row_body(Fo, o, 7, 2, XU, PU, p, new_born[i], last[i], MX, MP, MU, i)
+            else:
+                _write_row_body(Fo, o, 7, 2, X, P, i, new_born[i], last[i], MX, MP, MU, i)
+        elif p >= 0:
             _write_row_body(Fo, o, n, r, XU, PU, p, new_born[i], last[i], MX, MP, MU, i)
         else:
             _write_row_body(Fo, o, n, r, X, P, i, new_born[i], last[i], MX, MP, MU, i)

@@ -347,11 +347,14 @@ def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
               MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
     """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
     with ``T`` as its row entries (:func:`row_entries`); constant loop bounds for states of
-    4 and 5 components (the compiler unrolls them)."""
+    4, 5 and 7 components (the compiler unrolls them; 7: CT with two sensor error
+    states, tracker=best)."""
     if n == 4:
         _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 4, S)
     elif n == 5:
         _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 5, S)
+    elif n == 7:
+        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 7, S)
     else:
         _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, n, S)
 
@@ -403,7 +406,19 @@ def sensor_map(ci: np.ndarray, n: int, m: int, speed: float, yaw: float, Hf: np.
 def measure(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
             zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int, m: int) -> None:
     """``zp = Hf x + zc``, ``Pzz = Hf P Hf^T``, ``Pxz = P Hf^T`` of ``X[i], P[i]`` into
-    row ``o`` of the outputs (zero entries of ``Hf`` skipped)."""
+    row ``o`` of the outputs (zero entries of ``Hf`` skipped); constant loop bounds for
+    7 states and 4 measured columns (tracker=best's line-of-sight radar)."""
+    if n == 7 and m == 4:
+        _measure_body(Hf, zc, X, P, i, zp, Pzz, Pxz, o, 7, 4)
+    else:
+        _measure_body(Hf, zc, X, P, i, zp, Pzz, Pxz, o, n, m)
+
+
+@njit(inline="always")
+def _measure_body(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
+                  zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int,
+                  m: int) -> None:
+    """:func:`measure`'s arithmetic."""
     for j in range(m):
         acc = 0.0
         for b in range(n):
@@ -472,11 +487,14 @@ def _combine_body(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: in
 def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
             X: np.ndarray, P: np.ndarray, o: int) -> None:
     """The moment-matched mixture ``X[o], P[o]`` of the modes ``MX[i], MP[i]`` with the
-    probabilities ``MU[iu]`` (constant loop bounds for two models of 5 or 4 components)."""
+    probabilities ``MU[iu]`` (constant loop bounds for two models of 4, 5 or 7
+    components)."""
     if r == 2 and n == 5:
         _combine_body(MU, iu, MX, MP, i, 2, 5, X, P, o)
     elif r == 2 and n == 4:
         _combine_body(MU, iu, MX, MP, i, 2, 4, X, P, o)
+    elif r == 2 and n == 7:
+        _combine_body(MU, iu, MX, MP, i, 2, 7, X, P, o)
     else:
         _combine_body(MU, iu, MX, MP, i, r, n, X, P, o)
 
