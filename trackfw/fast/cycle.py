@@ -80,7 +80,6 @@ from trackfw.fast.layout import (
     INT_WIDTH,
     MANAGER_PAPER,
     MAX_ERR,
-    MODEL_INTS,
     MOTION_CT,
     MOTION_CV,
     MOTION_IMM,
@@ -96,11 +95,11 @@ from trackfw.fast.stages import (
     combine,
     ego_map,
     error_matrix,
+    imm_predict_rows,
     lane_errors_per_track,
     measure,
     measure_rows,
     measure_rows_all,
-    mix,
     model_matrices,
     noise_at,
     predict_cv_packed,
@@ -871,10 +870,11 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
     return dropped
 
 
-@njit
+@njit(inline="always")
 def _error_cov(ci: np.ndarray, cf: np.ndarray, Bl: np.ndarray, a: int, b: int) -> float:
     """Entry ``(a, b)`` of ``B Sigma B^T``: the reporting sensor's error states'
-    stationary covariance in its measured columns (``Bl`` its ``B``)."""
+    stationary covariance in its measured columns (``Bl`` its ``B``). Inlined: the
+    association noise calls it m^2 times per track."""
     acc = 0.0
     for k in range(ci[CI_LERR_D]):
         acc += Bl[a, k] * cf[CF_ERR_BIRTH + ci[CI_LERR_J + k]] * Bl[b, k]
@@ -890,11 +890,12 @@ def _error_prior(ci: np.ndarray, cf: np.ndarray, Pb: np.ndarray, k: int) -> None
         Pb[k, e, e] = cf[CF_ERR_BIRTH + d]
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def _birth_gated(xb: np.ndarray, Pb: np.ndarray, b: int, kb: int, X: np.ndarray,
                  P: np.ndarray, i: int, gamma: float, cap: float) -> bool:
     """Whether the birth ``xb[b]`` (covariance ``Pb[kb]``) lies inside the position gate
-    of the track ``X[i], P[i]``: :func:`trackfw.management.m_of_n.birth_gated`."""
+    of the track ``X[i], P[i]``: :func:`trackfw.management.m_of_n.birth_gated`
+    (inlined: called per birth and kept track)."""
     e0 = xb[b, 0] - X[i, 0]
     e1 = xb[b, 1] - X[i, 1]
     if cap > 0 and e0 * e0 + e1 * e1 > cap * cap:
@@ -1021,40 +1022,25 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     lone_cv = (not imm and ci[CI_MODELS] == MOTION_CV and n == 4 and ci[CI_MODELS + 3] == 0
                and ci[CI_MODELS + 4] == 1 and ci[CI_MODELS + 5] == 2
                and ci[CI_MODELS + 6] == 3)
-    for i in range(0 if lone_cv else N):    # a lone CV: every track at once, below
-        if imm:
-            for j in range(r):
-                MU[i, j] = Fin[i, o_mu + j]
-                for a in range(n):
-                    MX[i, j, a] = Fin[i, o_mx + j * n + a]
-                    for b in range(n):
-                        MP[i, j, a, b] = Fin[i, o_mp + j * nn + a * n + b]
-            mix(MU, Pi, MX, MP, i, r, n, C, X0, P0, wmix)
-            for j in range(r):
-                predict_model(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled,
-                              True, S, Fj)
-                if D > 0:
-                    predict_errors(ci, cf, j, dt, Fj if ci[CI_MODELS + j * MODEL_INTS]
-                                   == MOTION_CT else Fm[j], X0, P0, MX, MP, i, ea)
-                if has_ego:
-                    apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
-            combine(C, i, MX, MP, i, r, n, X, P, i)
-        else:
-            for a in range(n):
-                X0[0, a] = Fin[i, a]
-                for b in range(n):
-                    P0[0, a, b] = Fin[i, n + a * n + b]
-            predict_model(ci, 0, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled, False,
-                          S, Fj)
-            if D > 0:
-                predict_errors(ci, cf, 0, dt, Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
-                               X0, P0, MX, MP, i, ea)
-            if has_ego:
-                apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
-            for a in range(n):
-                X[i, a] = MX[i, 0, a]
-                for b in range(n):
-                    P[i, a, b] = MP[i, 0, a, b]
+    if imm:
+        imm_predict_rows(ci, cf, Fin, N, r, n, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0, wmix,
+                         unmodelled, has_ego, Tc, Tv, shift, X, P, S, Fj, ea)
+    for i in range(0 if lone_cv or imm else N):   # a lone model (CV: below, at once)
+        for a in range(n):
+            X0[0, a] = Fin[i, a]
+            for b in range(n):
+                P0[0, a, b] = Fin[i, n + a * n + b]
+        predict_model(ci, 0, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled, False,
+                      S, Fj)
+        if D > 0:
+            predict_errors(ci, cf, 0, dt, Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
+                           X0, P0, MX, MP, i, ea)
+        if has_ego:
+            apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
+        for a in range(n):
+            X[i, a] = MX[i, 0, a]
+            for b in range(n):
+                P[i, a, b] = MP[i, 0, a, b]
     if lone_cv:
         predict_cv_packed(Fin, N, dt, Qm, X, P, S)
         if has_ego:

@@ -447,6 +447,15 @@ def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, 
     """IMM mixing of track ``i`` (``InteractingMultipleModel.mix``): predicted model
     probabilities ``C[i]`` (r) and mixed initial conditions ``X0`` (r, n), ``P0``;
     ``w`` (r, r) scratch: ``w[j, q]``, the weight of model ``q`` in model ``j``'s mixture."""
+    _mix_weights(MU, Pi, i, r, C, w)
+    for j in range(r):
+        combine(w, j, MX, MP, i, r, n, X0, P0, j)
+
+
+@njit(inline="always")
+def _mix_weights(MU: np.ndarray, Pi: np.ndarray, i: int, r: int, C: np.ndarray,
+                 w: np.ndarray) -> None:
+    """:func:`mix`'s predicted model probabilities ``C[i]`` and weights ``w``."""
     for j in range(r):
         acc = 0.0
         for q in range(r):
@@ -455,8 +464,90 @@ def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, 
     for q in range(r):
         for j in range(r):
             w[j, q] = MU[i, q] * Pi[q, j] / max(C[i, j], 1e-300)
+
+
+@njit(refcounts=False)
+def imm_predict_rows(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, N: int, r: int,
+                     n: int, dt: float, Fm: np.ndarray, Qm: np.ndarray, Pi: np.ndarray,
+                     MU: np.ndarray, MX: np.ndarray, MP: np.ndarray, C: np.ndarray,
+                     X0: np.ndarray, P0: np.ndarray, w: np.ndarray, unmodelled_var: float,
+                     has_ego: bool, Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray,
+                     X: np.ndarray, P: np.ndarray, S: np.ndarray, Fj: np.ndarray,
+                     ea: np.ndarray) -> None:
+    """The IMM's prediction of every track of the packed rows ``Fin``: its modes and
+    probabilities into ``MX[i], MP[i], MU[i]``, mixing (``C[i]``: the predicted model
+    probabilities), each model's prediction (with the error states) and the ego map in
+    place, the combined ``X[i], P[i]`` (``InteractingMultipleModel.predict``). In one
+    call: a call per track and stage passes some ten array structures each. For two
+    modes of 5 or 7 components (tracker=best_white, tracker=best) the mixing, the
+    linear models' prediction, the ego map and the combination are inlined with
+    constant loop bounds; other sizes call the stages' kernels."""
+    if r == 2 and n == 7:
+        for i in range(N):
+            _imm_predict_track(ci, cf, Fin, i, 2, 7, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
+                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               True)
+    elif r == 2 and n == 5:
+        for i in range(N):
+            _imm_predict_track(ci, cf, Fin, i, 2, 5, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
+                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               True)
+    else:
+        for i in range(N):
+            _imm_predict_track(ci, cf, Fin, i, r, n, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
+                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               False)
+
+
+@njit(inline="always")
+def _imm_predict_track(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, i: int, r: int,
+                       n: int, dt: float, Fm: np.ndarray, Qm: np.ndarray, Pi: np.ndarray,
+                       MU: np.ndarray, MX: np.ndarray, MP: np.ndarray, C: np.ndarray,
+                       X0: np.ndarray, P0: np.ndarray, w: np.ndarray,
+                       unmodelled_var: float, has_ego: bool, Tc: np.ndarray,
+                       Tv: np.ndarray, shift: np.ndarray, X: np.ndarray, P: np.ndarray,
+                       S: np.ndarray, Fj: np.ndarray, ea: np.ndarray, inlined: bool) -> None:
+    """:func:`imm_predict_rows` of track ``i`` (``inlined``: the stages' bodies inlined,
+    ``r`` and ``n`` constants)."""
+    nn = n * n
+    o_mx = n + nn + 2
+    o_mp = o_mx + r * n
+    o_mu = o_mp + r * nn
     for j in range(r):
-        combine(w, j, MX, MP, i, r, n, X0, P0, j)
+        MU[i, j] = Fin[i, o_mu + j]
+        for a in range(n):
+            MX[i, j, a] = Fin[i, o_mx + j * n + a]
+            for b in range(n):
+                MP[i, j, a, b] = Fin[i, o_mp + j * nn + a * n + b]
+    if inlined:
+        _mix_weights(MU, Pi, i, r, C, w)
+        for j in range(r):
+            _combine_body(w, j, MX, MP, i, r, n, X0, P0, j)
+    else:
+        mix(MU, Pi, MX, MP, i, r, n, C, X0, P0, w)
+    D = ci[CI_ERR_D]
+    for j in range(r):
+        base = CI_MODELS + j * MODEL_INTS
+        ct = ci[base] == MOTION_CT
+        if inlined and not ct and ci[base + 2] == 4:
+            _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, True, S, 4)
+        else:
+            predict_model(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, True, S,
+                          Fj)
+        if D > 0:
+            if ct:
+                predict_errors(ci, cf, j, dt, Fj, X0, P0, MX, MP, i, ea)
+            else:
+                predict_errors(ci, cf, j, dt, Fm[j], X0, P0, MX, MP, i, ea)
+        if has_ego:
+            if inlined:
+                _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, n, S)
+            else:
+                apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
+    if inlined:
+        _combine_body(C, i, MX, MP, i, r, n, X, P, i)
+    else:
+        combine(C, i, MX, MP, i, r, n, X, P, i)
 
 
 @njit(inline="always")
@@ -608,12 +699,13 @@ def range_noise(cf: np.ndarray) -> bool:
     return cf[CF_AZIMUTH_VAR] > 0.0 or cf[CF_AZIMUTH_RATE_VAR] > 0.0
 
 
-@njit
+@njit(inline="always")
 def cross_range(ci: np.ndarray, cf: np.ndarray, a: int, b: int, x: float, y: float) -> float:
     """Entry ``(a, b)`` of the measured columns' ``H G H^T`` at the position ``x, y``
     (``LinearSensor.cross_range_noise``: ``r^2 u u^T = [[y^2, -x y], [-x y, x^2]]`` times
     ``azimuth_noise_var`` on the position block, ``azimuth_rate_noise_var`` on the
-    velocity block, nothing across them)."""
+    velocity block, nothing across them). Inlined: :func:`noise_at` calls it m^2
+    times per track."""
     sa, sb = ci[CI_MEAS + a], ci[CI_MEAS + b]
     if sa < 2 and sb < 2:
         var = cf[CF_AZIMUTH_VAR]
