@@ -418,6 +418,185 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
 
 
 @njit(inline="always")
+def _joseph44(X: np.ndarray, P: np.ndarray, i: int, y0: float, y1: float, y2: float,
+              y3: float, Pzz: np.ndarray, Pxz: np.ndarray, io: int, rd0: float, rd1: float,
+              rd2: float, rd3: float, hv0: float, hv1: float, hv2: float, hv3: float,
+              XU: np.ndarray, PU: np.ndarray, o: int) -> None:
+    """:func:`_joseph_body` for 4 states, 4 measured columns, the diagonal noise
+    ``rd0 .. rd3`` and a diagonal ``H`` (``hv0 .. hv3``: the paper's lidar and radar,
+    ``H = I``), every entry in a scalar: the same operations in the same order, without
+    the scratch matrices (which the compiler must store and reload, not knowing that
+    they do not overlap the tracks' arrays). Writes only ``XU[o], PU[o]``."""
+    # S = Pzz + R = L L^T (the reciprocals of L's diagonal in r0 .. r3)
+    s = Pzz[io, 0, 0] + rd0
+    l00 = math.sqrt(s) if s > 0.0 else math.nan
+    r0 = 1.0 / l00
+    s = Pzz[io, 1, 0] + 0.0
+    l10 = s * r0
+    s = Pzz[io, 1, 1] + rd1
+    s -= l10 * l10
+    l11 = math.sqrt(s) if s > 0.0 else math.nan
+    r1 = 1.0 / l11
+    s = Pzz[io, 2, 0] + 0.0
+    l20 = s * r0
+    s = Pzz[io, 2, 1] + 0.0
+    s -= l20 * l10
+    l21 = s * r1
+    s = Pzz[io, 2, 2] + rd2
+    s -= l20 * l20
+    s -= l21 * l21
+    l22 = math.sqrt(s) if s > 0.0 else math.nan
+    r2 = 1.0 / l22
+    s = Pzz[io, 3, 0] + 0.0
+    l30 = s * r0
+    s = Pzz[io, 3, 1] + 0.0
+    s -= l30 * l10
+    l31 = s * r1
+    s = Pzz[io, 3, 2] + 0.0
+    s -= l30 * l20
+    s -= l31 * l21
+    l32 = s * r2
+    s = Pzz[io, 3, 3] + rd3
+    s -= l30 * l30
+    s -= l31 * l31
+    s -= l32 * l32
+    l33 = math.sqrt(s) if s > 0.0 else math.nan
+    r3 = 1.0 / l33
+    p00, p01, p02, p03 = Pxz[io, 0, 0], Pxz[io, 0, 1], Pxz[io, 0, 2], Pxz[io, 0, 3]
+    p10, p11, p12, p13 = Pxz[io, 1, 0], Pxz[io, 1, 1], Pxz[io, 1, 2], Pxz[io, 1, 3]
+    p20, p21, p22, p23 = Pxz[io, 2, 0], Pxz[io, 2, 1], Pxz[io, 2, 2], Pxz[io, 2, 3]
+    p30, p31, p32, p33 = Pxz[io, 3, 0], Pxz[io, 3, 1], Pxz[io, 3, 2], Pxz[io, 3, 3]
+    # K = Pxz S^-1, row by row: L w = Pxz^T's column, then L^T k = w
+    k00 = p00 * r0
+    k01 = (p01 - l10 * k00) * r1
+    k02 = ((p02 - l20 * k00) - l21 * k01) * r2
+    k03 = (((p03 - l30 * k00) - l31 * k01) - l32 * k02) * r3
+    k03 = k03 * r3
+    k02 = (k02 - l32 * k03) * r2
+    k01 = ((k01 - l21 * k02) - l31 * k03) * r1
+    k00 = (((k00 - l10 * k01) - l20 * k02) - l30 * k03) * r0
+    k10 = p10 * r0
+    k11 = (p11 - l10 * k10) * r1
+    k12 = ((p12 - l20 * k10) - l21 * k11) * r2
+    k13 = (((p13 - l30 * k10) - l31 * k11) - l32 * k12) * r3
+    k13 = k13 * r3
+    k12 = (k12 - l32 * k13) * r2
+    k11 = ((k11 - l21 * k12) - l31 * k13) * r1
+    k10 = (((k10 - l10 * k11) - l20 * k12) - l30 * k13) * r0
+    k20 = p20 * r0
+    k21 = (p21 - l10 * k20) * r1
+    k22 = ((p22 - l20 * k20) - l21 * k21) * r2
+    k23 = (((p23 - l30 * k20) - l31 * k21) - l32 * k22) * r3
+    k23 = k23 * r3
+    k22 = (k22 - l32 * k23) * r2
+    k21 = ((k21 - l21 * k22) - l31 * k23) * r1
+    k20 = (((k20 - l10 * k21) - l20 * k22) - l30 * k23) * r0
+    k30 = p30 * r0
+    k31 = (p31 - l10 * k30) * r1
+    k32 = ((p32 - l20 * k30) - l21 * k31) * r2
+    k33 = (((p33 - l30 * k30) - l31 * k31) - l32 * k32) * r3
+    k33 = k33 * r3
+    k32 = (k32 - l32 * k33) * r2
+    k31 = ((k31 - l21 * k32) - l31 * k33) * r1
+    k30 = (((k30 - l10 * k31) - l20 * k32) - l30 * k33) * r0
+    # x + K y
+    x0 = X[i, 0] + ((((0.0 + k00 * y0) + k01 * y1) + k02 * y2) + k03 * y3)
+    x1 = X[i, 1] + ((((0.0 + k10 * y0) + k11 * y1) + k12 * y2) + k13 * y3)
+    x2 = X[i, 2] + ((((0.0 + k20 * y0) + k21 * y1) + k22 * y2) + k23 * y3)
+    x3 = X[i, 3] + ((((0.0 + k30 * y0) + k31 * y1) + k32 * y2) + k33 * y3)
+    # B = P - K Pxz^T
+    b00 = P[i, 0, 0] - ((((0.0 + k00 * p00) + k01 * p01) + k02 * p02)
+                           + k03 * p03)
+    b01 = P[i, 0, 1] - ((((0.0 + k00 * p10) + k01 * p11) + k02 * p12)
+                           + k03 * p13)
+    b02 = P[i, 0, 2] - ((((0.0 + k00 * p20) + k01 * p21) + k02 * p22)
+                           + k03 * p23)
+    b03 = P[i, 0, 3] - ((((0.0 + k00 * p30) + k01 * p31) + k02 * p32)
+                           + k03 * p33)
+    b10 = P[i, 1, 0] - ((((0.0 + k10 * p00) + k11 * p01) + k12 * p02)
+                           + k13 * p03)
+    b11 = P[i, 1, 1] - ((((0.0 + k10 * p10) + k11 * p11) + k12 * p12)
+                           + k13 * p13)
+    b12 = P[i, 1, 2] - ((((0.0 + k10 * p20) + k11 * p21) + k12 * p22)
+                           + k13 * p23)
+    b13 = P[i, 1, 3] - ((((0.0 + k10 * p30) + k11 * p31) + k12 * p32)
+                           + k13 * p33)
+    b20 = P[i, 2, 0] - ((((0.0 + k20 * p00) + k21 * p01) + k22 * p02)
+                           + k23 * p03)
+    b21 = P[i, 2, 1] - ((((0.0 + k20 * p10) + k21 * p11) + k22 * p12)
+                           + k23 * p13)
+    b22 = P[i, 2, 2] - ((((0.0 + k20 * p20) + k21 * p21) + k22 * p22)
+                           + k23 * p23)
+    b23 = P[i, 2, 3] - ((((0.0 + k20 * p30) + k21 * p31) + k22 * p32)
+                           + k23 * p33)
+    b30 = P[i, 3, 0] - ((((0.0 + k30 * p00) + k31 * p01) + k32 * p02)
+                           + k33 * p03)
+    b31 = P[i, 3, 1] - ((((0.0 + k30 * p10) + k31 * p11) + k32 * p12)
+                           + k33 * p13)
+    b32 = P[i, 3, 2] - ((((0.0 + k30 * p20) + k31 * p21) + k32 * p22)
+                           + k33 * p23)
+    b33 = P[i, 3, 3] - ((((0.0 + k30 * p30) + k31 * p31) + k32 * p32)
+                           + k33 * p33)
+    # D = B H^T - K R
+    d00 = (0.0 + b00 * hv0) - k00 * rd0
+    d01 = (0.0 + b01 * hv1) - k01 * rd1
+    d02 = (0.0 + b02 * hv2) - k02 * rd2
+    d03 = (0.0 + b03 * hv3) - k03 * rd3
+    d10 = (0.0 + b10 * hv0) - k10 * rd0
+    d11 = (0.0 + b11 * hv1) - k11 * rd1
+    d12 = (0.0 + b12 * hv2) - k12 * rd2
+    d13 = (0.0 + b13 * hv3) - k13 * rd3
+    d20 = (0.0 + b20 * hv0) - k20 * rd0
+    d21 = (0.0 + b21 * hv1) - k21 * rd1
+    d22 = (0.0 + b22 * hv2) - k22 * rd2
+    d23 = (0.0 + b23 * hv3) - k23 * rd3
+    d30 = (0.0 + b30 * hv0) - k30 * rd0
+    d31 = (0.0 + b31 * hv1) - k31 * rd1
+    d32 = (0.0 + b32 * hv2) - k32 * rd2
+    d33 = (0.0 + b33 * hv3) - k33 * rd3
+    XU[o, 0], XU[o, 1], XU[o, 2], XU[o, 3] = x0, x1, x2, x3
+    # B - D K^T, symmetrised
+    v = b00 - ((((0.0 + d00 * k00) + d01 * k01) + d02 * k02) + d03 * k03)
+    PU[o, 0, 0] = v
+    v = b01 - ((((0.0 + d00 * k10) + d01 * k11) + d02 * k12) + d03 * k13)
+    v = 0.5 * (v + (b10 - ((((0.0 + d10 * k00) + d11 * k01) + d12 * k02)
+                         + d13 * k03)))
+    PU[o, 0, 1] = v
+    PU[o, 1, 0] = v
+    v = b02 - ((((0.0 + d00 * k20) + d01 * k21) + d02 * k22) + d03 * k23)
+    v = 0.5 * (v + (b20 - ((((0.0 + d20 * k00) + d21 * k01) + d22 * k02)
+                         + d23 * k03)))
+    PU[o, 0, 2] = v
+    PU[o, 2, 0] = v
+    v = b03 - ((((0.0 + d00 * k30) + d01 * k31) + d02 * k32) + d03 * k33)
+    v = 0.5 * (v + (b30 - ((((0.0 + d30 * k00) + d31 * k01) + d32 * k02)
+                         + d33 * k03)))
+    PU[o, 0, 3] = v
+    PU[o, 3, 0] = v
+    v = b11 - ((((0.0 + d10 * k10) + d11 * k11) + d12 * k12) + d13 * k13)
+    PU[o, 1, 1] = v
+    v = b12 - ((((0.0 + d10 * k20) + d11 * k21) + d12 * k22) + d13 * k23)
+    v = 0.5 * (v + (b21 - ((((0.0 + d20 * k10) + d21 * k11) + d22 * k12)
+                         + d23 * k13)))
+    PU[o, 1, 2] = v
+    PU[o, 2, 1] = v
+    v = b13 - ((((0.0 + d10 * k30) + d11 * k31) + d12 * k32) + d13 * k33)
+    v = 0.5 * (v + (b31 - ((((0.0 + d30 * k10) + d31 * k11) + d32 * k12)
+                         + d33 * k13)))
+    PU[o, 1, 3] = v
+    PU[o, 3, 1] = v
+    v = b22 - ((((0.0 + d20 * k20) + d21 * k21) + d22 * k22) + d23 * k23)
+    PU[o, 2, 2] = v
+    v = b23 - ((((0.0 + d20 * k30) + d21 * k31) + d22 * k32) + d23 * k33)
+    v = 0.5 * (v + (b32 - ((((0.0 + d30 * k20) + d31 * k21) + d32 * k22)
+                         + d33 * k23)))
+    PU[o, 2, 3] = v
+    PU[o, 3, 2] = v
+    v = b33 - ((((0.0 + d30 * k30) + d31 * k31) + d32 * k32) + d33 * k33)
+    PU[o, 3, 3] = v
+
+
+@njit(inline="always")
 def _joseph_pairs(X: np.ndarray, P: np.ndarray, chosen_t: np.ndarray, chosen_d: np.ndarray,
                   L: int, z: np.ndarray, zp: np.ndarray, y: np.ndarray, Pzz: np.ndarray,
                   Pxz: np.ndarray, Rd: np.ndarray, Rn: np.ndarray, full: bool,
@@ -442,8 +621,20 @@ def _joseph_rows(X: np.ndarray, P: np.ndarray, chosen_t: np.ndarray, chosen_d: n
     ``chosen_d[p]``, ``y = z - zp``; the noise ``Rn[i]`` with ``full``) into ``XU[p],
     PU[p]``, in one call: a call per pair passes thirteen array structures (some 130
     words), which cost about as much as the update itself. Constant loop bounds for
-    4 states and 4 measured columns (a lone model's; the IMM updates per mode)."""
-    if n == 4 and m == 4 and not full:
+    4 states and 4 measured columns (a lone model's; the IMM updates per mode), and the
+    closed form :func:`_joseph44` when ``H`` is diagonal."""
+    diagonal = h_rows and n == 4 and m == 4 and not full
+    for j in range(m if diagonal else 0):
+        diagonal = diagonal and Hc[j, 0] == j and Hc[j, 1] < 0
+    if diagonal:
+        rd0, rd1, rd2, rd3 = Rd[0], Rd[1], Rd[2], Rd[3]
+        hv0, hv1, hv2, hv3 = Hv[0, 0], Hv[1, 0], Hv[2, 0], Hv[3, 0]
+        for p in range(L):
+            i, j = chosen_t[p], chosen_d[p]
+            _joseph44(X, P, i, z[j, 0] - zp[i, 0], z[j, 1] - zp[i, 1], z[j, 2] - zp[i, 2],
+                      z[j, 3] - zp[i, 3], Pzz, Pxz, i, rd0, rd1, rd2, rd3, hv0, hv1, hv2,
+                      hv3, XU, PU, p)
+    elif n == 4 and m == 4 and not full:
         _joseph_pairs(X, P, chosen_t, chosen_d, L, z, zp, y, Pzz, Pxz, Rd, Rn, False, Hf,
                       Hc, Hv, h_rows, 4, 4, XU, PU, W)
     elif n == 4 and m == 4:
@@ -482,6 +673,72 @@ def _general_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.n
             v = 0.5 * (W[2, a, b] + W[2, b, a])
             PU[o, a, b] = v
             PU[o, b, a] = v
+
+
+@njit(refcounts=False)
+def _imm_update_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
+                      chosen_d: np.ndarray, L: int, z: np.ndarray, MX: np.ndarray,
+                      MP: np.ndarray, C: np.ndarray, r: int, n: int, m: int, los: bool,
+                      h_rows: bool, per_track: bool, e0: int, e1: int, Bl: np.ndarray,
+                      Hf: np.ndarray, Hl: np.ndarray, Hc: np.ndarray, Hv: np.ndarray,
+                      zc: np.ndarray, zq: np.ndarray, Pzq: np.ndarray, Pxq: np.ndarray,
+                      yv: np.ndarray, Rq: np.ndarray, Rd: np.ndarray, Rn: np.ndarray,
+                      xq: np.ndarray, Pq: np.ndarray, W: np.ndarray, ll: np.ndarray,
+                      XU: np.ndarray, PU: np.ndarray) -> None:
+    """The IMM's correction of every chosen pair ``p`` (track ``chosen_t[p]``, detection
+    ``chosen_d[p]``): each mode's measurement prediction, Kalman update (Joseph form, or
+    without ``H`` for the line-of-sight error states) and likelihood, the modes in place
+    in ``MX[i], MP[i]``, the model probabilities ``C[i]`` (``InteractingMultipleModel.
+    posterior``) and the combination into ``XU[p], PU[p]``. One call for every pair,
+    compiled without reference counts: the per-track views ``MX[i]``, ``MP[i]`` cost
+    none here (in the driver, two atomic operations each)."""
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        mxi, mpi = MX[i], MP[i]
+        for q in range(r):
+            if los:     # B at the mode's own state, as the numpy path's measure(modes)
+                error_matrix(ci, mxi[q, e0], mxi[q, e1], Bl)
+                add_error_columns(ci, Hf, Bl, m, Hl)
+                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            elif h_rows:
+                measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            else:
+                measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            for a in range(m):
+                yv[a] = z[j, a] - zq[0, a]
+            if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
+                noise_at(ci, cf, m, mxi[q, e0], mxi[q, e1], Rq, 0)
+            if los:
+                _general_update(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
+                                per_track, n, m, xq, Pq, 0, W)
+            else:
+                _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
+                        per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
+            d2 = 0.0
+            det_l = 1.0           # whitening by the factor of S left in W[0] (and
+            for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
+                s = 0.0
+                for b in range(a):
+                    s += W[0, a, b] * W[1, SCRATCH - 1, b]
+                W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
+                d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
+                det_l *= W[0, a, a]
+            ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
+            for a in range(n):
+                MX[i, q, a] = xq[0, a]
+                for b in range(n):
+                    MP[i, q, a, b] = Pq[0, a, b]
+        top = -np.inf
+        for q in range(r):   # InteractingMultipleModel.posterior
+            ll[q] = math.log(max(C[i, q], 1e-300)) + ll[q]
+            top = max(top, ll[q])
+        tot = 0.0
+        for q in range(r):
+            ll[q] = math.exp(ll[q] - top)
+            tot += ll[q]
+        for q in range(r):
+            C[i, q] = ll[q] / tot
+        combine(C, i, MX, MP, i, r, n, XU, PU, p)
 
 
 @njit
@@ -1255,60 +1512,16 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     if not imm and not los:
         _joseph_rows(X, P, chosen_t, chosen_d, L, z, zp, yv, Pzz, Pxz, Rd, Rn, per_track, Hf,
                      Hc, Hv, h_rows, n, m, XU, PU, W)
-    for p in range(L):
+    for p in range(L if los and not imm else 0):
         i, j = chosen_t[p], chosen_d[p]
-        if not imm:
-            if los:
-                for a in range(m):
-                    yv[a] = z[j, a] - zp[i, a]
-                _general_update(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0,
-                                per_track, n, m, XU, PU, p, W)
-            continue
-        mxi, mpi = MX[i], MP[i]
-        for q in range(r):
-            if los:     # B at the mode's own state, as the numpy path's measure(modes)
-                error_matrix(ci, mxi[q, e0], mxi[q, e1], Bl)
-                add_error_columns(ci, Hf, Bl, m, Hl)
-                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
-            elif h_rows:
-                measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
-            else:
-                measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
-            for a in range(m):
-                yv[a] = z[j, a] - zq[0, a]
-            if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
-                noise_at(ci, cf, m, mxi[q, e0], mxi[q, e1], Rq, 0)
-            if los:
-                _general_update(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
-                                per_track, n, m, xq, Pq, 0, W)
-            else:
-                _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
-                        per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
-            d2 = 0.0
-            det_l = 1.0           # whitening by the factor of S left in W[0] (and
-            for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
-                s = 0.0
-                for b in range(a):
-                    s += W[0, a, b] * W[1, SCRATCH - 1, b]
-                W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
-                d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
-                det_l *= W[0, a, a]
-            ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
-            for a in range(n):
-                MX[i, q, a] = xq[0, a]
-                for b in range(n):
-                    MP[i, q, a, b] = Pq[0, a, b]
-        top = -np.inf
-        for q in range(r):   # InteractingMultipleModel.posterior
-            ll[q] = math.log(max(C[i, q], 1e-300)) + ll[q]
-            top = max(top, ll[q])
-        tot = 0.0
-        for q in range(r):
-            ll[q] = math.exp(ll[q] - top)
-            tot += ll[q]
-        for q in range(r):
-            C[i, q] = ll[q] / tot
-        combine(C, i, MX, MP, i, r, n, XU, PU, p)
+        for a in range(m):
+            yv[a] = z[j, a] - zp[i, a]
+        _general_update(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track,
+                        n, m, XU, PU, p, W)
+    if imm:
+        _imm_update_pairs(ci, cf, chosen_t, chosen_d, L, z, MX, MP, C, r, n, m, los, h_rows,
+                          per_track, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, zq, Pzq, Pxq, yv, Rq, Rd,
+                          Rn, xq, Pq, W, ll, XU, PU)
     # -- births: the linear sensor's initiate, in the tracking frame -------------------
     B = 0
     for j in range(M):
