@@ -98,10 +98,12 @@ from trackfw.fast.stages import (
     imm_predict_rows,
     lane_errors_per_track,
     measure,
+    measure_los_rows,
     measure_rows,
     measure_rows_all,
     model_matrices,
     noise_at,
+    noise_rows,
     predict_cv_packed,
     predict_errors,
     predict_model,
@@ -1330,20 +1332,16 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     h_rows = row_entries(Hf, m, n, Hc, Hv)   # H by its (one or two) entries per row
     if h_rows and not los:
         measure_rows_all(Hc, Hv, zc, X, P, N, zp, Pzz, Pxz, n, m)
-    for i in range(N if los or not h_rows else 0):
-        if los:
-            error_matrix(ci, X[i, e0], X[i, e1], Bl)
-            add_error_columns(ci, Hf, Bl, m, Hl)
-            measure(Hl, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
-        else:
-            measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+    if los:
+        measure_los_rows(ci, Hf, Bl, Hl, zc, X, P, N, zp, Pzz, Pxz, n, m, e0, e1)
+    for i in range(N if not los and not h_rows else 0):
+        measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
     # the sensor noise: N_S shared (Rn[0]), or R_i per track at its predicted position
     px, py = ci[CI_POS_X], ci[CI_POS_Y]
     per_track = range_noise(cf)
     Rn = _fw(ws, of, (N if per_track else 1, m, m))
     if per_track:
-        for i in range(N):
-            noise_at(ci, cf, m, X[i, e0], X[i, e1], Rn, i)
+        noise_rows(ci, cf, m, X, e0, e1, N, Rn)
     else:
         Rn[0, :, :] = 0.0
         for j in range(m):

@@ -265,11 +265,12 @@ def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarra
     _scatter(ci, base, 5, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def _scatter(ci: np.ndarray, base: int, k: int, n: int, S: np.ndarray, MX: np.ndarray,
              MP: np.ndarray, i: int, j: int, unmodelled_var: float, embed: bool) -> None:
     """The predicted ``S[3, 1], S[1]`` (model components) into ``MX[i, j], MP[i, j]``,
-    symmetrised; with ``embed`` the other components reset."""
+    symmetrised; with ``embed`` the other components reset (inlined into the
+    predictions)."""
     if embed:
         for a in range(n):
             MX[i, j, a] = 0.0
@@ -480,8 +481,9 @@ def imm_predict_rows(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, N: int, r:
     place, the combined ``X[i], P[i]`` (``InteractingMultipleModel.predict``). In one
     call: a call per track and stage passes some ten array structures each. For two
     modes of 5 or 7 components (tracker=best_white, tracker=best) the mixing, the
-    linear models' prediction, the ego map and the combination are inlined with
-    constant loop bounds; other sizes call the stages' kernels."""
+    linear models' prediction, the error states' prediction, the ego map and the
+    combination are inlined with constant loop bounds (the CT model calls its kernel);
+    other sizes call the stages' kernels."""
     if r == 2 and n == 7:
         for i in range(N):
             _imm_predict_track(ci, cf, Fin, i, 2, 7, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
@@ -534,7 +536,12 @@ def _imm_predict_track(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, i: int, 
         else:
             predict_model(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, True, S,
                           Fj)
-        if D > 0:
+        if D > 0 and inlined:
+            if ct:
+                _predict_errors_body(ci, cf, j, dt, Fj, X0, P0, MX, MP, i, ea)
+            else:
+                _predict_errors_body(ci, cf, j, dt, Fm[j], X0, P0, MX, MP, i, ea)
+        elif D > 0:
             if ct:
                 predict_errors(ci, cf, j, dt, Fj, X0, P0, MX, MP, i, ea)
             else:
@@ -666,6 +673,33 @@ def measure_rows_all(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarr
 
 
 @njit(refcounts=False)
+def measure_los_rows(ci: np.ndarray, Hf: np.ndarray, Bl: np.ndarray, Hl: np.ndarray,
+                     zc: np.ndarray, X: np.ndarray, P: np.ndarray, N: int, zp: np.ndarray,
+                     Pzz: np.ndarray, Pxz: np.ndarray, n: int, m: int, e0: int,
+                     e1: int) -> None:
+    """:func:`measure` of every track with its own ``H`` (``Hf`` plus the reporting
+    sensor's error states' ``B`` at the track's predicted position ``X[i, e0], X[i,
+    e1]``: the line-of-sight and angular frames; ``Bl``, ``Hl`` scratch), in one call
+    (constant loop bounds for 7 states and 4 measured columns)."""
+    for i in range(N):
+        error_matrix(ci, X[i, e0], X[i, e1], Bl)
+        add_error_columns(ci, Hf, Bl, m, Hl)
+        if n == 7 and m == 4:
+            _measure_body(Hl, zc, X, P, i, zp, Pzz, Pxz, i, 7, 4)
+        else:
+            _measure_body(Hl, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+
+
+@njit(refcounts=False)
+def noise_rows(ci: np.ndarray, cf: np.ndarray, m: int, X: np.ndarray, e0: int, e1: int,
+               N: int, Rn: np.ndarray) -> None:
+    """:func:`noise_at` of every track at its predicted position into ``Rn[i]``, in one
+    call."""
+    for i in range(N):
+        noise_at(ci, cf, m, X[i, e0], X[i, e1], Rn, i)
+
+
+@njit(refcounts=False)
 def predict_cv_packed(Fin: np.ndarray, N: int, dt: float, Qm: np.ndarray, X: np.ndarray,
                       P: np.ndarray, S: np.ndarray) -> None:
     """Constant velocity on ``[x, y, vx, vy]`` straight from the packed rows ``Fin[i]``
@@ -719,7 +753,7 @@ def cross_range(ci: np.ndarray, cf: np.ndarray, a: int, b: int, x: float, y: flo
     return var * (y * y if sa == 0 else x * x)
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def noise_at(ci: np.ndarray, cf: np.ndarray, m: int, x: float, y: float, Rn: np.ndarray,
              k: int) -> None:
     """``Rn[k] = N_S + H G H^T`` (m, m) at the position ``x, y`` (``LinearSensor.
@@ -747,6 +781,14 @@ def predict_errors(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndar
     ``MX[i, j], MP[i, j]`` (``ErrorAugmented.predict``): ``e' = mu + a (e - mu)``,
     ``P_ee' = P_ee a a^T + diag(q)`` (symmetrised), ``P_ke' = F P_ke a`` with the model's
     Jacobian ``F`` over its ``k`` components; ``ea`` (2, MAX_ERR) scratch."""
+    _predict_errors_body(ci, cf, j, dt, F, X0, P0, MX, MP, i, ea)
+
+
+@njit(inline="always")
+def _predict_errors_body(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndarray,
+                         X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray,
+                         i: int, ea: np.ndarray) -> None:
+    """:func:`predict_errors`' arithmetic."""
     D = ci[CI_ERR_D]
     base = CI_MODELS + j * MODEL_INTS
     k = ci[base + 2]
@@ -784,7 +826,7 @@ def lane_errors_per_track(ci: np.ndarray) -> bool:
     return ci[CI_LERR_D] > 0 and ci[CI_LERR_FRAME] != ERR_FRAME_SENSOR
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
     """``B`` (m, d) of the reporting sensor's error states at the position ``x, y``
     (``FrameErrors.at``): each state on its column; a line-of-sight pair rotated by the
@@ -809,7 +851,7 @@ def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
         Bl[rx, jc], Bl[ry, jc] = -sn * rng, c * rng
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def add_error_columns(ci: np.ndarray, Hf: np.ndarray, Bl: np.ndarray, m: int,
                       Hl: np.ndarray) -> None:
     """``Hl = Hf`` with ``B`` (``Bl``) added on the error states' columns: the
