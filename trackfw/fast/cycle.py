@@ -144,19 +144,11 @@ def _chol_at(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool, L:
 
 
 @njit(refcounts=False)
-def _chol4(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
-           L: np.ndarray) -> None:
-    """:func:`_chol_at` for ``m = 4``, the entries in scalars (the same operations in
-    the same order). The noise by its row ``ir`` (not a view ``Rn[ir]``: a view per track
-    costs reference counts)."""
-    _chol4_body(A, i, Rn, ir, add_noise, L)
-
-
-@njit(refcounts=False)
 def _chol4_rows(A: np.ndarray, N: int, Rn: np.ndarray, per_track: bool, add_noise: bool,
                 L: np.ndarray) -> None:
-    """:func:`_chol4` of every track ``i < N`` (the noise ``Rn[i]`` with ``per_track``,
-    else ``Rn[0]``), in one call: a call per track passes three array structures."""
+    """:func:`_chol_at` for ``m = 4`` of every track ``i < N`` (the noise ``Rn[i]`` with
+    ``per_track``, else ``Rn[0]``), in one call: a call per track passes three array
+    structures."""
     for i in range(N):
         _chol4_body(A, i, Rn, i if per_track else 0, add_noise, L)
 
@@ -164,7 +156,9 @@ def _chol4_rows(A: np.ndarray, N: int, Rn: np.ndarray, per_track: bool, add_nois
 @njit(inline="always")
 def _chol4_body(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
                 L: np.ndarray) -> None:
-    """:func:`_chol4`'s arithmetic."""
+    """:func:`_chol_at` for ``m = 4``, the entries in scalars (the same operations in
+    the same order). The noise by its row ``ir`` (not a view ``Rn[ir]``: a view per track
+    costs reference counts)."""
     a00, a10, a11 = A[i, 0, 0], A[i, 1, 0], A[i, 1, 1]
     a20, a21, a22 = A[i, 2, 0], A[i, 2, 1], A[i, 2, 2]
     a30, a31, a32, a33 = A[i, 3, 0], A[i, 3, 1], A[i, 3, 2], A[i, 3, 3]
@@ -196,6 +190,29 @@ def _chol4_body(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
 def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
     """``y^T C^-1 y`` of ``y = z[j] - zp[i]`` with ``C = L[i] L[i]^T``: forward
     substitution in scalars, in the order of ``kalman.whitened_sq``."""
+    return _d2_body(z, j, zp, i, L, m)
+
+
+@njit(refcounts=False)
+def _nis_pairs(Pzz: np.ndarray, Rn: np.ndarray, per_track: bool, refactor: bool,
+               Li: np.ndarray, z: np.ndarray, zp: np.ndarray, chosen_t: np.ndarray,
+               chosen_d: np.ndarray, L: int, m: int, nis: np.ndarray) -> None:
+    """``nis[p]``: ``y^T S^-1 y`` of every chosen pair at the predicted state, with
+    ``refactor`` the factor of ``S = Pzz + R`` (``Rn[i]`` with ``per_track``) into
+    ``Li[i]`` first (the cost and gate used another covariance), in one call."""
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        if refactor:
+            if m == 4:
+                _chol4_body(Pzz, i, Rn, i if per_track else 0, True, Li)
+            else:
+                _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
+        nis[p] = _d2_body(z, j, zp, i, Li, m)
+
+
+@njit(inline="always")
+def _d2_body(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
+    """:func:`_d2`'s arithmetic."""
     w0 = (z[j, 0] - zp[i, 0]) / L[i, 0, 0]
     d2 = w0 * w0
     if m > 1:
@@ -229,6 +246,15 @@ def _d2_4(y0: float, y1: float, y2: float, y3: float, l00: float, l10: float, l1
 
 
 @njit(refcounts=False)
+def _cost_rows(z: np.ndarray, zp: np.ndarray, L: np.ndarray, N: int, M: int, m: int,
+               out: np.ndarray, logdet: np.ndarray, nll: bool) -> None:
+    """:func:`_cost_row` of every track ``i`` into ``out[i * M:]`` (plus ``logdet[i]``
+    with ``nll``), in one call."""
+    for i in range(N):
+        _cost_row(z, zp, L, i, M, m, out, i * M, logdet[i], nll)
+
+
+@njit(inline="always")
 def _cost_row(z: np.ndarray, zp: np.ndarray, L: np.ndarray, i: int, M: int, m: int,
               out: np.ndarray, k0: int, add: float, nll: bool) -> None:
     """``out[k0 + j]``: ``d2`` of track ``i`` and every detection ``j`` (plus ``add``
@@ -1416,8 +1442,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     if every_pair and not sparse:
         # the paper's full Hungarian over every pair, then the gate
         Cf = _fw(ws, of, (N * M,))
-        for i in range(N):
-            _cost_row(z, zp, Lc, i, M, m, Cf, i * M, logdet[i], nll)
+        _cost_rows(z, zp, Lc, N, M, m, Cf, logdet, nll)
         Cm = Cf.reshape(N, M)
         rows = _iw(wi, oi, (min(N, M),))
         cols = _iw(wi, oi, (min(N, M),))
@@ -1431,9 +1456,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     else:
         if sparse:
             cand_t, cand_d = _grid_pairs(zp, z, px, py, radius)
-        else:
-            cand_t = np.empty(0, np.int64)
-            cand_d = np.empty(0, np.int64)
+        else:   # unread (K below is N M); no allocation
+            cand_t = _iw(wi, oi, (0,))
+            cand_d = _iw(wi, oi, (0,))
         K = cand_t.shape[0] if sparse else N * M
         pt = _iw(wi, oi, (K,))
         pd = _iw(wi, oi, (K,))
@@ -1480,15 +1505,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 L += 1
     # -- NIS of every update: y^T S^-1 y with S = H P H^T + R at the predicted state
     # (the numpy path's TrackerState.nis, in the order of the chosen pairs) ------------
-    nis = np.empty(L)
-    for p in range(L):
-        i, j = chosen_t[p], chosen_d[p]
-        if not need_innov or assoc_extra:   # factor the updated tracks' S (with R)
-            if m == 4:
-                _chol4(Pzz, i, Rn, i if per_track else 0, True, Li)
-            else:
-                _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
-        nis[p] = _d2(z, j, zp, i, Li, m)
+    nis = np.empty(L)   # (without need_innov or with assoc_extra: factor S with R)
+    _nis_pairs(Pzz, Rn, per_track, not need_innov or assoc_extra, Li, z, zp, chosen_t,
+               chosen_d, L, m, nis)
     # -- correction --------------------------------------------------------------------
     hit = _iw(wi, oi, (N,))
     hit[:] = 0

@@ -116,15 +116,15 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
             Qm[2, 2] = Qm[3, 3] = second
         return
     order = 2 if kind == MOTION_CA else 1
-    G = np.empty(3)
-    G[0], G[1], G[2] = 0.5 * dt ** 2, dt, 1.0
     for p in range(order + 1):
         for q in range(order + 1):
             if noise == NOISE_CONTINUOUS:
                 e = 2 * order + 1 - p - q
                 v = psd * math.pow(dt, e) / (_factorial(order - p) * _factorial(order - q) * e)
-            else:
-                v = psd * (G[p] * G[q])
+            else:   # G = (dt^2 / 2, dt, 1)
+                gp = 0.5 * dt ** 2 if p == 0 else (dt if p == 1 else 1.0)
+                gq = 0.5 * dt ** 2 if q == 0 else (dt if q == 1 else 1.0)
+                v = psd * (gp * gq)
             for axis in range(2):
                 Qm[2 * p + axis, 2 * q + axis] = v
     if kind == MOTION_CT:
@@ -387,20 +387,22 @@ def sensor_map(ci: np.ndarray, n: int, m: int, speed: float, yaw: float, Hf: np.
                zc: np.ndarray) -> None:
     """The linear sensor's ``z = Hf x + zc`` (m, n) for the tracking frame: the state's
     ``x, y, vx, vy`` to the ``relative_rate`` quantities ``s`` (``Tracker.sensor_map``),
-    then the measured columns of ``s``."""
-    T = np.zeros((4, n))
-    c = np.zeros(4)
-    for k in range(4):
-        T[k, ci[CI_E + k]] = 1.0
-    if ci[CI_VELOCITY] == VELOCITY_OVER_GROUND:   # affine_to_relative_rate
-        T[2, ci[CI_E + 1]] += yaw
-        T[3, ci[CI_E]] -= yaw
-        c[2] = -speed
+    then the measured columns of ``s``: row ``k`` of that map is ``1`` at the state's
+    index of ``s_k``, plus (over ground) ``0 + yaw`` at ``y``'s for ``vx`` and ``0 - yaw``
+    at ``x``'s for ``vy``, the offset ``-speed`` for ``vx`` (written without the (4, n)
+    map itself: two allocations a cycle)."""
+    over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND   # affine_to_relative_rate
     for j in range(m):
         row = ci[CI_MEAS + j]
-        zc[j] = c[row]
         for b in range(n):
-            Hf[j, b] = T[row, b]
+            Hf[j, b] = 0.0
+        Hf[j, ci[CI_E + row]] = 1.0
+        zc[j] = 0.0
+        if over_ground and row == 2:
+            Hf[j, ci[CI_E + 1]] = 0.0 + yaw
+            zc[j] = -speed
+        if over_ground and row == 3:
+            Hf[j, ci[CI_E]] = 0.0 - yaw
 
 
 @njit(refcounts=False)
