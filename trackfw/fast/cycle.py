@@ -80,7 +80,6 @@ from trackfw.fast.layout import (
     INT_WIDTH,
     MANAGER_PAPER,
     MAX_ERR,
-    MODEL_INTS,
     MOTION_CT,
     MOTION_CV,
     MOTION_IMM,
@@ -94,15 +93,19 @@ from trackfw.fast.lsap import linear_sum_assignment
 from trackfw.fast.stages import (
     add_error_columns,
     apply_ego,
+    apply_ego_rows,
     combine,
     ego_map,
     error_matrix,
+    imm_predict_rows,
     lane_errors_per_track,
     measure,
+    measure_los_rows,
     measure_rows,
-    mix,
+    measure_rows_all,
     model_matrices,
     noise_at,
+    noise_rows,
     predict_cv_packed,
     predict_errors,
     predict_model,
@@ -143,8 +146,18 @@ def _chol_at(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool, L:
 
 
 @njit(refcounts=False)
-def _chol4(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
-           L: np.ndarray) -> None:
+def _chol4_rows(A: np.ndarray, N: int, Rn: np.ndarray, per_track: bool, add_noise: bool,
+                L: np.ndarray) -> None:
+    """:func:`_chol_at` for ``m = 4`` of every track ``i < N`` (the noise ``Rn[i]`` with
+    ``per_track``, else ``Rn[0]``), in one call: a call per track passes three array
+    structures."""
+    for i in range(N):
+        _chol4_body(A, i, Rn, i if per_track else 0, add_noise, L)
+
+
+@njit(inline="always")
+def _chol4_body(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
+                L: np.ndarray) -> None:
     """:func:`_chol_at` for ``m = 4``, the entries in scalars (the same operations in
     the same order). The noise by its row ``ir`` (not a view ``Rn[ir]``: a view per track
     costs reference counts)."""
@@ -179,6 +192,29 @@ def _chol4(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
 def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
     """``y^T C^-1 y`` of ``y = z[j] - zp[i]`` with ``C = L[i] L[i]^T``: forward
     substitution in scalars, in the order of ``kalman.whitened_sq``."""
+    return _d2_body(z, j, zp, i, L, m)
+
+
+@njit(refcounts=False)
+def _nis_pairs(Pzz: np.ndarray, Rn: np.ndarray, per_track: bool, refactor: bool,
+               Li: np.ndarray, z: np.ndarray, zp: np.ndarray, chosen_t: np.ndarray,
+               chosen_d: np.ndarray, L: int, m: int, nis: np.ndarray) -> None:
+    """``nis[p]``: ``y^T S^-1 y`` of every chosen pair at the predicted state, with
+    ``refactor`` the factor of ``S = Pzz + R`` (``Rn[i]`` with ``per_track``) into
+    ``Li[i]`` first (the cost and gate used another covariance), in one call."""
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        if refactor:
+            if m == 4:
+                _chol4_body(Pzz, i, Rn, i if per_track else 0, True, Li)
+            else:
+                _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
+        nis[p] = _d2_body(z, j, zp, i, Li, m)
+
+
+@njit(inline="always")
+def _d2_body(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
+    """:func:`_d2`'s arithmetic."""
     w0 = (z[j, 0] - zp[i, 0]) / L[i, 0, 0]
     d2 = w0 * w0
     if m > 1:
@@ -212,6 +248,15 @@ def _d2_4(y0: float, y1: float, y2: float, y3: float, l00: float, l10: float, l1
 
 
 @njit(refcounts=False)
+def _cost_rows(z: np.ndarray, zp: np.ndarray, L: np.ndarray, N: int, M: int, m: int,
+               out: np.ndarray, logdet: np.ndarray, nll: bool) -> None:
+    """:func:`_cost_row` of every track ``i`` into ``out[i * M:]`` (plus ``logdet[i]``
+    with ``nll``), in one call."""
+    for i in range(N):
+        _cost_row(z, zp, L, i, M, m, out, i * M, logdet[i], nll)
+
+
+@njit(inline="always")
 def _cost_row(z: np.ndarray, zp: np.ndarray, L: np.ndarray, i: int, M: int, m: int,
               out: np.ndarray, k0: int, add: float, nll: bool) -> None:
     """``out[k0 + j]``: ``d2`` of track ``i`` and every detection ``j`` (plus ``add``
@@ -374,10 +419,13 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
             XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
     """:func:`_joseph_body` with the diagonal noise ``Rd`` or (``full``, a range-dependent
     sensor noise) the matrix ``Rn[ir]``, with constant loop bounds for the usual sizes
-    (4 or 5 states, 4 measured columns), which the compiler unrolls."""
+    (4, 5 or 7 states, 4 measured columns), which the compiler unrolls."""
     if full:
         if n == 4 and m == 4:
             _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 4, 4,
+                         XU, PU, o, W)
+        elif n == 7 and m == 4:
+            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 7, 4,
                          XU, PU, o, W)
         elif n == 5 and m == 4:
             _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 5, 4,
@@ -391,9 +439,240 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
     elif n == 5 and m == 4:
         _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 5, 4,
                      XU, PU, o, W)
+    elif n == 7 and m == 4:
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 7, 4,
+                     XU, PU, o, W)
     else:
         _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, n, m,
                      XU, PU, o, W)
+
+
+@njit(inline="always")
+def _joseph44(X: np.ndarray, P: np.ndarray, i: int, y0: float, y1: float, y2: float,
+              y3: float, Pzz: np.ndarray, Pxz: np.ndarray, io: int, rd0: float, rd1: float,
+              rd2: float, rd3: float, hv0: float, hv1: float, hv2: float, hv3: float,
+              XU: np.ndarray, PU: np.ndarray, o: int) -> None:
+    """:func:`_joseph_body` for 4 states, 4 measured columns, the diagonal noise
+    ``rd0 .. rd3`` and a diagonal ``H`` (``hv0 .. hv3``: the paper's lidar and radar,
+    ``H = I``), every entry in a scalar: the same operations in the same order, without
+    the scratch matrices (which the compiler must store and reload, not knowing that
+    they do not overlap the tracks' arrays). Writes only ``XU[o], PU[o]``."""
+    # S = Pzz + R = L L^T (the reciprocals of L's diagonal in r0 .. r3)
+    s = Pzz[io, 0, 0] + rd0
+    l00 = math.sqrt(s) if s > 0.0 else math.nan
+    r0 = 1.0 / l00
+    s = Pzz[io, 1, 0] + 0.0
+    l10 = s * r0
+    s = Pzz[io, 1, 1] + rd1
+    s -= l10 * l10
+    l11 = math.sqrt(s) if s > 0.0 else math.nan
+    r1 = 1.0 / l11
+    s = Pzz[io, 2, 0] + 0.0
+    l20 = s * r0
+    s = Pzz[io, 2, 1] + 0.0
+    s -= l20 * l10
+    l21 = s * r1
+    s = Pzz[io, 2, 2] + rd2
+    s -= l20 * l20
+    s -= l21 * l21
+    l22 = math.sqrt(s) if s > 0.0 else math.nan
+    r2 = 1.0 / l22
+    s = Pzz[io, 3, 0] + 0.0
+    l30 = s * r0
+    s = Pzz[io, 3, 1] + 0.0
+    s -= l30 * l10
+    l31 = s * r1
+    s = Pzz[io, 3, 2] + 0.0
+    s -= l30 * l20
+    s -= l31 * l21
+    l32 = s * r2
+    s = Pzz[io, 3, 3] + rd3
+    s -= l30 * l30
+    s -= l31 * l31
+    s -= l32 * l32
+    l33 = math.sqrt(s) if s > 0.0 else math.nan
+    r3 = 1.0 / l33
+    p00, p01, p02, p03 = Pxz[io, 0, 0], Pxz[io, 0, 1], Pxz[io, 0, 2], Pxz[io, 0, 3]
+    p10, p11, p12, p13 = Pxz[io, 1, 0], Pxz[io, 1, 1], Pxz[io, 1, 2], Pxz[io, 1, 3]
+    p20, p21, p22, p23 = Pxz[io, 2, 0], Pxz[io, 2, 1], Pxz[io, 2, 2], Pxz[io, 2, 3]
+    p30, p31, p32, p33 = Pxz[io, 3, 0], Pxz[io, 3, 1], Pxz[io, 3, 2], Pxz[io, 3, 3]
+    # K = Pxz S^-1, row by row: L w = Pxz^T's column, then L^T k = w
+    k00 = p00 * r0
+    k01 = (p01 - l10 * k00) * r1
+    k02 = ((p02 - l20 * k00) - l21 * k01) * r2
+    k03 = (((p03 - l30 * k00) - l31 * k01) - l32 * k02) * r3
+    k03 = k03 * r3
+    k02 = (k02 - l32 * k03) * r2
+    k01 = ((k01 - l21 * k02) - l31 * k03) * r1
+    k00 = (((k00 - l10 * k01) - l20 * k02) - l30 * k03) * r0
+    k10 = p10 * r0
+    k11 = (p11 - l10 * k10) * r1
+    k12 = ((p12 - l20 * k10) - l21 * k11) * r2
+    k13 = (((p13 - l30 * k10) - l31 * k11) - l32 * k12) * r3
+    k13 = k13 * r3
+    k12 = (k12 - l32 * k13) * r2
+    k11 = ((k11 - l21 * k12) - l31 * k13) * r1
+    k10 = (((k10 - l10 * k11) - l20 * k12) - l30 * k13) * r0
+    k20 = p20 * r0
+    k21 = (p21 - l10 * k20) * r1
+    k22 = ((p22 - l20 * k20) - l21 * k21) * r2
+    k23 = (((p23 - l30 * k20) - l31 * k21) - l32 * k22) * r3
+    k23 = k23 * r3
+    k22 = (k22 - l32 * k23) * r2
+    k21 = ((k21 - l21 * k22) - l31 * k23) * r1
+    k20 = (((k20 - l10 * k21) - l20 * k22) - l30 * k23) * r0
+    k30 = p30 * r0
+    k31 = (p31 - l10 * k30) * r1
+    k32 = ((p32 - l20 * k30) - l21 * k31) * r2
+    k33 = (((p33 - l30 * k30) - l31 * k31) - l32 * k32) * r3
+    k33 = k33 * r3
+    k32 = (k32 - l32 * k33) * r2
+    k31 = ((k31 - l21 * k32) - l31 * k33) * r1
+    k30 = (((k30 - l10 * k31) - l20 * k32) - l30 * k33) * r0
+    # x + K y
+    x0 = X[i, 0] + ((((0.0 + k00 * y0) + k01 * y1) + k02 * y2) + k03 * y3)
+    x1 = X[i, 1] + ((((0.0 + k10 * y0) + k11 * y1) + k12 * y2) + k13 * y3)
+    x2 = X[i, 2] + ((((0.0 + k20 * y0) + k21 * y1) + k22 * y2) + k23 * y3)
+    x3 = X[i, 3] + ((((0.0 + k30 * y0) + k31 * y1) + k32 * y2) + k33 * y3)
+    # B = P - K Pxz^T
+    b00 = P[i, 0, 0] - ((((0.0 + k00 * p00) + k01 * p01) + k02 * p02)
+                           + k03 * p03)
+    b01 = P[i, 0, 1] - ((((0.0 + k00 * p10) + k01 * p11) + k02 * p12)
+                           + k03 * p13)
+    b02 = P[i, 0, 2] - ((((0.0 + k00 * p20) + k01 * p21) + k02 * p22)
+                           + k03 * p23)
+    b03 = P[i, 0, 3] - ((((0.0 + k00 * p30) + k01 * p31) + k02 * p32)
+                           + k03 * p33)
+    b10 = P[i, 1, 0] - ((((0.0 + k10 * p00) + k11 * p01) + k12 * p02)
+                           + k13 * p03)
+    b11 = P[i, 1, 1] - ((((0.0 + k10 * p10) + k11 * p11) + k12 * p12)
+                           + k13 * p13)
+    b12 = P[i, 1, 2] - ((((0.0 + k10 * p20) + k11 * p21) + k12 * p22)
+                           + k13 * p23)
+    b13 = P[i, 1, 3] - ((((0.0 + k10 * p30) + k11 * p31) + k12 * p32)
+                           + k13 * p33)
+    b20 = P[i, 2, 0] - ((((0.0 + k20 * p00) + k21 * p01) + k22 * p02)
+                           + k23 * p03)
+    b21 = P[i, 2, 1] - ((((0.0 + k20 * p10) + k21 * p11) + k22 * p12)
+                           + k23 * p13)
+    b22 = P[i, 2, 2] - ((((0.0 + k20 * p20) + k21 * p21) + k22 * p22)
+                           + k23 * p23)
+    b23 = P[i, 2, 3] - ((((0.0 + k20 * p30) + k21 * p31) + k22 * p32)
+                           + k23 * p33)
+    b30 = P[i, 3, 0] - ((((0.0 + k30 * p00) + k31 * p01) + k32 * p02)
+                           + k33 * p03)
+    b31 = P[i, 3, 1] - ((((0.0 + k30 * p10) + k31 * p11) + k32 * p12)
+                           + k33 * p13)
+    b32 = P[i, 3, 2] - ((((0.0 + k30 * p20) + k31 * p21) + k32 * p22)
+                           + k33 * p23)
+    b33 = P[i, 3, 3] - ((((0.0 + k30 * p30) + k31 * p31) + k32 * p32)
+                           + k33 * p33)
+    # D = B H^T - K R
+    d00 = (0.0 + b00 * hv0) - k00 * rd0
+    d01 = (0.0 + b01 * hv1) - k01 * rd1
+    d02 = (0.0 + b02 * hv2) - k02 * rd2
+    d03 = (0.0 + b03 * hv3) - k03 * rd3
+    d10 = (0.0 + b10 * hv0) - k10 * rd0
+    d11 = (0.0 + b11 * hv1) - k11 * rd1
+    d12 = (0.0 + b12 * hv2) - k12 * rd2
+    d13 = (0.0 + b13 * hv3) - k13 * rd3
+    d20 = (0.0 + b20 * hv0) - k20 * rd0
+    d21 = (0.0 + b21 * hv1) - k21 * rd1
+    d22 = (0.0 + b22 * hv2) - k22 * rd2
+    d23 = (0.0 + b23 * hv3) - k23 * rd3
+    d30 = (0.0 + b30 * hv0) - k30 * rd0
+    d31 = (0.0 + b31 * hv1) - k31 * rd1
+    d32 = (0.0 + b32 * hv2) - k32 * rd2
+    d33 = (0.0 + b33 * hv3) - k33 * rd3
+    XU[o, 0], XU[o, 1], XU[o, 2], XU[o, 3] = x0, x1, x2, x3
+    # B - D K^T, symmetrised
+    v = b00 - ((((0.0 + d00 * k00) + d01 * k01) + d02 * k02) + d03 * k03)
+    PU[o, 0, 0] = v
+    v = b01 - ((((0.0 + d00 * k10) + d01 * k11) + d02 * k12) + d03 * k13)
+    v = 0.5 * (v + (b10 - ((((0.0 + d10 * k00) + d11 * k01) + d12 * k02)
+                         + d13 * k03)))
+    PU[o, 0, 1] = v
+    PU[o, 1, 0] = v
+    v = b02 - ((((0.0 + d00 * k20) + d01 * k21) + d02 * k22) + d03 * k23)
+    v = 0.5 * (v + (b20 - ((((0.0 + d20 * k00) + d21 * k01) + d22 * k02)
+                         + d23 * k03)))
+    PU[o, 0, 2] = v
+    PU[o, 2, 0] = v
+    v = b03 - ((((0.0 + d00 * k30) + d01 * k31) + d02 * k32) + d03 * k33)
+    v = 0.5 * (v + (b30 - ((((0.0 + d30 * k00) + d31 * k01) + d32 * k02)
+                         + d33 * k03)))
+    PU[o, 0, 3] = v
+    PU[o, 3, 0] = v
+    v = b11 - ((((0.0 + d10 * k10) + d11 * k11) + d12 * k12) + d13 * k13)
+    PU[o, 1, 1] = v
+    v = b12 - ((((0.0 + d10 * k20) + d11 * k21) + d12 * k22) + d13 * k23)
+    v = 0.5 * (v + (b21 - ((((0.0 + d20 * k10) + d21 * k11) + d22 * k12)
+                         + d23 * k13)))
+    PU[o, 1, 2] = v
+    PU[o, 2, 1] = v
+    v = b13 - ((((0.0 + d10 * k30) + d11 * k31) + d12 * k32) + d13 * k33)
+    v = 0.5 * (v + (b31 - ((((0.0 + d30 * k10) + d31 * k11) + d32 * k12)
+                         + d33 * k13)))
+    PU[o, 1, 3] = v
+    PU[o, 3, 1] = v
+    v = b22 - ((((0.0 + d20 * k20) + d21 * k21) + d22 * k22) + d23 * k23)
+    PU[o, 2, 2] = v
+    v = b23 - ((((0.0 + d20 * k30) + d21 * k31) + d22 * k32) + d23 * k33)
+    v = 0.5 * (v + (b32 - ((((0.0 + d30 * k20) + d31 * k21) + d32 * k22)
+                         + d33 * k23)))
+    PU[o, 2, 3] = v
+    PU[o, 3, 2] = v
+    v = b33 - ((((0.0 + d30 * k30) + d31 * k31) + d32 * k32) + d33 * k33)
+    PU[o, 3, 3] = v
+
+
+@njit(inline="always")
+def _joseph_pairs(X: np.ndarray, P: np.ndarray, chosen_t: np.ndarray, chosen_d: np.ndarray,
+                  L: int, z: np.ndarray, zp: np.ndarray, y: np.ndarray, Pzz: np.ndarray,
+                  Pxz: np.ndarray, Rd: np.ndarray, Rn: np.ndarray, full: bool,
+                  Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool, n: int,
+                  m: int, XU: np.ndarray, PU: np.ndarray, W: np.ndarray) -> None:
+    """:func:`_joseph_rows`' loop."""
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        for a in range(m):
+            y[a] = z[j, a] - zp[i, a]
+        _joseph_body(X, P, i, y, Pzz, Pxz, i, Rd, Rn, i if full else 0, full, Hf, Hc, Hv,
+                     h_rows, n, m, XU, PU, p, W)
+
+
+@njit(refcounts=False)
+def _joseph_rows(X: np.ndarray, P: np.ndarray, chosen_t: np.ndarray, chosen_d: np.ndarray,
+                 L: int, z: np.ndarray, zp: np.ndarray, y: np.ndarray, Pzz: np.ndarray,
+                 Pxz: np.ndarray, Rd: np.ndarray, Rn: np.ndarray, full: bool,
+                 Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool, n: int,
+                 m: int, XU: np.ndarray, PU: np.ndarray, W: np.ndarray) -> None:
+    """:func:`_joseph` of every chosen pair ``p`` (track ``chosen_t[p]``, detection
+    ``chosen_d[p]``, ``y = z - zp``; the noise ``Rn[i]`` with ``full``) into ``XU[p],
+    PU[p]``, in one call: a call per pair passes thirteen array structures (some 130
+    words), which cost about as much as the update itself. Constant loop bounds for
+    4 states and 4 measured columns (a lone model's; the IMM updates per mode), and the
+    closed form :func:`_joseph44` when ``H`` is diagonal."""
+    diagonal = h_rows and n == 4 and m == 4 and not full
+    for j in range(m if diagonal else 0):
+        diagonal = diagonal and Hc[j, 0] == j and Hc[j, 1] < 0
+    if diagonal:
+        rd0, rd1, rd2, rd3 = Rd[0], Rd[1], Rd[2], Rd[3]
+        hv0, hv1, hv2, hv3 = Hv[0, 0], Hv[1, 0], Hv[2, 0], Hv[3, 0]
+        for p in range(L):
+            i, j = chosen_t[p], chosen_d[p]
+            _joseph44(X, P, i, z[j, 0] - zp[i, 0], z[j, 1] - zp[i, 1], z[j, 2] - zp[i, 2],
+                      z[j, 3] - zp[i, 3], Pzz, Pxz, i, rd0, rd1, rd2, rd3, hv0, hv1, hv2,
+                      hv3, XU, PU, p)
+    elif n == 4 and m == 4 and not full:
+        _joseph_pairs(X, P, chosen_t, chosen_d, L, z, zp, y, Pzz, Pxz, Rd, Rn, False, Hf,
+                      Hc, Hv, h_rows, 4, 4, XU, PU, W)
+    elif n == 4 and m == 4:
+        _joseph_pairs(X, P, chosen_t, chosen_d, L, z, zp, y, Pzz, Pxz, Rd, Rn, True, Hf,
+                      Hc, Hv, h_rows, 4, 4, XU, PU, W)
+    else:
+        _joseph_pairs(X, P, chosen_t, chosen_d, L, z, zp, y, Pzz, Pxz, Rd, Rn, full, Hf,
+                      Hc, Hv, h_rows, n, m, XU, PU, W)
 
 
 @njit(refcounts=False)
@@ -404,13 +683,92 @@ def _general_update(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np
     """``kalman.gain_update`` without ``H`` (a measurement matrix per track: the
     line-of-sight error states): ``x + K y`` and ``P - K S K^T = P - K Pxz^T``,
     symmetrised, as :func:`_joseph_body` leaves them (the factor of ``S`` in ``W[0]``, the
-    reciprocals of its diagonal in ``W[4, 0]``, ``K`` in ``W[1]``)."""
+    reciprocals of its diagonal in ``W[4, 0]``, ``K`` in ``W[1]``); constant loop bounds
+    for 7 states and 4 measured columns with ``full`` (tracker=best's radar)."""
+    if full and n == 7 and m == 4:
+        _general_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, 7, 4, XU, PU, o, W)
+    else:
+        _general_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, full, n, m, XU, PU, o, W)
+
+
+@njit(inline="always")
+def _general_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+                  Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int,
+                  full: bool, n: int, m: int, XU: np.ndarray, PU: np.ndarray, o: int,
+                  W: np.ndarray) -> None:
+    """:func:`_general_update`'s arithmetic."""
     _gain_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, full, n, m, XU, o, W)
     for a in range(n):
         for b in range(a, n):
             v = 0.5 * (W[2, a, b] + W[2, b, a])
             PU[o, a, b] = v
             PU[o, b, a] = v
+
+
+@njit(refcounts=False)
+def _imm_update_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
+                      chosen_d: np.ndarray, L: int, z: np.ndarray, MX: np.ndarray,
+                      MP: np.ndarray, C: np.ndarray, r: int, n: int, m: int, los: bool,
+                      h_rows: bool, per_track: bool, e0: int, e1: int, Bl: np.ndarray,
+                      Hf: np.ndarray, Hl: np.ndarray, Hc: np.ndarray, Hv: np.ndarray,
+                      zc: np.ndarray, zq: np.ndarray, Pzq: np.ndarray, Pxq: np.ndarray,
+                      yv: np.ndarray, Rq: np.ndarray, Rd: np.ndarray, Rn: np.ndarray,
+                      xq: np.ndarray, Pq: np.ndarray, W: np.ndarray, ll: np.ndarray,
+                      XU: np.ndarray, PU: np.ndarray) -> None:
+    """The IMM's correction of every chosen pair ``p`` (track ``chosen_t[p]``, detection
+    ``chosen_d[p]``): each mode's measurement prediction, Kalman update (Joseph form, or
+    without ``H`` for the line-of-sight error states) and likelihood, the modes in place
+    in ``MX[i], MP[i]``, the model probabilities ``C[i]`` (``InteractingMultipleModel.
+    posterior``) and the combination into ``XU[p], PU[p]``. One call for every pair,
+    compiled without reference counts: the per-track views ``MX[i]``, ``MP[i]`` cost
+    none here (in the driver, two atomic operations each)."""
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        mxi, mpi = MX[i], MP[i]
+        for q in range(r):
+            if los:     # B at the mode's own state, as the numpy path's measure(modes)
+                error_matrix(ci, mxi[q, e0], mxi[q, e1], Bl)
+                add_error_columns(ci, Hf, Bl, m, Hl)
+                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            elif h_rows:
+                measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            else:
+                measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            for a in range(m):
+                yv[a] = z[j, a] - zq[0, a]
+            if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
+                noise_at(ci, cf, m, mxi[q, e0], mxi[q, e1], Rq, 0)
+            if los:
+                _general_update(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
+                                per_track, n, m, xq, Pq, 0, W)
+            else:
+                _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
+                        per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
+            d2 = 0.0
+            det_l = 1.0           # whitening by the factor of S left in W[0] (and
+            for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
+                s = 0.0
+                for b in range(a):
+                    s += W[0, a, b] * W[1, SCRATCH - 1, b]
+                W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
+                d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
+                det_l *= W[0, a, a]
+            ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
+            for a in range(n):
+                MX[i, q, a] = xq[0, a]
+                for b in range(n):
+                    MP[i, q, a, b] = Pq[0, a, b]
+        top = -np.inf
+        for q in range(r):   # InteractingMultipleModel.posterior
+            ll[q] = math.log(max(C[i, q], 1e-300)) + ll[q]
+            top = max(top, ll[q])
+        tot = 0.0
+        for q in range(r):
+            ll[q] = math.exp(ll[q] - top)
+            tot += ll[q]
+        for q in range(r):
+            C[i, q] = ll[q] / tot
+        combine(C, i, MX, MP, i, r, n, XU, PU, p)
 
 
 @njit
@@ -448,9 +806,59 @@ def _admit(z: np.ndarray, j: int, zp: np.ndarray, i: int, Lg: np.ndarray, m: int
 
 
 @njit(refcounts=False)
-def _write_row(out: np.ndarray, k: int, n: int, r: int, X: np.ndarray, P: np.ndarray,
-               i: int, born: float, last: float, MX: np.ndarray, MP: np.ndarray,
-               MU: np.ndarray, im: int) -> None:
+def _write_updated(Fo: np.ndarray, Io: np.ndarray, L: int, n: int, r: int,
+                   XU: np.ndarray, PU: np.ndarray, chosen_t: np.ndarray, Fin: np.ndarray,
+                   Iin: np.ndarray, o_born: int, t: float, MX: np.ndarray, MP: np.ndarray,
+                   MU: np.ndarray) -> None:
+    """The paper management's rows of the updated tracks: row ``p`` from ``XU[p],
+    PU[p]`` of the track ``chosen_t[p]`` (one hit more, history shifted in a hit), in one
+    call (a call per row passes six array structures)."""
+    for p in range(L):
+        i = chosen_t[p]
+        _write_row_body(Fo, p, n, r, XU, PU, p, Fin[i, o_born], t, MX, MP, MU, i)
+        Io[p, I_ID] = Iin[i, I_ID]
+        Io[p, I_HITS] = Iin[i, I_HITS] + 1
+        Io[p, I_MISSES] = 0
+        Io[p, I_HISTORY] = (Iin[i, I_HISTORY] << 1) | 1
+        Io[p, I_STATUS] = Iin[i, I_STATUS]
+
+
+@njit(refcounts=False)
+def _write_kept(Fo: np.ndarray, Io: np.ndarray, N: int, n: int, r: int, keep: np.ndarray,
+                row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray, X: np.ndarray,
+                P: np.ndarray, new_born: np.ndarray, last: np.ndarray, MX: np.ndarray,
+                MP: np.ndarray, MU: np.ndarray, new_id: np.ndarray, Iin: np.ndarray,
+                hit: np.ndarray, miss: np.ndarray, hist: np.ndarray,
+                stat: np.ndarray) -> None:
+    """M-of-N's rows of the kept tracks (``keep[i]``), in track order: corrected
+    (``XU[row_of[i]]``) or predicted (``X[i]``), in one call (constant loop bounds for
+    two models of 7 components, tracker=best)."""
+    o = 0
+    for i in range(N):
+        if keep[i] == 0:
+            continue
+        p = row_of[i]
+        if n == 7 and r == 2:
+            if p >= 0:
+                _write_row_body(Fo, o, 7, 2, XU, PU, p, new_born[i], last[i], MX, MP, MU, i)
+            else:
+                _write_row_body(Fo, o, 7, 2, X, P, i, new_born[i], last[i], MX, MP, MU, i)
+        elif p >= 0:
+            _write_row_body(Fo, o, n, r, XU, PU, p, new_born[i], last[i], MX, MP, MU, i)
+        else:
+            _write_row_body(Fo, o, n, r, X, P, i, new_born[i], last[i], MX, MP, MU, i)
+        Io[o, I_ID] = new_id[i]
+        Io[o, I_HITS] = Iin[i, I_HITS] + hit[i]
+        Io[o, I_MISSES] = miss[i]
+        Io[o, I_HISTORY] = hist[i]
+        Io[o, I_STATUS] = stat[i]
+        o += 1
+
+
+@njit(inline="always")
+def _write_row_body(out: np.ndarray, k: int, n: int, r: int, X: np.ndarray, P: np.ndarray,
+                    i: int, born: float, last: float, MX: np.ndarray, MP: np.ndarray,
+                    MU: np.ndarray, im: int) -> None:
     """Row ``k`` of the packed output from ``X[i], P[i]`` and the modes of ``im``."""
     for a in range(n):
         out[k, a] = X[i, a]
@@ -759,10 +1167,11 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
     return dropped
 
 
-@njit
+@njit(inline="always")
 def _error_cov(ci: np.ndarray, cf: np.ndarray, Bl: np.ndarray, a: int, b: int) -> float:
     """Entry ``(a, b)`` of ``B Sigma B^T``: the reporting sensor's error states'
-    stationary covariance in its measured columns (``Bl`` its ``B``)."""
+    stationary covariance in its measured columns (``Bl`` its ``B``). Inlined: the
+    association noise calls it m^2 times per track."""
     acc = 0.0
     for k in range(ci[CI_LERR_D]):
         acc += Bl[a, k] * cf[CF_ERR_BIRTH + ci[CI_LERR_J + k]] * Bl[b, k]
@@ -778,11 +1187,12 @@ def _error_prior(ci: np.ndarray, cf: np.ndarray, Pb: np.ndarray, k: int) -> None
         Pb[k, e, e] = cf[CF_ERR_BIRTH + d]
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def _birth_gated(xb: np.ndarray, Pb: np.ndarray, b: int, kb: int, X: np.ndarray,
                  P: np.ndarray, i: int, gamma: float, cap: float) -> bool:
     """Whether the birth ``xb[b]`` (covariance ``Pb[kb]``) lies inside the position gate
-    of the track ``X[i], P[i]``: :func:`trackfw.management.m_of_n.birth_gated`."""
+    of the track ``X[i], P[i]``: :func:`trackfw.management.m_of_n.birth_gated`
+    (inlined: called per birth and kept track)."""
     e0 = xb[b, 0] - X[i, 0]
     e1 = xb[b, 1] - X[i, 1]
     if cap > 0 and e0 * e0 + e1 * e1 > cap * cap:
@@ -909,52 +1319,29 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     lone_cv = (not imm and ci[CI_MODELS] == MOTION_CV and n == 4 and ci[CI_MODELS + 3] == 0
                and ci[CI_MODELS + 4] == 1 and ci[CI_MODELS + 5] == 2
                and ci[CI_MODELS + 6] == 3)
-    for i in range(N):
-        if imm:
-            for j in range(r):
-                MU[i, j] = Fin[i, o_mu + j]
-                for a in range(n):
-                    MX[i, j, a] = Fin[i, o_mx + j * n + a]
-                    for b in range(n):
-                        MP[i, j, a, b] = Fin[i, o_mp + j * nn + a * n + b]
-            mix(MU, Pi, MX, MP, i, r, n, C, X0, P0, wmix)
-            for j in range(r):
-                predict_model(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled,
-                              True, S, Fj)
-                if D > 0:
-                    predict_errors(ci, cf, j, dt, Fj if ci[CI_MODELS + j * MODEL_INTS]
-                                   == MOTION_CT else Fm[j], X0, P0, MX, MP, i, ea)
-                if has_ego:
-                    apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
-            combine(C, i, MX, MP, i, r, n, X, P, i)
-        elif lone_cv:
-            predict_cv_packed(Fin, i, dt, Qm, X, P, S)
-            if has_ego:
-                for a in range(n):
-                    MX[i, 0, a] = X[i, a]
-                    for b in range(n):
-                        MP[i, 0, a, b] = P[i, a, b]
-                apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
-                for a in range(n):
-                    X[i, a] = MX[i, 0, a]
-                    for b in range(n):
-                        P[i, a, b] = MP[i, 0, a, b]
-        else:
-            for a in range(n):
-                X0[0, a] = Fin[i, a]
-                for b in range(n):
-                    P0[0, a, b] = Fin[i, n + a * n + b]
-            predict_model(ci, 0, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled, False,
-                          S, Fj)
-            if D > 0:
-                predict_errors(ci, cf, 0, dt, Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
-                               X0, P0, MX, MP, i, ea)
-            if has_ego:
-                apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
-            for a in range(n):
-                X[i, a] = MX[i, 0, a]
-                for b in range(n):
-                    P[i, a, b] = MP[i, 0, a, b]
+    if imm:
+        imm_predict_rows(ci, cf, Fin, N, r, n, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0, wmix,
+                         unmodelled, has_ego, Tc, Tv, shift, X, P, S, Fj, ea)
+    for i in range(0 if lone_cv or imm else N):   # a lone model (CV: below, at once)
+        for a in range(n):
+            X0[0, a] = Fin[i, a]
+            for b in range(n):
+                P0[0, a, b] = Fin[i, n + a * n + b]
+        predict_model(ci, 0, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled, False,
+                      S, Fj)
+        if D > 0:
+            predict_errors(ci, cf, 0, dt, Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
+                           X0, P0, MX, MP, i, ea)
+        if has_ego:
+            apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
+        for a in range(n):
+            X[i, a] = MX[i, 0, a]
+            for b in range(n):
+                P[i, a, b] = MP[i, 0, a, b]
+    if lone_cv:
+        predict_cv_packed(Fin, N, dt, Qm, X, P, S)
+        if has_ego:
+            apply_ego_rows(Tc, Tv, shift, X, P, MX, MP, N, n, S)
     # -- measurement prediction --------------------------------------------------------
     Hf = _fw(ws, of, (m, n))
     zc = _fw(ws, of, (m,))
@@ -981,22 +1368,18 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             for b in range(n):
                 Hf[a, b] = Hl[a, b]
     h_rows = row_entries(Hf, m, n, Hc, Hv)   # H by its (one or two) entries per row
-    for i in range(N):
-        if los:
-            error_matrix(ci, X[i, e0], X[i, e1], Bl)
-            add_error_columns(ci, Hf, Bl, m, Hl)
-            measure(Hl, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
-        elif h_rows:
-            measure_rows(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
-        else:
-            measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+    if h_rows and not los:
+        measure_rows_all(Hc, Hv, zc, X, P, N, zp, Pzz, Pxz, n, m)
+    if los:
+        measure_los_rows(ci, Hf, Bl, Hl, zc, X, P, N, zp, Pzz, Pxz, n, m, e0, e1)
+    for i in range(N if not los and not h_rows else 0):
+        measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
     # the sensor noise: N_S shared (Rn[0]), or R_i per track at its predicted position
     px, py = ci[CI_POS_X], ci[CI_POS_Y]
     per_track = range_noise(cf)
     Rn = _fw(ws, of, (N if per_track else 1, m, m))
     if per_track:
-        for i in range(N):
-            noise_at(ci, cf, m, X[i, e0], X[i, e1], Rn, i)
+        noise_rows(ci, cf, m, X, e0, e1, N, Rn)
     else:
         Rn[0, :, :] = 0.0
         for j in range(m):
@@ -1021,13 +1404,12 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     need_innov = cost_cov == COV_INNOVATION or (is_chi2 and gate_cov == COV_INNOVATION)
     Lp = _fw(ws, of, (N, m, m))
     Li = _fw(ws, of, (N, m, m))
-    for i in range(N):
-        if m == 4:
-            if need_pred:
-                _chol4(Pzz, i, Rn, 0, False, Lp)
-            if need_innov:
-                _chol4(Pzz, i, Ra, i if ra_per else 0, True, Li)
-            continue
+    if m == 4:
+        if need_pred:
+            _chol4_rows(Pzz, N, Rn, False, False, Lp)
+        if need_innov:
+            _chol4_rows(Pzz, N, Ra, ra_per, True, Li)
+    for i in range(N if m != 4 else 0):
         if need_pred:
             _chol_at(Pzz, i, Rn, 0, False, Lp, m)
         if need_innov:
@@ -1072,8 +1454,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     if every_pair and not sparse:
         # the paper's full Hungarian over every pair, then the gate
         Cf = _fw(ws, of, (N * M,))
-        for i in range(N):
-            _cost_row(z, zp, Lc, i, M, m, Cf, i * M, logdet[i], nll)
+        _cost_rows(z, zp, Lc, N, M, m, Cf, logdet, nll)
         Cm = Cf.reshape(N, M)
         rows = _iw(wi, oi, (min(N, M),))
         cols = _iw(wi, oi, (min(N, M),))
@@ -1087,9 +1468,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     else:
         if sparse:
             cand_t, cand_d = _grid_pairs(zp, z, px, py, radius)
-        else:
-            cand_t = np.empty(0, np.int64)
-            cand_d = np.empty(0, np.int64)
+        else:   # unread (K below is N M); no allocation
+            cand_t = _iw(wi, oi, (0,))
+            cand_d = _iw(wi, oi, (0,))
         K = cand_t.shape[0] if sparse else N * M
         pt = _iw(wi, oi, (K,))
         pd = _iw(wi, oi, (K,))
@@ -1136,15 +1517,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 L += 1
     # -- NIS of every update: y^T S^-1 y with S = H P H^T + R at the predicted state
     # (the numpy path's TrackerState.nis, in the order of the chosen pairs) ------------
-    nis = np.empty(L)
-    for p in range(L):
-        i, j = chosen_t[p], chosen_d[p]
-        if not need_innov or assoc_extra:   # factor the updated tracks' S (with R)
-            if m == 4:
-                _chol4(Pzz, i, Rn, i if per_track else 0, True, Li)
-            else:
-                _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
-        nis[p] = _d2(z, j, zp, i, Li, m)
+    nis = np.empty(L)   # (without need_innov or with assoc_extra: factor S with R)
+    _nis_pairs(Pzz, Rn, per_track, not need_innov or assoc_extra, Li, z, zp, chosen_t,
+               chosen_d, L, m, nis)
     # -- correction --------------------------------------------------------------------
     hit = _iw(wi, oi, (N,))
     hit[:] = 0
@@ -1161,64 +1536,21 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     ll = _fw(ws, of, (R1,))
     Rq = _fw(ws, of, (1, m, m))
     for p in range(L):
+        hit[chosen_t[p]] = 1
+        used[chosen_d[p]] = 1
+    if not imm and not los:
+        _joseph_rows(X, P, chosen_t, chosen_d, L, z, zp, yv, Pzz, Pxz, Rd, Rn, per_track, Hf,
+                     Hc, Hv, h_rows, n, m, XU, PU, W)
+    for p in range(L if los and not imm else 0):
         i, j = chosen_t[p], chosen_d[p]
-        hit[i] = 1
-        used[j] = 1
-        if not imm:
-            for a in range(m):
-                yv[a] = z[j, a] - zp[i, a]
-            if los:
-                _general_update(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0,
-                                per_track, n, m, XU, PU, p, W)
-            else:
-                _joseph(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track,
-                        Hf, Hc, Hv, h_rows, n, m, XU, PU, p, W)
-            continue
-        mxi, mpi = MX[i], MP[i]
-        for q in range(r):
-            if los:     # B at the mode's own state, as the numpy path's measure(modes)
-                error_matrix(ci, mxi[q, e0], mxi[q, e1], Bl)
-                add_error_columns(ci, Hf, Bl, m, Hl)
-                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
-            elif h_rows:
-                measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
-            else:
-                measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
-            for a in range(m):
-                yv[a] = z[j, a] - zq[0, a]
-            if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
-                noise_at(ci, cf, m, mxi[q, e0], mxi[q, e1], Rq, 0)
-            if los:
-                _general_update(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
-                                per_track, n, m, xq, Pq, 0, W)
-            else:
-                _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
-                        per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
-            d2 = 0.0
-            det_l = 1.0           # whitening by the factor of S left in W[0] (and
-            for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
-                s = 0.0
-                for b in range(a):
-                    s += W[0, a, b] * W[1, SCRATCH - 1, b]
-                W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
-                d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
-                det_l *= W[0, a, a]
-            ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
-            for a in range(n):
-                MX[i, q, a] = xq[0, a]
-                for b in range(n):
-                    MP[i, q, a, b] = Pq[0, a, b]
-        top = -np.inf
-        for q in range(r):   # InteractingMultipleModel.posterior
-            ll[q] = math.log(max(C[i, q], 1e-300)) + ll[q]
-            top = max(top, ll[q])
-        tot = 0.0
-        for q in range(r):
-            ll[q] = math.exp(ll[q] - top)
-            tot += ll[q]
-        for q in range(r):
-            C[i, q] = ll[q] / tot
-        combine(C, i, MX, MP, i, r, n, XU, PU, p)
+        for a in range(m):
+            yv[a] = z[j, a] - zp[i, a]
+        _general_update(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track,
+                        n, m, XU, PU, p, W)
+    if imm:
+        _imm_update_pairs(ci, cf, chosen_t, chosen_d, L, z, MX, MP, C, r, n, m, los, h_rows,
+                          per_track, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, zq, Pzq, Pxq, yv, Rq, Rd,
+                          Rn, xq, Pq, W, ll, XU, PU)
     # -- births: the linear sensor's initiate, in the tracking frame -------------------
     B = 0
     for j in range(M):
@@ -1331,14 +1663,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         n_keep = L
         Fo = np.empty((L + B, width))
         Io = np.empty((L + B, INT_WIDTH), np.int64)
-        for p in range(L):
-            i = chosen_t[p]
-            _write_row(Fo, p, n, r, XU, PU, p, Fin[i, o_born], t, MX, MP, C, i)
-            Io[p, I_ID] = Iin[i, I_ID]
-            Io[p, I_HITS] = Iin[i, I_HITS] + 1
-            Io[p, I_MISSES] = 0
-            Io[p, I_HISTORY] = (Iin[i, I_HISTORY] << 1) | 1
-            Io[p, I_STATUS] = Iin[i, I_STATUS]
+        _write_updated(Fo, Io, L, n, r, XU, PU, chosen_t, Fin, Iin, o_born, t, MX, MP, C)
     else:
         keep = _iw(wi, oi, (N,))
         row_of = _iw(wi, oi, (N,))
@@ -1406,21 +1731,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                         break
         Fo = np.empty((n_keep + n_born, width))
         Io = np.empty((n_keep + n_born, INT_WIDTH), np.int64)
-        o = 0
-        for i in range(N):
-            if keep[i] == 0:
-                continue
-            p = row_of[i]
-            if p >= 0:
-                _write_row(Fo, o, n, r, XU, PU, p, new_born[i], last[i], MX, MP, C, i)
-            else:
-                _write_row(Fo, o, n, r, X, P, i, new_born[i], last[i], MX, MP, C, i)
-            Io[o, I_ID] = new_id[i]
-            Io[o, I_HITS] = Iin[i, I_HITS] + hit[i]
-            Io[o, I_MISSES] = miss[i]
-            Io[o, I_HISTORY] = hist[i]
-            Io[o, I_STATUS] = stat[i]
-            o += 1
+        _write_kept(Fo, Io, N, n, r, keep, row_of, XU, PU, X, P, new_born, last, MX, MP, C,
+                    new_id, Iin, hit, miss, hist, stat)
     row = n_keep - 1
     for b in range(B):
         if born[b] == 0:

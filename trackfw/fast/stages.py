@@ -116,15 +116,15 @@ def model_matrices(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, Fm: np.nda
             Qm[2, 2] = Qm[3, 3] = second
         return
     order = 2 if kind == MOTION_CA else 1
-    G = np.empty(3)
-    G[0], G[1], G[2] = 0.5 * dt ** 2, dt, 1.0
     for p in range(order + 1):
         for q in range(order + 1):
             if noise == NOISE_CONTINUOUS:
                 e = 2 * order + 1 - p - q
                 v = psd * math.pow(dt, e) / (_factorial(order - p) * _factorial(order - q) * e)
-            else:
-                v = psd * (G[p] * G[q])
+            else:   # G = (dt^2 / 2, dt, 1)
+                gp = 0.5 * dt ** 2 if p == 0 else (dt if p == 1 else 1.0)
+                gq = 0.5 * dt ** 2 if q == 0 else (dt if q == 1 else 1.0)
+                v = psd * (gp * gq)
             for axis in range(2):
                 Qm[2 * p + axis, 2 * q + axis] = v
     if kind == MOTION_CT:
@@ -265,11 +265,12 @@ def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarra
     _scatter(ci, base, 5, n, S, MX, MP, i, j, unmodelled_var, embed)
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def _scatter(ci: np.ndarray, base: int, k: int, n: int, S: np.ndarray, MX: np.ndarray,
              MP: np.ndarray, i: int, j: int, unmodelled_var: float, embed: bool) -> None:
     """The predicted ``S[3, 1], S[1]`` (model components) into ``MX[i, j], MP[i, j]``,
-    symmetrised; with ``embed`` the other components reset."""
+    symmetrised; with ``embed`` the other components reset (inlined into the
+    predictions)."""
     if embed:
         for a in range(n):
             MX[i, j, a] = 0.0
@@ -347,13 +348,38 @@ def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
               MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
     """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
     with ``T`` as its row entries (:func:`row_entries`); constant loop bounds for states of
-    4 and 5 components (the compiler unrolls them)."""
+    4, 5 and 7 components (the compiler unrolls them; 7: CT with two sensor error
+    states, tracker=best)."""
     if n == 4:
         _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 4, S)
     elif n == 5:
         _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 5, S)
+    elif n == 7:
+        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 7, S)
     else:
         _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, n, S)
+
+
+@njit(refcounts=False)
+def apply_ego_rows(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, X: np.ndarray,
+                   P: np.ndarray, MX: np.ndarray, MP: np.ndarray, N: int, n: int,
+                   S: np.ndarray) -> None:
+    """:func:`apply_ego` of every track's ``X[i], P[i]`` in place (through ``MX[i, 0],
+    MP[i, 0]``, as the cycle of a lone model does), in one call (constant loop bounds
+    for 4 components)."""
+    for i in range(N):
+        for a in range(n):
+            MX[i, 0, a] = X[i, a]
+            for b in range(n):
+                MP[i, 0, a, b] = P[i, a, b]
+        if n == 4:
+            _apply_ego_body(Tc, Tv, shift, MX, MP, i, 0, 4, S)
+        else:
+            _apply_ego_body(Tc, Tv, shift, MX, MP, i, 0, n, S)
+        for a in range(n):
+            X[i, a] = MX[i, 0, a]
+            for b in range(n):
+                P[i, a, b] = MP[i, 0, a, b]
 
 
 @njit
@@ -361,27 +387,41 @@ def sensor_map(ci: np.ndarray, n: int, m: int, speed: float, yaw: float, Hf: np.
                zc: np.ndarray) -> None:
     """The linear sensor's ``z = Hf x + zc`` (m, n) for the tracking frame: the state's
     ``x, y, vx, vy`` to the ``relative_rate`` quantities ``s`` (``Tracker.sensor_map``),
-    then the measured columns of ``s``."""
-    T = np.zeros((4, n))
-    c = np.zeros(4)
-    for k in range(4):
-        T[k, ci[CI_E + k]] = 1.0
-    if ci[CI_VELOCITY] == VELOCITY_OVER_GROUND:   # affine_to_relative_rate
-        T[2, ci[CI_E + 1]] += yaw
-        T[3, ci[CI_E]] -= yaw
-        c[2] = -speed
+    then the measured columns of ``s``: row ``k`` of that map is ``1`` at the state's
+    index of ``s_k``, plus (over ground) ``0 + yaw`` at ``y``'s for ``vx`` and ``0 - yaw``
+    at ``x``'s for ``vy``, the offset ``-speed`` for ``vx`` (written without the (4, n)
+    map itself: two allocations a cycle)."""
+    over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND   # affine_to_relative_rate
     for j in range(m):
         row = ci[CI_MEAS + j]
-        zc[j] = c[row]
         for b in range(n):
-            Hf[j, b] = T[row, b]
+            Hf[j, b] = 0.0
+        Hf[j, ci[CI_E + row]] = 1.0
+        zc[j] = 0.0
+        if over_ground and row == 2:
+            Hf[j, ci[CI_E + 1]] = 0.0 + yaw
+            zc[j] = -speed
+        if over_ground and row == 3:
+            Hf[j, ci[CI_E]] = 0.0 - yaw
 
 
 @njit(refcounts=False)
 def measure(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
             zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int, m: int) -> None:
     """``zp = Hf x + zc``, ``Pzz = Hf P Hf^T``, ``Pxz = P Hf^T`` of ``X[i], P[i]`` into
-    row ``o`` of the outputs (zero entries of ``Hf`` skipped)."""
+    row ``o`` of the outputs (zero entries of ``Hf`` skipped); constant loop bounds for
+    7 states and 4 measured columns (tracker=best's line-of-sight radar)."""
+    if n == 7 and m == 4:
+        _measure_body(Hf, zc, X, P, i, zp, Pzz, Pxz, o, 7, 4)
+    else:
+        _measure_body(Hf, zc, X, P, i, zp, Pzz, Pxz, o, n, m)
+
+
+@njit(inline="always")
+def _measure_body(Hf: np.ndarray, zc: np.ndarray, X: np.ndarray, P: np.ndarray, i: int,
+                  zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray, o: int, n: int,
+                  m: int) -> None:
+    """:func:`measure`'s arithmetic."""
     for j in range(m):
         acc = 0.0
         for b in range(n):
@@ -410,6 +450,15 @@ def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, 
     """IMM mixing of track ``i`` (``InteractingMultipleModel.mix``): predicted model
     probabilities ``C[i]`` (r) and mixed initial conditions ``X0`` (r, n), ``P0``;
     ``w`` (r, r) scratch: ``w[j, q]``, the weight of model ``q`` in model ``j``'s mixture."""
+    _mix_weights(MU, Pi, i, r, C, w)
+    for j in range(r):
+        combine(w, j, MX, MP, i, r, n, X0, P0, j)
+
+
+@njit(inline="always")
+def _mix_weights(MU: np.ndarray, Pi: np.ndarray, i: int, r: int, C: np.ndarray,
+                 w: np.ndarray) -> None:
+    """:func:`mix`'s predicted model probabilities ``C[i]`` and weights ``w``."""
     for j in range(r):
         acc = 0.0
         for q in range(r):
@@ -418,8 +467,96 @@ def mix(MU: np.ndarray, Pi: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int, 
     for q in range(r):
         for j in range(r):
             w[j, q] = MU[i, q] * Pi[q, j] / max(C[i, j], 1e-300)
+
+
+@njit(refcounts=False)
+def imm_predict_rows(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, N: int, r: int,
+                     n: int, dt: float, Fm: np.ndarray, Qm: np.ndarray, Pi: np.ndarray,
+                     MU: np.ndarray, MX: np.ndarray, MP: np.ndarray, C: np.ndarray,
+                     X0: np.ndarray, P0: np.ndarray, w: np.ndarray, unmodelled_var: float,
+                     has_ego: bool, Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray,
+                     X: np.ndarray, P: np.ndarray, S: np.ndarray, Fj: np.ndarray,
+                     ea: np.ndarray) -> None:
+    """The IMM's prediction of every track of the packed rows ``Fin``: its modes and
+    probabilities into ``MX[i], MP[i], MU[i]``, mixing (``C[i]``: the predicted model
+    probabilities), each model's prediction (with the error states) and the ego map in
+    place, the combined ``X[i], P[i]`` (``InteractingMultipleModel.predict``). In one
+    call: a call per track and stage passes some ten array structures each. For two
+    modes of 5 or 7 components (tracker=best_white, tracker=best) the mixing, the
+    linear models' prediction, the error states' prediction, the ego map and the
+    combination are inlined with constant loop bounds (the CT model calls its kernel);
+    other sizes call the stages' kernels."""
+    if r == 2 and n == 7:
+        for i in range(N):
+            _imm_predict_track(ci, cf, Fin, i, 2, 7, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
+                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               True)
+    elif r == 2 and n == 5:
+        for i in range(N):
+            _imm_predict_track(ci, cf, Fin, i, 2, 5, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
+                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               True)
+    else:
+        for i in range(N):
+            _imm_predict_track(ci, cf, Fin, i, r, n, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
+                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               False)
+
+
+@njit(inline="always")
+def _imm_predict_track(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, i: int, r: int,
+                       n: int, dt: float, Fm: np.ndarray, Qm: np.ndarray, Pi: np.ndarray,
+                       MU: np.ndarray, MX: np.ndarray, MP: np.ndarray, C: np.ndarray,
+                       X0: np.ndarray, P0: np.ndarray, w: np.ndarray,
+                       unmodelled_var: float, has_ego: bool, Tc: np.ndarray,
+                       Tv: np.ndarray, shift: np.ndarray, X: np.ndarray, P: np.ndarray,
+                       S: np.ndarray, Fj: np.ndarray, ea: np.ndarray, inlined: bool) -> None:
+    """:func:`imm_predict_rows` of track ``i`` (``inlined``: the stages' bodies inlined,
+    ``r`` and ``n`` constants)."""
+    nn = n * n
+    o_mx = n + nn + 2
+    o_mp = o_mx + r * n
+    o_mu = o_mp + r * nn
     for j in range(r):
-        combine(w, j, MX, MP, i, r, n, X0, P0, j)
+        MU[i, j] = Fin[i, o_mu + j]
+        for a in range(n):
+            MX[i, j, a] = Fin[i, o_mx + j * n + a]
+            for b in range(n):
+                MP[i, j, a, b] = Fin[i, o_mp + j * nn + a * n + b]
+    if inlined:
+        _mix_weights(MU, Pi, i, r, C, w)
+        for j in range(r):
+            _combine_body(w, j, MX, MP, i, r, n, X0, P0, j)
+    else:
+        mix(MU, Pi, MX, MP, i, r, n, C, X0, P0, w)
+    D = ci[CI_ERR_D]
+    for j in range(r):
+        base = CI_MODELS + j * MODEL_INTS
+        ct = ci[base] == MOTION_CT
+        if inlined and not ct and ci[base + 2] == 4:
+            _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, True, S, 4)
+        else:
+            predict_model(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, True, S,
+                          Fj)
+        if D > 0 and inlined:
+            if ct:
+                _predict_errors_body(ci, cf, j, dt, Fj, X0, P0, MX, MP, i, ea)
+            else:
+                _predict_errors_body(ci, cf, j, dt, Fm[j], X0, P0, MX, MP, i, ea)
+        elif D > 0:
+            if ct:
+                predict_errors(ci, cf, j, dt, Fj, X0, P0, MX, MP, i, ea)
+            else:
+                predict_errors(ci, cf, j, dt, Fm[j], X0, P0, MX, MP, i, ea)
+        if has_ego:
+            if inlined:
+                _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, n, S)
+            else:
+                apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
+    if inlined:
+        _combine_body(C, i, MX, MP, i, r, n, X, P, i)
+    else:
+        combine(C, i, MX, MP, i, r, n, X, P, i)
 
 
 @njit(inline="always")
@@ -450,11 +587,14 @@ def _combine_body(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: in
 def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
             X: np.ndarray, P: np.ndarray, o: int) -> None:
     """The moment-matched mixture ``X[o], P[o]`` of the modes ``MX[i], MP[i]`` with the
-    probabilities ``MU[iu]`` (constant loop bounds for two models of 5 or 4 components)."""
+    probabilities ``MU[iu]`` (constant loop bounds for two models of 4, 5 or 7
+    components)."""
     if r == 2 and n == 5:
         _combine_body(MU, iu, MX, MP, i, 2, 5, X, P, o)
     elif r == 2 and n == 4:
         _combine_body(MU, iu, MX, MP, i, 2, 4, X, P, o)
+    elif r == 2 and n == 7:
+        _combine_body(MU, iu, MX, MP, i, 2, 7, X, P, o)
     else:
         _combine_body(MU, iu, MX, MP, i, r, n, X, P, o)
 
@@ -481,12 +621,11 @@ def row_entries(A: np.ndarray, rows: int, cols: int, C: np.ndarray, V: np.ndarra
     return ok
 
 
-@njit(refcounts=False)
-def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
-                 P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray,
-                 o: int, n: int, m: int) -> None:
-    """:func:`measure` with ``Hf`` as its row entries (:func:`row_entries`): the same sums
-    over the entries that are not zero, in the same order."""
+@njit(inline="always")
+def _measure_rows_body(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
+                       P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray,
+                       Pxz: np.ndarray, o: int, n: int, m: int) -> None:
+    """:func:`measure_rows`' arithmetic."""
     for j in range(m):
         c0, c1, v0, v1 = Hc[j, 0], Hc[j, 1], Hv[j, 0], Hv[j, 1]
         acc = 0.0 + X[i, c0] * v0
@@ -508,28 +647,85 @@ def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
 
 
 @njit(refcounts=False)
-def predict_cv_packed(Fin: np.ndarray, i: int, dt: float, Qm: np.ndarray, X: np.ndarray,
+def measure_rows(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
+                 P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray, Pxz: np.ndarray,
+                 o: int, n: int, m: int) -> None:
+    """:func:`measure` with ``Hf`` as its row entries (:func:`row_entries`): the same sums
+    over the entries that are not zero, in the same order."""
+    _measure_rows_body(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, o, n, m)
+
+
+@njit(refcounts=False)
+def measure_rows_all(Hc: np.ndarray, Hv: np.ndarray, zc: np.ndarray, X: np.ndarray,
+                     P: np.ndarray, N: int, zp: np.ndarray, Pzz: np.ndarray,
+                     Pxz: np.ndarray, n: int, m: int) -> None:
+    """:func:`measure_rows` of every track ``X[i], P[i]`` into row ``i`` of the outputs,
+    in one call (a call per track passes a dozen array structures, which cost more
+    than the products), with constant loop bounds for states of 4 and 7 components and
+    4 measured columns."""
+    if n == 4 and m == 4:
+        for i in range(N):
+            _measure_rows_body(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, 4, 4)
+    elif n == 7 and m == 4:
+        for i in range(N):
+            _measure_rows_body(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, 7, 4)
+    else:
+        for i in range(N):
+            _measure_rows_body(Hc, Hv, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+
+
+@njit(refcounts=False)
+def measure_los_rows(ci: np.ndarray, Hf: np.ndarray, Bl: np.ndarray, Hl: np.ndarray,
+                     zc: np.ndarray, X: np.ndarray, P: np.ndarray, N: int, zp: np.ndarray,
+                     Pzz: np.ndarray, Pxz: np.ndarray, n: int, m: int, e0: int,
+                     e1: int) -> None:
+    """:func:`measure` of every track with its own ``H`` (``Hf`` plus the reporting
+    sensor's error states' ``B`` at the track's predicted position ``X[i, e0], X[i,
+    e1]``: the line-of-sight and angular frames; ``Bl``, ``Hl`` scratch), in one call
+    (constant loop bounds for 7 states and 4 measured columns)."""
+    for i in range(N):
+        error_matrix(ci, X[i, e0], X[i, e1], Bl)
+        add_error_columns(ci, Hf, Bl, m, Hl)
+        if n == 7 and m == 4:
+            _measure_body(Hl, zc, X, P, i, zp, Pzz, Pxz, i, 7, 4)
+        else:
+            _measure_body(Hl, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
+
+
+@njit(refcounts=False)
+def noise_rows(ci: np.ndarray, cf: np.ndarray, m: int, X: np.ndarray, e0: int, e1: int,
+               N: int, Rn: np.ndarray) -> None:
+    """:func:`noise_at` of every track at its predicted position into ``Rn[i]``, in one
+    call."""
+    for i in range(N):
+        noise_at(ci, cf, m, X[i, e0], X[i, e1], Rn, i)
+
+
+@njit(refcounts=False)
+def predict_cv_packed(Fin: np.ndarray, N: int, dt: float, Qm: np.ndarray, X: np.ndarray,
                       P: np.ndarray, S: np.ndarray) -> None:
-    """Constant velocity on ``[x, y, vx, vy]`` straight from the packed row ``Fin[i]``
-    into ``X[i], P[i]`` (the closed form of :func:`predict_model` for a lone CV; ``Qm``
-    the model blocks, this model's the first). ``S[0]``, ``S[1]`` are indexed in place,
+    """Constant velocity on ``[x, y, vx, vy]`` straight from the packed rows ``Fin[i]``
+    into ``X[i], P[i]`` for the ``N`` tracks (the closed form of :func:`predict_model`
+    for a lone CV; ``Qm`` the model blocks, this model's the first), in one call: a call
+    per track passes seven array structures. ``S[0]``, ``S[1]`` are indexed in place,
     not taken as views: a view per track costs reference counts."""
-    for a in range(2):
-        X[i, a] = Fin[i, a] + Fin[i, a + 2] * dt
-        X[i, a + 2] = Fin[i, a + 2]
-    for c in range(4):          # T = F P
-        S[0, 0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
-        S[0, 1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
-        S[0, 2, c] = Fin[i, 12 + c]
-        S[0, 3, c] = Fin[i, 16 + c]
-    for a in range(4):          # U = (F P) F^T + Q
-        S[1, a, 0] = S[0, a, 0] + S[0, a, 2] * dt + Qm[0, a, 0]
-        S[1, a, 1] = S[0, a, 1] + S[0, a, 3] * dt + Qm[0, a, 1]
-        S[1, a, 2] = S[0, a, 2] + Qm[0, a, 2]
-        S[1, a, 3] = S[0, a, 3] + Qm[0, a, 3]
-    for a in range(4):
-        for b in range(4):
-            P[i, a, b] = 0.5 * (S[1, a, b] + S[1, b, a])
+    for i in range(N):
+        for a in range(2):
+            X[i, a] = Fin[i, a] + Fin[i, a + 2] * dt
+            X[i, a + 2] = Fin[i, a + 2]
+        for c in range(4):          # T = F P
+            S[0, 0, c] = Fin[i, 4 + c] + dt * Fin[i, 12 + c]
+            S[0, 1, c] = Fin[i, 8 + c] + dt * Fin[i, 16 + c]
+            S[0, 2, c] = Fin[i, 12 + c]
+            S[0, 3, c] = Fin[i, 16 + c]
+        for a in range(4):          # U = (F P) F^T + Q
+            S[1, a, 0] = S[0, a, 0] + S[0, a, 2] * dt + Qm[0, a, 0]
+            S[1, a, 1] = S[0, a, 1] + S[0, a, 3] * dt + Qm[0, a, 1]
+            S[1, a, 2] = S[0, a, 2] + Qm[0, a, 2]
+            S[1, a, 3] = S[0, a, 3] + Qm[0, a, 3]
+        for a in range(4):
+            for b in range(4):
+                P[i, a, b] = 0.5 * (S[1, a, b] + S[1, b, a])
 
 
 @njit
@@ -539,12 +735,13 @@ def range_noise(cf: np.ndarray) -> bool:
     return cf[CF_AZIMUTH_VAR] > 0.0 or cf[CF_AZIMUTH_RATE_VAR] > 0.0
 
 
-@njit
+@njit(inline="always")
 def cross_range(ci: np.ndarray, cf: np.ndarray, a: int, b: int, x: float, y: float) -> float:
     """Entry ``(a, b)`` of the measured columns' ``H G H^T`` at the position ``x, y``
     (``LinearSensor.cross_range_noise``: ``r^2 u u^T = [[y^2, -x y], [-x y, x^2]]`` times
     ``azimuth_noise_var`` on the position block, ``azimuth_rate_noise_var`` on the
-    velocity block, nothing across them)."""
+    velocity block, nothing across them). Inlined: :func:`noise_at` calls it m^2
+    times per track."""
     sa, sb = ci[CI_MEAS + a], ci[CI_MEAS + b]
     if sa < 2 and sb < 2:
         var = cf[CF_AZIMUTH_VAR]
@@ -558,7 +755,7 @@ def cross_range(ci: np.ndarray, cf: np.ndarray, a: int, b: int, x: float, y: flo
     return var * (y * y if sa == 0 else x * x)
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def noise_at(ci: np.ndarray, cf: np.ndarray, m: int, x: float, y: float, Rn: np.ndarray,
              k: int) -> None:
     """``Rn[k] = N_S + H G H^T`` (m, m) at the position ``x, y`` (``LinearSensor.
@@ -586,6 +783,14 @@ def predict_errors(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndar
     ``MX[i, j], MP[i, j]`` (``ErrorAugmented.predict``): ``e' = mu + a (e - mu)``,
     ``P_ee' = P_ee a a^T + diag(q)`` (symmetrised), ``P_ke' = F P_ke a`` with the model's
     Jacobian ``F`` over its ``k`` components; ``ea`` (2, MAX_ERR) scratch."""
+    _predict_errors_body(ci, cf, j, dt, F, X0, P0, MX, MP, i, ea)
+
+
+@njit(inline="always")
+def _predict_errors_body(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndarray,
+                         X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray,
+                         i: int, ea: np.ndarray) -> None:
+    """:func:`predict_errors`' arithmetic."""
     D = ci[CI_ERR_D]
     base = CI_MODELS + j * MODEL_INTS
     k = ci[base + 2]
@@ -623,7 +828,7 @@ def lane_errors_per_track(ci: np.ndarray) -> bool:
     return ci[CI_LERR_D] > 0 and ci[CI_LERR_FRAME] != ERR_FRAME_SENSOR
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
     """``B`` (m, d) of the reporting sensor's error states at the position ``x, y``
     (``FrameErrors.at``): each state on its column; a line-of-sight pair rotated by the
@@ -648,7 +853,7 @@ def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
         Bl[rx, jc], Bl[ry, jc] = -sn * rng, c * rng
 
 
-@njit(refcounts=False)
+@njit(inline="always")
 def add_error_columns(ci: np.ndarray, Hf: np.ndarray, Bl: np.ndarray, m: int,
                       Hl: np.ndarray) -> None:
     """``Hl = Hf`` with ``B`` (``Bl``) added on the error states' columns: the
