@@ -231,6 +231,10 @@ def calibrate(impls: dict[str, Implementation], settings: Settings,
     models = {}
     for name, impl in impls.items():
         mem, sec, sizes = [], [], []
+        # one untimed cycle first: a compiled implementation's first call loads (with an
+        # empty numba cache: compiles) it, minutes that are not a cycle's cost
+        impl.cycle(impl.prepare(make_scene(10, seed, settings.process_noise_var,
+                                           settings.measurement_noise_var)))
         for n in CALIBRATION_SIZES[name]:
             scene = make_scene(n, seed, settings.process_noise_var,
                                settings.measurement_noise_var)
