@@ -42,7 +42,7 @@ from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import score_row
+from experiments.best.scoring import fewer_switches, identity_by_knob, score_row
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 20
@@ -72,17 +72,13 @@ def score(base: str, variant: str, scenario: str) -> dict[str, Any]:
 
 def picks(table: pd.DataFrame) -> pd.DataFrame:
     """Per base, the rule of the module's docstring: one row per base."""
-    wide = table.pivot_table(index=["base", "variant"], columns="scenario",
-                             values=["idsw_per_min", "hota"])
     rows = []
-    for base, g in wide.groupby(level="base"):
+    for base, g in identity_by_knob(table, "variant").groupby(level="base"):
         g = g.droplevel("base")
         off = g.loc["off"]
         for variant in (v for v in VARIANTS if v != "off" and v in g.index):
             on = g.loc[variant]
-            better = (on["idsw_per_min"].sum() < off["idsw_per_min"].sum()
-                      and bool((on["hota"] >= off["hota"] - 0.005).all()))
-            rows.append({"base": base, "variant": variant, "pick": bool(better),
+            rows.append({"base": base, "variant": variant, "pick": fewer_switches(on, off),
                          "idsw_per_min_both_off": off["idsw_per_min"].sum(),
                          "idsw_per_min_both": on["idsw_per_min"].sum()})
     return pd.DataFrame(rows)

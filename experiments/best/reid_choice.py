@@ -30,7 +30,7 @@ from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import score_row
+from experiments.best.scoring import fewer_switches, identity_by_knob, score_row
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
@@ -51,15 +51,11 @@ def score(base: str, choice: str, scenario: str) -> dict[str, Any]:
 
 def picks(table: pd.DataFrame) -> pd.DataFrame:
     """Per base, the rule of the module's docstring: one row per base."""
-    wide = table.pivot_table(index=["base", "choice"], columns="scenario",
-                             values=["idsw_per_min", "hota"])
     rows = []
-    for base, g in wide.groupby(level="base"):
+    for base, g in identity_by_knob(table, "choice").groupby(level="base"):
         g = g.droplevel("base")
         u, lk = g.loc["unique"], g.loc["likeliest"]
-        better = (lk["idsw_per_min"].sum() < u["idsw_per_min"].sum()
-                  and bool((lk["hota"] >= u["hota"] - 0.005).all()))
-        rows.append({"base": base, "choice": "likeliest" if better else "unique",
+        rows.append({"base": base, "choice": "likeliest" if fewer_switches(lk, u) else "unique",
                      "idsw_per_min_both_unique": u["idsw_per_min"].sum(),
                      "idsw_per_min_both_likeliest": lk["idsw_per_min"].sum()})
     return pd.DataFrame(rows)

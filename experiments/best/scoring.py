@@ -46,3 +46,18 @@ def score_row(name: str, overrides: list[str], scenario: str, recordings: list[A
           f"gospa {row['gospa']:.3f} mse ratio {row['mse_ratio']:.4f}"
           + "".join(f" {k} {v:.3f}" for k, v in per.items()), flush=True)
     return row
+
+
+def identity_by_knob(table: Any, knob: str) -> Any:
+    """A seed-1 study's rows (one per base, ``knob`` value and scenario) pivoted: index
+    (base, knob value), columns (``idsw_per_min`` / ``hota``, scenario)."""
+    return table.pivot_table(index=["base", knob], columns="scenario",
+                             values=["idsw_per_min", "hota"])
+
+
+def fewer_switches(candidate: Any, reference: Any, hota_slack: float = 0.005) -> bool:
+    """The studies' rule: ``candidate`` (a row of :func:`identity_by_knob`) has fewer
+    identity switches a minute summed over the scenarios than ``reference``, with HOTA on
+    none more than ``hota_slack`` below it."""
+    return bool(candidate["idsw_per_min"].sum() < reference["idsw_per_min"].sum()
+                and (candidate["hota"] >= reference["hota"] - hota_slack).all())
