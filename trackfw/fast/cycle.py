@@ -12,6 +12,12 @@ management (the paper's list update or M-of-N), in one call. The components' ker
 ids and parameters arrive in ``ci`` and ``cf`` (:mod:`trackfw.fast.layout`); the driver
 names every kernel it runs, so numba caches it (a kernel passed as an argument would be
 recompiled per process and cost microseconds per call).
+
+A constant argument of a call to another compiled kernel is written ``np.int64(0)`` or
+``np.bool_(True)``, and a counter that starts at zero and is then passed on starts as
+``np.int64(0)``: numba compiles the callee once more for each literal it sees
+(``Literal[int](0)``, also for a counter's first value during type inference), a whole
+compilation of a large kernel for nothing (the cold compile lost some 100 s to them).
 """
 
 from __future__ import annotations
@@ -208,7 +214,7 @@ def _nis_pairs(Pzz: np.ndarray, Rn: np.ndarray, per_track: bool, refactor: bool,
             if m == 4:
                 _chol4_body(Pzz, i, Rn, i if per_track else 0, True, Li)
             else:
-                _chol_at(Pzz, i, Rn, i if per_track else 0, True, Li, m)
+                _chol_at(Pzz, i, Rn, i if per_track else 0, np.bool_(True), Li, m)
         nis[p] = _d2_body(z, j, zp, i, Li, m)
 
 
@@ -418,13 +424,12 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
             Hf: np.ndarray, Hc: np.ndarray, Hv: np.ndarray, h_rows: bool, n: int, m: int,
             XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
     """:func:`_joseph_body` with the diagonal noise ``Rd`` or (``full``, a range-dependent
-    sensor noise) the matrix ``Rn[ir]``, with constant loop bounds for the usual sizes
-    (4, 5 or 7 states, 4 measured columns), which the compiler unrolls."""
+    sensor noise) the matrix ``Rn[ir]``: an IMM mode's update (a lone model's are
+    :func:`_joseph_rows`), with constant loop bounds for 7 and 5 states (tracker=best,
+    tracker=best_white) and 4 measured columns, which the compiler unrolls (each size
+    unrolled costs its own compilation)."""
     if full:
-        if n == 4 and m == 4:
-            _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 4, 4,
-                         XU, PU, o, W)
-        elif n == 7 and m == 4:
+        if n == 7 and m == 4:
             _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 7, 4,
                          XU, PU, o, W)
         elif n == 5 and m == 4:
@@ -433,14 +438,11 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
         else:
             _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, n, m,
                          XU, PU, o, W)
-    elif n == 4 and m == 4:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 4, 4,
+    elif n == 7 and m == 4:
+        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 7, 4,
                      XU, PU, o, W)
     elif n == 5 and m == 4:
         _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 5, 4,
-                     XU, PU, o, W)
-    elif n == 7 and m == 4:
-        _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 7, 4,
                      XU, PU, o, W)
     else:
         _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, n, m,
@@ -729,18 +731,19 @@ def _imm_update_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
             if los:     # B at the mode's own state, as the numpy path's measure(modes)
                 error_matrix(ci, mxi[q, e0], mxi[q, e1], Bl)
                 add_error_columns(ci, Hf, Bl, m, Hl)
-                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, np.int64(0), n, m)
             elif h_rows:
                 measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
             else:
-                measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+                measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, np.int64(0), n, m)
             for a in range(m):
                 yv[a] = z[j, a] - zq[0, a]
             if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
                 noise_at(ci, cf, m, mxi[q, e0], mxi[q, e1], Rq, 0)
             if los:
-                _general_update(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
-                                per_track, n, m, xq, Pq, 0, W)
+                _general_update(mxi, mpi, q, yv, Pzq, Pxq, np.int64(0), Rd,
+                                Rq if per_track else Rn, np.int64(0), per_track, n, m, xq,
+                                Pq, np.int64(0), W)
             else:
                 _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
                         per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
@@ -1327,13 +1330,14 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             X0[0, a] = Fin[i, a]
             for b in range(n):
                 P0[0, a, b] = Fin[i, n + a * n + b]
-        predict_model(ci, 0, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled, False,
-                      S, Fj)
+        predict_model(ci, np.int64(0), dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled,
+                      np.bool_(False), S, Fj)
         if D > 0:
-            predict_errors(ci, cf, 0, dt, Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
+            predict_errors(ci, cf, np.int64(0), dt,
+                           Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
                            X0, P0, MX, MP, i, ea)
         if has_ego:
-            apply_ego(Tc, Tv, shift, MX, MP, i, 0, n, S)
+            apply_ego(Tc, Tv, shift, MX, MP, i, np.int64(0), n, S)
         for a in range(n):
             X[i, a] = MX[i, 0, a]
             for b in range(n):
@@ -1406,14 +1410,14 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Li = _fw(ws, of, (N, m, m))
     if m == 4:
         if need_pred:
-            _chol4_rows(Pzz, N, Rn, False, False, Lp)
+            _chol4_rows(Pzz, N, Rn, np.bool_(False), np.bool_(False), Lp)
         if need_innov:
-            _chol4_rows(Pzz, N, Ra, ra_per, True, Li)
+            _chol4_rows(Pzz, N, Ra, ra_per, np.bool_(True), Li)
     for i in range(N if m != 4 else 0):
         if need_pred:
-            _chol_at(Pzz, i, Rn, 0, False, Lp, m)
+            _chol_at(Pzz, i, Rn, np.int64(0), np.bool_(False), Lp, m)
         if need_innov:
-            _chol_at(Pzz, i, Ra, i if ra_per else 0, True, Li, m)
+            _chol_at(Pzz, i, Ra, i if ra_per else 0, np.bool_(True), Li, m)
     Lc = Li if cost_cov == COV_INNOVATION else Lp
     Lg = Li if gate_cov == COV_INNOVATION else Lp
     nll = ci[CI_COST] == COST_NLL
@@ -1450,7 +1454,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     # -- cost, gate and association ------------------------------------------------------
     chosen_t = _iw(wi, oi, (min(N, M),))
     chosen_d = _iw(wi, oi, (min(N, M),))
-    L = 0
+    L = np.int64(0)     # not the literal 0: see the module's docstring
     if every_pair and not sparse:
         # the paper's full Hungarian over every pair, then the gate
         Cf = _fw(ws, of, (N * M,))
@@ -1586,12 +1590,12 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Ps = _fw(ws, of, (4, 4))
     E = ci[CI_E:CI_E + 4]
     if not per_birth:
-        _birth_covariance(ci, cf, Ps0, A, over_ground, n, Pb, 0, Pt, Ps)
-        _error_prior(ci, cf, Pb, 0)
+        _birth_covariance(ci, cf, Ps0, A, over_ground, n, Pb, np.int64(0), Pt, Ps)
+        _error_prior(ci, cf, Pb, np.int64(0))
     s0 = _fw(ws, of, (4,))
     zj = _fw(ws, of, (m,))
     Pse = _fw(ws, of, (4, MAX_ERR))
-    q = 0
+    q = np.int64(0)     # not the literal 0 (the module docstring)
     for j in range(M):
         if used[j] != 0:
             continue
@@ -1660,7 +1664,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     born[:] = 1
     n_born = B
     if ci[CI_MANAGER] == MANAGER_PAPER:
-        n_keep = L
+        n_keep = int(L)
         Fo = np.empty((L + B, width))
         Io = np.empty((L + B, INT_WIDTH), np.int64)
         _write_updated(Fo, Io, L, n, r, XU, PU, chosen_t, Fin, Iin, o_born, t, MX, MP, C)

@@ -136,8 +136,8 @@ def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
                   X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
                   n: int, unmodelled_var: float, embed: bool, S: np.ndarray,
                   Fj: np.ndarray) -> None:
-    """:func:`_predict_body` with constant loop bounds for models of 4, 5 or 6
-    components (the compiler unrolls them); the CT model by :func:`_predict_ct`, which
+    """:func:`_predict_body` with constant loop bounds for models of 4 or 6 components
+    (CV, CA: the compiler unrolls them); the CT model by :func:`_predict_ct`, which
     leaves its Jacobian in ``Fj`` (a linear model's is ``Fm[j]``). ``Fm``, ``Qm``: every
     model's blocks (``model_matrices``), indexed by ``j`` rather than passed as views (a
     view per track and model costs reference counts)."""
@@ -146,8 +146,6 @@ def predict_model(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
         _predict_ct(ci, j, dt, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, Fj)
     elif k == 4:
         _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 4)
-    elif k == 5:
-        _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 5)
     elif k == 6:
         _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, embed, S, 6)
     else:
@@ -482,10 +480,11 @@ def imm_predict_rows(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, N: int, r:
     probabilities), each model's prediction (with the error states) and the ego map in
     place, the combined ``X[i], P[i]`` (``InteractingMultipleModel.predict``). In one
     call: a call per track and stage passes some ten array structures each. For two
-    modes of 5 or 7 components (tracker=best_white, tracker=best) the mixing, the
-    linear models' prediction, the error states' prediction, the ego map and the
-    combination are inlined with constant loop bounds (the CT model calls its kernel);
-    other sizes call the stages' kernels."""
+    modes of 5 or 7 components (tracker=best_white and tracker=best with a lidar alone,
+    as the runtime benchmark's cycle; tracker=best) the mixing, the linear models'
+    prediction, the error states' prediction, the ego map and the combination are
+    inlined with constant loop bounds (the CT model calls its kernel); other sizes call
+    the stages' kernels (without the 5: that cycle some 40 % slower at N = 50)."""
     if r == 2 and n == 7:
         for i in range(N):
             _imm_predict_track(ci, cf, Fin, i, 2, 7, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
@@ -535,9 +534,11 @@ def _imm_predict_track(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, i: int, 
         ct = ci[base] == MOTION_CT
         if inlined and not ct and ci[base + 2] == 4:
             _predict_body(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, True, S, 4)
+        elif inlined and ct:    # (not through predict_model: its linear bodies for n too)
+            _predict_ct(ci, j, dt, Qm, X0, P0, MX, MP, i, n, unmodelled_var, True, S, Fj)
         else:
-            predict_model(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, n, unmodelled_var, True, S,
-                          Fj)
+            predict_model(ci, j, dt, Fm, Qm, X0, P0, MX, MP, i, np.int64(n), unmodelled_var,
+                          np.bool_(True), S, Fj)    # (n: not a literal 7, one compilation)
         if D > 0 and inlined:
             if ct:
                 _predict_errors_body(ci, cf, j, dt, Fj, X0, P0, MX, MP, i, ea)
