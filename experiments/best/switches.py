@@ -7,7 +7,9 @@ alive and how far from it.
         --tracker best tracker.motion=...   # any further Hydra override of the tracker
 
 Prints one row per switch and a summary (switches of static objects; re-entries: the
-object unscored for at least 1 s before the switch, as ``idsw_reentry``).
+object unscored for at least 1 s before the switch, as ``idsw_reentry``). With an IMM,
+also the distance from the object to each mode's position of its old track, and that
+mode's probability (``mode<k>_distance_m``, ``p_mode<k>``; k in the config's order).
 """
 
 from __future__ import annotations
@@ -37,7 +39,10 @@ def switches(tracker: Any, rec: Any, max_distance_m: float, reentry_s: float) ->
     alive = []      # every frame's whole track table (reported or not): ids and positions
     for frame in iter_frames(rec):
         state = fitted.update(state, frame)
-        alive.append((state.tracks.track_id.copy(), state.tracks.x[:, :2].copy()))
+        tracks = state.tracks
+        alive.append((tracks.track_id.copy(), tracks.x[:, :2].copy(),
+                      None if tracks.mode_x is None else tracks.mode_x[:, :, :2].copy(),
+                      None if tracks.mode_prob is None else tracks.mode_prob.copy()))
     gt = rec.target_rtk
     speed = np.hypot(gt["v_east"], gt["v_north"]).groupby(gt["target_id"]).max()
     ev = _accumulator(scene, max_distance_m).events
@@ -53,16 +58,21 @@ def switches(tracker: Any, rec: Any, max_distance_m: float, reentry_s: float) ->
             gap = float(scene.frame_t[f1] - scene.frame_t[f0])
             at = (scene.gt_frame == f1) & (scene.gt_id == oid)
             xy = scene.gt_xy[at][0]
-            ids, pos = alive[f1]
+            ids, pos, mode_pos, mode_prob = alive[f1]
             old = np.nonzero(ids == hyps[a - 1])[0]
-            rows.append({"run": rec.name, "t": float(scene.frame_t[f1]), "object": int(oid),
-                         "static": bool(speed.get(int(oid), np.inf) < 0.5),
-                         "unscored_s": gap, "reentry": gap >= reentry_s,
-                         "old_track": int(hyps[a - 1]), "new_track": int(hyps[a]),
-                         "old_alive": bool(old.size),
-                         "old_distance_m": float(np.hypot(*(pos[old[0]] - xy))) if old.size
-                         else np.nan,
-                         "x": float(xy[0]), "y": float(xy[1])})
+            row = {"run": rec.name, "t": float(scene.frame_t[f1]), "object": int(oid),
+                   "static": bool(speed.get(int(oid), np.inf) < 0.5),
+                   "unscored_s": gap, "reentry": gap >= reentry_s,
+                   "old_track": int(hyps[a - 1]), "new_track": int(hyps[a]),
+                   "old_alive": bool(old.size),
+                   "old_distance_m": float(np.hypot(*(pos[old[0]] - xy))) if old.size
+                   else np.nan,
+                   "x": float(xy[0]), "y": float(xy[1])}
+            if old.size and mode_pos is not None and mode_prob is not None:
+                for k in range(mode_pos.shape[1]):     # an IMM's old track, mode by mode
+                    row[f"mode{k}_distance_m"] = float(np.hypot(*(mode_pos[old[0], k] - xy)))
+                    row[f"p_mode{k}"] = float(mode_prob[old[0], k])
+            rows.append(row)
     return pd.DataFrame(rows)
 
 
