@@ -42,7 +42,7 @@ from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import fewer_switches, identity_by_knob, score_row
+from experiments.best.scoring import fewer_switches, identity_by_knob, run_study, score_row
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 20
@@ -92,20 +92,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default=str(HERE / "per_model.csv"))
     ap.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
     args = ap.parse_args(argv)
-    from concurrent.futures import ProcessPoolExecutor
-
-    tasks = [(b, v, s) for b in args.bases for v in args.variants for s in ("highway", "bend")]
-    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        rows = list(pool.map(score, *zip(*tasks, strict=True)))
-    table = pd.DataFrame(rows)
-    out = Path(args.out)
-    if out.is_file():       # keep the rows of the variants not run now
-        old = pd.read_csv(out)
-        keep = ~(old["base"].isin(args.bases) & old["variant"].isin(args.variants))
-        table = pd.concat([old[keep], table], ignore_index=True)
-    table.to_csv(out, index=False)
-    print(picks(table).to_string(index=False))
-    return 0
+    return run_study(score, args.bases, args.variants, args.jobs, args.out, picks,
+                     keep_other="variant")   # the rows of the variants not run now
 
 
 if __name__ == "__main__":

@@ -30,7 +30,7 @@ from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import fewer_switches, identity_by_knob, score_row
+from experiments.best.scoring import fewer_switches, identity_by_knob, run_study, score_row
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
@@ -68,15 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default=str(HERE / "reid_choice.csv"))
     ap.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
     args = ap.parse_args(argv)
-    from concurrent.futures import ProcessPoolExecutor
-
-    tasks = [(b, c, s) for b in args.bases for c in CHOICES for s in ("highway", "bend")]
-    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        rows = list(pool.map(score, *zip(*tasks, strict=True)))
-    table = pd.DataFrame(rows)
-    table.to_csv(args.out, index=False)
-    print(picks(table).to_string(index=False))
-    return 0
+    return run_study(score, args.bases, CHOICES, args.jobs, args.out, picks)
 
 
 if __name__ == "__main__":

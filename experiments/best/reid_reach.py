@@ -34,7 +34,7 @@ from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import score_row
+from experiments.best.scoring import run_study, score_row
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
@@ -86,17 +86,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default=str(HERE / "reid_reach.csv"))
     ap.add_argument("--jobs", type=int, default=2, help="processes (default 2)")
     args = ap.parse_args(argv)
-    from concurrent.futures import ProcessPoolExecutor
-
     if 0.0 not in args.accels:
         raise SystemExit("--accels must include 0 (each base's own HOTA is the reference)")
-    tasks = [(b, a, s) for b in args.bases for a in args.accels for s in ("highway", "bend")]
-    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        rows = list(pool.map(score, *zip(*tasks, strict=True)))
-    table = pd.DataFrame(rows)
-    table.to_csv(args.out, index=False)
-    print(picks(table).to_string(index=False))
-    return 0
+    return run_study(score, args.bases, args.accels, args.jobs, args.out, picks)
 
 
 if __name__ == "__main__":

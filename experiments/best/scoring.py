@@ -5,6 +5,7 @@ scores per candidate and scenario."""
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from typing import Any
 
 #: the fused multi-object metrics each row keeps (pooled over the runs)
@@ -61,3 +62,28 @@ def fewer_switches(candidate: Any, reference: Any, hota_slack: float = 0.005) ->
     none more than ``hota_slack`` below it."""
     return bool(candidate["idsw_per_min"].sum() < reference["idsw_per_min"].sum()
                 and (candidate["hota"] >= reference["hota"] - hota_slack).all())
+
+
+def run_study(score: Callable[..., dict[str, Any]], bases: Sequence[str],
+              values: Sequence[Any], jobs: int, out: str,
+              picks: Callable[[Any], Any], keep_other: str | None = None) -> int:
+    """A seed-1 study's grid: ``score(base, value, scenario)`` for every base, knob value
+    and scenario (highway, bend) on ``jobs`` processes, the rows written to the CSV
+    ``out`` and the study's ``picks`` of them printed. With ``keep_other`` (the knob's
+    column) the rows of ``out`` of the bases and values not run now are kept."""
+    from concurrent.futures import ProcessPoolExecutor
+    from pathlib import Path
+
+    import pandas as pd
+
+    tasks = [(b, v, s) for b in bases for v in values for s in ("highway", "bend")]
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        rows = list(pool.map(score, *zip(*tasks, strict=True)))
+    table = pd.DataFrame(rows)
+    if keep_other is not None and Path(out).is_file():
+        old = pd.read_csv(out)
+        kept = ~(old["base"].isin(bases) & old[keep_other].isin(values))
+        table = pd.concat([old[kept], table], ignore_index=True)
+    table.to_csv(out, index=False)
+    print(picks(table).to_string(index=False))
+    return 0
