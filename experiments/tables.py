@@ -38,3 +38,13 @@ def write_keeping_analysis(out: Path, text: str) -> Path:
         text += ANALYSIS_MARKER + out.read_text().split(ANALYSIS_MARKER, 1)[1]
     out.write_text(text)
     return out
+
+
+def no_arguments(doc: str | None) -> None:
+    """The command line of a script that takes no argument: ``--help`` prints ``doc``
+    (its module docstring) and exits; any argument is refused (exit 2), so that a
+    mistyped option never starts the run it was meant to change."""
+    import argparse
+
+    argparse.ArgumentParser(description=doc,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()

@@ -13,6 +13,12 @@ IMM's mode probabilities.
 
 from __future__ import annotations
 
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
 import json
 import time
 from pathlib import Path
@@ -376,4 +382,6 @@ def crossing(b: pd.DataFrame, col: str) -> dict[str, float]:
 
 
 if __name__ == "__main__":
+    from experiments.tables import no_arguments
+    no_arguments(__doc__)
     main()

@@ -36,6 +36,12 @@ highway unchanged at 0.71). Writes ``per_model.csv`` beside this file (a run of 
 
 from __future__ import annotations
 
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
 import argparse
 from pathlib import Path
 from typing import Any

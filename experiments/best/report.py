@@ -7,6 +7,12 @@ keeps the hand-written analysis after the ``<!-- analysis -->`` marker.
 
 from __future__ import annotations
 
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
 from pathlib import Path
 
 import pandas as pd
@@ -374,4 +380,6 @@ def main(directory: Path = HERE) -> Path:
 
 
 if __name__ == "__main__":
+    from experiments.tables import no_arguments
+    no_arguments(__doc__)
     main()

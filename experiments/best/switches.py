@@ -14,6 +14,12 @@ mode's probability (``mode<k>_distance_m``, ``p_mode<k>``; k in the config's ord
 
 from __future__ import annotations
 
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
 import argparse
 import sys
 from typing import Any

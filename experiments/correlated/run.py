@@ -30,6 +30,12 @@ The compute step (then ``report.py`` writes RESULTS.md from what it wrote):
 
 from __future__ import annotations
 
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
 import argparse
 import copy
 import time

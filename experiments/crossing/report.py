@@ -7,6 +7,12 @@
 
 from __future__ import annotations
 
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
 import json
 from pathlib import Path
 from typing import Any
@@ -338,4 +344,6 @@ def main(directory: Path = HERE) -> Path:
 
 
 if __name__ == "__main__":
+    from experiments.tables import no_arguments
+    no_arguments(__doc__)
     main()

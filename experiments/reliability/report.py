@@ -9,6 +9,12 @@ by calling this; long_run.py: the one-hour drive) write the tables it reads.
 
 from __future__ import annotations
 
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
 import json
 import platform
 from pathlib import Path
@@ -406,4 +412,6 @@ def main(directory: Path = HERE) -> Path:
 
 
 if __name__ == "__main__":
+    from experiments.tables import no_arguments
+    no_arguments(__doc__)
     main()

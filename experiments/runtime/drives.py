@@ -7,6 +7,12 @@ Used by run.py (``--drives``); on its own: ``python experiments/runtime/drives.p
 
 from __future__ import annotations
 
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
 import gc
 import resource
 import time
@@ -167,6 +173,8 @@ def start_up_times() -> dict[str, float]:
 
 
 if __name__ == "__main__":
+    from experiments.tables import no_arguments
+    no_arguments(__doc__)
     with pd.option_context("display.width", 160):
         print(drive_times().to_string(index=False))
         print(hour_drive().to_string(index=False))
