@@ -1,12 +1,17 @@
-"""Session set-up shared by the suite: one compilation of the compiled cycle.
+"""Session set-up shared by the suite: one compilation of the compiled cycle, and the
+tests that do not need it first.
 
 With pytest-xdist and numba, the process that starts the session (xdist's controller)
 starts one subprocess that compiles the compiled cycle (``trackfw.fast``: ``run_cycle``
-and ``run_frames``) into numba's on-disk cache, and the workers start their tests at
-once; a worker's first compiled frame waits for that subprocess and then loads the cycle
-from the cache, instead of every worker compiling it at the same time on the same cores
-(two to three minutes each on a 2-core machine). Without xdist, without numba or with
-``NUMBA_DISABLE_JIT=1``, nothing happens (the one process compiles on first use).
+and ``run_frames``) into numba's on-disk cache while the workers start their tests. A
+test that reaches the compiled cycle meanwhile, in a worker or in a command-line run it
+starts, waits for that compilation and then loads the cycle from the cache
+(``trackfw.fast.jit.compile_lock``: every process compiling into one cache waits for the
+one that is), instead of compiling it once more on the same two cores (two to three
+minutes each). So that the workers have other work meanwhile, the tests of the modules
+in ``_COMPILED_MODULES`` run after all others (the order within each group kept).
+Without xdist, without numba or with ``NUMBA_DISABLE_JIT=1``, nothing of it happens (the
+one process compiles on first use, the order is pytest's).
 """
 
 from __future__ import annotations
@@ -14,64 +19,49 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import tempfile
-import time
-from collections.abc import Callable
-from pathlib import Path
-from typing import Any
 
 import pytest
 
-#: the file that exists while the compiling subprocess runs (its path, for the workers)
-_MARKER = "TRACKFW_TEST_COMPILING"
-_WAIT_S = 900.0
-
 _COMPILE = """
-import os
 import numpy as np
-try:
-    import trackfw
-    from trackfw.pipeline import run_tracker
-    tracker = trackfw.build_tracker(trackfw.CONF_DIR + "/tracker/paper.yaml")
-    frame = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
-                                measures=("x", "y", "vx", "vy"), object_id=np.full(2, -1),
-                                speed_mps=1.0, yaw_rate_rps=0.0)
+import trackfw
+from trackfw.fast.jit import compile_lock
+from trackfw.pipeline import run_tracker
+tracker = trackfw.build_tracker(trackfw.CONF_DIR + "/tracker/paper.yaml")
+frame = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
+                            measures=("x", "y", "vx", "vy"), object_id=np.full(2, -1),
+                            speed_mps=1.0, yaw_rate_rps=0.0)
+with compile_lock():        # both drivers in one hold
     tracker.update(tracker.initial_state(), frame)     # run_cycle
     run_tracker(tracker, [frame])                       # run_frames
-finally:
-    os.remove(os.environ["TRACKFW_TEST_COMPILING"])
 """
 
+#: the test modules that reach the compiled cycle (a process's first compiled frame):
+#: measured by logging each test that called trackfw.fast.path's drivers in one run of the
+#: suite. A module missing here only waits for the compilation sooner; one listed
+#: needlessly only runs later.
+_COMPILED_MODULES = frozenset(
+    "test_calibration test_cli_bad_input test_cli_help test_config test_consistency "
+    "test_convert_udacity test_ct test_docs test_docs_site test_external_recording "
+    "test_fast test_faults test_hardening test_imm test_interop test_kalman_oracle "
+    "test_long_run test_many_targets test_plugins test_polar_simulation test_properties "
+    "test_range_noise test_runtime_bench test_sensor_errors test_stationary test_sweep "
+    "test_tracker test_tuning test_udacity test_viz".split())
 
-def _waiting(original: Callable[..., Any], marker: Path) -> Callable[..., Any]:
-    """``original``, called after the compiling subprocess has finished."""
-    waited = False
 
-    def call(*args: Any, **kwargs: Any) -> Any:
-        nonlocal waited
-        if not waited:
-            deadline = time.monotonic() + _WAIT_S
-            while marker.exists() and time.monotonic() < deadline:
-                time.sleep(0.2)
-            waited = True
-        return original(*args, **kwargs)
-    return call
+def _distributed(config: pytest.Config) -> bool:
+    """Whether this session runs under xdist with numba compiling."""
+    from trackfw.fast.jit import available
+    return available() and (hasattr(config, "workerinput")
+                            or getattr(config.option, "dist", "no") != "no")
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    from trackfw.fast.jit import available
-    if not available():
+    if hasattr(config, "workerinput") or not _distributed(config):
         return
-    if hasattr(config, "workerinput"):      # an xdist worker
-        marker = os.environ.get(_MARKER)
-        if marker:
-            from trackfw.fast import path
-            path.compiled_update = _waiting(path.compiled_update, Path(marker))  # type: ignore[method-assign]
-            path.compiled_frames = _waiting(path.compiled_frames, Path(marker))  # type: ignore[method-assign]
-        return
-    if getattr(config.option, "dist", "no") == "no":
-        return
-    fd, name = tempfile.mkstemp(prefix="trackfw-compiling-")
-    os.close(fd)
-    os.environ[_MARKER] = name              # the workers inherit it
     subprocess.Popen([sys.executable, "-c", _COMPILE], env=dict(os.environ))
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if _distributed(config):
+        items.sort(key=lambda item: item.path.stem in _COMPILED_MODULES)

@@ -16,6 +16,13 @@ does, so an edit of any kernel starts a fresh cache (and ``TRACKFW_NUMBA_INTERNA
 below, one of its own). (Without ``NUMBA_CACHE_DIR`` of your own, trackfw sets it for
 the process, so other numba code of the process caches there too.)
 
+Processes that start at once on a cold cache (a multirun's jobs, a test suite's workers
+and the command-line runs of its tests) compile the driver once, not once each:
+:func:`compile_lock` holds an exclusive lock on ``.trackfw-compile.lock`` in the cache
+directory over a process's first compiled call, so the others wait for it and then load
+the machine code it wrote (numba's cache has no lock of its own). Where ``fcntl`` is
+missing (Windows) or the file cannot be opened, there is no lock (each compiles).
+
 Two speed-ups use numba internals: :func:`view`'s intrinsic (one array header over the
 workspace, where ``reshape`` calls a C helper per array) and ``njit(refcounts=False)``
 (numba's private ``_nrt`` option). ``TRACKFW_NUMBA_INTERNALS=0`` turns both off, for a
@@ -27,7 +34,9 @@ from __future__ import annotations
 import hashlib
 import os
 import tempfile
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -102,6 +111,44 @@ def available() -> bool:
     if _numba is None:
         return False
     return not bool(_config.DISABLE_JIT)
+
+
+@contextmanager
+def compile_lock() -> Iterator[None]:
+    """An exclusive lock, across processes, on the numba cache directory's
+    ``.trackfw-compile.lock`` while the body runs (a process's first call of a compiled
+    driver): another process compiling into the same cache finishes first, and this
+    one's call then loads what it wrote. No lock without numba, with ``NUMBA_DISABLE_JIT``,
+    without ``fcntl`` or when the file cannot be opened; inside the lock (the same
+    thread) it is held already."""
+    if not available() or getattr(_LOCK_DEPTH, "n", False):   # or this thread holds it
+        yield
+        return
+    try:
+        import fcntl
+    except ImportError:     # pragma: no cover - Windows
+        yield
+        return
+    directory = Path(os.environ.get("NUMBA_CACHE_DIR") or cache_dir())
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        handle = open(directory / ".trackfw-compile.lock", "a")  # noqa: SIM115
+    except OSError:
+        yield
+        return
+    with handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        _LOCK_DEPTH.n = True
+        try:
+            yield
+        finally:
+            _LOCK_DEPTH.n = False
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+#: whether this thread holds :func:`compile_lock` (a nested use does not lock again: a
+#: second lock of the same file by the same process would wait for itself)
+_LOCK_DEPTH = threading.local()
 
 
 def njit(fn: F | None = None, *, inline: str = "never", refcounts: bool = True) -> Any:

@@ -9,12 +9,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from trackfw.fast.cycle import run_cycle, run_frames
+from trackfw.fast.jit import compile_lock
 from trackfw.fast.spec import Assembly
 from trackfw.fast.table import packed, unpack
 from trackfw.frames import SensorFrame
 from trackfw.tracks import TrackTable
 
 _WORK = threading.local()
+
+#: the drivers this process has called once (compiled or loaded from the cache): their
+#: first call runs under :func:`~trackfw.fast.jit.compile_lock`
+_READY: set[str] = set()
 
 
 def _workspaces() -> list[np.ndarray]:
@@ -38,9 +43,14 @@ def compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
         z = np.array(z, dtype=np.float64)
     ws = getattr(_WORK, "arrays", None) or _workspaces()
     fov = frame.fov_deg
-    Fo, Io, next_id, need_f, need_i, nis = run_cycle(
-        compiled.ci, compiled.cf, F, I, z, dt, frame.t, frame.speed_mps,
-        frame.yaw_rate_rps, fov[0], fov[1], frame.max_range_m, tracks.next_id, ws[0], ws[1])
+    args = (compiled.ci, compiled.cf, F, I, z, dt, frame.t, frame.speed_mps,
+            frame.yaw_rate_rps, fov[0], fov[1], frame.max_range_m, tracks.next_id, ws[0], ws[1])
+    if "run_cycle" in _READY:
+        Fo, Io, next_id, need_f, need_i, nis = run_cycle(*args)
+    else:
+        with compile_lock():
+            Fo, Io, next_id, need_f, need_i, nis = run_cycle(*args)
+        _READY.add("run_cycle")
     if need_f > ws[0].shape[0]:
         ws[0] = np.empty(2 * need_f)
     if need_i > ws[1].shape[0]:
@@ -96,9 +106,15 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     frame[:, 4:6] = [f.fov_deg for f in frames]
     frame[:, 6] = [f.max_range_m for f in frames]
     ws = getattr(_WORK, "arrays", None) or _workspaces()
-    F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1] = run_frames(
-        ci_all, cf_all, np.ascontiguousarray(lane, np.int64), F, I, zflat, zstart, zrows,
-        frame, tracks.next_id, ws[0], ws[1])
+    args = (ci_all, cf_all, np.ascontiguousarray(lane, np.int64), F, I, zflat, zstart,
+            zrows, frame, tracks.next_id, ws[0], ws[1])
+    if "run_frames" in _READY:
+        F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1] = run_frames(*args)
+    else:
+        with compile_lock():
+            F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1] = \
+                run_frames(*args)
+        _READY.add("run_frames")
     n = tracks.n
     return FramesResult(
         unpack(F_rep, I_rep, n, r, next_id, tracks.mode_prob_birth, modes=False),
