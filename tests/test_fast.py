@@ -155,6 +155,7 @@ CONFIGS = [
     # the sensor frame's constant B on a single CV with a bias and a coloured error
     ["tracker=best"],
     ["tracker=best_errors"],
+    ["tracker=best_errors", "++tracker.manager.reidentify_static_max_m=3.0"],
     ["tracker=correlated"],
     ["tracker=paper", "+tracker.sensors.radar.error={_target_:trackfw.sensors."
      "RandomWalkBias,columns:[vx,vy],initial_var:[0.1,0.05],walk_var_per_s:[0.01,0.02]}",
@@ -548,6 +549,63 @@ def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float, cho
         assert tracker.path_for("lidar", "lidar", CART4) == "compiled"
 
 
+@pytest.mark.parametrize(("motion", "static_max_m", "reidentified"),
+                         [("cv", None, False), ("cv", 1.5, False), ("cv", 3.0, True),
+                          ("imm", 3.0, True), ("imm", 1.5, False)])
+def test_static_reidentification_on_both_paths(motion: str, static_max_m: float | None,
+                                               reidentified: bool) -> None:
+    """A post 60 m ahead (the ego at 10 m/s), seen for 1 s, unseen for 2 s, seen again
+    2.2 m to the side of where it was (a reference point that slid along a parked car;
+    beyond the capped gate: a new track): once confirmed, the new track takes the lost
+    one's identity with ``reidentify_static_max_m`` of 3 m, not of 1.5 m, nor without it
+    (the moving objects' gate would hold it, but posts are below the speed floor), with a
+    constant velocity and with an IMM of it and a stationary model, on the compiled path
+    as on the numpy path (same tables within 1e-9)."""
+    from trackfw import SensorFrame
+    from trackfw.association import GlobalNearestNeighbour
+    from trackfw.ego import ExactEgoCompensation
+    from trackfw.gating import ChiSquareGate
+    from trackfw.management import MOfNManagement
+    from trackfw.motion import ConstantVelocity, InteractingMultipleModel, Stationary
+    from trackfw.sensors import LinearSensor
+
+    cv = ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=0.5)
+    tracker = Tracker(
+        sensors={"lidar": LinearSensor(process_noise_var=(0.01, 0.01, 0.05, 0.05),
+                                       measurement_noise_var=(0.3, 0.3, 0.5, 0.5))},
+        motion=(cv if motion == "cv" else InteractingMultipleModel(
+            models=[cv, Stationary(velocity_var=0.01)],
+            transition_matrix=[[0.95, 0.05], [0.05, 0.95]])),
+        ego=ExactEgoCompensation(), associator=GlobalNearestNeighbour(gate="before"),
+        gate=ChiSquareGate(probability=0.99, covariance="innovation", max_distance_m=1.0),
+        manager=MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50,
+                               max_coast_s=20.0, report_coast_s=0.5,
+                               reidentify_probability=0.99,
+                               reidentify_static_max_m=static_max_m))
+    frames = []
+    for k in range(41):                  # 10 Hz; seen for 1 s, unseen 2 s, seen again
+        t = 0.1 * k
+        seen = k <= 10 or k >= 31
+        rows = [[60.0 - 10.0 * t + (2.0 if k >= 31 else 0.0), 2.0 + (1.0 if k >= 31 else 0.0),
+                 -10.0, 0.0]] if seen else []
+        z = np.array(rows).reshape(-1, 4)
+        frames.append(SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=CART4,
+                                  object_id=np.arange(len(z), dtype=np.int64), speed_mps=10.0,
+                                  yaw_rate_rps=0.0, kind="lidar", fov_deg=(-60.0, 60.0),
+                                  max_range_m=200.0))
+    numpy_twin = tracker.model_copy(update={"path": "numpy"})
+    ref, got = numpy_twin.initial_state(), tracker.initial_state()
+    ids = []
+    for k, f in enumerate(frames):
+        ref, got = numpy_twin.update(ref, f), tracker.update(got, f)
+        assert_same_tracks(ref.tracks, got.tracks, f"frame {k}")
+        ids.append(sorted(got.tracks.track_id.tolist()))
+    assert ids[31] == [0, 1]              # the new track, tentative, beside the lost one
+    assert ids[-1] == ([0] if reidentified else [0, 1])
+    if available():
+        assert tracker.path_for("lidar", "lidar", CART4) == "compiled"
+
+
 CART4 = ("x", "y", "vx", "vy")
 
 
@@ -590,3 +648,4 @@ print(carve(np.zeros(12)).tolist())
     assert out.returncode == 0, out.stderr
     expected = [0.0] * 3 + [0.0, 1.0, 2.0, 3.0, 10.0, 11.0, 12.0, 13.0] + [0.0]
     assert eval(out.stdout.strip()) == expected
+

@@ -288,6 +288,53 @@ def test_reidentified_likeliest_takes_the_lost_track_of_least_d2_plus_log_det() 
     assert reidentified(both, new2, ~new2, 13.28, 3.0).track_id.tolist() == [7, 8, 9]
 
 
+def test_reidentified_static_takes_the_nearest_slow_lost_track_within_its_distance() -> None:
+    from trackfw.management.m_of_n import reidentified
+
+    new = np.array([False, True])
+    post = _lost_and_new((52.0, 1.0, 0.5, 0.0), lost_x=(50.0, 0.0, 0.2, 0.0))   # 2.24 m
+    assert reidentified(post, new, ~new, 13.28, 3.0).track_id.tolist() == [7, 9]
+    out = reidentified(post, new, ~new, 13.28, 3.0, static_max_m=2.5)
+    assert out.track_id.tolist() == [7] and out.born_t.tolist() == [0.0]
+    np.testing.assert_array_equal(out.x[0], post.x[1])         # the new track's state
+    assert reidentified(post, new, ~new, 13.28, 3.0,
+                        static_max_m=2.2).track_id.tolist() == [7, 9]
+    # a moving new track beside a lost post, a moving lost track beside a new post
+    passing = _lost_and_new((52.0, 1.0, 8.0, 0.0), lost_x=(50.0, 0.0, 0.2, 0.0))
+    assert reidentified(passing, new, ~new, 13.28, 3.0,
+                        static_max_m=2.5).track_id.tolist() == [7, 9]
+    moved = _lost_and_new((52.0, 1.0, 0.5, 0.0), lost_x=(50.0, 0.0, 9.0, 0.0))
+    assert reidentified(moved, new, ~new, 13.28, 3.0,
+                        static_max_m=2.5).track_id.tolist() == [7, 9]
+    # an IMM's lost track whose mixture moves, one of its models still: that model's
+    # position counts (1 m off), the moving model's (20 m off) does not
+    imm = replace(moved, mode_x=np.array([[[70.0, 0.0, 9.5, 0.0], [51.0, 1.0, 0.0, 0.0]],
+                                          [[52.0, 1.0, 0.5, 0.0], [52.0, 1.0, 0.0, 0.0]]]),
+                  mode_P=np.broadcast_to(moved.P[:, None], (2, 2, 4, 4)).copy(),
+                  mode_prob=np.array([[0.9, 0.1], [0.5, 0.5]]))
+    assert reidentified(imm, new, ~new, 13.28, 3.0,
+                        static_max_m=1.5).track_id.tolist() == [7]
+    assert reidentified(imm, new, ~new, 13.28, 3.0,
+                        static_max_m=0.9).track_id.tolist() == [7, 9]
+    # two new posts near one lost post: the nearer takes it; a lost track hit after the
+    # new one's birth is not lost to it
+    two = _lost_and_new((51.5, 0.0, 0.1, 0.0), lost_x=(50.0, 0.0, 0.2, 0.0),
+                        extra_lost=(49.0, 0.5, 0.0, 0.3))
+    two = replace(two, born_t=np.array([0.0, 3.0, 3.0]), last_hit_t=np.array([1.0, 3.2, 3.2]))
+    new2 = np.array([False, True, True])
+    assert reidentified(two, new2, ~new2, 13.28, 3.0,
+                        static_max_m=2.5).track_id.tolist() == [7, 9]   # 8 took 7's id
+    late = _lost_and_new((52.0, 1.0, 0.5, 0.0), lost_x=(50.0, 0.0, 0.2, 0.0),
+                         lost_last_hit=3.1)
+    assert reidentified(late, new, ~new, 13.28, 3.0,
+                        static_max_m=2.5).track_id.tolist() == [7, 9]
+
+
+def test_static_reidentification_needs_the_reidentification() -> None:
+    with pytest.raises(ValidationError, match="reidentify_static_max_m"):
+        MOfNManagement(report_coast_s=0.5, reidentify_static_max_m=3.0)
+
+
 def test_manage_reidentifies_at_confirmation_only_a_track_no_longer_output() -> None:
     m = MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50, max_coast_s=20.0,
                        report_coast_s=0.5, reidentify_probability=0.99)

@@ -12,12 +12,19 @@
 # experiments/best/reid_choice.py on the seed-1 drives: 0.94 -> 0.78 identity switches a
 # minute, highway and bend summed, HOTA within 0.0002; the same rule picks it for
 # tracker=best, 1.09 -> 0.94, which does not ship it yet: see experiments/best/RESULTS.md).
+# It also re-identifies roadside objects: a slow track confirmed in this frame takes the
+# identity of the nearest slow lost track within 2 m, the position of a slow IMM model
+# counting (MOfNManagement.reidentify_static_max_m; chosen by
+# experiments/best/reid_static.py on 20 seed-1 highway and bend runs: 1.26 -> 1.20
+# identity switches a minute summed, HOTA within 0.0001; the same rule picks 2 m for
+# tracker=best, 1.20 -> 1.15, which does not ship it yet).
 defaults:
   - best
   - _self_
 
 manager:
   reidentify_choice: likeliest
+  reidentify_static_max_m: 2.0
 
 sensors:
   lidar:

@@ -290,6 +290,44 @@ def per_model_section(study: pd.DataFrame | None) -> list[str]:
             "", markdown_table(wide.reset_index()), ""]
 
 
+def reid_static_section(study: pd.DataFrame | None) -> list[str]:
+    """The re-identification of roadside objects (``reid_static.py``:
+    ``reid_static.csv``)."""
+    if study is None or not len(study):
+        return []
+    study = study.assign(static_max_m=study["static_max_m"].astype(str))
+    wide = study_table(study, "static_max_m")
+    from experiments.best.reid_static import picks
+    pick = picks(study)
+    chosen = ", ".join(
+        f"{r['base']} {r['static_max_m']}{' m' if r['static_max_m'] != 'none' else ''} "
+        f"({r['idsw_per_min_both_' + r['static_max_m']]:.3g} switches a minute, "
+        f"highway and bend summed, against {r['idsw_per_min_both_none']:.3g} without)"
+        for _, r in pick.iterrows())
+    return ["## The re-identification of roadside objects (tracker=best_errors)", "",
+            "The per-model association above rejected, the posts and parked cars back in "
+            "view were still the bend's main source of switches: of the 6 on the seed-1 "
+            "bend (20 runs) whose old track was still kept, 3 had it in its stationary "
+            "model only 1.5-2.6 m from the object and 1 had the stationary model 0.96 m "
+            "away under a turn-model mixture 16 m off (`switches.py`, which prints each "
+            "model's distance). The moving objects' re-identification leaves them out (the "
+            "speed floor). `MOfNManagement.reidentify_static_max_m` gives a slow track "
+            "confirmed in this frame the identity of the nearest slow lost track within "
+            "that distance (with an IMM, the position of a slow model counts), mutually "
+            "nearest. `reid_static.py` scores tracker=best and tracker=best_errors without "
+            "it and with 2 and 3 m on the seed-1 drives (20 highway and 20 bend runs; on 7 "
+            "runs, its first version, nothing changed at any distance). Its rule, stated "
+            "before the run: the distance with the fewest switches summed over both "
+            "scenarios, ties to the smaller, among those with fewer than without it and HOTA "
+            f"on neither more than 0.005 below; else none. Picks: {chosen}. "
+            "conf/tracker/best_errors.yaml ships 2 m; conf/tracker/best.yaml does not yet "
+            "(the experiments run on it were not re-run for it this time). Three of the "
+            "four cases above it does not take: the object had two tracks at once, both "
+            "kept, and the match moved from one to the other (a duplicate, not a lost "
+            "track: the new track was born while the old one was still hit).",
+            "", markdown_table(wide.reset_index()), ""]
+
+
 def write_results(directory: Path) -> Path:
     scores = pd.read_csv(directory / "scores.csv")
     trials_path = directory / "trials.csv"
@@ -307,6 +345,8 @@ def write_results(directory: Path) -> Path:
     choice = pd.read_csv(choice_path) if choice_path.is_file() else None
     per_model_path = directory / "per_model.csv"
     per_model = pd.read_csv(per_model_path) if per_model_path.is_file() else None
+    static_path = directory / "reid_static.csv"
+    static = pd.read_csv(static_path) if static_path.is_file() else None
     mse, wins, total = mse_table(scores)
     mot = mot_table(scores)
     lines = [
@@ -314,13 +354,15 @@ def write_results(directory: Path) -> Path:
         "",
         "Regenerate (the re-entry study, the birth gate's comparison, the radar's error "
         "state, the re-identification's manoeuvre and choice, the IMM's per-model "
-        "association, then the seed-0 scoring and this file, "
+        "association, the re-identification of roadside objects, then the seed-0 scoring "
+        "and this file, "
         "which is what wrote it; `run.py` without `--skip-sweep` also runs the sweep below "
         "again):",
         "",
         "    python experiments/best/reentry.py && python experiments/best/births.py && "
         "python experiments/best/radar_errors.py && python experiments/best/reid_reach.py "
         "&& python experiments/best/reid_choice.py && python experiments/best/per_model.py "
+        "&& python experiments/best/reid_static.py --jobs 2 "
         "&& python experiments/best/run.py --skip-sweep",
         "",
         "tracker=best is tracker=best_white (the sections up to the birth gate tuned it; "
@@ -334,6 +376,7 @@ def write_results(directory: Path) -> Path:
         *reid_reach_section(reach),
         *reid_choice_section(choice),
         *per_model_section(per_model),
+        *reid_static_section(static),
         "## Scored on the seed-0 drives (7 runs per scenario)",
         "",
         "Fused MSE of the target (the paper's score) beside the better raw sensor:",

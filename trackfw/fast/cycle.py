@@ -45,6 +45,7 @@ from trackfw.fast.layout import (
     CF_REID_ACCEL,
     CF_REID_GAMMA,
     CF_REID_MIN_SPEED,
+    CF_REID_STATIC_M,
     CF_REPORT_COAST,
     CF_UNMEASURED_VAR,
     CF_UNMODELLED_VAR,
@@ -1079,14 +1080,107 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
                 hit: np.ndarray, last: np.ndarray, Iin: np.ndarray, Fin: np.ndarray,
                 o_born: int, row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray,
                 X: np.ndarray, P: np.ndarray, t: float, new_id: np.ndarray,
-                new_born: np.ndarray, choice: int) -> int:
+                new_born: np.ndarray, choice: int, MX: np.ndarray, r: int) -> int:
     """M-of-N's re-identification (:func:`trackfw.management.m_of_n.reidentified`) over
     the kept tracks: a track confirmed this frame takes the id and birth time of a lost
     moving track within the 4-dof gate of it (its covariance with the manoeuvre's over
     its gap, ``CF_REID_ACCEL``), which is dropped (``keep`` 0): with ``choice``
     REID_UNIQUE the only one in its gate (and the only one for it), with REID_LIKELIEST
     the likeliest in its gate (least ``d^2 + ln det S``) when it is also the likeliest
-    for that lost track. Returns the number dropped."""
+    for that lost track; then, with ``CF_REID_STATIC_M``, :func:`_reidentify_static`.
+    Returns the number dropped."""
+    dropped = _reidentify_moving(cf, N, keep, stat, hit, last, Iin, Fin, o_born, row_of,
+                                 XU, PU, X, P, t, new_id, new_born, choice)
+    if cf[CF_REID_STATIC_M] > 0.0:
+        dropped += _reidentify_static(cf, N, keep, stat, hit, last, Iin, Fin, o_born,
+                                      row_of, XU, X, t, new_id, new_born, MX, r)
+    return dropped
+
+
+@njit
+def _reidentify_static(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
+                       hit: np.ndarray, last: np.ndarray, Iin: np.ndarray, Fin: np.ndarray,
+                       o_born: int, row_of: np.ndarray, XU: np.ndarray, X: np.ndarray,
+                       t: float, new_id: np.ndarray, new_born: np.ndarray, MX: np.ndarray,
+                       r: int) -> int:
+    """:func:`_reidentify`'s slow tracks (``trackfw.management.m_of_n._static_pairs``):
+    among the kept tracks (those the moving pairs dropped are not), a slow track
+    confirmed this frame that took no id yet, and a lost track with a slow position (its
+    mixture's, or a slow model's of ``MX``) within ``CF_REID_STATIC_M`` of it, mutually
+    nearest (ties to the lower index). Returns the number dropped."""
+    floor, coast, max_m = cf[CF_REID_MIN_SPEED], cf[CF_REPORT_COAST], cf[CF_REID_STATIC_M]
+    ni = np.empty(N, np.int64)
+    li = np.empty(N, np.int64)
+    a_n = np.int64(0)
+    b_n = np.int64(0)
+    for i in range(N):
+        if keep[i] == 0:
+            continue
+        p = row_of[i]
+        if Iin[i, I_STATUS] == TENTATIVE and stat[i] == CONFIRMED:
+            vx = XU[p, 2] if p >= 0 else X[i, 2]
+            vy = XU[p, 3] if p >= 0 else X[i, 3]
+            if math.hypot(vx, vy) < floor and new_id[i] == Iin[i, I_ID]:
+                ni[a_n] = i
+                a_n += 1
+        elif stat[i] != TENTATIVE and hit[i] == 0 and t - last[i] > coast:
+            li[b_n] = i
+            b_n += 1
+    if a_n == 0 or b_n == 0:
+        return 0
+    cost = np.full((a_n, b_n), np.inf)     # the least distance to a slow position, m
+    for v in range(b_n):
+        ib = li[v]
+        pb = row_of[ib]
+        for u in range(a_n):
+            ia = ni[u]
+            if not last[ib] < Fin[ia, o_born]:
+                continue
+            pa = row_of[ia]
+            xa = XU[pa, 0] if pa >= 0 else X[ia, 0]
+            ya = XU[pa, 1] if pa >= 0 else X[ia, 1]
+            best = np.inf
+            if math.hypot(XU[pb, 2] if pb >= 0 else X[ib, 2],
+                          XU[pb, 3] if pb >= 0 else X[ib, 3]) < floor:
+                best = math.hypot(xa - (XU[pb, 0] if pb >= 0 else X[ib, 0]),
+                                  ya - (XU[pb, 1] if pb >= 0 else X[ib, 1]))
+            for q in range(r):
+                if math.hypot(MX[ib, q, 2], MX[ib, q, 3]) < floor:
+                    d = math.hypot(xa - MX[ib, q, 0], ya - MX[ib, q, 1])
+                    if d < best:
+                        best = d
+            if best <= max_m:
+                cost[u, v] = best
+    dropped = 0
+    for u in range(a_n):
+        pick = -1
+        for v in range(b_n):
+            if cost[u, v] < np.inf and (pick < 0 or cost[u, v] < cost[u, pick]):
+                pick = v
+        if pick < 0:
+            continue
+        mine = True      # u is the nearest for the lost track ``pick``
+        for u2 in range(a_n):
+            if u2 != u and (cost[u2, pick] < cost[u, pick]
+                            or (cost[u2, pick] == cost[u, pick] and u2 < u)):
+                mine = False
+        if not mine:
+            continue
+        ia, ib = ni[u], li[pick]
+        new_id[ia] = Iin[ib, I_ID]
+        new_born[ia] = Fin[ib, o_born]
+        keep[ib] = 0
+        dropped += 1
+    return dropped
+
+
+@njit
+def _reidentify_moving(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
+                       hit: np.ndarray, last: np.ndarray, Iin: np.ndarray, Fin: np.ndarray,
+                       o_born: int, row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray,
+                       X: np.ndarray, P: np.ndarray, t: float, new_id: np.ndarray,
+                       new_born: np.ndarray, choice: int) -> int:
+    """:func:`_reidentify`'s moving tracks. Returns the number dropped."""
     gamma, floor, coast = cf[CF_REID_GAMMA], cf[CF_REID_MIN_SPEED], cf[CF_REPORT_COAST]
     accel = cf[CF_REID_ACCEL]
     ni = np.empty(N, np.int64)
@@ -1717,7 +1811,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             new_born[i] = Fin[i, o_born]
         if ci[CI_REID] != REID_OFF and n_keep > 1:
             n_keep -= _reidentify(cf, N, keep, stat, hit, last, Iin, Fin, o_born, row_of, XU,
-                                  PU, X, P, t, new_id, new_born, ci[CI_REID])
+                                  PU, X, P, t, new_id, new_born, ci[CI_REID], MX, r)
         birth_gamma, birth_cap = cf[CF_BIRTH_GATE], cf[CF_BIRTH_GATE_MAX]
         if birth_gamma > 0:   # no birth inside the position gate of a kept track
             for b in range(B):

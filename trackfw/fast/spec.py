@@ -179,7 +179,7 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     if manager.kernel == L.MANAGER_M_OF_N and len(manager.ints) > 3 and manager.ints[3]:
         ci[L.CI_REID] = manager.ints[3]     # REID_UNIQUE or REID_LIKELIEST
         cf[L.CF_REID_GAMMA], cf[L.CF_REID_MIN_SPEED], cf[L.CF_REPORT_COAST], \
-            cf[L.CF_REID_ACCEL] = manager.floats[3:7]
+            cf[L.CF_REID_ACCEL], cf[L.CF_REID_STATIC_M] = manager.floats[3:8]
         if not all(state_names.index(c) == k for k, c in enumerate(("x", "y", "vx", "vy"))):
             return Assembly(None, None, "re-identification needs x, y, vx, vy first in the "
                                         "state")

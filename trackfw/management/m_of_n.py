@@ -67,8 +67,12 @@ class MOfNManagement(TrackManager):
     that leaves the radar's cone in a bend comes back, seconds later, tens of metres from
     its coasting track's prediction, beyond any gate a tracker can afford in traffic, but
     inside that track's own grown covariance: this keeps its identity. Posts and parked
-    cars (below the speed) are never re-identified, and an ambiguous pair never is. The
-    compiled cycle runs it too (the same test, in the same place: before the birth gate).
+    cars (below the speed) are re-identified only with ``reidentify_static_max_m``: by
+    distance, a new slow track to the nearest slow lost track (for an IMM, the position
+    of any of its models below the speed: a post's lost track whose mixture drifted in a
+    turn model while its stationary model stayed put), mutually nearest and within that
+    distance. An ambiguous pair never is. The compiled cycle runs it too (the same test,
+    in the same place: before the birth gate).
     """
 
     confirm_hits: int = Field(default=3, ge=1, le=HISTORY_BITS)
@@ -113,6 +117,14 @@ class MOfNManagement(TrackManager):
                     "last hit, added to the gate's covariance (a car that followed a bend "
                     "while unseen); 0: the two tracks' covariances only")
 
+    reidentify_static_max_m: float | None = Field(
+        default=None, gt=0,
+        description="with reidentify_probability: a track confirmed in this frame and "
+                    "slower than reidentify_min_speed_mps also takes the identity of a "
+                    "lost track that is slower too (for an IMM: of which some model is), "
+                    "the nearest within this distance (m) of its position (of that slower "
+                    "model's position) when it is also the nearest such track for that "
+                    "lost one; None: roadside objects are never re-identified")
     reidentify_choice: Literal["unique", "likeliest"] = Field(
         default="unique",
         description="with reidentify_probability: which lost track a confirmed track takes "
@@ -129,6 +141,9 @@ class MOfNManagement(TrackManager):
         if self.confirm_hits > self.confirm_window:
             raise ValueError(f"confirm_hits ({self.confirm_hits}) must not exceed "
                              f"confirm_window ({self.confirm_window})")
+        if self.reidentify_static_max_m is not None and self.reidentify_probability is None:
+            raise ValueError(f"reidentify_static_max_m ({self.reidentify_static_max_m}) "
+                             "needs reidentify_probability")
         if self.birth_gate_max_m is not None and self.birth_gate_probability is None:
             raise ValueError(f"birth_gate_max_m ({self.birth_gate_max_m}) needs "
                              "birth_gate_probability")
@@ -181,7 +196,8 @@ class MOfNManagement(TrackManager):
             new = reidentified(new, confirmed_now, lost,
                                chi2_threshold(self.reidentify_probability, 4),
                                self.reidentify_min_speed_mps, outcome.t,
-                               self.reidentify_accel_mps2, self.reidentify_choice)
+                               self.reidentify_accel_mps2, self.reidentify_choice,
+                               self.reidentify_static_max_m)
         # a birth is the track's first hit: with confirm_hits=1 it is confirmed already
         born = CONFIRMED if self.confirm_hits == 1 else TENTATIVE
         x_birth, P_birth = outcome.x_birth, outcome.P_birth
@@ -197,8 +213,9 @@ class MOfNManagement(TrackManager):
         gate's threshold (0: none) and cap (0: none) (with a hard association every
         updated track counts a hit, so ``min_hit_probability`` has no part in the
         compiled cycle); with ``reidentify_probability`` its 4-dof threshold, the speed
-        floor, ``report_coast_s`` and the manoeuvre's acceleration, its choice as the
-        fourth int (:func:`reidentified`, compiled)."""
+        floor, ``report_coast_s``, the manoeuvre's acceleration and the static objects'
+        distance (0: none), its choice as the fourth int (:func:`reidentified`,
+        compiled)."""
         if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
@@ -211,7 +228,8 @@ class MOfNManagement(TrackManager):
                           floats=(self.max_coast_s, gamma, self.birth_gate_max_m or 0.0,
                                   chi2_threshold(self.reidentify_probability, 4) if reid
                                   else 0.0, self.reidentify_min_speed_mps,
-                                  self.report_coast_s or 0.0, self.reidentify_accel_mps2))
+                                  self.report_coast_s or 0.0, self.reidentify_accel_mps2,
+                                  self.reidentify_static_max_m or 0.0))
 
 
 def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.ndarray,
@@ -233,7 +251,7 @@ def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.n
 
 def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: float,
                  min_speed_mps: float, t: float = 0.0, accel_mps2: float = 0.0,
-                 choice: str = "unique") -> TrackTable:
+                 choice: str = "unique", static_max_m: float | None = None) -> TrackTable:
     """``tracks`` after each track of ``new`` (N,) took the identity of its lost track:
     among the tracks of ``lost`` (N,) whose last hit precedes its birth, both moving at
     ``min_speed_mps`` or more (``|(vx, vy)|``, state rows 2 and 3), within the gate
@@ -247,13 +265,68 @@ def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: f
     deviation ``a`` per axis over ``tau = t - last_hit_t``: ``a^2 tau^4 / 4`` on each
     position, ``a^2 tau^2`` on each velocity, ``a^2 tau^3 / 2`` between them. The lost
     track is removed; the new track keeps its state and takes the lost one's
-    ``track_id`` and ``born_t``."""
+    ``track_id`` and ``born_t``.
+
+    With ``static_max_m``, also each new track slower than ``min_speed_mps``: among the
+    lost tracks whose last hit precedes its birth and not taken above, slower too, or
+    with a model (``mode_x``) slower, the one of least distance ``|p_new - p_lost|``
+    (``p_lost`` the mixture's position when it is slow, else that of its slow model, the
+    nearer of them) within ``static_max_m``, when the new track is also the nearest slow
+    new track for it (ties to the lower row)."""
     speed = np.hypot(tracks.x[:, 2], tracks.x[:, 3])
     moving = speed >= min_speed_mps
     ni = np.flatnonzero(new & moving)
     li = np.flatnonzero(lost & moving & ~new)
-    if not ni.size or not li.size:
+    a, b = _moving_pairs(tracks, ni, li, gamma, t, accel_mps2, choice)
+    new_rows, lost_rows = [ni[a]], [li[b]]
+    if static_max_m is not None:
+        taken = np.zeros(tracks.N, dtype=bool)
+        taken[li[b]] = True
+        sa, sb = _static_pairs(tracks, new & ~moving, lost & ~new & ~taken, min_speed_mps,
+                               static_max_m)
+        new_rows.append(sa)
+        lost_rows.append(sb)
+    na, lb = np.concatenate(new_rows), np.concatenate(lost_rows)
+    if not na.size:
         return tracks
+    track_id, born_t = tracks.track_id.copy(), tracks.born_t.copy()
+    track_id[na], born_t[na] = tracks.track_id[lb], tracks.born_t[lb]
+    drop = np.zeros(tracks.N, dtype=bool)
+    drop[lb] = True
+    return replace(tracks, track_id=track_id, born_t=born_t).take(~drop)
+
+
+def _static_pairs(tracks: TrackTable, new: np.ndarray, lost: np.ndarray,
+                  min_speed_mps: float, max_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """The rows ``(new, lost)`` of :func:`reidentified`'s static pairs (``new``, ``lost``:
+    the candidate masks, speeds not yet checked)."""
+    pos = tracks.x[:, None, :2]                                       # (N, 1, 2)
+    slow = np.hypot(tracks.x[:, None, 2], tracks.x[:, None, 3]) < min_speed_mps
+    if tracks.mode_x is not None and tracks.mode_x.shape[1]:
+        pos = np.concatenate([pos, tracks.mode_x[:, :, :2]], axis=1)
+        slow = np.concatenate([slow, np.hypot(tracks.mode_x[:, :, 2],
+                                              tracks.mode_x[:, :, 3]) < min_speed_mps], axis=1)
+    ni = np.flatnonzero(new & slow[:, 0])
+    li = np.flatnonzero(lost & slow.any(axis=1))
+    if not ni.size or not li.size:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    d = np.linalg.norm(tracks.x[ni, None, None, :2] - pos[None, li], axis=3)   # (a, b, k)
+    d = np.where(slow[None, li], d, np.inf).min(axis=2)
+    ok = (d <= max_m) & (tracks.last_hit_t[None, li] < tracks.born_t[ni, None])
+    cost = np.where(ok, d, np.inf)
+    rows = np.arange(ni.size)[:, None]
+    pick = (ok & (np.arange(li.size)[None, :] == cost.argmin(axis=1)[:, None])
+            & (rows == cost.argmin(axis=0)[None, :]))
+    a, b = np.nonzero(pick)
+    return ni[a], li[b]
+
+
+def _moving_pairs(tracks: TrackTable, ni: np.ndarray, li: np.ndarray, gamma: float,
+                  t: float, accel_mps2: float, choice: str) -> tuple[np.ndarray, np.ndarray]:
+    """The pairs ``(a, b)`` (into ``ni``, ``li``) of :func:`reidentified`'s moving
+    tracks."""
+    if not ni.size or not li.size:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
     y = tracks.x[ni, None, :4] - tracks.x[None, li, :4]                  # (a, b, 4)
     S = tracks.P[ni, None, :4, :4] + tracks.P[None, li, :4, :4]
     if accel_mps2 > 0:      # per lost track b, over its gap tau (as the compiled cycle)
@@ -274,10 +347,4 @@ def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: f
         pick = (ok & (np.arange(li.size)[None, :] == cost.argmin(axis=1)[:, None])
                 & (rows == cost.argmin(axis=0)[None, :]))
     a, b = np.nonzero(pick)
-    if not a.size:
-        return tracks
-    track_id, born_t = tracks.track_id.copy(), tracks.born_t.copy()
-    track_id[ni[a]], born_t[ni[a]] = tracks.track_id[li[b]], tracks.born_t[li[b]]
-    drop = np.zeros(tracks.N, dtype=bool)
-    drop[li[b]] = True
-    return replace(tracks, track_id=track_id, born_t=born_t).take(~drop)
+    return a, b
