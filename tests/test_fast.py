@@ -483,6 +483,29 @@ def test_run_tracker_refuses_frames_out_of_order_as_update_does() -> None:
         run_tracker(tracker, frames)
 
 
+def _lidar_frame(k: int, t: float, rows: list[list[float]]) -> trackfw.SensorFrame:
+    """Frame ``k`` at ``t`` of a lidar measuring ``x, y, vx, vy`` (``rows``), the ego at
+    10 m/s, a 120 degree, 200 m field of view."""
+    z = np.array(rows).reshape(-1, 4)
+    return trackfw.SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=CART4,
+                               object_id=np.arange(len(z), dtype=np.int64), speed_mps=10.0,
+                               yaw_rate_rps=0.0, kind="lidar", fov_deg=(-60.0, 60.0),
+                               max_range_m=200.0)
+
+
+def _ids_on_both_paths(tracker: Tracker, frames: list) -> list[list[int]]:  # type: ignore[type-arg]
+    """The sorted track ids after each frame, ``tracker`` and its numpy twin giving the
+    same tables within 1e-9 at every frame."""
+    numpy_twin = tracker.model_copy(update={"path": "numpy"})
+    ref, got = numpy_twin.initial_state(), tracker.initial_state()
+    ids = []
+    for k, f in enumerate(frames):
+        ref, got = numpy_twin.update(ref, f), tracker.update(got, f)
+        assert_same_tracks(ref.tracks, got.tracks, f"frame {k}")
+        ids.append(sorted(got.tracks.track_id.tolist()))
+    return ids
+
+
 @pytest.mark.parametrize(("turn_mps2", "accel_mps2", "choice", "distractor", "reidentified"),
                          [(0.0, 0.0, "unique", False, True), (4.0, 0.0, "unique", False, False),
                           (4.0, 3.0, "unique", False, True), (4.0, 3.0, "unique", True, False),
@@ -500,7 +523,6 @@ def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float, cho
     holds the new track too (d^2 6.7 against the first car's 7.8), so
     ``choice="unique"`` re-identifies neither and ``"likeliest"`` the first car
     (``d^2 + ln det S`` 16.0 against 16.6: the nearer in d^2 is the less likely)."""
-    from trackfw import SensorFrame
     from trackfw.association import GlobalNearestNeighbour
     from trackfw.ego import ExactEgoCompensation
     from trackfw.gating import ChiSquareGate
@@ -528,18 +550,8 @@ def test_reidentification_on_both_paths(turn_mps2: float, accel_mps2: float, cho
         rows = [[x, y, 15.0 - 10.0, vy]] if seen else []
         if distractor and k <= 5:        # 7 m to the side at 4 m/s across, seen 0.5 s
             rows.append([20.0 + 5.0 * t, -5.0 + 4.0 * t, 5.0, 4.0])
-        z = np.array(rows).reshape(-1, 4)
-        frames.append(SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=CART4,
-                                  object_id=np.arange(len(z), dtype=np.int64), speed_mps=10.0,
-                                  yaw_rate_rps=0.0, kind="lidar", fov_deg=(-60.0, 60.0),
-                                  max_range_m=200.0))
-    numpy_twin = tracker.model_copy(update={"path": "numpy"})
-    ref, got = numpy_twin.initial_state(), tracker.initial_state()
-    ids = []
-    for k, f in enumerate(frames):
-        ref, got = numpy_twin.update(ref, f), tracker.update(got, f)
-        assert_same_tracks(ref.tracks, got.tracks, f"frame {k}")
-        ids.append(sorted(got.tracks.track_id.tolist()))
+        frames.append(_lidar_frame(k, t, rows))
+    ids = _ids_on_both_paths(tracker, frames)
     old = [0, 1] if distractor else [0]   # the first car's track 0 (and the second's 1)
     new = len(old)
     assert ids[31] == [*old, new]         # the new track, tentative, beside the lost ones
@@ -561,7 +573,6 @@ def test_static_reidentification_on_both_paths(motion: str, static_max_m: float 
     (the moving objects' gate would hold it, but posts are below the speed floor), with a
     constant velocity and with an IMM of it and a stationary model, on the compiled path
     as on the numpy path (same tables within 1e-9)."""
-    from trackfw import SensorFrame
     from trackfw.association import GlobalNearestNeighbour
     from trackfw.ego import ExactEgoCompensation
     from trackfw.gating import ChiSquareGate
@@ -588,18 +599,8 @@ def test_static_reidentification_on_both_paths(motion: str, static_max_m: float 
         seen = k <= 10 or k >= 31
         rows = [[60.0 - 10.0 * t + (2.0 if k >= 31 else 0.0), 2.0 + (1.0 if k >= 31 else 0.0),
                  -10.0, 0.0]] if seen else []
-        z = np.array(rows).reshape(-1, 4)
-        frames.append(SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=CART4,
-                                  object_id=np.arange(len(z), dtype=np.int64), speed_mps=10.0,
-                                  yaw_rate_rps=0.0, kind="lidar", fov_deg=(-60.0, 60.0),
-                                  max_range_m=200.0))
-    numpy_twin = tracker.model_copy(update={"path": "numpy"})
-    ref, got = numpy_twin.initial_state(), tracker.initial_state()
-    ids = []
-    for k, f in enumerate(frames):
-        ref, got = numpy_twin.update(ref, f), tracker.update(got, f)
-        assert_same_tracks(ref.tracks, got.tracks, f"frame {k}")
-        ids.append(sorted(got.tracks.track_id.tolist()))
+        frames.append(_lidar_frame(k, t, rows))
+    ids = _ids_on_both_paths(tracker, frames)
     assert ids[31] == [0, 1]              # the new track, tentative, beside the lost one
     assert ids[-1] == ([0] if reidentified else [0, 1])
     if available():
