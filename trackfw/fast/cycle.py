@@ -91,6 +91,7 @@ from trackfw.fast.layout import (
     MOTION_CV,
     MOTION_IMM,
     ORDER_AFTER,
+    REID_LIKELIEST,
     REID_OFF,
     REID_UNIQUE,
     SCRATCH,
@@ -1089,11 +1090,55 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
     the likeliest in its gate (least ``d^2 + ln det S``) when it is also the likeliest
     for that lost track; then, with ``CF_REID_STATIC_M``, :func:`_reidentify_static`.
     Returns the number dropped."""
-    dropped = _reidentify_moving(cf, N, keep, stat, hit, last, Iin, Fin, o_born, row_of,
-                                 XU, PU, X, P, t, new_id, new_born, choice)
-    if cf[CF_REID_STATIC_M] > 0.0:
-        dropped += _reidentify_static(cf, N, keep, stat, hit, last, Iin, Fin, o_born,
-                                      row_of, XU, X, t, new_id, new_born, MX, r)
+    cost, ni, li = _reidentify_moving(cf, N, keep, stat, hit, last, Iin, Fin, o_born,
+                                      row_of, XU, PU, X, P, t)
+    dropped = _take_identities(cost, ni, li, choice, keep, new_id, new_born, Iin, Fin,
+                               o_born)
+    if cf[CF_REID_STATIC_M] > 0.0:    # after the moving pairs: their lost tracks dropped
+        cost, ni, li = _reidentify_static(cf, N, keep, stat, hit, last, Iin, Fin, o_born,
+                                          row_of, XU, X, t, new_id, MX, r)
+        dropped += _take_identities(cost, ni, li, np.int64(REID_LIKELIEST), keep, new_id,
+                                    new_born, Iin, Fin, o_born)
+    return dropped
+
+
+@njit
+def _take_identities(cost: np.ndarray, ni: np.ndarray, li: np.ndarray, choice: int,
+                     keep: np.ndarray, new_id: np.ndarray, new_born: np.ndarray,
+                     Iin: np.ndarray, Fin: np.ndarray, o_born: int) -> int:
+    """The pairs of ``cost`` (new tracks ``ni`` by lost tracks ``li``, inf outside the
+    gate) taken: with ``choice`` REID_UNIQUE a new track's only lost track when it is also
+    that lost track's only new one, with REID_LIKELIEST its least-cost lost track when it
+    is also that lost track's least-cost new one (ties to the lower index). The new track
+    takes the lost one's id and birth time; the lost one is dropped (``keep`` 0). Returns
+    the number dropped."""
+    a_n, b_n = cost.shape
+    dropped = 0
+    for u in range(a_n):
+        pick = -1
+        count = 0
+        for v in range(b_n):
+            if cost[u, v] < np.inf:
+                count += 1
+                if pick < 0 or cost[u, v] < cost[u, pick]:
+                    pick = v
+        if count == 0 or (choice == REID_UNIQUE and count != 1):
+            continue
+        others = 0
+        mine = True      # u is the least-cost new track for the lost track ``pick``
+        for u2 in range(a_n):
+            if cost[u2, pick] < np.inf:
+                others += 1
+                if u2 != u and (cost[u2, pick] < cost[u, pick]
+                                or (cost[u2, pick] == cost[u, pick] and u2 < u)):
+                    mine = False
+        if (others != 1) if choice == REID_UNIQUE else not mine:
+            continue
+        ia, ib = ni[u], li[pick]
+        new_id[ia] = Iin[ib, I_ID]
+        new_born[ia] = Fin[ib, o_born]
+        keep[ib] = 0
+        dropped += 1
     return dropped
 
 
@@ -1101,13 +1146,13 @@ def _reidentify(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
 def _reidentify_static(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
                        hit: np.ndarray, last: np.ndarray, Iin: np.ndarray, Fin: np.ndarray,
                        o_born: int, row_of: np.ndarray, XU: np.ndarray, X: np.ndarray,
-                       t: float, new_id: np.ndarray, new_born: np.ndarray, MX: np.ndarray,
-                       r: int) -> int:
+                       t: float, new_id: np.ndarray, MX: np.ndarray,
+                       r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`_reidentify`'s slow tracks (``trackfw.management.m_of_n._static_pairs``):
-    among the kept tracks (those the moving pairs dropped are not), a slow track
-    confirmed this frame that took no id yet, and a lost track with a slow position (its
-    mixture's, or a slow model's of ``MX``) within ``CF_REID_STATIC_M`` of it, mutually
-    nearest (ties to the lower index). Returns the number dropped."""
+    among the kept tracks (those the moving pairs dropped are not), the slow tracks
+    confirmed this frame that took no id yet (``ni``) and the lost tracks (``li``), and
+    the cost of each pair: the least distance to a slow position of the lost track (its
+    mixture's, or a slow model's of ``MX``) within ``CF_REID_STATIC_M``, else inf."""
     floor, coast, max_m = cf[CF_REID_MIN_SPEED], cf[CF_REPORT_COAST], cf[CF_REID_STATIC_M]
     ni = np.empty(N, np.int64)
     li = np.empty(N, np.int64)
@@ -1126,8 +1171,6 @@ def _reidentify_static(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarra
         elif stat[i] != TENTATIVE and hit[i] == 0 and t - last[i] > coast:
             li[b_n] = i
             b_n += 1
-    if a_n == 0 or b_n == 0:
-        return 0
     cost = np.full((a_n, b_n), np.inf)     # the least distance to a slow position, m
     for v in range(b_n):
         ib = li[v]
@@ -1151,36 +1194,18 @@ def _reidentify_static(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarra
                         best = d
             if best <= max_m:
                 cost[u, v] = best
-    dropped = 0
-    for u in range(a_n):
-        pick = -1
-        for v in range(b_n):
-            if cost[u, v] < np.inf and (pick < 0 or cost[u, v] < cost[u, pick]):
-                pick = v
-        if pick < 0:
-            continue
-        mine = True      # u is the nearest for the lost track ``pick``
-        for u2 in range(a_n):
-            if u2 != u and (cost[u2, pick] < cost[u, pick]
-                            or (cost[u2, pick] == cost[u, pick] and u2 < u)):
-                mine = False
-        if not mine:
-            continue
-        ia, ib = ni[u], li[pick]
-        new_id[ia] = Iin[ib, I_ID]
-        new_born[ia] = Fin[ib, o_born]
-        keep[ib] = 0
-        dropped += 1
-    return dropped
+    return cost, ni[:a_n], li[:b_n]
 
 
 @njit
 def _reidentify_moving(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarray,
                        hit: np.ndarray, last: np.ndarray, Iin: np.ndarray, Fin: np.ndarray,
                        o_born: int, row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray,
-                       X: np.ndarray, P: np.ndarray, t: float, new_id: np.ndarray,
-                       new_born: np.ndarray, choice: int) -> int:
-    """:func:`_reidentify`'s moving tracks. Returns the number dropped."""
+                       X: np.ndarray, P: np.ndarray,
+                       t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_reidentify`'s moving tracks: those confirmed this frame (``ni``), the lost
+    ones (``li``), and the cost of each pair, ``d^2 + ln det S`` inside the 4-dof gate,
+    else inf."""
     gamma, floor, coast = cf[CF_REID_GAMMA], cf[CF_REID_MIN_SPEED], cf[CF_REPORT_COAST]
     accel = cf[CF_REID_ACCEL]
     ni = np.empty(N, np.int64)
@@ -1201,8 +1226,6 @@ def _reidentify_moving(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarra
         elif stat[i] != TENTATIVE and hit[i] == 0 and t - last[i] > coast:
             li[b_n] = i
             b_n += 1
-    if a_n == 0 or b_n == 0:
-        return 0
     cost = np.full((a_n, b_n), np.inf)    # d^2 + ln det S inside the gate, else inf
     Sm = np.empty((4, 4))
     Lm = np.empty((4, 4))
@@ -1235,33 +1258,7 @@ def _reidentify_moving(cf: np.ndarray, N: int, keep: np.ndarray, stat: np.ndarra
                 if d2 <= gamma:
                     cost[u, v] = d2 + 2.0 * (math.log(Lm[0, 0]) + math.log(Lm[1, 1])
                                              + math.log(Lm[2, 2]) + math.log(Lm[3, 3]))
-    dropped = 0
-    for u in range(a_n):
-        pick = -1
-        count = 0
-        for v in range(b_n):
-            if cost[u, v] < np.inf:
-                count += 1
-                if pick < 0 or cost[u, v] < cost[u, pick]:
-                    pick = v
-        if count == 0 or (choice == REID_UNIQUE and count != 1):
-            continue
-        others = 0
-        mine = True      # u is the likeliest for the lost track ``pick``
-        for u2 in range(a_n):
-            if cost[u2, pick] < np.inf:
-                others += 1
-                if u2 != u and (cost[u2, pick] < cost[u, pick]
-                                or (cost[u2, pick] == cost[u, pick] and u2 < u)):
-                    mine = False
-        if (others != 1) if choice == REID_UNIQUE else not mine:
-            continue
-        ia, ib = ni[u], li[pick]
-        new_id[ia] = Iin[ib, I_ID]
-        new_born[ia] = Fin[ib, o_born]
-        keep[ib] = 0
-        dropped += 1
-    return dropped
+    return cost, ni[:a_n], li[:b_n]
 
 
 @njit(inline="always")

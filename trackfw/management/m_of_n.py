@@ -313,11 +313,7 @@ def _static_pairs(tracks: TrackTable, new: np.ndarray, lost: np.ndarray,
     d = np.linalg.norm(tracks.x[ni, None, None, :2] - pos[None, li], axis=3)   # (a, b, k)
     d = np.where(slow[None, li], d, np.inf).min(axis=2)
     ok = (d <= max_m) & (tracks.last_hit_t[None, li] < tracks.born_t[ni, None])
-    cost = np.where(ok, d, np.inf)
-    rows = np.arange(ni.size)[:, None]
-    pick = (ok & (np.arange(li.size)[None, :] == cost.argmin(axis=1)[:, None])
-            & (rows == cost.argmin(axis=0)[None, :]))
-    a, b = np.nonzero(pick)
+    a, b = np.nonzero(_mutually_least(ok, d))
     return ni[a], li[b]
 
 
@@ -342,9 +338,16 @@ def _moving_pairs(tracks: TrackTable, ni: np.ndarray, li: np.ndarray, gamma: flo
     if choice == "unique":
         pick = ok & (ok.sum(axis=1, keepdims=True) == 1) & (ok.sum(axis=0, keepdims=True) == 1)
     else:
-        cost = np.where(ok, d2 + np.linalg.slogdet(S)[1], np.inf)
-        rows = np.arange(ni.size)[:, None]
-        pick = (ok & (np.arange(li.size)[None, :] == cost.argmin(axis=1)[:, None])
-                & (rows == cost.argmin(axis=0)[None, :]))
+        pick = _mutually_least(ok, d2 + np.linalg.slogdet(S)[1])
     a, b = np.nonzero(pick)
     return a, b
+
+
+def _mutually_least(ok: np.ndarray, cost: np.ndarray) -> np.ndarray:
+    """(a, b) the pairs of ``ok`` whose ``cost`` is the least of its row and of its column
+    among the pairs of ``ok`` (ties to the lower index), as the compiled cycle's
+    ``_take_identities`` picks them."""
+    cost = np.where(ok, cost, np.inf)
+    rows = np.arange(cost.shape[0])[:, None]
+    return np.asarray(ok & (np.arange(cost.shape[1])[None, :] == cost.argmin(axis=1)[:, None])
+                      & (rows == cost.argmin(axis=0)[None, :]))
