@@ -5,6 +5,7 @@ from __future__ import annotations
 import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -19,7 +20,17 @@ _WORK = threading.local()
 
 #: the drivers this process has called once (compiled or loaded from the cache): their
 #: first call runs under :func:`~trackfw.fast.jit.compile_lock`
-_READY: set[str] = set()
+_READY: set[Any] = set()
+
+
+def _call(driver: Any, args: tuple[Any, ...]) -> Any:
+    """``driver(*args)``, its first call in this process under the compile lock."""
+    if driver in _READY:
+        return driver(*args)
+    with compile_lock():
+        out = driver(*args)
+    _READY.add(driver)
+    return out
 
 
 def _workspaces() -> list[np.ndarray]:
@@ -45,12 +56,7 @@ def compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
     fov = frame.fov_deg
     args = (compiled.ci, compiled.cf, F, I, z, dt, frame.t, frame.speed_mps,
             frame.yaw_rate_rps, fov[0], fov[1], frame.max_range_m, tracks.next_id, ws[0], ws[1])
-    if "run_cycle" in _READY:
-        Fo, Io, next_id, need_f, need_i, nis = run_cycle(*args)
-    else:
-        with compile_lock():
-            Fo, Io, next_id, need_f, need_i, nis = run_cycle(*args)
-        _READY.add("run_cycle")
+    Fo, Io, next_id, need_f, need_i, nis = _call(run_cycle, args)
     if need_f > ws[0].shape[0]:
         ws[0] = np.empty(2 * need_f)
     if need_i > ws[1].shape[0]:
@@ -108,13 +114,8 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     ws = getattr(_WORK, "arrays", None) or _workspaces()
     args = (ci_all, cf_all, np.ascontiguousarray(lane, np.int64), F, I, zflat, zstart,
             zrows, frame, tracks.next_id, ws[0], ws[1])
-    if "run_frames" in _READY:
-        F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1] = run_frames(*args)
-    else:
-        with compile_lock():
-            F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1] = \
-                run_frames(*args)
-        _READY.add("run_frames")
+    F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1] = _call(run_frames,
+                                                                                 args)
     n = tracks.n
     return FramesResult(
         unpack(F_rep, I_rep, n, r, next_id, tracks.mode_prob_birth, modes=False),
