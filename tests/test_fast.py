@@ -607,6 +607,53 @@ def test_static_reidentification_on_both_paths(motion: str, static_max_m: float 
         assert tracker.path_for("lidar", "lidar", CART4) == "compiled"
 
 
+@pytest.mark.parametrize(("motion", "ghost_m", "confirm_gate", "duplicate"),
+                         [("cv", 0.2, False, True), ("cv", 0.2, True, False),
+                          ("cv", 1.5, True, True), ("imm", 0.2, True, False),
+                          ("imm", 0.2, False, True)])
+def test_confirm_gate_on_both_paths(motion: str, ghost_m: float, confirm_gate: bool,
+                                    duplicate: bool) -> None:
+    """A post 60 m ahead (the ego at 10 m/s), tracked for 1 s; a stray detection 4 m to
+    its side (beyond the birth gate: a track is born), then one ``ghost_m`` from the
+    post that the new track takes: confirmed (2 hits of 3) ~2.1 m from the post's track
+    (0.2 m: inside its birth gate) or ~2.75 m (1.5 m: outside). With
+    ``MOfNManagement.confirm_gate`` the duplicate inside is deleted at its confirmation,
+    without it kept; on the compiled path as on the numpy path (same tables within
+    1e-9), with a constant velocity and with an IMM of it and a stationary model."""
+    from trackfw.association import GlobalNearestNeighbour
+    from trackfw.ego import ExactEgoCompensation
+    from trackfw.gating import ChiSquareGate
+    from trackfw.management import MOfNManagement
+    from trackfw.motion import ConstantVelocity, InteractingMultipleModel, Stationary
+    from trackfw.sensors import LinearSensor
+
+    cv = ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=0.5)
+    tracker = Tracker(
+        sensors={"lidar": LinearSensor(process_noise_var=(0.01, 0.01, 0.05, 0.05),
+                                       measurement_noise_var=(1.0, 1.0, 0.5, 0.5))},
+        motion=(cv if motion == "cv" else InteractingMultipleModel(
+            models=[cv, Stationary(velocity_var=0.01)],
+            transition_matrix=[[0.95, 0.05], [0.05, 0.95]])),
+        ego=ExactEgoCompensation(), associator=GlobalNearestNeighbour(gate="before"),
+        gate=ChiSquareGate(probability=0.99, covariance="innovation"),
+        manager=MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50,
+                               max_coast_s=20.0, birth_gate_probability=0.99,
+                               confirm_gate=confirm_gate))
+    frames = []
+    for k in range(16):                  # 10 Hz
+        t = 0.1 * k
+        post = [60.0 - 10.0 * t, 2.0, -10.0, 0.0]
+        rows = [post]
+        if k in (10, 11):                # the stray detection, then the ghost
+            rows.append([post[0], 2.0 + (4.0 if k == 10 else ghost_m), -10.0, 0.0])
+        frames.append(_lidar_frame(k, t, rows))
+    ids = _ids_on_both_paths(tracker, frames)
+    assert ids[10] == [0, 1]              # the stray detection's track, tentative
+    assert ids[-1] == ([0, 1] if duplicate else [0])
+    if available():
+        assert tracker.path_for("lidar", "lidar", CART4) == "compiled"
+
+
 CART4 = ("x", "y", "vx", "vy")
 
 

@@ -195,6 +195,31 @@ def test_birth_gate_cap_needs_the_gate() -> None:
         MOfNManagement(birth_gate_max_m=3.0)
 
 
+def test_confirm_gate_deletes_a_track_confirmed_inside_a_kept_tracks_birth_gate() -> None:
+    """With confirm_gate a tentative track that reaches confirm_hits inside the birth
+    gate of a kept confirmed (here coasting) track is deleted instead of confirmed (a
+    duplicate born at a stray detection that converged onto the other's object); one
+    outside that gate, or any without the flag, is confirmed."""
+    plain = MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=5,
+                           birth_gate_probability=0.99)
+    gated = plain.model_copy(update={"confirm_gate": True})
+
+    def second_track_after(m: MOfNManagement, at_m: float) -> TrackTable:
+        tr = births_at(m, TrackTable.empty(4), 0.0, [[0.0, 0.0]])
+        tr = step(m, tr, 0.1, True)                       # track 0 confirmed
+        tr = births_at(m, tr, 0.2, [[5.0, 0.0]])          # beyond its 4.29 m birth gate
+        x = tr.x.copy()
+        x[1, 0] = at_m                                    # where the newer one converged
+        return step(m, replace(tr, x=x), 0.3, True)       # its second hit: confirmed
+
+    assert second_track_after(plain, 1.0).status.tolist() == [CONFIRMED, CONFIRMED]
+    kept = second_track_after(gated, 1.0)
+    assert kept.track_id.tolist() == [0] and kept.status.tolist() == [CONFIRMED]
+    assert second_track_after(gated, 4.5).track_id.tolist() == [0, 1]   # outside: kept
+    with pytest.raises(ValidationError, match="confirm_gate"):
+        MOfNManagement(confirm_gate=True)
+
+
 def _lost_and_new(new_x, lost_x=(50.0, 0.0, 15.0, 0.0), lost_last_hit=1.0, new_born=3.0,
                   extra_lost=None):
     """A table: lost confirmed track(s) (id 7, last hit ``lost_last_hit``) and one track

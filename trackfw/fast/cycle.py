@@ -51,6 +51,7 @@ from trackfw.fast.layout import (
     CF_UNMODELLED_VAR,
     CI_ASSOC,
     CI_BIRTH_STATUS,
+    CI_CONFIRM_GATE,
     CI_CONFIRM_HITS,
     CI_CONFIRM_WINDOW,
     CI_COST,
@@ -1298,6 +1299,35 @@ def _birth_gated(xb: np.ndarray, Pb: np.ndarray, b: int, kb: int, X: np.ndarray,
 
 
 @njit
+def _confirm_gate(N: int, keep: np.ndarray, stat: np.ndarray, Iin: np.ndarray,
+                  row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray, X: np.ndarray,
+                  P: np.ndarray, gamma: float, cap: float) -> int:
+    """M-of-N's ``confirm_gate``: each kept track confirmed in this frame that lies
+    inside the birth gate of a kept track confirmed before it is dropped (``keep[i] =
+    0``); how many were (a track's state: corrected, else predicted)."""
+    dropped = 0
+    for i in range(N):
+        if keep[i] == 0 or Iin[i, I_STATUS] != TENTATIVE or stat[i] != CONFIRMED:
+            continue
+        p = row_of[i]
+        for k in range(N):
+            if keep[k] == 0 or Iin[k, I_STATUS] == TENTATIVE:
+                continue
+            q = row_of[k]
+            if p >= 0:
+                inside = (_birth_gated(XU, PU, p, p, XU, PU, q, gamma, cap) if q >= 0 else
+                          _birth_gated(XU, PU, p, p, X, P, k, gamma, cap))
+            else:
+                inside = (_birth_gated(X, P, i, i, XU, PU, q, gamma, cap) if q >= 0 else
+                          _birth_gated(X, P, i, i, X, P, k, gamma, cap))
+            if inside:
+                keep[i] = 0
+                dropped += 1
+                break
+    return dropped
+
+
+@njit
 def _coverage(x: float, y: float, lo: float, hi: float, max_range: float) -> bool:
     """``trackfw.tracker.in_coverage`` for one position."""
     az = math.degrees(math.atan2(y, x))
@@ -1801,6 +1831,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             keep[i] = 1 if ok else 0
             if ok:
                 n_keep += 1
+        birth_gamma, birth_cap = cf[CF_BIRTH_GATE], cf[CF_BIRTH_GATE_MAX]
+        if ci[CI_CONFIRM_GATE] != 0 and birth_gamma > 0:
+            n_keep -= _confirm_gate(N, keep, stat, Iin, row_of, XU, PU, X, P, birth_gamma,
+                                    birth_cap)
         new_id = _iw(wi, oi, (N,))
         new_born = _fw(ws, of, (N,))
         for i in range(N):
@@ -1809,7 +1843,6 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         if ci[CI_REID] != REID_OFF and n_keep > 1:
             n_keep -= _reidentify(cf, N, keep, stat, hit, last, Iin, Fin, o_born, row_of, XU,
                                   PU, X, P, t, new_id, new_born, ci[CI_REID], MX, r)
-        birth_gamma, birth_cap = cf[CF_BIRTH_GATE], cf[CF_BIRTH_GATE_MAX]
         if birth_gamma > 0:   # no birth inside the position gate of a kept track
             for b in range(B):
                 kb = b if per_birth else 0

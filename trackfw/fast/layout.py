@@ -72,7 +72,8 @@ CI_LERR_COL = CI_LERR_J + MAX_ERR    # MAX_ERR: its measured column
 CI_LERR_FRAME = CI_LERR_COL + MAX_ERR   # ERR_FRAME_*
 CI_LERR_PAIRS = CI_LERR_FRAME + 1   # 2 x 4: (along, across) of the d, rows of x-, y-like
 CI_REID = CI_LERR_PAIRS + 8   # M-of-N's re-identification of lost moving tracks: REID_*
-CI_LEN = CI_REID + 1
+CI_CONFIRM_GATE = CI_REID + 1   # M-of-N's confirmation gate: 1 on, 0 off
+CI_LEN = CI_CONFIRM_GATE + 1
 
 # CI_REID: off, the only lost track in the gate, or the mutually likeliest one
 REID_OFF, REID_UNIQUE, REID_LIKELIEST = 0, 1, 2

@@ -174,6 +174,7 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
         cf[L.CF_MAX_COAST_S], cf[L.CF_BIRTH_GATE], cf[L.CF_BIRTH_GATE_MAX] = \
             manager.floats[:3]
         ci[L.CI_BIRTH_STATUS] = 1 if manager.ints[0] == 1 else 0
+        ci[L.CI_CONFIRM_GATE] = manager.ints[4] if len(manager.ints) > 4 else 0
     else:
         ci[L.CI_BIRTH_STATUS] = 1
     if manager.kernel == L.MANAGER_M_OF_N and len(manager.ints) > 3 and manager.ints[3]:

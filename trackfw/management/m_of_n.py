@@ -56,7 +56,11 @@ class MOfNManagement(TrackManager):
     (:func:`birth_gated`). A track whose full gate missed one detection of its object
     (a jump of the sensor's velocity, a track in the wrong mode of an IMM) would
     otherwise get a second track on the same object, which then takes its detections:
-    a duplicate, and an identity switch when the first one stops being output.
+    a duplicate, and an identity switch when the first one stops being output. A stray
+    detection outside every birth gate still starts one, which the object's next
+    detections can pull onto its track; with ``confirm_gate`` such a tentative track,
+    reaching ``confirm_hits`` inside the birth gate of a kept confirmed or coasting track
+    (the two covariances summed), is deleted instead of confirmed: it was never output.
 
     With ``reidentify_probability`` a track confirmed in this frame takes the identity of
     a *lost* track of the same object (:func:`reidentified`): a kept track no longer
@@ -99,6 +103,12 @@ class MOfNManagement(TrackManager):
                     "the detection keep it from starting a track (a long-coasting track's "
                     "wide covariance would otherwise keep every detection near it from "
                     "starting one); None: no cap")
+    confirm_gate: bool = Field(
+        default=False,
+        description="with birth_gate_probability: a tentative track that reaches "
+                    "confirm_hits inside the birth gate of a kept confirmed or coasting "
+                    "track is deleted instead of confirmed (a duplicate born at a stray "
+                    "detection that then converged onto its object's track)")
 
     reidentify_probability: float | None = Field(
         default=None, gt=0, lt=1,
@@ -144,6 +154,8 @@ class MOfNManagement(TrackManager):
         if self.reidentify_static_max_m is not None and self.reidentify_probability is None:
             raise ValueError(f"reidentify_static_max_m ({self.reidentify_static_max_m}) "
                              "needs reidentify_probability")
+        if self.confirm_gate and self.birth_gate_probability is None:
+            raise ValueError("confirm_gate needs birth_gate_probability (its gate)")
         if self.birth_gate_max_m is not None and self.birth_gate_probability is None:
             raise ValueError(f"birth_gate_max_m ({self.birth_gate_max_m}) needs "
                              "birth_gate_probability")
@@ -186,6 +198,13 @@ class MOfNManagement(TrackManager):
             status == TENTATIVE,
             can_still_confirm & (outcome.t - last_hit_t <= self.max_coast_s),
             (misses < self.max_misses) & (outcome.t - last_hit_t <= self.max_coast_s))
+        if self.confirm_gate and self.birth_gate_probability is not None:
+            confirming = np.flatnonzero(tentative & (status == CONFIRMED) & keep)
+            older = ~tentative & keep
+            if confirming.size and older.any():
+                keep[confirming] = ~birth_gated(
+                    x[confirming], P[confirming], x[older], P[older],
+                    chi2_threshold(self.birth_gate_probability, 2), self.birth_gate_max_m)
         new = replace(tracks, x=x, P=P, hits=tracks.hits + hit, misses=misses, status=status,
                       history=history, last_hit_t=last_hit_t).take(keep)
         if self.reidentify_probability is not None and new.N > 1:
@@ -215,7 +234,7 @@ class MOfNManagement(TrackManager):
         compiled cycle); with ``reidentify_probability`` its 4-dof threshold, the speed
         floor, ``report_coast_s``, the manoeuvre's acceleration and the static objects'
         distance (0: none), its choice as the fourth int (:func:`reidentified`,
-        compiled)."""
+        compiled), ``confirm_gate`` as the fifth."""
         if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
@@ -224,7 +243,8 @@ class MOfNManagement(TrackManager):
         return KernelSpec(kernels.MANAGER_M_OF_N,
                           ints=(self.confirm_hits, self.confirm_window, self.max_misses,
                                 (kernels.REID_LIKELIEST if self.reidentify_choice == "likeliest"
-                                 else kernels.REID_UNIQUE) if reid else kernels.REID_OFF),
+                                 else kernels.REID_UNIQUE) if reid else kernels.REID_OFF,
+                                int(self.confirm_gate)),
                           floats=(self.max_coast_s, gamma, self.birth_gate_max_m or 0.0,
                                   chi2_threshold(self.reidentify_probability, 4) if reid
                                   else 0.0, self.reidentify_min_speed_mps,
