@@ -42,13 +42,19 @@ from pathlib import Path as _Path
 if __package__ in (None, ""):     # run as a file: the repository's experiments package
     _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
 
-import argparse
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import fewer_switches, identity_by_knob, run_study, score_row
+from experiments.best.scoring import (
+    as_of,
+    fewer_switches,
+    identity_by_knob,
+    run_study,
+    score_row,
+    study_parser,
+)
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 20
@@ -71,7 +77,8 @@ def score(base: str, variant: str, scenario: str) -> dict[str, Any]:
     from trackfw.simulate import load_scenario, simulate
 
     recs = simulate(load_scenario(scenario, {"repetitions": RUNS}), SEED)
-    row = score_row(f"{base}, per-model {variant}", VARIANTS[variant], scenario, recs,
+    row = score_row(f"{base}, per-model {variant}", [*as_of("per_model", base),
+                                                      *VARIANTS[variant]], scenario, recs,
                     components=True, tracker=base)
     return {"base": base, "variant": variant, **row}
 
@@ -91,12 +98,8 @@ def picks(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--bases", nargs="*", default=list(BASES), choices=list(BASES))
+    ap = study_parser(__doc__, BASES, str(HERE / "per_model.csv"))
     ap.add_argument("--variants", nargs="*", default=list(VARIANTS), choices=list(VARIANTS))
-    ap.add_argument("--out", default=str(HERE / "per_model.csv"))
-    ap.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
     args = ap.parse_args(argv)
     return run_study(score, args.bases, args.variants, args.jobs, args.out, picks,
                      keep_other="variant")   # the rows of the variants not run now

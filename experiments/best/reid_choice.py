@@ -30,13 +30,19 @@ from pathlib import Path as _Path
 if __package__ in (None, ""):     # run as a file: the repository's experiments package
     _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
 
-import argparse
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import fewer_switches, identity_by_knob, run_study, score_row
+from experiments.best.scoring import (
+    as_of,
+    fewer_switches,
+    identity_by_knob,
+    run_study,
+    score_row,
+    study_parser,
+)
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
@@ -50,7 +56,8 @@ def score(base: str, choice: str, scenario: str) -> dict[str, Any]:
     from trackfw.simulate import load_scenario, simulate
 
     recs = simulate(load_scenario(scenario, {"repetitions": RUNS}), SEED)
-    row = score_row(f"{base}, {choice}", [f"++tracker.manager.reidentify_choice={choice}"],
+    row = score_row(f"{base}, {choice}",
+                    [*as_of("reid_choice", base), f"++tracker.manager.reidentify_choice={choice}"],
                     scenario, recs, components=True, tracker=base)
     return {"base": base, "choice": choice, **row}
 
@@ -68,11 +75,7 @@ def picks(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--bases", nargs="*", default=list(BASES), choices=list(BASES))
-    ap.add_argument("--out", default=str(HERE / "reid_choice.csv"))
-    ap.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
+    ap = study_parser(__doc__, BASES, str(HERE / "reid_choice.csv"))
     args = ap.parse_args(argv)
     return run_study(score, args.bases, CHOICES, args.jobs, args.out, picks)
 

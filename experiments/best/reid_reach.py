@@ -34,13 +34,12 @@ from pathlib import Path as _Path
 if __package__ in (None, ""):     # run as a file: the repository's experiments package
     _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
 
-import argparse
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import run_study, score_row
+from experiments.best.scoring import as_of, run_study, score_row, study_parser
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 7
@@ -63,7 +62,8 @@ def score(base: str, accel: float, scenario: str) -> dict[str, Any]:
     tracker, overrides = BASES[base]
     recs = simulate(load_scenario(scenario, {"repetitions": RUNS}), SEED)
     row = score_row(f"{base}, a {accel:g}",
-                    [*overrides, f"++tracker.manager.reidentify_accel_mps2={accel}"],
+                    [*as_of("reid_reach", tracker), *overrides,
+                     f"++tracker.manager.reidentify_accel_mps2={accel}"],
                     scenario, recs, components=True, tracker=tracker)
     return {"base": base, "accel_mps2": accel, **row}
 
@@ -85,12 +85,8 @@ def picks(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--bases", nargs="*", default=list(BASES), choices=list(BASES))
+    ap = study_parser(__doc__, list(BASES), str(HERE / "reid_reach.csv"), jobs=2)
     ap.add_argument("--accels", nargs="*", type=float, default=list(ACCELS))
-    ap.add_argument("--out", default=str(HERE / "reid_reach.csv"))
-    ap.add_argument("--jobs", type=int, default=2, help="processes (default 2)")
     args = ap.parse_args(argv)
     if 0.0 not in args.accels:
         raise SystemExit("--accels must include 0 (each base's own HOTA is the reference)")

@@ -35,13 +35,19 @@ from pathlib import Path as _Path
 if __package__ in (None, ""):     # run as a file: the repository's experiments package
     _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
 
-import argparse
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from experiments.best.scoring import fewer_switches, identity_by_knob, run_study, score_row
+from experiments.best.scoring import (
+    as_of,
+    fewer_switches,
+    identity_by_knob,
+    run_study,
+    score_row,
+    study_parser,
+)
 
 HERE = Path(__file__).resolve().parent
 SEED, RUNS = 1, 20
@@ -55,8 +61,9 @@ def score(base: str, distance: str, scenario: str) -> dict[str, Any]:
     from trackfw.simulate import load_scenario, simulate
 
     recs = simulate(load_scenario(scenario, {"repetitions": RUNS}), SEED)
-    overrides = ([] if distance == "none"
-                 else [f"++tracker.manager.reidentify_static_max_m={distance}"])
+    overrides = [*as_of("reid_static", base),
+                 "++tracker.manager.reidentify_static_max_m="
+                 + ("null" if distance == "none" else distance)]
     row = score_row(f"{base}, {distance}", overrides, scenario, recs, components=True,
                     tracker=base)
     return {"base": base, "static_max_m": distance, **row}
@@ -79,11 +86,7 @@ def picks(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--bases", nargs="*", default=list(BASES), choices=list(BASES))
-    ap.add_argument("--out", default=str(HERE / "reid_static.csv"))
-    ap.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
+    ap = study_parser(__doc__, BASES, str(HERE / "reid_static.csv"))
     args = ap.parse_args(argv)
     return run_study(score, args.bases, DISTANCES, args.jobs, args.out, picks)
 

@@ -13,6 +13,25 @@ METRICS = ("idf1", "hota", "gospa", "mota", "fp", "fn", "idsw_per_min",
            "idsw_in_view_per_min", "idsw_reentry_per_min")
 
 
+#: the studies of tracker=best_errors in the order they ran, each with the override that
+#: undoes what it shipped in conf/tracker/best_errors.yaml (None: it shipped nothing there)
+STUDIES = (("reid_reach", None),
+           ("reid_choice", "++tracker.manager.reidentify_choice=unique"),
+           ("per_model", None),
+           ("reid_static", "++tracker.manager.reidentify_static_max_m=null"),
+           ("confirm_gate", "++tracker.manager.confirm_gate=false"))
+
+
+def as_of(study: str, tracker: str) -> list[str]:
+    """The overrides that take ``tracker=<tracker>`` back to what it was when ``study``
+    ran: the knobs the studies after it shipped, undone (tracker=best_errors only; the
+    other bases ship none of them), so that a study run again scores the base it scored."""
+    names = [name for name, _ in STUDIES]
+    if tracker != "best_errors":
+        return []
+    return [undo for _, undo in STUDIES[names.index(study) + 1:] if undo is not None]
+
+
 def build_tracker(name: str, overrides: list[str]) -> Any:
     """``tracker=<name>`` with further Hydra overrides of the tracker node, built."""
     import trackfw
@@ -62,6 +81,20 @@ def fewer_switches(candidate: Any, reference: Any, hota_slack: float = 0.005) ->
     none more than ``hota_slack`` below it."""
     return bool(candidate["idsw_per_min"].sum() < reference["idsw_per_min"].sum()
                 and (candidate["hota"] >= reference["hota"] - hota_slack).all())
+
+
+def study_parser(doc: str | None, bases: Sequence[str], out: str,
+                 jobs: int = 1) -> Any:
+    """The command line every seed-1 study here shares: ``--bases`` (of ``bases``),
+    ``--out`` (default ``out``), ``--jobs`` (default ``jobs``); ``doc`` as its help."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description=doc,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bases", nargs="*", default=list(bases), choices=list(bases))
+    ap.add_argument("--out", default=out)
+    ap.add_argument("--jobs", type=int, default=jobs, help=f"processes (default {jobs})")
+    return ap
 
 
 def run_study(score: Callable[..., dict[str, Any]], bases: Sequence[str],
