@@ -328,6 +328,35 @@ def reid_static_section(study: pd.DataFrame | None) -> list[str]:
             "", markdown_table(wide.reset_index()), ""]
 
 
+def confirm_gate_section(study: pd.DataFrame | None) -> list[str]:
+    """The confirmation gate (``confirm_gate.py``: ``confirm_gate.csv``)."""
+    if study is None or not len(study):
+        return []
+    wide = study_table(study, "confirm_gate")
+    from experiments.best.confirm_gate import picks
+    chosen = ", ".join(
+        f"{r['base']} {r['confirm_gate']} ({r['idsw_per_min_both_on']:.3g} switches a "
+        f"minute with it, {r['idsw_per_min_both_off']:.3g} without, highway and bend "
+        "summed)" for _, r in picks(study).iterrows())
+    return ["## The confirmation gate (tracker=best_errors)", "",
+            "What the roadside re-identification left on the seed-1 bend (20 runs, "
+            "tracker=best_errors: 9 switches, `switches.py`): posts and parked cars with two "
+            "tracks at once. Traced on one (bend-16): a second track is born at a stray "
+            "radar detection ~19 m from the post, outside the birth gate; the post's next "
+            "detections update it (its covariance is wide), it converges to within 2-4 m of "
+            "the post's track and is confirmed while that one is still hit; the two are then "
+            "hit in turn and the match moves between them. `MOfNManagement.confirm_gate` "
+            "deletes a tentative track that reaches `confirm_hits` inside the birth gate of "
+            "a kept confirmed or coasting track instead of confirming it (it was never "
+            "output: no identity is lost). `confirm_gate.py` scores tracker=best and "
+            "tracker=best_errors without and with it on the seed-1 drives (20 highway and 20 "
+            "bend runs). Its rule, stated before the run: on when it gives fewer switches "
+            "summed over both scenarios than off with HOTA on neither more than 0.005 below. "
+            f"Picks: {chosen}. conf/tracker/best_errors.yaml ships it; conf/tracker/best.yaml "
+            "does not yet (the experiments run on it were not re-run for it this time).",
+            "", markdown_table(wide.reset_index()), ""]
+
+
 def write_results(directory: Path) -> Path:
     scores = pd.read_csv(directory / "scores.csv")
     trials_path = directory / "trials.csv"
@@ -347,6 +376,8 @@ def write_results(directory: Path) -> Path:
     per_model = pd.read_csv(per_model_path) if per_model_path.is_file() else None
     static_path = directory / "reid_static.csv"
     static = pd.read_csv(static_path) if static_path.is_file() else None
+    gate_path = directory / "confirm_gate.csv"
+    gate = pd.read_csv(gate_path) if gate_path.is_file() else None
     mse, wins, total = mse_table(scores)
     mot = mot_table(scores)
     lines = [
@@ -354,7 +385,8 @@ def write_results(directory: Path) -> Path:
         "",
         "Regenerate (the re-entry study, the birth gate's comparison, the radar's error "
         "state, the re-identification's manoeuvre and choice, the IMM's per-model "
-        "association, the re-identification of roadside objects, then the seed-0 scoring "
+        "association, the re-identification of roadside objects, the confirmation gate, "
+        "then the seed-0 scoring "
         "and this file, "
         "which is what wrote it; `run.py` without `--skip-sweep` also runs the sweep below "
         "again):",
@@ -363,6 +395,7 @@ def write_results(directory: Path) -> Path:
         "python experiments/best/radar_errors.py && python experiments/best/reid_reach.py "
         "&& python experiments/best/reid_choice.py && python experiments/best/per_model.py "
         "&& python experiments/best/reid_static.py --jobs 2 "
+        "&& python experiments/best/confirm_gate.py --jobs 2 "
         "&& python experiments/best/run.py --skip-sweep",
         "",
         "tracker=best is tracker=best_white (the sections up to the birth gate tuned it; "
@@ -377,6 +410,7 @@ def write_results(directory: Path) -> Path:
         *reid_choice_section(choice),
         *per_model_section(per_model),
         *reid_static_section(static),
+        *confirm_gate_section(gate),
         "## Scored on the seed-0 drives (7 runs per scenario)",
         "",
         "Fused MSE of the target (the paper's score) beside the better raw sensor:",
