@@ -607,19 +607,29 @@ def test_static_reidentification_on_both_paths(motion: str, static_max_m: float 
         assert tracker.path_for("lidar", "lidar", CART4) == "compiled"
 
 
-@pytest.mark.parametrize(("motion", "ghost_m", "confirm_gate", "duplicate"),
-                         [("cv", 0.2, False, True), ("cv", 0.2, True, False),
-                          ("cv", 1.5, True, True), ("imm", 0.2, True, False),
-                          ("imm", 0.2, False, True)])
-def test_confirm_gate_on_both_paths(motion: str, ghost_m: float, confirm_gate: bool,
+@pytest.mark.parametrize(("motion", "confirm_gate", "max_speed", "speed", "post_seen",
+                          "duplicate"),
+                         [("cv", False, None, 0.0, False, True),
+                          ("cv", True, None, 0.0, False, False),
+                          ("cv", True, None, 0.0, True, True),
+                          ("imm", True, None, 0.0, False, False),
+                          ("imm", False, None, 0.0, False, True),
+                          ("cv", True, 3.0, 0.0, False, False),
+                          ("cv", True, 3.0, 8.0, False, True),
+                          ("cv", True, None, 8.0, False, False)])
+def test_confirm_gate_on_both_paths(motion: str, confirm_gate: bool,
+                                    max_speed: float | None, speed: float, post_seen: bool,
                                     duplicate: bool) -> None:
-    """A post 60 m ahead (the ego at 10 m/s), tracked for 1 s; a stray detection 4 m to
-    its side (beyond the birth gate: a track is born), then one ``ghost_m`` from the
-    post that the new track takes: confirmed (2 hits of 3) ~2.1 m from the post's track
-    (0.2 m: inside its birth gate) or ~2.75 m (1.5 m: outside). With
-    ``MOfNManagement.confirm_gate`` the duplicate inside is deleted at its confirmation,
-    without it kept; on the compiled path as on the numpy path (same tables within
-    1e-9), with a constant velocity and with an IMM of it and a stationary model."""
+    """A post 60 m ahead (the ego at 10 m/s; or a car ahead at ``speed`` over ground),
+    tracked for 1 s; a stray detection 4.5 m to its side (beyond the birth gate: a track
+    is born), then, in a frame that misses the post (or, ``post_seen``, also detects
+    it), a detection 2.4 m to its side that the new track takes: confirmed (2 hits of 3)
+    3.2 m from the post's track, inside its birth gate (its position variance 1 m^2 in
+    that frame). With ``MOfNManagement.confirm_gate`` the duplicate is deleted at its
+    confirmation, without it kept; kept too when both tracks were hit in that frame (two
+    detections: two objects), and with ``confirm_gate_max_speed_mps`` when they move
+    faster; on the compiled path as on the numpy path (same tables within 1e-9), with a
+    constant velocity and with an IMM of it and a stationary model."""
     from trackfw.association import GlobalNearestNeighbour
     from trackfw.ego import ExactEgoCompensation
     from trackfw.gating import ChiSquareGate
@@ -627,25 +637,30 @@ def test_confirm_gate_on_both_paths(motion: str, ghost_m: float, confirm_gate: b
     from trackfw.motion import ConstantVelocity, InteractingMultipleModel, Stationary
     from trackfw.sensors import LinearSensor
 
-    cv = ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=0.5)
+    cv = ConstantVelocity()             # the sensor's P_S: 0.5 m^2 a frame on x and y
     tracker = Tracker(
-        sensors={"lidar": LinearSensor(process_noise_var=(0.01, 0.01, 0.05, 0.05),
+        sensors={"lidar": LinearSensor(process_noise_var=(0.5, 0.5, 0.05, 0.05),
                                        measurement_noise_var=(1.0, 1.0, 0.5, 0.5))},
         motion=(cv if motion == "cv" else InteractingMultipleModel(
-            models=[cv, Stationary(velocity_var=0.01)],
+            models=[cv, Stationary(process_noise="continuous_white_noise",
+                                   accel_noise_psd=5.0, velocity_var=0.01)],
             transition_matrix=[[0.95, 0.05], [0.05, 0.95]])),
         ego=ExactEgoCompensation(), associator=GlobalNearestNeighbour(gate="before"),
         gate=ChiSquareGate(probability=0.99, covariance="innovation"),
         manager=MOfNManagement(confirm_hits=2, confirm_window=3, max_misses=50,
                                max_coast_s=20.0, birth_gate_probability=0.99,
-                               confirm_gate=confirm_gate))
+                               confirm_gate=confirm_gate,
+                               confirm_gate_max_speed_mps=max_speed))
     frames = []
     for k in range(16):                  # 10 Hz
         t = 0.1 * k
-        post = [60.0 - 10.0 * t, 2.0, -10.0, 0.0]
+        post = [60.0 + (speed - 10.0) * t, 2.0, speed - 10.0, 0.0]
         rows = [post]
-        if k in (10, 11):                # the stray detection, then the ghost
-            rows.append([post[0], 2.0 + (4.0 if k == 10 else ghost_m), -10.0, 0.0])
+        if k == 10:                      # the stray detection
+            rows.append([post[0], 6.5, speed - 10.0, 0.0])
+        if k == 11:                      # the new track's second detection
+            rows = [post] if post_seen else []
+            rows.append([post[0], 4.4, speed - 10.0, 0.0])
         frames.append(_lidar_frame(k, t, rows))
     ids = _ids_on_both_paths(tracker, frames)
     assert ids[10] == [0, 1]              # the stray detection's track, tentative

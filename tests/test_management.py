@@ -210,14 +210,40 @@ def test_confirm_gate_deletes_a_track_confirmed_inside_a_kept_tracks_birth_gate(
         tr = births_at(m, tr, 0.2, [[5.0, 0.0]])          # beyond its 4.29 m birth gate
         x = tr.x.copy()
         x[1, 0] = at_m                                    # where the newer one converged
-        return step(m, replace(tr, x=x), 0.3, True)       # its second hit: confirmed
+        return hit_only(m, replace(tr, x=x), 0.3, 1)      # its second hit: confirmed
 
-    assert second_track_after(plain, 1.0).status.tolist() == [CONFIRMED, CONFIRMED]
+    def hit_only(m: MOfNManagement, tr: TrackTable, t: float, row: int) -> TrackTable:
+        idx = np.array([row], dtype=np.intp)
+        return m.manage(FrameOutcome(
+            t=t, predicted=tr, association=Association(idx, idx.copy()),
+            x_updated=tr.x[idx], P_updated=tr.P[idx], x_birth=np.zeros((0, 4)),
+            P_birth=np.zeros((0, 4, 4)), in_coverage=np.full(tr.N, True)))
+
+    assert second_track_after(plain, 1.0).status.tolist() == [COASTING, CONFIRMED]
     kept = second_track_after(gated, 1.0)
-    assert kept.track_id.tolist() == [0] and kept.status.tolist() == [CONFIRMED]
+    assert kept.track_id.tolist() == [0] and kept.status.tolist() == [COASTING]
     assert second_track_after(gated, 4.5).track_id.tolist() == [0, 1]   # outside: kept
+    # two objects 1 m apart, the second confirmed in a frame that hits both: both stay
+    # (two detections in one scan are two objects; a duplicate is hit in turn with its
+    # object's track)
+    both = births_at(gated, TrackTable.empty(4), 0.0, [[0.0, 0.0], [1.0, 0.0]])
+    both = hit_only(gated, both, 0.1, 0)
+    assert both.status.tolist() == [CONFIRMED, TENTATIVE]
+    assert step(gated, both, 0.2, True).status.tolist() == [CONFIRMED, CONFIRMED]
+    assert hit_only(gated, both, 0.2, 1).track_id.tolist() == [0]   # hit alone: deleted
+    # with the speed: only slow tracks count (here both at 5 m/s: kept)
+    slow_only = gated.model_copy(update={"confirm_gate_max_speed_mps": 3.0})
+    assert second_track_after(slow_only, 1.0).track_id.tolist() == [0]
+    fast = births_at(slow_only, TrackTable.empty(4), 0.0, [[0.0, 0.0]])
+    fast = step(slow_only, replace(fast, x=fast.x + [0.0, 0.0, 5.0, 0.0]), 0.1, True)
+    fast = births_at(slow_only, fast, 0.2, [[5.0, 0.0]])
+    x = fast.x.copy()
+    x[1] = [1.0, 0.0, 5.0, 0.0]
+    assert hit_only(slow_only, replace(fast, x=x), 0.3, 1).track_id.tolist() == [0, 1]
     with pytest.raises(ValidationError, match="confirm_gate"):
         MOfNManagement(confirm_gate=True)
+    with pytest.raises(ValidationError, match="confirm_gate_max_speed_mps"):
+        MOfNManagement(birth_gate_probability=0.99, confirm_gate_max_speed_mps=3.0)
 
 
 def _lost_and_new(new_x, lost_x=(50.0, 0.0, 15.0, 0.0), lost_last_hit=1.0, new_born=3.0,

@@ -33,6 +33,7 @@ from trackfw.fast.layout import (
     CF_BIRTH_GATE,
     CF_BIRTH_GATE_MAX,
     CF_BIRTH_VAR,
+    CF_CONFIRM_MAX_SPEED,
     CF_ERR_BIRTH,
     CF_ERR_MU,
     CF_GATE,
@@ -1300,20 +1301,29 @@ def _birth_gated(xb: np.ndarray, Pb: np.ndarray, b: int, kb: int, X: np.ndarray,
 
 @njit
 def _confirm_gate(N: int, keep: np.ndarray, stat: np.ndarray, Iin: np.ndarray,
-                  row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray, X: np.ndarray,
-                  P: np.ndarray, gamma: float, cap: float) -> int:
+                  hit: np.ndarray, row_of: np.ndarray, XU: np.ndarray, PU: np.ndarray,
+                  X: np.ndarray, P: np.ndarray, gamma: float, cap: float,
+                  vmax: float) -> int:
     """M-of-N's ``confirm_gate``: each kept track confirmed in this frame that lies
-    inside the birth gate of a kept track confirmed before it is dropped (``keep[i] =
-    0``); how many were (a track's state: corrected, else predicted)."""
+    inside the birth gate of a kept confirmed or coasting track (not both hit in this
+    frame) is dropped (``keep[i] = 0``); with ``vmax`` > 0 only tracks both slower than
+    it count; how many were (a track's state: corrected, else predicted)."""
     dropped = 0
     for i in range(N):
         if keep[i] == 0 or Iin[i, I_STATUS] != TENTATIVE or stat[i] != CONFIRMED:
             continue
         p = row_of[i]
+        if vmax > 0 and (math.hypot(XU[p, 2], XU[p, 3]) if p >= 0 else
+                         math.hypot(X[i, 2], X[i, 3])) >= vmax:
+            continue
         for k in range(N):
-            if keep[k] == 0 or Iin[k, I_STATUS] == TENTATIVE:
+            if (keep[k] == 0 or Iin[k, I_STATUS] == TENTATIVE
+                    or (hit[k] != 0 and hit[i] != 0)):
                 continue
             q = row_of[k]
+            if vmax > 0 and (math.hypot(XU[q, 2], XU[q, 3]) if q >= 0 else
+                             math.hypot(X[k, 2], X[k, 3])) >= vmax:
+                continue
             if p >= 0:
                 inside = (_birth_gated(XU, PU, p, p, XU, PU, q, gamma, cap) if q >= 0 else
                           _birth_gated(XU, PU, p, p, X, P, k, gamma, cap))
@@ -1833,8 +1843,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 n_keep += 1
         birth_gamma, birth_cap = cf[CF_BIRTH_GATE], cf[CF_BIRTH_GATE_MAX]
         if ci[CI_CONFIRM_GATE] != 0 and birth_gamma > 0:
-            n_keep -= _confirm_gate(N, keep, stat, Iin, row_of, XU, PU, X, P, birth_gamma,
-                                    birth_cap)
+            n_keep -= _confirm_gate(N, keep, stat, Iin, hit, row_of, XU, PU, X, P,
+                                    birth_gamma, birth_cap, cf[CF_CONFIRM_MAX_SPEED])
         new_id = _iw(wi, oi, (N,))
         new_born = _fw(ws, of, (N,))
         for i in range(N):

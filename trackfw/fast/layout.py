@@ -107,7 +107,8 @@ CF_REID_MIN_SPEED = CF_REID_GAMMA + 1   # m/s
 CF_REPORT_COAST = CF_REID_MIN_SPEED + 1   # M-of-N's report_coast_s (with re-identification)
 CF_REID_ACCEL = CF_REPORT_COAST + 1   # its manoeuvre's acceleration, m/s^2 (0: none)
 CF_REID_STATIC_M = CF_REID_ACCEL + 1   # its distance for slow tracks, m (0: none)
-CF_LEN = CF_REID_STATIC_M + 1
+CF_CONFIRM_MAX_SPEED = CF_REID_STATIC_M + 1   # M-of-N's confirmation gate's speed, m/s (0: any)
+CF_LEN = CF_CONFIRM_MAX_SPEED + 1
 
 # -- the packed track table: one float64 and one int64 row per track ----------------------
 # floats: x (n), P (n n), born_t, last_hit_t, mode_x (r n), mode_P (r n n), mode_prob (r)

@@ -175,6 +175,10 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
             manager.floats[:3]
         ci[L.CI_BIRTH_STATUS] = 1 if manager.ints[0] == 1 else 0
         ci[L.CI_CONFIRM_GATE] = manager.ints[4] if len(manager.ints) > 4 else 0
+        cf[L.CF_CONFIRM_MAX_SPEED] = manager.floats[8] if len(manager.floats) > 8 else 0.0
+        if cf[L.CF_CONFIRM_MAX_SPEED] > 0 and state_names[2:4] != ("vx", "vy"):
+            return Assembly(None, None, "the confirmation gate's speed needs vx, vy third "
+                                        "and fourth in the state")
     else:
         ci[L.CI_BIRTH_STATUS] = 1
     if manager.kernel == L.MANAGER_M_OF_N and len(manager.ints) > 3 and manager.ints[3]:

@@ -60,7 +60,10 @@ class MOfNManagement(TrackManager):
     detection outside every birth gate still starts one, which the object's next
     detections can pull onto its track; with ``confirm_gate`` such a tentative track,
     reaching ``confirm_hits`` inside the birth gate of a kept confirmed or coasting track
-    (the two covariances summed), is deleted instead of confirmed: it was never output.
+    (the two covariances summed), is deleted instead of confirmed: it was never output. A
+    kept track hit in this frame too does not count: two detections in one scan are two
+    objects (two parked cars a metre apart; a duplicate and its object are hit in turn);
+    with ``confirm_gate_max_speed_mps`` only among tracks slower than it.
 
     With ``reidentify_probability`` a track confirmed in this frame takes the identity of
     a *lost* track of the same object (:func:`reidentified`): a kept track no longer
@@ -108,7 +111,14 @@ class MOfNManagement(TrackManager):
         description="with birth_gate_probability: a tentative track that reaches "
                     "confirm_hits inside the birth gate of a kept confirmed or coasting "
                     "track is deleted instead of confirmed (a duplicate born at a stray "
-                    "detection that then converged onto its object's track)")
+                    "detection that then converged onto its object's track), unless both "
+                    "were hit in this frame (the sensor resolved two objects)")
+    confirm_gate_max_speed_mps: float | None = Field(
+        default=None, gt=0,
+        description="with confirm_gate: only a tentative track and kept tracks both "
+                    "slower than this (the state's velocity, m/s) count (roadside "
+                    "objects: a moving car confirmed beside a parked one stays); None: "
+                    "any speed")
 
     reidentify_probability: float | None = Field(
         default=None, gt=0, lt=1,
@@ -156,6 +166,9 @@ class MOfNManagement(TrackManager):
                              "needs reidentify_probability")
         if self.confirm_gate and self.birth_gate_probability is None:
             raise ValueError("confirm_gate needs birth_gate_probability (its gate)")
+        if self.confirm_gate_max_speed_mps is not None and not self.confirm_gate:
+            raise ValueError(f"confirm_gate_max_speed_mps ({self.confirm_gate_max_speed_mps})"
+                             " needs confirm_gate")
         if self.birth_gate_max_m is not None and self.birth_gate_probability is None:
             raise ValueError(f"birth_gate_max_m ({self.birth_gate_max_m}) needs "
                              "birth_gate_probability")
@@ -201,10 +214,15 @@ class MOfNManagement(TrackManager):
         if self.confirm_gate and self.birth_gate_probability is not None:
             confirming = np.flatnonzero(tentative & (status == CONFIRMED) & keep)
             older = ~tentative & keep
-            if confirming.size and older.any():
-                keep[confirming] = ~birth_gated(
-                    x[confirming], P[confirming], x[older], P[older],
-                    chi2_threshold(self.birth_gate_probability, 2), self.birth_gate_max_m)
+            if self.confirm_gate_max_speed_mps is not None:
+                slow = np.hypot(x[:, 2], x[:, 3]) < self.confirm_gate_max_speed_mps
+                confirming, older = confirming[slow[confirming]], older & slow
+            gamma = chi2_threshold(self.birth_gate_probability, 2)
+            for i in confirming:     # a few a frame; two tracks hit now: two objects
+                others = np.flatnonzero(older & ~(hit & hit[i]))
+                if others.size:
+                    keep[i] = not birth_gated(x[i:i + 1], P[i:i + 1], x[others], P[others],
+                                              gamma, self.birth_gate_max_m)[0]
         new = replace(tracks, x=x, P=P, hits=tracks.hits + hit, misses=misses, status=status,
                       history=history, last_hit_t=last_hit_t).take(keep)
         if self.reidentify_probability is not None and new.N > 1:
@@ -234,7 +252,8 @@ class MOfNManagement(TrackManager):
         compiled cycle); with ``reidentify_probability`` its 4-dof threshold, the speed
         floor, ``report_coast_s``, the manoeuvre's acceleration and the static objects'
         distance (0: none), its choice as the fourth int (:func:`reidentified`,
-        compiled), ``confirm_gate`` as the fifth."""
+        compiled), ``confirm_gate`` as the fifth and its speed (0: any) as the
+        ninth float."""
         if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
@@ -249,7 +268,8 @@ class MOfNManagement(TrackManager):
                                   chi2_threshold(self.reidentify_probability, 4) if reid
                                   else 0.0, self.reidentify_min_speed_mps,
                                   self.report_coast_s or 0.0, self.reidentify_accel_mps2,
-                                  self.reidentify_static_max_m or 0.0))
+                                  self.reidentify_static_max_m or 0.0,
+                                  self.confirm_gate_max_speed_mps or 0.0))
 
 
 def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.ndarray,
