@@ -17,12 +17,14 @@
 # counting (MOfNManagement.reidentify_static_max_m; chosen by
 # experiments/best/reid_static.py on 20 seed-1 highway and bend runs: 1.26 -> 1.20
 # identity switches a minute summed, HOTA within 0.0001; the same rule picks 2 m for
-# tracker=best, 1.20 -> 1.15, which does not ship it yet). And a tentative track that
-# reaches confirmation inside the birth gate of a kept confirmed track is deleted, not
-# confirmed: a duplicate born at a stray detection that converged onto a post's track
-# (MOfNManagement.confirm_gate; chosen by experiments/best/confirm_gate.py on 20 seed-1
-# highway and bend runs: 1.20 -> 0.82 identity switches a minute summed, HOTA +0.0004;
-# the same rule picks it for tracker=best, which does not ship it yet).
+# tracker=best, 1.20 -> 1.15, which does not ship it yet). And a slow tentative track
+# (below 3 m/s) that reaches confirmation inside the birth gate of a slow kept confirmed
+# track not hit in the same frame is deleted, not confirmed: a duplicate born at a stray
+# detection that converged onto a post's track (MOfNManagement.confirm_gate and
+# confirm_gate_max_speed_mps; chosen by experiments/best/confirm_gate.py on 20 seed-1
+# highway and bend runs: 1.20 -> 0.98 identity switches a minute summed, HOTA +0.0003,
+# the same at any speed; the same rule picks it for tracker=best, which does not ship it
+# yet).
 defaults:
   - best
   - _self_
@@ -31,6 +33,7 @@ manager:
   reidentify_choice: likeliest
   reidentify_static_max_m: 2.0
   confirm_gate: true
+  confirm_gate_max_speed_mps: 3.0
 
 sensors:
   lidar:

@@ -335,9 +335,10 @@ def confirm_gate_section(study: pd.DataFrame | None) -> list[str]:
     wide = study_table(study, "confirm_gate")
     from experiments.best.confirm_gate import picks
     chosen = ", ".join(
-        f"{r['base']} {r['confirm_gate']} ({r['idsw_per_min_both_on']:.3g} switches a "
-        f"minute with it, {r['idsw_per_min_both_off']:.3g} without, highway and bend "
-        "summed)" for _, r in picks(study).iterrows())
+        f"{r['base']} {r['confirm_gate']} ({r['idsw_per_min_both_on, slow']:.3g} switches "
+        f"a minute with it for slow tracks, {r['idsw_per_min_both_on']:.3g} for all, "
+        f"{r['idsw_per_min_both_off']:.3g} without, highway and bend summed)"
+        for _, r in picks(study).iterrows())
     return ["## The confirmation gate (tracker=best_errors)", "",
             "What the roadside re-identification left on the seed-1 bend (20 runs, "
             "tracker=best_errors: 9 switches, `switches.py`): posts and parked cars with two "
@@ -348,12 +349,19 @@ def confirm_gate_section(study: pd.DataFrame | None) -> list[str]:
             "hit in turn and the match moves between them. `MOfNManagement.confirm_gate` "
             "deletes a tentative track that reaches `confirm_hits` inside the birth gate of "
             "a kept confirmed or coasting track instead of confirming it (it was never "
-            "output: no identity is lost). `confirm_gate.py` scores tracker=best and "
-            "tracker=best_errors without and with it on the seed-1 drives (20 highway and 20 "
-            "bend runs). Its rule, stated before the run: on when it gives fewer switches "
-            "summed over both scenarios than off with HOTA on neither more than 0.005 below. "
-            f"Picks: {chosen}. conf/tracker/best_errors.yaml ships it; conf/tracker/best.yaml "
-            "does not yet (the experiments run on it were not re-run for it this time).",
+            "output: no identity is lost), unless both were hit in this frame (two "
+            "detections in one scan: two objects); `confirm_gate_max_speed_mps` limits it "
+            "to tracks slower than that. `confirm_gate.py` scores tracker=best and "
+            "tracker=best_errors without it, with it, and with it for tracks below 3 m/s on "
+            "the seed-1 drives (20 highway and 20 bend runs); its docstring says how the "
+            "exception came about (a first version without it cost a dense city drive of "
+            "neither set MOTA 0.946 -> 0.917). Its rule, stated before the run: of the two "
+            "variants, those with fewer switches summed over both scenarios than off and "
+            "HOTA on neither more than 0.005 below, the one with the fewest (ties: the slow "
+            "one). "
+            f"Picks: {chosen}. conf/tracker/best_errors.yaml ships the pick; "
+            "conf/tracker/best.yaml does not yet (the experiments run on it were not re-run "
+            "for it this time).",
             "", markdown_table(wide.reset_index()), ""]
 
 

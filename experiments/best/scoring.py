@@ -19,7 +19,8 @@ STUDIES = (("reid_reach", None),
            ("reid_choice", "++tracker.manager.reidentify_choice=unique"),
            ("per_model", None),
            ("reid_static", "++tracker.manager.reidentify_static_max_m=null"),
-           ("confirm_gate", "++tracker.manager.confirm_gate=false"))
+           ("confirm_gate", "++tracker.manager.confirm_gate=false"
+                            " ++tracker.manager.confirm_gate_max_speed_mps=null"))
 
 
 def as_of(study: str, tracker: str) -> list[str]:
@@ -29,7 +30,8 @@ def as_of(study: str, tracker: str) -> list[str]:
     names = [name for name, _ in STUDIES]
     if tracker != "best_errors":
         return []
-    return [undo for _, undo in STUDIES[names.index(study) + 1:] if undo is not None]
+    return [o for _, undo in STUDIES[names.index(study) + 1:] if undo is not None
+            for o in undo.split()]
 
 
 def build_tracker(name: str, overrides: list[str]) -> Any:
