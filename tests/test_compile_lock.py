@@ -43,3 +43,41 @@ with open(sys.argv[1], "a") as f:
             assert other() == "held"
         assert other() == "held"
     assert other() == "free"
+
+
+def test_cached_says_whether_a_drivers_index_is_in_the_cache(tmp_path: Path) -> None:
+    """``jit.cached``: a driver's numba index (``cycle.<driver>-<line>.py3x.nbi``, in the
+    cache's per-source subdirectory) present or not, or no cache directory at all."""
+    from trackfw.fast import jit
+
+    assert not jit.cached("run_frames", tmp_path / "absent")
+    sub = tmp_path / "fast_0123"
+    sub.mkdir()
+    (sub / "cycle.run_cycle-1387.py311.nbi").write_bytes(b"")
+    assert jit.cached("run_cycle", tmp_path)
+    assert not jit.cached("run_frames", tmp_path)
+
+
+def test_a_run_says_before_it_compiles_the_fast_path(monkeypatch: pytest.MonkeyPatch,
+                                                     caplog: pytest.LogCaptureFixture) -> None:
+    """``track_and_score`` logs that the first use compiles (minutes) when the cache has
+    no driver and the tracker takes the compiled path, and nothing when it has one."""
+    import logging
+
+    import trackfw
+    from trackfw.cli.compose import tracker_node
+    from trackfw.fast import jit
+    from trackfw.pipeline import _announce_compile
+    from trackfw.recording import iter_frames
+    from trackfw.simulate import load_scenario, simulate
+
+    tracker = trackfw.build_tracker(tracker_node(["tracker=paper"]))
+    rec = simulate(load_scenario("highway", {"repetitions": 1, "duration_s": 1.0}), 0)[0]
+    frames = list(iter_frames(rec))[:4]
+    monkeypatch.setattr(jit, "available", lambda: True)
+    for cached, said in ((False, True), (True, False)):
+        monkeypatch.setattr(jit, "cached", lambda driver, directory=None, c=cached: c)
+        caplog.clear()
+        with caplog.at_level(logging.INFO, logger="trackfw.pipeline"):
+            _announce_compile(tracker, frames)
+        assert ("compiling the fast path" in caplog.text) is said

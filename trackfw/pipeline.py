@@ -12,6 +12,7 @@ scores the result::
 from __future__ import annotations
 
 import logging
+import os
 import time
 from collections.abc import Callable, Iterable, Sequence, Sized
 from dataclasses import dataclass, field, replace
@@ -557,6 +558,7 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
         _announce_empty(rec, strict)
         fitted = fit_sensor_models(tracker, rec)
         if not runtime:     # load (on first use: compile) the compiled cycle untimed
+            _announce_compile(fitted, frames)
             t0 = time.perf_counter()
             _run_tracker(fitted, frames[:WARM_FRAMES])
             if time.perf_counter() - t0 > 1.0:
@@ -605,6 +607,18 @@ def track_and_score(tracker: Tracker, recordings: Sequence[Recording], scenario:
                      consistency=_consistency(consistency, scenario), scenes=scenes,
                      runtime_s=runtime, paths=paths,
                      frames=n_frames, oosm=dropped, dropped_frames=bad_frames)
+
+
+def _announce_compile(tracker: Tracker, frames: Sequence[SensorFrame]) -> None:
+    """Say so before the compiled cycle's first use on a machine compiles it (minutes
+    of silence otherwise)."""
+    from trackfw.fast import jit
+
+    if (frames and type(tracker).update is Tracker.update and jit.available()
+            and tracker.frame_assembly(frames[0]) is not None and not jit.cached("run_frames")):
+        log.info("compiling the fast path: its first use on this machine takes a few minutes "
+                 "(numba caches it in %s; later runs load it in about a second)",
+                 os.environ.get("NUMBA_CACHE_DIR") or jit.cache_dir())
 
 
 def _announce_empty(rec: Recording, strict: bool) -> None:
