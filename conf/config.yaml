@@ -59,7 +59,7 @@ tuning:                 # what the run returns, the number a sweeper minimises (
   weights: {mse_ratio: 1.0, idf1: 0.0, nees_band: 0.0}   # of the weighted objective
   scale: {}             # NAME: {paths: [tracker.FIELD, ...], index: [i, ...], factor: F},
                         # multiplies those tracker fields by F (a sweeper searches F)
-skip_done: true         # a job whose output dir already holds its metrics.csv and config is skipped
+skip_done: true         # a job whose output dir already holds its complete outputs for this config, input and trackfw code is skipped
                         # (re-running a killed multirun resumes it)
 
 hydra:

@@ -24,7 +24,7 @@ from trackfw.errors import (
     one_line,
 )
 from trackfw.frames import SensorFrame
-from trackfw.manifest import input_digest, invalidate, verify, write_manifest
+from trackfw.manifest import code_digest, input_digest, invalidate, verify, write_manifest
 from trackfw.pipeline import run_tracker, track_and_score
 from trackfw.recording import iter_frames, write_recording
 from trackfw.tracker import Tracker, TrackerState
@@ -125,6 +125,10 @@ def test_manifest_accepts_only_the_same_config_input_and_outputs(tmp_path: Path)
     assert verify(out, "cfg: 1\n", digest) and verify(out)
     assert not verify(out, "cfg: 2\n", digest)
     assert not verify(out, "cfg: 1\n", input_digest(None))
+    assert not verify(out, "cfg: 1\n", digest, code_digest())   # written without a code
+    write_manifest(out, ["tracks.parquet", "metrics.csv"], "cfg: 1\n", digest, "code 1")
+    assert verify(out, "cfg: 1\n", digest, "code 1")
+    assert not verify(out, "cfg: 1\n", digest, "code 2")        # trackfw edited: run again
     (out / "tracks.parquet").write_text("tracks.parquet, altered")
     assert not verify(out)
     (out / "tracks.parquet").write_text("tracks.parquet")

@@ -6,7 +6,8 @@ Writes into the Hydra run directory: ``metrics.csv``, ``availability.csv``,
 ``ego_trajectory.png``, ``birds_eye.png`` and ``track_identity.png``. Every file is
 written atomically, after all the work succeeded, and ``manifest.json`` last: the
 output policy of :mod:`trackfw.manifest` (an earlier run's manifest and ``metrics.csv``
-are removed first; ``skip_done`` trusts only a manifest of the same config and input).
+are removed first; ``skip_done`` trusts only a manifest of the same config, input and
+trackfw code).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from trackfw.cli.common import (
     write_parquet,
 )
 from trackfw.errors import ConfigError, TrackfwError
-from trackfw.manifest import input_digest, invalidate, verify, write_manifest
+from trackfw.manifest import code_digest, input_digest, invalidate, verify, write_manifest
 
 if TYPE_CHECKING:
     from trackfw.faults import RecordingFault, TransportFault
@@ -119,7 +120,7 @@ def run(cfg: DictConfig) -> float:
     config_text = OmegaConf.to_yaml(cfg)
     input_sha = input_digest(str(cfg.data.path) if cfg.data.path else None)
     tuning, scales = tuning_config(cfg)
-    if cfg.skip_done and verify(out, config_text, input_sha):
+    if cfg.skip_done and verify(out, config_text, input_sha, code_digest()):
         print(f"already done (skip_done=true): {out}")
         return _objective(lambda: objective_from_dir(out, tuning), tuning.objective)
     _preflight(out)
@@ -168,7 +169,7 @@ def run(cfg: DictConfig) -> float:
         extra.append("scene.rrd")
     write_csv(result.metrics, out / "metrics.csv")
     write_manifest(out, [*DATA_OUTPUTS, *extra, *(p.name for p in figures), "metrics.csv"],
-                   config_text, input_sha)         # last: a complete run (trackfw.manifest)
+                   config_text, input_sha, code_digest())   # last: a complete run
     total_s = sum(r.duration_s for r in recordings)
     print(f"{scenario}: {len(recordings)} run(s), {total_s:.0f} s of drive, "
           f"tracking {sum(result.runtime_s.values()):.2f} s")
