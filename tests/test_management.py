@@ -13,8 +13,10 @@ from trackfw.management import FrameOutcome, MOfNManagement
 from trackfw.tracks import COASTING, CONFIRMED, TENTATIVE, TrackTable
 
 
-def step(manager, tracks, t, hit: bool, births=0, covered=True):
-    idx = np.arange(tracks.N, dtype=np.intp) if hit else np.zeros(0, np.intp)
+def step(manager, tracks, t, hit, births=0, covered=True):
+    """One frame: every track hit (``hit=True``), none (False), or the rows listed."""
+    idx = (np.asarray(hit, dtype=np.intp) if not isinstance(hit, bool)
+           else np.arange(tracks.N, dtype=np.intp) if hit else np.zeros(0, np.intp))
     return manager.manage(FrameOutcome(
         t=t, predicted=tracks, association=Association(idx, idx.copy()),
         x_updated=tracks.x[idx], P_updated=tracks.P[idx], x_birth=np.zeros((births, 4)),
@@ -210,14 +212,7 @@ def test_confirm_gate_deletes_a_track_confirmed_inside_a_kept_tracks_birth_gate(
         tr = births_at(m, tr, 0.2, [[5.0, 0.0]])          # beyond its 4.29 m birth gate
         x = tr.x.copy()
         x[1, 0] = at_m                                    # where the newer one converged
-        return hit_only(m, replace(tr, x=x), 0.3, 1)      # its second hit: confirmed
-
-    def hit_only(m: MOfNManagement, tr: TrackTable, t: float, row: int) -> TrackTable:
-        idx = np.array([row], dtype=np.intp)
-        return m.manage(FrameOutcome(
-            t=t, predicted=tr, association=Association(idx, idx.copy()),
-            x_updated=tr.x[idx], P_updated=tr.P[idx], x_birth=np.zeros((0, 4)),
-            P_birth=np.zeros((0, 4, 4)), in_coverage=np.full(tr.N, True)))
+        return step(m, replace(tr, x=x), 0.3, [1])        # its second hit: confirmed
 
     assert second_track_after(plain, 1.0).status.tolist() == [COASTING, CONFIRMED]
     kept = second_track_after(gated, 1.0)
@@ -227,10 +222,10 @@ def test_confirm_gate_deletes_a_track_confirmed_inside_a_kept_tracks_birth_gate(
     # (two detections in one scan are two objects; a duplicate is hit in turn with its
     # object's track)
     both = births_at(gated, TrackTable.empty(4), 0.0, [[0.0, 0.0], [1.0, 0.0]])
-    both = hit_only(gated, both, 0.1, 0)
+    both = step(gated, both, 0.1, [0])
     assert both.status.tolist() == [CONFIRMED, TENTATIVE]
     assert step(gated, both, 0.2, True).status.tolist() == [CONFIRMED, CONFIRMED]
-    assert hit_only(gated, both, 0.2, 1).track_id.tolist() == [0]   # hit alone: deleted
+    assert step(gated, both, 0.2, [1]).track_id.tolist() == [0]   # hit alone: deleted
     # with the speed: only slow tracks count (here both at 5 m/s: kept)
     slow_only = gated.model_copy(update={"confirm_gate_max_speed_mps": 3.0})
     assert second_track_after(slow_only, 1.0).track_id.tolist() == [0]
@@ -239,7 +234,7 @@ def test_confirm_gate_deletes_a_track_confirmed_inside_a_kept_tracks_birth_gate(
     fast = births_at(slow_only, fast, 0.2, [[5.0, 0.0]])
     x = fast.x.copy()
     x[1] = [1.0, 0.0, 5.0, 0.0]
-    assert hit_only(slow_only, replace(fast, x=x), 0.3, 1).track_id.tolist() == [0, 1]
+    assert step(slow_only, replace(fast, x=x), 0.3, [1]).track_id.tolist() == [0, 1]
     with pytest.raises(ValidationError, match="confirm_gate"):
         MOfNManagement(confirm_gate=True)
     with pytest.raises(ValidationError, match="confirm_gate_max_speed_mps"):

@@ -211,18 +211,17 @@ class MOfNManagement(TrackManager):
             status == TENTATIVE,
             can_still_confirm & (outcome.t - last_hit_t <= self.max_coast_s),
             (misses < self.max_misses) & (outcome.t - last_hit_t <= self.max_coast_s))
-        if self.confirm_gate and self.birth_gate_probability is not None:
-            confirming = np.flatnonzero(tentative & (status == CONFIRMED) & keep)
-            older = ~tentative & keep
+        birth_gamma = (None if self.birth_gate_probability is None
+                       else chi2_threshold(self.birth_gate_probability, 2))
+        if self.confirm_gate and birth_gamma is not None:
+            counts = keep.copy()         # the tracks the gate considers: slow ones, given
             if self.confirm_gate_max_speed_mps is not None:
-                slow = np.hypot(x[:, 2], x[:, 3]) < self.confirm_gate_max_speed_mps
-                confirming, older = confirming[slow[confirming]], older & slow
-            gamma = chi2_threshold(self.birth_gate_probability, 2)
-            for i in confirming:     # a few a frame; two tracks hit now: two objects
-                others = np.flatnonzero(older & ~(hit & hit[i]))
-                if others.size:
-                    keep[i] = not birth_gated(x[i:i + 1], P[i:i + 1], x[others], P[others],
-                                              gamma, self.birth_gate_max_m)[0]
+                counts &= np.hypot(x[:, 2], x[:, 3]) < self.confirm_gate_max_speed_mps
+            a = np.flatnonzero(counts & tentative & (status == CONFIRMED))   # confirmed now
+            b = np.flatnonzero(counts & ~tentative)
+            near = position_gated(x[a], P[a], x[b], P[b], birth_gamma, self.birth_gate_max_m)
+            near &= ~(hit[a, None] & hit[None, b])    # both hit now: two objects
+            keep[a] = ~near.any(axis=1)
         new = replace(tracks, x=x, P=P, hits=tracks.hits + hit, misses=misses, status=status,
                       history=history, last_hit_t=last_hit_t).take(keep)
         if self.reidentify_probability is not None and new.N > 1:
@@ -238,9 +237,8 @@ class MOfNManagement(TrackManager):
         # a birth is the track's first hit: with confirm_hits=1 it is confirmed already
         born = CONFIRMED if self.confirm_hits == 1 else TENTATIVE
         x_birth, P_birth = outcome.x_birth, outcome.P_birth
-        if self.birth_gate_probability is not None and new.N and len(x_birth):
-            free = ~birth_gated(x_birth, P_birth, new.x, new.P,
-                                chi2_threshold(self.birth_gate_probability, 2),
+        if birth_gamma is not None and new.N and len(x_birth):
+            free = ~birth_gated(x_birth, P_birth, new.x, new.P, birth_gamma,
                                 self.birth_gate_max_m)
             x_birth, P_birth = x_birth[free], P_birth[free]
         return new.append_new(x_birth, P_birth, outcome.t, status=born)
@@ -274,7 +272,14 @@ class MOfNManagement(TrackManager):
 
 def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.ndarray,
                 gamma: float, max_m: float | None) -> np.ndarray:
-    """(B,) whether each birth ``x_birth[b]`` lies inside the position gate of some track:
+    """(B,) whether each birth ``x_birth[b]`` lies inside the position gate of some track
+    (:func:`position_gated`)."""
+    return np.asarray(position_gated(x_birth, P_birth, x, P, gamma, max_m).any(axis=1))
+
+
+def position_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.ndarray,
+                   gamma: float, max_m: float | None) -> np.ndarray:
+    """(B, N) whether ``x_birth[b]`` lies inside the position gate of the track ``x[i]``:
     ``e^T (P_b + P_i)^-1 e <= gamma`` on the ego-plane position ``e = p_b - p_i`` (state
     rows 0 and 1), and ``|e| <= max_m`` when given. The 2 x 2 inverse in closed form, as
     the compiled cycle computes it."""
@@ -286,7 +291,7 @@ def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.n
     near = d2 <= gamma
     if max_m is not None:
         near &= (e ** 2).sum(axis=2) <= max_m * max_m
-    return np.asarray(near.any(axis=1))
+    return np.asarray(near)
 
 
 def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: float,
