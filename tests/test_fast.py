@@ -45,6 +45,37 @@ def test_lsap_equals_scipy() -> None:
         np.testing.assert_array_equal(cols, c)
 
 
+def test_lsap_equals_scipy_on_track_like_costs() -> None:
+    """Frames as tracker=paper's full matrices: most tracks near one detection, some
+    with none near (missed, clutter's tracks), clutter detections; up to 40 x 40. Those
+    rows need the long augmenting searches; ties of integer costs have the same optimum's
+    total."""
+    rng = np.random.default_rng(1)
+    for trial in range(200):
+        N = int(rng.integers(1, 40))
+        truth = rng.uniform(0.0, 100.0, (N, 2))
+        seen = rng.random(N) < 0.7
+        clutter = rng.uniform(0.0, 100.0, (int(rng.integers(0, 10)), 2))
+        dets = np.vstack([truth[seen] + rng.normal(0.0, 0.3, (seen.sum(), 2)), clutter])
+        if not dets.shape[0]:
+            continue
+        C = ((truth[:, None, :] - dets[None, :, :]) ** 2).sum(-1) / 0.5
+        if trial % 2:
+            C = C.T.copy()
+        r, c = scipy_lsa(C)
+        rows = np.empty(min(C.shape), np.int64)
+        cols = np.empty(min(C.shape), np.int64)
+        assert linear_sum_assignment(C, rows, cols) == r.size
+        np.testing.assert_array_equal(rows, r)
+        np.testing.assert_array_equal(cols, c)
+        T = np.round(C / 400.0)     # many ties: the optimum's total, any of its pairs
+        k = linear_sum_assignment(T, rows, cols)
+        r, c = scipy_lsa(T)
+        assert k == r.size
+        assert T[rows[:k], cols[:k]].sum() == T[r, c].sum()
+        assert np.unique(cols[:k]).size == k
+
+
 def test_lsap_infeasible() -> None:
     C = np.array([[np.inf, np.inf], [1.0, 2.0]])
     rows = np.empty(2, np.int64)

@@ -188,8 +188,10 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     bad = 0
     first_bad = ""
     nis_parts: list[tuple[Array, Array, Array, Array]] = []   # frame, sensor, dof, nis
-    tables: list[TrackTable] = []     # the lists after the frames (kept, not copied)
-    counts: list[Array] = []          # their rows per frame
+    # The lists after the frames (kept, not copied), in segments: a compiled chunk's
+    # reported rows are one segment, consecutive frames tracked one by one another
+    segments: list[TrackTable | list[TrackTable]] = []
+    counts: list[list[NDArray[np.int64]]] = []    # their rows per frame, per segment
     out_t: list[float] = []
     out_sensor: list[str] = []
     out_frame: list[int] = []
@@ -226,8 +228,11 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
             nis_parts.append((np.full(L, k), np.full(L, frame.sensor, dtype=object),
                               np.full(L, len(frame.measures)), state.nis))
         output((frame,))
-        tables.append(state.tracks)
-        counts.append(np.array([state.tracks.N]))
+        if not segments or not isinstance(segments[-1], list):
+            segments.append([])
+            counts.append([])
+        segments[-1].append(state.tracks)    # type: ignore[union-attr]
+        counts[-1].append(np.array([state.tracks.N]))
 
     # Frames of compiled sensors run many at a time (one compiled call per chunk, the
     # same cycle as Tracker.update's: trackfw.fast.path.compiled_frames); a chunk that
@@ -259,8 +264,8 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         else:
             k0 = len(out_t)
             output(chunk)
-            tables.append(result.reported)
-            counts.append(result.counts)
+            segments.append(result.reported)
+            counts.append([result.counts])
             if result.nis.size:
                 nc = result.nis_counts
                 ks = np.arange(k0, k0 + len(chunk))
@@ -311,35 +316,55 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         "dof": (np.concatenate([p[2] for p in nis_parts]).astype(np.int64)
                 if nis_parts else np.zeros(0, np.int64))})
     dropped = DroppedFrames(bad, first_bad)
-    # Every frame's list at once: the rows the manager reports at each frame's time, at
-    # the frame's odometry (Tracker.report_rows: report's values, batched); an IMM's
-    # per-model states are not reported, so not copied (one tracker=best highway drive:
-    # 35 MB instead of 97 MB; as fast, about 15 ms, on an idle machine)
-    everything = type(tables[0]).concatenate(tables, modes=False) if tables else None
-    if everything is None or not everything.N:
-        return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
-    k_all = np.repeat(np.arange(len(out_t)), np.concatenate(counts))
+    # Each segment's lists at once: the rows the manager reports at each frame's time, at
+    # the frame's odometry (Tracker.report_rows: report's values, batched). A compiled
+    # chunk's rows are read where the driver wrote them; the frames tracked one by one
+    # are concatenated first. An IMM's per-model states are not reported, so not
+    # copied. Only the reported rows' columns are gathered: one tracker=best highway
+    # drive reports 47 % of its 129 000 rows of 60 floats; copying all of them into one
+    # table first cost it 3-4 us a frame of about 129.
     t_of = np.asarray(out_t)
-    shown = np.flatnonzero(tracker.manager.reported(everything, t_of[k_all]))
-    k_row = k_all[shown]
-    if not k_row.size:
+    speed_of, yaw_of = np.asarray(speed), np.asarray(yaw_rate)
+    parts: list[dict[str, np.ndarray]] = []
+    k0 = 0
+    for segment, seg_counts in zip(segments, counts, strict=True):
+        table = (type(segment[0]).concatenate(segment, modes=False)
+                 if isinstance(segment, list) else segment)
+        per_frame = np.concatenate(seg_counts)
+        k_all = np.repeat(np.arange(k0, k0 + per_frame.size), per_frame)
+        k0 += per_frame.size
+        if not table.N:
+            continue
+        shown = np.flatnonzero(tracker.manager.reported(table, t_of[k_all]))
+        if not shown.size:
+            continue
+        k_row = k_all[shown]
+        x, P = tracker.report_rows(table, speed_of[k_row], yaw_of[k_row], shown)
+        part: dict[str, np.ndarray] = {
+            "k": k_row, "x": x, "P": P, "track_id": table.track_id[shown],
+            "hits": table.hits[shown], "status": table.status[shown]}
+        for name, column in tracker.motion.track_columns(table).items():
+            part["m:" + name] = column[shown]
+        parts.append(part)
+    if not parts:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
-    # the shown rows' columns, not the rows whole (a compiled path's rows are read in place)
-    x, P = tracker.report_rows(everything, np.asarray(speed)[k_row],
-                               np.asarray(yaw_rate)[k_row], shown)
+    whole = {key: np.concatenate([part[key] for part in parts]) if len(parts) > 1
+             else parts[0][key] for key in parts[0]}
+    k_row, x, P = whole["k"], whole["x"], whole["P"]
     tracks = pd.DataFrame({
         "t": t_of[k_row],
         "sensor": _taken(out_sensor, k_row),
         "frame": np.asarray(out_frame)[k_row],
         "output_frame": k_row,
-        "track_id": everything.track_id[shown],
+        "track_id": whole["track_id"],
         "x": x[:, 0], "y": x[:, 1], "vx": x[:, 2], "vy": x[:, 3],
         **{name: P[:, i, j] for name, i, j in COV_COLUMNS},
-        "hits": everything.hits[shown],
-        "status": everything.status[shown],
+        "hits": whole["hits"],
+        "status": whole["status"],
     })
-    for name, column in tracker.motion.track_columns(everything).items():
-        tracks[name] = column[shown]
+    for key, column in whole.items():
+        if key.startswith("m:"):
+            tracks[key[2:]] = column
     return tracks, output_frames, nis, dropped
 
 

@@ -47,48 +47,55 @@ def _solve_wide(C: np.ndarray, col4row: np.ndarray) -> bool:
                 col4row[i] = j_least
     shortest = np.empty(nc)
     path = np.empty(nc, np.int64)
-    in_rows = np.zeros(nr, np.bool_)
-    in_cols = np.zeros(nc, np.bool_)
+    done = np.empty(nc)         # 0 for a column still open, inf once its distance is final
+    visited = np.empty(nr, np.int64)
     for cur in range(nr):
         if col4row[cur] >= 0:   # taken by the row reduction
             continue
         for j in range(nc):
             shortest[j] = np.inf
-            path[j] = -1
-            in_cols[j] = False
-        for i in range(nr):
-            in_rows[i] = False
+            done[j] = 0.0
+        n_visited = 0
         i = cur
         reached = 0.0
         sink = -1
         while sink < 0:
-            in_rows[i] = True
+            visited[n_visited] = i
+            n_visited += 1
+            # Two passes over the columns instead of one (measured 7.0 -> 4.5 us a frame
+            # on tracker=paper's highway frames): the relaxation has no branch and no
+            # dependence between columns; the least open column's search rarely enters
+            # its branch. A final column's distance holds (red + inf is never lower).
+            base = reached - lo - u[i]
+            Ci = C[i]
+            for j in range(nc):
+                red = base + Ci[j] - v[j] + done[j]
+                s = shortest[j]
+                lower = red < s
+                path[j] = i if lower else path[j]
+                shortest[j] = red if lower else s
             best = np.inf
             jbest = -1
-            for j in range(nc):
-                if in_cols[j]:
-                    continue
-                red = reached + (C[i, j] - lo) - u[i] - v[j]
-                if red < shortest[j]:
-                    path[j] = i
-                    shortest[j] = red
-                if shortest[j] < best or (shortest[j] == best and row4col[j] < 0):
-                    best = shortest[j]
-                    jbest = j
+            for j in range(nc):     # the least open column, a free one on a tie
+                key = shortest[j] + done[j]
+                if key <= best:
+                    if key < best or row4col[j] < 0:
+                        best = key
+                        jbest = j
             if jbest < 0 or best == np.inf:
                 return False
             reached = best
-            in_cols[jbest] = True
+            done[jbest] = np.inf
             if row4col[jbest] < 0:
                 sink = jbest
             else:
                 i = row4col[jbest]
         u[cur] += reached
-        for r in range(nr):
-            if in_rows[r] and r != cur:
-                u[r] += reached - shortest[col4row[r]]
+        for q in range(1, n_visited):
+            r = visited[q]
+            u[r] += reached - shortest[col4row[r]]
         for j in range(nc):
-            if in_cols[j]:
+            if done[j] != 0.0:
                 v[j] -= reached - shortest[j]
         j = sink
         while True:
