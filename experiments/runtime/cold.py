@@ -1,0 +1,171 @@
+"""What one cycle costs when the caches are cold, as run.py times it.
+
+run.py times each implementation's cycle after a ``gc.collect()``, interleaved with the
+others (Stone Soup's 100 ms cycles in between): the CPU caches hold none of trackfw's
+code or data when its cycle starts. This measures, for the reference cycle at N = 50
+(run.py's scene and configuration), the median time of ``Tracker.update`` and of its one
+compiled call (``trackfw.fast.path._call``) back to back ("warm") and after a
+``gc.collect()`` ("after gc": as run.py, after ``gc.freeze()`` of the modules' objects,
+so that the collector walks only ``--heap`` small containers made after it), and, for
+scale, the same for a compiled function that does nothing with the driver's argument
+list (15 arguments, three arrays returned) or with none, for ``np.empty(3)`` and for a
+Python function that does nothing.
+
+    python experiments/runtime/cold.py --markdown experiments/runtime/cold.md
+"""
+
+from __future__ import annotations
+
+import sys as _sys
+from pathlib import Path as _Path
+
+if __package__ in (None, ""):     # run as a file: the repository's experiments package
+    _sys.path.insert(0, str(_Path(__file__).resolve().parents[2]))
+
+import argparse
+import gc
+import shlex
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def _median_us(fn: Callable[[], Any], reps: int, cold: bool,
+               inner: list[float] | None = None) -> tuple[float, float | None]:
+    """Median microseconds of ``fn()`` over ``reps`` calls (``cold``: a ``gc.collect()``
+    before each), and of the times ``fn`` appended to ``inner`` meanwhile."""
+    times = []
+    if inner is not None:
+        inner.clear()
+    for _ in range(reps):
+        if cold:
+            gc.collect()
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return (1e6 * float(np.median(times)),
+            1e6 * float(np.median(inner)) if inner else None)
+
+
+def measure(reps: int, heap: int) -> list[dict[str, Any]]:
+    from numba import njit
+
+    import trackfw.fast.path as fast_path
+    from experiments.runtime.impls import TrackfwImpl, paper_settings
+    from experiments.runtime.scene import make_scene
+
+    settings = paper_settings()
+    impl = TrackfwImpl(settings)
+    scene = make_scene(50, 0, settings.process_noise_var, settings.measurement_noise_var)
+    inputs = impl.prepare(scene)
+    impl.cycle(inputs)
+    inner: list[float] = []
+    call = fast_path._call
+
+    def timed_call(driver: Any, args: tuple[Any, ...]) -> Any:
+        t0 = time.perf_counter()
+        out = call(driver, args)
+        inner.append(time.perf_counter() - t0)
+        return out
+
+    @njit
+    def nothing_compiled(ci, cf, F, I, z, dt, t, speed, yaw, fov0, fov1, rng, next_id,  # type: ignore[no-untyped-def]
+                         ws, wi):
+        return F[:0].copy(), I[:0].copy(), next_id, 0, 0, z[:0, 0].copy()
+
+    args = (np.zeros(64, np.int64), np.zeros(64), np.zeros((50, 22)),
+            np.zeros((50, 6), np.int64), np.zeros((48, 4)), 0.1, 1.0, 0.0, 0.0, -90.0, 90.0,
+            100.0, 50, np.zeros(1 << 14), np.zeros(1 << 12, np.int64))
+    nothing_compiled(*args)
+
+    @njit
+    def nothing_compiled_no_arguments():  # type: ignore[no-untyped-def]
+        return 0
+
+    nothing_compiled_no_arguments()
+
+    def nothing_python() -> None:
+        return None
+
+    gc.collect()
+    gc.freeze()     # as run.py: the modules' objects out of the collector's way
+    keep = [{"a": k, "b": [k]} for k in range(heap)]   # a heap for gc.collect() to walk
+    rows = []
+    fast_path._call = timed_call
+    try:
+        for cold in (False, True):
+            total, driver = _median_us(lambda: impl.cycle(inputs), reps, cold, inner)
+            rows.append({"what": "Tracker.update, reference cycle N = 50", "cold": cold,
+                         "median_us": total, "of_which_compiled_call_us": driver})
+    finally:
+        fast_path._call = call
+    for cold in (False, True):
+        rows.append({"what": "compiled function doing nothing (15 arguments, 3 arrays out)",
+                     "cold": cold, "median_us": _median_us(lambda: nothing_compiled(*args),
+                                                           reps, cold)[0],
+                     "of_which_compiled_call_us": None})
+        rows.append({"what": "compiled function doing nothing (no arguments)", "cold": cold,
+                     "median_us": _median_us(nothing_compiled_no_arguments, reps, cold)[0],
+                     "of_which_compiled_call_us": None})
+        rows.append({"what": "np.empty(3)", "cold": cold,
+                     "median_us": _median_us(lambda: np.empty(3), reps, cold)[0],
+                     "of_which_compiled_call_us": None})
+        rows.append({"what": "Python function doing nothing", "cold": cold,
+                     "median_us": _median_us(nothing_python, reps, cold)[0],
+                     "of_which_compiled_call_us": None})
+    del keep
+    gc.unfreeze()
+    return rows
+
+
+def markdown(rows: list[dict[str, Any]], command: str | None, reps: int, heap: int) -> str:
+    lines = ["# One cycle with cold caches (run.py's method)", "",
+             "Written by `experiments/runtime/cold.py`; regenerate with:", "", "```bash",
+             command, "```", ""] if command else []
+    lines += [f"## {heap:,} containers for the collector", "",
+             f"Medians of {reps} calls each, back to back (warm) and after a `gc.collect()` "
+             f"(after gc; as run.py, the modules' objects frozen first, then {heap:,} small "
+             "containers made for the collector to walk).", "",
+             "| what | warm us | after gc us | compiled call warm us | after gc us |",
+             "|---|---|---|---|---|"]
+    by_what: dict[str, dict[bool, dict[str, Any]]] = {}
+    for row in rows:
+        by_what.setdefault(row["what"], {})[row["cold"]] = row
+
+    def cell(v: float | None) -> str:
+        return "-" if v is None else f"{v:.1f}"
+
+    for what, pair in by_what.items():
+        w, c = pair[False], pair[True]
+        lines.append(f"| {what} | {cell(w['median_us'])} | {cell(c['median_us'])} | "
+                     f"{cell(w['of_which_compiled_call_us'])} | "
+                     f"{cell(c['of_which_compiled_call_us'])} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reps", type=int, default=400, help="calls per measurement")
+    ap.add_argument("--heap", type=int, nargs="+", default=[0, 20_000, 200_000],
+                    help="small containers made after gc.freeze(), alive while "
+                         "gc.collect() runs (one table each)")
+    ap.add_argument("--markdown", type=Path, help="write the table here")
+    args = ap.parse_args(argv)
+    if args.reps < 5 or min(args.heap) < 0:
+        ap.error(f"--reps must be >= 5 and --heap >= 0 (got {args.reps}, {args.heap})")
+    command = "python experiments/runtime/cold.py" + "".join(
+        f" {shlex.quote(a)}" for a in (argv if argv is not None else sys.argv[1:]))
+    text = "\n".join(markdown(measure(args.reps, heap), command if k == 0 else None,
+                              args.reps, heap) for k, heap in enumerate(args.heap))
+    if args.markdown:
+        args.markdown.write_text(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
