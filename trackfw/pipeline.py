@@ -188,10 +188,13 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     bad = 0
     first_bad = ""
     nis_parts: list[tuple[Array, Array, Array, Array]] = []   # frame, sensor, dof, nis
-    # The lists after the frames (kept, not copied), in segments: a compiled chunk's
-    # reported rows are one segment, consecutive frames tracked one by one another
-    segments: list[TrackTable | list[TrackTable]] = []
-    counts: list[list[NDArray[np.int64]]] = []    # their rows per frame, per segment
+    # The reported rows, in frame order: each compiled chunk's at once (its table is a
+    # view of the driver's reused buffers), the frames tracked one by one since the last
+    # chunk together (their lists kept, not copied, until then)
+    parts: list[dict[str, np.ndarray]] = []
+    pending: list[TrackTable] = []
+    pending_rows: list[int] = []
+    pending_k0 = 0
     out_t: list[float] = []
     out_sensor: list[str] = []
     out_frame: list[int] = []
@@ -211,8 +214,38 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         speed.extend(f.speed_mps for f in chunk)
         yaw_rate.extend(f.yaw_rate_rps for f in chunk)
 
+    def report(table: TrackTable, per_frame: NDArray[np.int64], k0: int) -> None:
+        """The rows the manager reports of ``table``, the lists of the output frames
+        ``k0, k0 + 1, ...`` (``per_frame`` rows each), at each frame's time and
+        odometry (Tracker.report_rows: report's values, batched), into ``parts``. Only
+        the reported rows' columns are gathered (a compiled chunk's read where the driver
+        wrote them); an IMM's per-model states are not reported, so not copied."""
+        if not table.N:
+            return
+        k1 = k0 + per_frame.size
+        local = np.repeat(np.arange(per_frame.size), per_frame)
+        shown = np.flatnonzero(tracker.manager.reported(table, np.asarray(out_t[k0:k1])[local]))
+        if not shown.size:
+            return
+        at = local[shown]
+        x, P = tracker.report_rows(table, np.asarray(speed[k0:k1])[at],
+                                   np.asarray(yaw_rate[k0:k1])[at], shown)
+        part: dict[str, np.ndarray] = {
+            "k": at + k0, "x": x, "P": P, "track_id": table.track_id[shown],
+            "hits": table.hits[shown], "status": table.status[shown]}
+        for name, column in tracker.motion.track_columns(table).items():
+            part["m:" + name] = column[shown]
+        parts.append(part)
+
+    def report_pending() -> None:
+        if pending:
+            report(type(pending[0]).concatenate(pending, modes=False),
+                   np.asarray(pending_rows, np.int64), pending_k0)
+            pending.clear()
+            pending_rows.clear()
+
     def one(frame: SensorFrame) -> None:
-        nonlocal state, bad, first_bad
+        nonlocal state, bad, first_bad, pending_k0
         try:
             state = tracker.update(state, frame)
         except (ValueError, ArithmeticError) as err:
@@ -228,11 +261,10 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
             nis_parts.append((np.full(L, k), np.full(L, frame.sensor, dtype=object),
                               np.full(L, len(frame.measures)), state.nis))
         output((frame,))
-        if not segments or not isinstance(segments[-1], list):
-            segments.append([])
-            counts.append([])
-        segments[-1].append(state.tracks)    # type: ignore[union-attr]
-        counts[-1].append(np.array([state.tracks.N]))
+        if not pending:
+            pending_k0 = k
+        pending.append(state.tracks)
+        pending_rows.append(state.tracks.N)
 
     # Frames of compiled sensors run many at a time (one compiled call per chunk, the
     # same cycle as Tracker.update's: trackfw.fast.path.compiled_frames); a chunk that
@@ -262,10 +294,10 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
             for frame in chunk:
                 one(frame)
         else:
+            report_pending()
             k0 = len(out_t)
             output(chunk)
-            segments.append(result.reported)
-            counts.append([result.counts])
+            report(result.reported, result.counts, k0)
             if result.nis.size:
                 nc = result.nis_counts
                 ks = np.arange(k0, k0 + len(chunk))
@@ -316,41 +348,13 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         "dof": (np.concatenate([p[2] for p in nis_parts]).astype(np.int64)
                 if nis_parts else np.zeros(0, np.int64))})
     dropped = DroppedFrames(bad, first_bad)
-    # Each segment's lists at once: the rows the manager reports at each frame's time, at
-    # the frame's odometry (Tracker.report_rows: report's values, batched). A compiled
-    # chunk's rows are read where the driver wrote them; the frames tracked one by one
-    # are concatenated first. An IMM's per-model states are not reported, so not
-    # copied. Only the reported rows' columns are gathered: one tracker=best highway
-    # drive reports 47 % of its 129 000 rows of 60 floats; copying all of them into one
-    # table first cost it 3-4 us a frame of about 129.
-    t_of = np.asarray(out_t)
-    speed_of, yaw_of = np.asarray(speed), np.asarray(yaw_rate)
-    parts: list[dict[str, np.ndarray]] = []
-    k0 = 0
-    for segment, seg_counts in zip(segments, counts, strict=True):
-        table = (type(segment[0]).concatenate(segment, modes=False)
-                 if isinstance(segment, list) else segment)
-        per_frame = np.concatenate(seg_counts)
-        k_all = np.repeat(np.arange(k0, k0 + per_frame.size), per_frame)
-        k0 += per_frame.size
-        if not table.N:
-            continue
-        shown = np.flatnonzero(tracker.manager.reported(table, t_of[k_all]))
-        if not shown.size:
-            continue
-        k_row = k_all[shown]
-        x, P = tracker.report_rows(table, speed_of[k_row], yaw_of[k_row], shown)
-        part: dict[str, np.ndarray] = {
-            "k": k_row, "x": x, "P": P, "track_id": table.track_id[shown],
-            "hits": table.hits[shown], "status": table.status[shown]}
-        for name, column in tracker.motion.track_columns(table).items():
-            part["m:" + name] = column[shown]
-        parts.append(part)
+    report_pending()
     if not parts:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), output_frames, nis, dropped
     whole = {key: np.concatenate([part[key] for part in parts]) if len(parts) > 1
              else parts[0][key] for key in parts[0]}
     k_row, x, P = whole["k"], whole["x"], whole["P"]
+    t_of = np.asarray(out_t)
     tracks = pd.DataFrame({
         "t": t_of[k_row],
         "sensor": _taken(out_sensor, k_row),

@@ -1900,9 +1900,11 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
 @njit
 def run_frames(ci_all: np.ndarray, cf_all: np.ndarray, lane: np.ndarray, Fin: np.ndarray,
                Iin: np.ndarray, zflat: np.ndarray, zstart: np.ndarray, zrows: np.ndarray,
-               frame: np.ndarray, next_id: int, ws: np.ndarray, wi: np.ndarray
+               frame: np.ndarray, next_id: int, ws: np.ndarray, wi: np.ndarray,
+               fbuf: np.ndarray, ibuf: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                          np.ndarray, np.ndarray, int, np.ndarray, np.ndarray]:
+                          np.ndarray, np.ndarray, int, np.ndarray, np.ndarray, np.ndarray,
+                          np.ndarray]:
     """:func:`run_cycle` over ``K`` frames in one call (a whole drive without a Python
     call per frame: ``trackfw.pipeline.run_tracker``).
 
@@ -1914,7 +1916,14 @@ def run_frames(ci_all: np.ndarray, cf_all: np.ndarray, lane: np.ndarray, Fin: np
     frame's table (each row's columns up to ``last_hit_t`` and its mode probabilities:
     ``PackedTrackTable.concatenate(modes=False)``'s layout) with the rows per frame, the
     NIS of every frame with their number per frame, the table after the last frame
-    (whole), the next track id and the workspaces (grown when a frame needed more).
+    (whole), the next track id, the workspaces (grown when a frame needed more) and the
+    output buffers.
+
+    The reported rows are written into the flat buffers ``fbuf`` (float) and ``ibuf``
+    (int), reused from call to call (a new buffer's pages cost a page fault each, about
+    a tenth of a tracker=best drive when every chunk had new ones); larger ones are
+    made when they are too small, and returned. The reported part is a view of them:
+    valid until the next call that is given them.
     """
     K = lane.shape[0]
     ci0 = ci_all[0]
@@ -1923,8 +1932,13 @@ def run_frames(ci_all: np.ndarray, cf_all: np.ndarray, lane: np.ndarray, Fin: np
     width = float_width(n, r)
     wout = head + r
     cap = max(64, K * (Fin.shape[0] + 8))
-    F_out = np.empty((cap, wout))
-    I_out = np.empty((cap, INT_WIDTH), np.int64)
+    if fbuf.shape[0] >= cap * wout and ibuf.shape[0] >= cap * INT_WIDTH:
+        cap = min(fbuf.shape[0] // wout, ibuf.shape[0] // INT_WIDTH)
+    else:
+        fbuf = np.empty(cap * wout)
+        ibuf = np.empty(cap * INT_WIDTH, np.int64)
+    F_out = fbuf[:cap * wout].reshape(cap, wout)
+    I_out = ibuf[:cap * INT_WIDTH].reshape(cap, INT_WIDTH)
     counts = np.empty(K, np.int64)
     nis_cap = max(64, 4 * K)
     nis_out = np.empty(nis_cap)
@@ -1947,10 +1961,12 @@ def run_frames(ci_all: np.ndarray, cf_all: np.ndarray, lane: np.ndarray, Fin: np
         rows = Fo.shape[0]
         if at + rows > cap:
             cap = 2 * cap + rows
-            grown = np.empty((cap, wout))
+            fbuf = np.empty(cap * wout)
+            ibuf = np.empty(cap * INT_WIDTH, np.int64)
+            grown = fbuf.reshape(cap, wout)
             grown[:at] = F_out[:at]
             F_out = grown
-            grown_i = np.empty((cap, INT_WIDTH), np.int64)
+            grown_i = ibuf.reshape(cap, INT_WIDTH)
             grown_i[:at] = I_out[:at]
             I_out = grown_i
         for p in range(rows):
@@ -1973,7 +1989,5 @@ def run_frames(ci_all: np.ndarray, cf_all: np.ndarray, lane: np.ndarray, Fin: np
         nat += L
         nis_counts[k] = L
         F, I = Fo, Io
-    if 4 * at < 3 * cap:   # not a buffer much larger than its rows
-        F_out, I_out = F_out[:at].copy(), I_out[:at].copy()
     return (F_out[:at], I_out[:at], counts, nis_out[:nat], nis_counts, F, I, next_id, ws,
-            wi)
+            wi, fbuf, ibuf)

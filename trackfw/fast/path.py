@@ -90,7 +90,11 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     ``assemblies[lane[k]]``, all of one tracker; the last frame before them at
     ``t_prev``, None for none), by one :func:`~trackfw.fast.cycle.run_frames` call: the
     same compiled cycle as :func:`compiled_update` frame by frame, without a Python call
-    per frame. Frames must be in time order (the caller checks)."""
+    per frame. Frames must be in time order (the caller checks).
+
+    The result's ``reported`` table is a view of this thread's output buffers: read it
+    before the next call in the thread (``run_tracker`` reports each chunk at once);
+    ``tracks`` and the NIS are the caller's."""
     r = assemblies[0].r
     ci_all = np.stack([_given(a.ci) for a in assemblies])   # read only: as Tracker.update's
     cf_all = np.stack([_given(a.cf) for a in assemblies])
@@ -112,10 +116,13 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     frame[:, 4:6] = [f.fov_deg for f in frames]
     frame[:, 6] = [f.max_range_m for f in frames]
     ws = getattr(_WORK, "arrays", None) or _workspaces()
+    out = getattr(_WORK, "reported", None)
+    if out is None:
+        out = _WORK.reported = [np.empty(0), np.empty(0, np.int64)]
     args = (ci_all, cf_all, np.ascontiguousarray(lane, np.int64), F, I, zflat, zstart,
-            zrows, frame, tracks.next_id, ws[0], ws[1])
-    F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1] = _call(run_frames,
-                                                                                 args)
+            zrows, frame, tracks.next_id, ws[0], ws[1], out[0], out[1])
+    (F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1], out[0],
+     out[1]) = _call(run_frames, args)
     n = tracks.n
     return FramesResult(
         unpack(F_rep, I_rep, n, r, next_id, tracks.mode_prob_birth, modes=False),
