@@ -114,10 +114,10 @@ class Task:
         total_s = cycle_s * (2 + args.min_reps + TRACED_SLOWDOWN)
         self.time_skip = None
         if total_s > 60.0 * args.max_impl_minutes:
-            self.time_skip = (f"would run for hours: estimated {cycle_s / 60:.3g} min per "
-                              f"cycle ({basis}), {total_s / 3600:.3g} h with the check, "
-                              f"{args.min_reps} timed cycles and the memory pass "
-                              f"(> --max-impl-minutes {args.max_impl_minutes:g})")
+            self.time_skip = (f"would run longer than --max-impl-minutes "
+                              f"{args.max_impl_minutes:g}: estimated {cycle_s / 60:.3g} min "
+                              f"per cycle ({basis}), {total_s / 60:.3g} min with the check, "
+                              f"{args.min_reps} timed cycles and the memory pass")
 
 
 @dataclass
