@@ -112,15 +112,18 @@ def test_the_corpus_is_large_and_regenerated_by_the_script(tmp_path: Path) -> No
 
 
 def _content(path: Path) -> object:
-    """A file's bytes; a valid Parquet file's row count and schema (its bytes name the
-    pyarrow version that wrote it)."""
-    if path.suffix == ".parquet":
+    """A file's bytes, except for what pyarrow wrote: its bytes name the pyarrow version
+    that wrote it and differ between versions (pyarrow 27 writes other bytes than 26
+    did). A file that starts as Parquet, whatever its name: a valid one's row count and
+    schema; one that is not (the truncated case) its length."""
+    data = path.read_bytes()
+    if data[:4] == b"PAR1":
         try:
             meta = pq.ParquetFile(path).metadata
             return meta.num_rows, meta.schema.to_arrow_schema()
         except Exception:
-            pass
-    return path.read_bytes()
+            return "not a complete Parquet file", len(data)
+    return data
 
 
 @pytest.mark.parametrize("case", CASES, ids=[p.name for p in CASES])
