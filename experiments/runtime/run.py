@@ -422,7 +422,17 @@ def _version(dist: str) -> str:
         return "not installed"
 
 
-def environment() -> dict[str, str]:
+def git_commit() -> str:
+    """``git describe --always --dirty`` of the repository (read before the run writes
+    its own tables, which would make every run "dirty")."""
+    try:
+        return subprocess.run(["git", "-C", str(REPO), "describe", "--always", "--dirty"],
+                              capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def environment(commit: str) -> dict[str, str]:
     cpu = "unknown"
     try:
         with open("/proc/cpuinfo") as fh:
@@ -430,11 +440,6 @@ def environment() -> dict[str, str]:
                         if ln.startswith("model name")), cpu)
     except OSError:
         pass
-    try:
-        commit = subprocess.run(["git", "-C", str(REPO), "describe", "--always", "--dirty"],
-                                capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
     load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
     return {
         "CPU": f"{cpu} ({os.cpu_count()} logical cores; load average {load} at the end)",
@@ -465,6 +470,7 @@ def profile(args: argparse.Namespace, settings: Settings) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    commit = git_commit()
     args = parse_args(argv)
     settings = paper_settings(args.covariance)
     if args.profile is not None:
@@ -510,7 +516,7 @@ def main(argv: list[str] | None = None) -> int:
             elif (tables / f"{name}.csv").exists():
                 (tables / f"{name}.csv").unlink()
         run = {"command": "python experiments/runtime/run.py " + shlex.join(argv),
-               "environment": environment(), "seed": args.seed,
+               "environment": environment(commit), "seed": args.seed,
                "covariance": args.covariance, "budget_s": args.budget_s,
                "min_reps": args.min_reps, "start_up": start_up}
         (tables / "run.json").write_text(json.dumps(run, indent=1) + "\n")
