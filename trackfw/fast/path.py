@@ -17,6 +17,9 @@ from trackfw.frames import SensorFrame
 from trackfw.tracks import TrackTable
 
 _WORK = threading.local()
+#: run_frames' output buffers are kept for the next chunk up to this size (a tracker=best
+#: highway chunk needs 15 MB; a 512-frame chunk of a 10 000-object scene, about 0.9 GB, is not kept)
+_KEEP_REPORTED_BYTES = 64 << 20
 
 #: the drivers this process has called once (compiled or loaded from the cache): their
 #: first call runs under :func:`~trackfw.fast.jit.compile_lock`
@@ -33,11 +36,14 @@ def _call(driver: Any, args: tuple[Any, ...]) -> Any:
     return out
 
 
-def _workspaces() -> list[np.ndarray]:
-    """This thread's reusable workspaces (float64, int64), grown on demand."""
-    ws = getattr(_WORK, "arrays", None)
+def _workspaces(name: str = "arrays", floats: int = 1 << 14,
+                ints: int = 1 << 12) -> list[np.ndarray]:
+    """This thread's reusable buffers ``name`` (float64, int64), grown on demand by their
+    users: the cycle's workspaces, and ``"reported"``, run_frames' output rows."""
+    ws = getattr(_WORK, name, None)
     if ws is None:
-        ws = _WORK.arrays = [np.empty(1 << 14), np.empty(1 << 12, np.int64)]
+        ws = [np.empty(floats), np.empty(ints, np.int64)]
+        setattr(_WORK, name, ws)
     return ws  # type: ignore[no-any-return]
 
 
@@ -115,14 +121,14 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     frame[:, 3] = [f.yaw_rate_rps for f in frames]
     frame[:, 4:6] = [f.fov_deg for f in frames]
     frame[:, 6] = [f.max_range_m for f in frames]
-    ws = getattr(_WORK, "arrays", None) or _workspaces()
-    out = getattr(_WORK, "reported", None)
-    if out is None:
-        out = _WORK.reported = [np.empty(0), np.empty(0, np.int64)]
+    ws = _workspaces()
+    out = _workspaces("reported", 0, 0)
     args = (ci_all, cf_all, np.ascontiguousarray(lane, np.int64), F, I, zflat, zstart,
             zrows, frame, tracks.next_id, ws[0], ws[1], out[0], out[1])
     (F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1], out[0],
      out[1]) = _call(run_frames, args)
+    if out[0].nbytes + out[1].nbytes > _KEEP_REPORTED_BYTES:   # not held for the thread's life
+        out[0], out[1] = np.empty(0), np.empty(0, np.int64)    # (F_rep keeps it until read)
     n = tracks.n
     return FramesResult(
         unpack(F_rep, I_rep, n, r, next_id, tracks.mode_prob_birth, modes=False),
