@@ -5,19 +5,27 @@ deletion, its configuration and two crossing targets."""
 from __future__ import annotations
 
 import itertools
+from dataclasses import replace
+from functools import partial
+from typing import Any
 
 import numpy as np
 import pytest
+from scipy.stats import chi2
 from test_gmphd import Q_PSD, R_VAR, frame
 
 from trackfw import kalman
+from trackfw.association import MahalanobisCost
 from trackfw.builder import build_tracker
 from trackfw.ego import NoEgoCompensation
 from trackfw.errors import ConfigError
-from trackfw.motion import ConstantVelocity
+from trackfw.frames import SensorFrame
+from trackfw.gating import ChiSquareGate
+from trackfw.motion import ConstantTurn, ConstantVelocity, InteractingMultipleModel, Stationary
 from trackfw.rfs import MHTState, TrackOrientedMHT
-from trackfw.rfs.mht import n_scan_consistent
-from trackfw.sensors import LinearSensor
+from trackfw.rfs.mht import _mixture_log_likelihood, duplicated, n_scan_consistent
+from trackfw.sensors import GaussMarkovError, LinearSensor
+from trackfw.tracker import Tracker, TrackerState
 from trackfw.tracks import CONFIRMED, TrackTable
 
 MOTION = ConstantVelocity(process_noise="continuous_white_noise", accel_noise_psd=Q_PSD)
@@ -180,3 +188,197 @@ def test_config_builds_and_refuses_association() -> None:
     assert tracker.n_scan == 25
     with pytest.raises(ConfigError, match="associator: TrackOrientedMHT has no associator"):
         build_tracker(compose(["tracker=mht", "association=jpda"]).tracker)
+
+
+# -- tracker=best's models in the MHT: an IMM, sensor error states, the birth gate, the
+# duplicate deletion and the report's coast (tracker=mht_best) ---------------------------
+
+RADAR_MEASURES = ("x", "y", "vx", "vy")
+
+
+def radar_frame(k: int, t: float, z: np.ndarray) -> SensorFrame:
+    z = np.asarray(z, float).reshape(-1, 4)
+    return SensorFrame(t=t, sensor="radar", frame=k, z=z, measures=RADAR_MEASURES,
+                       object_id=np.full(len(z), -1, np.int64), speed_mps=0.0,
+                       yaw_rate_rps=0.0, kind="radar")
+
+
+def best_models() -> dict[str, Any]:
+    """An IMM of a coordinated turn and a stationary model, and a radar whose velocity
+    error is a Gauss-Markov state per track (tracker=best's kind of models)."""
+    imm = InteractingMultipleModel(
+        models=[ConstantTurn(process_noise="continuous_white_noise", accel_noise_psd=0.5,
+                             turn_rate_noise_psd=0.05),
+                Stationary(process_noise="continuous_white_noise", accel_noise_psd=0.1,
+                           velocity_var=1e-4)],
+        transition_matrix=[[0.99, 0.01], [0.01, 0.99]], initial_probabilities=[0.5, 0.5],
+        unmodelled_var=0.01)
+    radar = LinearSensor(measurement_noise_var=(0.5, 0.4, 0.3, 0.3), unmeasured_var=1.0,
+                         error=GaussMarkovError(frame="angular", columns=("vx", "vy"),
+                                                variance=(0.1444, 0.000154),
+                                                time_constant_s=(1.089, 1.449)))
+    return dict(motion=imm, ego=NoEgoCompensation(), velocity="relative_rate",
+                sensors={"radar": radar})
+
+
+def one_target(n: int, rng: np.random.Generator) -> list[SensorFrame]:
+    """A car at 20-30 m turning gently, detected every frame (15 Hz), no clutter."""
+    out = []
+    for k in range(n):
+        t = k / 15.0
+        heading = 0.1 * t
+        v = np.array([6.0 * np.cos(heading), 6.0 * np.sin(heading)])
+        p = np.array([20.0, 2.0]) + np.array([np.sin(heading), 1 - np.cos(heading)]) * 60.0
+        z = np.r_[p, v] + rng.normal(size=4) * np.sqrt([0.5, 0.4, 0.3, 0.3])
+        out.append(radar_frame(k, t, z[None]))
+    return out
+
+
+def test_imm_and_error_states_update_as_the_tracker_does() -> None:
+    """On one target detected every frame with no clutter, the best global hypothesis'
+    leaf is the Tracker's track (numpy path, GNN) to 1e-9 at every frame: the IMM's
+    modes, their probabilities and the radar's error states, births included (the MHT
+    runs the Tracker's prediction, sensor prediction with error states, births and the
+    IMM's correction)."""
+    models = best_models()
+    mht = TrackOrientedMHT(**models, detection_probability=0.9, clutter_density=1e-4,
+                           new_target_density=1e-6)
+    ref = Tracker(**models, path="numpy", cost=MahalanobisCost(covariance="innovation"),
+                  gate=ChiSquareGate(probability=0.999, covariance="innovation"))
+    s_mht, s_ref = mht.initial_state(), ref.initial_state()
+    assert s_mht.leaves is not None and s_mht.leaves.n == 7   # [x, y, vx, vy, omega, e, e]
+    for f in one_target(45, np.random.default_rng(5)):
+        s_mht, s_ref = mht.update(s_mht, f), ref.update(s_ref, f)
+        assert isinstance(s_mht, MHTState) and s_mht.leaves is not None
+        row = s_mht.A[0][s_mht.A[0] >= 0]
+        assert row.size == 1 and s_ref.tracks.N == 1
+        leaf = s_mht.leaves.take(row)
+        assert leaf.mode_prob is not None and s_ref.tracks.mode_prob is not None
+        np.testing.assert_allclose(leaf.x, s_ref.tracks.x, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(leaf.P, s_ref.tracks.P, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(leaf.mode_prob, s_ref.tracks.mode_prob, rtol=0, atol=1e-9)
+    # the target turns: the moving model is the likelier, and the error states moved
+    assert leaf.mode_prob is not None and leaf.mode_prob[0, 0] > 0.9
+    assert np.any(leaf.x[0, 5:] != 0.0)
+
+
+def test_imm_score_is_the_mixture_likelihood() -> None:
+    """A detection's score increment is log(p_D sum_j mu_j N(z; eta_j, S_j) / beta_FA)
+    under the predicted modes, not the moment-matched Gaussian's."""
+    models = best_models()
+    mht = TrackOrientedMHT(**models, detection_probability=0.9, clutter_density=1e-4,
+                           new_target_density=1e-6)
+    state = mht.initial_state()
+    frames = one_target(3, np.random.default_rng(2))
+    for f in frames[:2]:
+        state = mht.update(state, f)
+    assert isinstance(state, MHTState) and state.leaves is not None
+    leaves = mht._predict(state.leaves, mht.sensors["radar"], frames[2], frames[2].t - frames[1].t)
+    errors = mht._frame_errors("radar", frames[2])
+    T, c = mht.sensor_map(0.0, 0.0)
+    assert leaves.mode_x is not None and leaves.mode_P is not None and leaves.mode_prob is not None
+    expect = np.zeros((leaves.N, 1))
+    for h in range(leaves.N):
+        lik = 0.0
+        for j in range(2):
+            pm = mht._measurement(mht.sensors["radar"], T, c, RADAR_MEASURES,
+                                  leaves.mode_x[h, j][None], leaves.mode_P[h, j][None], errors)
+            S = pm.Pzz[0] + pm.R
+            y = frames[2].z[0] - pm.z_pred[0]
+            lik += leaves.mode_prob[h, j] * np.exp(-0.5 * y @ np.linalg.solve(S, y)) / np.sqrt(
+                np.linalg.det(2 * np.pi * S))
+        expect[h, 0] = np.log(lik)
+    measure = partial(mht._measurement, mht.sensors["radar"], T, c, RADAR_MEASURES,
+                      errors=errors)
+    np.testing.assert_allclose(_mixture_log_likelihood(leaves, measure, frames[2].z),
+                               expect, rtol=1e-10)
+
+
+def test_birth_gate_makes_a_detection_near_a_confirmed_track_a_false_alarm() -> None:
+    """A second detection 1 m from a confirmed track starts a track hypothesis without
+    the birth gate, none with it (the detection is then a false alarm when the track does
+    not take it); 30 m away it starts one either way."""
+    def leaves_after(**kw: object) -> tuple[int, int]:
+        trk = small_mht(**kw)
+        state: TrackerState = two_tracks(25)
+        near = np.array([[10.2, 1.0], [11.0, 1.3]])        # track 0's and a split one
+        far = np.array([[10.2, 1.0], [40.0, 1.0]])
+        counts = []
+        for z in (near, far):
+            s = trk.update(state, frame(0.04, z))
+            assert isinstance(s, MHTState) and s.leaves is not None
+            counts.append(int((s.leaves.born_t == 0.04).sum()))
+        return counts[0], counts[1]
+
+    assert leaves_after() == (2, 2)
+    assert leaves_after(birth_gate_probability=0.99) == (0, 1)
+    # a max distance below the split's (0.9 m from track 0's prediction) admits it
+    # again; the detection 0.06 m from it stays gated
+    assert leaves_after(birth_gate_probability=0.99, birth_gate_max_m=0.5) == (1, 1)
+
+
+def test_duplicated_deletes_the_younger_of_two_close_tracks() -> None:
+    x = np.array([[10.0, 1.0, 4.0, 0.0], [10.3, 1.1, 4.1, 0.0], [10.1, 1.0, 4.0, 0.1],
+                  [30.0, 1.0, 4.0, 0.0]])
+    P = np.repeat(np.diag([0.2, 0.2, 0.5, 0.5])[None], 4, axis=0)
+    t = TrackTable.empty(4).append_new(x, P, 0.0, status=CONFIRMED)
+    t = replace(t, born_t=np.array([1.0, 0.5, 1.0, 0.0]),
+                track_id=np.array([7, 8, 7, 9], np.int64))
+    every = np.ones(4, dtype=bool)
+    # rows 0 and 2 are one track's hypotheses (never each other's duplicates); row 1 is
+    # an older track near both: track 7's two rows go; row 3 is far from all
+    assert duplicated(t, every, float(chi2.ppf(0.99, 4))).tolist() == [True, False, True, False]
+    # the same birth time: the higher id is the younger
+    t2 = replace(t, born_t=np.zeros(4))
+    assert duplicated(t2, every, float(chi2.ppf(0.99, 4))).tolist() == [False, True, False, False]
+    # not a candidate (e.g. tentative): not compared
+    only = np.array([True, False, True, True])
+    assert not duplicated(t, only, float(chi2.ppf(0.99, 4))).any()
+
+
+def test_duplicate_gate_removes_a_second_confirmed_track_on_one_target() -> None:
+    """Two confirmed tracks on one target (one detection a frame): without the duplicate
+    gate both live on, the one that misses coasting on its score; with it the younger goes
+    at once and the older keeps the target."""
+    for gate, expect in ((None, 2), (0.99, 1)):
+        trk = small_mht(duplicate_gate_probability=gate, delete_score_drop=50.0)
+        state: TrackerState = two_tracks(25)
+        assert isinstance(state, MHTState) and state.leaves is not None
+        x = state.leaves.x.copy()
+        x[1] = x[0] + np.array([0.2, 0.1, 0.0, 0.0])
+        state = replace(state, leaves=replace(state.leaves.with_state(x, state.leaves.P),
+                                              born_t=np.array([0.0, 0.02])))
+        for k in range(1, 6):
+            t = 0.04 * k
+            state = trk.update(state, frame(t, np.array([[10.0 + 4.0 * t, 1.0 - t]])))
+        assert isinstance(state, MHTState)
+        assert np.unique(state.tracks.track_id).size == expect
+        assert 0 in state.tracks.track_id.tolist()
+
+
+def test_report_coast_hides_a_track_without_recent_detections() -> None:
+    trk = small_mht(report_coast_s=0.1, max_coast_s=5.0, delete_score_drop=50.0)
+    state: TrackerState = two_tracks(25)
+    reported = []
+    for k in range(1, 8):
+        t = 0.04 * k
+        z = np.array([[10.0 + 4.0 * t, 1.0 - t]]) if k <= 2 else np.zeros((0, 2))
+        state = trk.update(state, frame(t, z))
+        reported.append(0 in state.tracks.track_id.tolist())
+    # detected at 0.04 and 0.08; reported while t - 0.08 <= 0.1, then kept but hidden
+    assert reported == [True, True, True, True, False, False, False]
+    assert isinstance(state, MHTState) and state.leaves is not None
+    assert 0 in state.leaves.track_id.tolist()
+
+
+def test_mht_best_config_builds_with_the_models_of_tracker_best() -> None:
+    from trackfw.cli.compose import compose
+
+    tracker = build_tracker(compose(["tracker=mht_best"]).tracker)
+    best = build_tracker(compose(["tracker=best"]).tracker)
+    assert isinstance(tracker, TrackOrientedMHT)
+    assert tracker.motion == best.motion
+    assert tracker.sensors["radar"].error == best.sensors["radar"].error
+    assert tracker.filter_motion.n == best.filter_motion.n
+    assert tracker.birth_gate_probability is not None
+    assert tracker.duplicate_gate_probability is not None

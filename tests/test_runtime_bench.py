@@ -145,7 +145,8 @@ def test_best_cycle_compiled_equals_numpy(n: int) -> None:
                    run_impl("trackfw", scene, "predicted"), atol=1e-9) is None
 
 
-@pytest.mark.parametrize("name", ["trackfw_mht", "trackfw_pmbm", "trackfw_gmphd"])
+@pytest.mark.parametrize("name", ["trackfw_mht", "trackfw_mht_best", "trackfw_pmbm",
+                                  "trackfw_gmphd"])
 def test_deferred_cycle_starts_from_a_warm_state_and_leaves_it_unchanged(name: str) -> None:
     """The deferred-decision trackers' benchmark frame: the warm-up makes a track of every
     vehicle, and each timed frame starts from a copy of that state (so every repetition

@@ -1,7 +1,7 @@
 # @package _global_
 # Deferred decisions against tracker=best, every object scored (issue 18): the track-oriented
-# MHT, the PMBM filter and the GM-PHD filter with their shipped parameters, beside the
-# single-frame GNN of tracker=best. trackfw-run experiment=deferred   (a multirun; local
+# MHT (tracker=mht, and tracker=mht_best with tracker=best's models), the PMBM filter and the
+# GM-PHD filter with their shipped parameters, beside the single-frame GNN of tracker=best. trackfw-run experiment=deferred   (a multirun; local
 # parallel jobs with joblib). Collect the results with trackfw-collect multirun/ablations/deferred
 defaults:
   - override /hydra/launcher: joblib
@@ -15,4 +15,4 @@ hydra:
   sweeper:
     params:
       scenario: highway,bend
-      tracker: best,mht,pmbm,gmphd
+      tracker: best,mht,mht_best,pmbm,gmphd

@@ -473,10 +473,10 @@ WARM_UP_FRAMES = 8
 
 
 class DeferredImpl(Implementation):
-    """A frame of a deferred-decision tracker (``tracker=mht``, ``pmbm``, ``gmphd``, as
-    shipped, lidar only) on the same scene. Their state is not a track table (trees of
-    track hypotheses, a multi-Bernoulli mixture, an intensity), so the scene's tracks
-    cannot be handed over: ``WARM_UP_FRAMES`` frames before the scene's detections
+    """A frame of a deferred-decision tracker (``tracker=mht``, ``mht_best``, ``pmbm``,
+    ``gmphd``, as shipped, lidar only) on the same scene. Their state is not a track
+    table (trees of track hypotheses, a multi-Bernoulli mixture, an intensity), so the
+    scene's tracks cannot be handed over: ``WARM_UP_FRAMES`` frames before the scene's detections
     (every vehicle detected, at the scene's track means moved back along their
     velocities, with the scene's measurement noise from a generator seeded by the
     scene's seed) build the state, untimed and once per scene; the timed cycle is the
@@ -530,6 +530,15 @@ class MhtImpl(DeferredImpl):
     tracker_name = "mht"
 
 
+class MhtBestImpl(DeferredImpl):
+    """``tracker=mht_best``: the track-oriented MHT with tracker=best's IMM and error
+    states, birth gate and duplicate deletion."""
+
+    name = "trackfw_mht_best"
+    family = "mht"
+    tracker_name = "mht_best"
+
+
 class PmbmImpl(DeferredImpl):
     """``tracker=pmbm``: the PMBM filter (trackfw.rfs.PoissonMultiBernoulliMixture)."""
 
@@ -548,8 +557,8 @@ class GmphdImpl(DeferredImpl):
 
 IMPLEMENTATIONS: dict[str, type[Implementation]] = {
     cls.name: cls for cls in (TrackfwImpl, TrackfwNumpyImpl, StoneSoupImpl, FilterpyLoopImpl,
-                              TrackfwBestImpl, TrackfwBestNumpyImpl, MhtImpl, PmbmImpl,
-                              GmphdImpl)}
+                              TrackfwBestImpl, TrackfwBestNumpyImpl, MhtImpl, MhtBestImpl,
+                              PmbmImpl, GmphdImpl)}
 #: what run.py times without --impls (the deferred-decision trackers on request:
 #: experiments/runtime/DEFERRED.md)
 DEFAULT_IMPLS: tuple[str, ...] = ("trackfw", "trackfw_numpy", "stonesoup", "filterpy_loop",

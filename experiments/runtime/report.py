@@ -66,7 +66,7 @@ def table_rows(rows_in: list[dict[str, object]]) -> list[list[str]]:
 
 
 #: the deferred-decision trackers' implementations (impls.py: DeferredImpl)
-DEFERRED = ("trackfw_mht", "trackfw_pmbm", "trackfw_gmphd")
+DEFERRED = ("trackfw_mht", "trackfw_mht_best", "trackfw_pmbm", "trackfw_gmphd")
 HEADER = ["impl", "N", "M", "median us/cycle", "us/object", "x trackfw", "peak MB",
           "of which inputs MB", "reps"]
 
@@ -200,8 +200,9 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
         "only) on the same scene, its tracks entering as confirmed IMM tracks (both models "
         "at the scene's state, turn rate 0); the two are checked equal to each other, "
         "not to the others (a different tracker). `x trackfw` divides by `trackfw`."
-        + (" `trackfw_mht`, `trackfw_pmbm`, `trackfw_gmphd` (when present) run a frame of "
-           "`tracker=mht`, `pmbm`, `gmphd` from a state built by warm-up frames "
+        + (" `trackfw_mht`, `trackfw_mht_best`, `trackfw_pmbm`, `trackfw_gmphd` (when "
+           "present) run a frame of `tracker=mht`, `mht_best`, `pmbm`, `gmphd` from a state "
+           "built by warm-up frames "
            "(`impls.py: DeferredImpl`); each is compared with nothing (another "
            "algorithm), so 'checked equal' below is about the reference implementations."
            if any(str(r["impl"]) in DEFERRED for r in cycles) else ""),

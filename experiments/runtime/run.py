@@ -66,7 +66,8 @@ DEFAULT_SIZES = (10, 50, 200, 1000, 10000)
 CALIBRATION_SIZES = {"trackfw": (1024, 2048), "trackfw_numpy": (1024, 2048),
                      "filterpy_loop": (1024, 2048), "stonesoup": (96, 192),
                      "trackfw_best": (1024, 2048), "trackfw_best_numpy": (1024, 2048),
-                     "trackfw_mht": (48, 96), "trackfw_pmbm": (48, 96),
+                     "trackfw_mht": (48, 96), "trackfw_mht_best": (48, 96),
+                     "trackfw_pmbm": (48, 96),
                      "trackfw_gmphd": (48, 96)}
 MEMORY_SAFETY = 1.5       # untraced native buffers (LAPACK, scipy's assignment), fragmentation
 TRACED_SLOWDOWN = 3.0     # a cycle under tracemalloc, for the run-time estimate

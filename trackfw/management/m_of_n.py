@@ -318,6 +318,23 @@ def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: f
     (``p_lost`` the mixture's position when it is slow, else that of its slow model, the
     nearer of them) within ``static_max_m``, when the new track is also the nearest slow
     new track for it (ties to the lower row)."""
+    na, lb = reidentified_pairs(tracks, new, lost, gamma, min_speed_mps, t, accel_mps2,
+                                choice, static_max_m)
+    if not na.size:
+        return tracks
+    track_id, born_t = tracks.track_id.copy(), tracks.born_t.copy()
+    track_id[na], born_t[na] = tracks.track_id[lb], tracks.born_t[lb]
+    drop = np.zeros(tracks.N, dtype=bool)
+    drop[lb] = True
+    return replace(tracks, track_id=track_id, born_t=born_t).take(~drop)
+
+
+def reidentified_pairs(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: float,
+                       min_speed_mps: float, t: float = 0.0, accel_mps2: float = 0.0,
+                       choice: str = "unique", static_max_m: float | None = None
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """The rows ``(new_row, lost_row)`` (K,) each of which :func:`reidentified` pairs:
+    the new track takes the lost one's identity (the same arguments)."""
     speed = np.hypot(tracks.x[:, 2], tracks.x[:, 3])
     moving = speed >= min_speed_mps
     ni = np.flatnonzero(new & moving)
@@ -331,14 +348,7 @@ def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: f
                                static_max_m)
         new_rows.append(sa)
         lost_rows.append(sb)
-    na, lb = np.concatenate(new_rows), np.concatenate(lost_rows)
-    if not na.size:
-        return tracks
-    track_id, born_t = tracks.track_id.copy(), tracks.born_t.copy()
-    track_id[na], born_t[na] = tracks.track_id[lb], tracks.born_t[lb]
-    drop = np.zeros(tracks.N, dtype=bool)
-    drop[lb] = True
-    return replace(tracks, track_id=track_id, born_t=born_t).take(~drop)
+    return np.concatenate(new_rows), np.concatenate(lost_rows)
 
 
 def _static_pairs(tracks: TrackTable, new: np.ndarray, lost: np.ndarray,

@@ -21,6 +21,8 @@ other than the defaults, which it would not use.
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import numpy as np
 from pydantic import Field, model_validator
 
@@ -53,6 +55,14 @@ class DeferredDecisionTracker(Tracker):
     volume of the measurement space, uniform.
     """
 
+    #: whether the tracker takes an interacting multiple model (the track-oriented MHT:
+    #: a track hypothesis is one track, which may carry modes; the RFS filters' Gaussian
+    #: components may not)
+    multiple_models: ClassVar[bool] = False
+    #: whether the tracker takes sensor error states (``sensors.<key>.error``: the
+    #: track-oriented MHT's hypotheses carry them as the Tracker's tracks do)
+    error_states: ClassVar[bool] = False
+
     detection_probability: float = Field(default=0.9, gt=0.0, lt=1.0)
     clutter_density: float = Field(default=1.0e-4, gt=0.0, description="false detections "
                                    "per unit volume of measurement space")
@@ -68,11 +78,11 @@ class DeferredDecisionTracker(Tracker):
                     f"tracks itself), got {type(got).__name__}; drop {option} (or "
                     f"tracker.{name}) from the command line")
         with_error = sorted(k for k, m in self.sensors.items() if m.error is not None)
-        if with_error:
+        if with_error and not self.error_states:
             raise ValueError(f"sensors.{with_error[0]}.error: {me} has no error states "
                              f"(correlated sensor errors need the Tracker's cycle); drop "
                              f"the error of sensors {with_error}")
-        if self.motion.initial_tracks().mode_prob is not None:
+        if not self.multiple_models and self.motion.initial_tracks().mode_prob is not None:
             raise ValueError(f"motion: {me} needs a single motion model (its "
                              f"hypotheses are single Gaussians), got "
                              f"{type(self.motion).__name__}")

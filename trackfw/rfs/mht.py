@@ -39,23 +39,23 @@ The output is the confirmed leaves of the best global hypothesis, with their tra
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import partial
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import Field
+from pydantic import Field, model_validator
+from scipy.special import logsumexp
 from scipy.stats import chi2
 
+from trackfw.association import Association
 from trackfw.errors import ConfigError
 from trackfw.frames import SensorFrame
 from trackfw.kalman import Array
+from trackfw.management.m_of_n import position_gated, reidentified_pairs
+from trackfw.motion import PredictedMeasurement
 from trackfw.rfs.base import DeferredDecisionTracker
-from trackfw.rfs.pmbm import (
-    concat_tables,
-    expand_hypotheses,
-    gains,
-    innovations,
-    reduce_hypotheses,
-)
+from trackfw.rfs.pmbm import expand_hypotheses, gains, innovations, reduce_hypotheses
 from trackfw.tracker import TrackerState
 from trackfw.tracks import CONFIRMED, TENTATIVE, TrackTable
 
@@ -127,9 +127,46 @@ class TrackOrientedMHT(DeferredDecisionTracker):
                                      "falls this far below its best is deleted")
     max_coast_s: float = Field(default=1.0, gt=0.0, description="a track without a "
                                "detection for longer is deleted, s")
+    report_coast_s: float | None = Field(default=None, gt=0.0, description="output a "
+                                         "confirmed track only within this long of its "
+                                         "last detection, s; None: every confirmed track")
+
+    birth_gate_probability: float | None = Field(
+        default=None, gt=0.0, lt=1.0, description="a detection inside this chi-square "
+        "position gate of a confirmed track hypothesis starts no track (a false alarm "
+        "when no track takes it); None: every detection may")
+    birth_gate_max_m: float | None = Field(default=None, gt=0.0, description="... and "
+                                           "at most this far from it, m")
+
+    duplicate_gate_probability: float | None = Field(
+        default=None, gt=0.0, lt=1.0, description="of two confirmed track hypotheses of "
+        "different tracks inside this chi-square gate of each other on x, y, vx, vy, the "
+        "younger track's is deleted; None: no such deletion")
+
+    reidentify_probability: float | None = Field(
+        default=None, gt=0.0, lt=1.0, description="a track confirmed in this frame takes "
+        "the identity of a lost track (confirmed, not output for report_coast_s) inside "
+        "this 4-dof chi-square gate of it (tracker=best's re-identification); None: none")
+    reidentify_min_speed_mps: float = Field(default=3.0, ge=0.0, description="... both "
+                                            "moving at least this fast, m/s")
+    reidentify_accel_mps2: float = Field(default=0.0, ge=0.0, description="... the lost "
+                                         "track's covariance grown by this unknown "
+                                         "acceleration over its gap, m/s^2 per axis")
+
+    @model_validator(mode="after")
+    def _check_reidentify(self) -> TrackOrientedMHT:
+        if self.reidentify_probability is not None and self.report_coast_s is None:
+            raise ValueError("reidentify_probability needs report_coast_s (a lost track is "
+                             "one not output for that long)")
+        return self
+
+    #: a track hypothesis may carry an interacting multiple model's modes
+    multiple_models: ClassVar[bool] = True
+    #: ... and the sensors' error states
+    error_states: ClassVar[bool] = True
 
     def initial_state(self) -> MHTState:
-        empty = self.motion.initial_tracks()
+        empty = self.filter_motion.initial_tracks()
         return MHTState(tracks=empty, leaves=empty,
                         ancestry=np.zeros((0, self.n_scan + 1), np.int64))
 
@@ -146,10 +183,14 @@ class TrackOrientedMHT(DeferredDecisionTracker):
             leaves = self._predict(leaves, sensor, frame, dt)
         z, M = frame.z, frame.M
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
-        pred = self._measurement(sensor, T, c, frame.measures, leaves.x, leaves.P)
+        errors = self._frame_errors(self.sensor_key(frame.sensor, frame.kind), frame)
+        measure = partial(self._measurement, sensor, T, c, frame.measures, errors=errors)
+        pred = measure(leaves.x, leaves.P)
 
         # the children of every leaf and their score increments
         y, logq, d2 = innovations(z, pred)
+        if leaves.mode_prob is not None and leaves.N and M:
+            logq = _mixture_log_likelihood(leaves, measure, z)
         gated = d2 < chi2.ppf(self.gate_probability, z.shape[1])
         pD = self.p_D(leaves.x, frame)
         log_fa = np.log(self.clutter_density)
@@ -159,6 +200,9 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         gated &= np.isfinite(dL_det)
         L_new = np.full(M, np.log(self.detection_probability * self.new_target_density)
                         - log_fa)
+        x_b, P_b = self._births(sensor, z, frame, errors)
+        no_birth = self._birth_gated(x_b, P_b, leaves)
+        L_new[no_birth] = 0.0          # a false alarm when no track takes it
         pair_h, pair_j = np.nonzero(gated)
         n_pairs = pair_h.size
         pair_of = np.full(gated.shape, -1, dtype=np.intp)
@@ -166,18 +210,23 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         A, _, _ = expand_hypotheses(state.A, state.log_w, self.max_hypotheses, gated,
                                     dL_miss, dL_det, L_new, pair_of)
 
-        K, P_upd = gains(pred, leaves.x, leaves.P)
         det_rows = leaves.take(pair_h)
+        if leaves.mode_prob is not None:    # every model corrected, its probabilities too
+            det_rows, x_det, P_det = self.filter_motion.correct_tracks(
+                det_rows, Association(np.arange(n_pairs, dtype=np.intp), pair_j), z, pred,
+                measure)
+        else:
+            K, P_upd = gains(pred, leaves.x, leaves.P)
+            x_det = leaves.x[pair_h] + np.einsum("pnm,pm->pn", K[pair_h], y[pair_h, pair_j])
+            P_det = P_upd[pair_h]
         detected = replace(
-            det_rows.with_state(leaves.x[pair_h] + np.einsum(
-                "pnm,pm->pn", K[pair_h], y[pair_h, pair_j]), P_upd[pair_h]),
+            det_rows.with_state(x_det, P_det),
             hits=det_rows.hits + 1, misses=np.zeros(n_pairs, np.int64),
             history=(det_rows.history << 1) | 1, last_hit_t=np.full(n_pairs, frame.t))
         missed = replace(leaves, misses=leaves.misses + 1, history=leaves.history << 1)
-        x_b, P_b = self._births(sensor, z, frame)
         born = leaves.take(np.zeros(0, np.intp)).append_new(x_b, P_b, frame.t,
                                                             status=TENTATIVE)
-        children = concat_tables([missed, detected, born], next_id=born.next_id)
+        children = TrackTable.concatenate([missed, detected, born])
         score = np.concatenate([state.score + dL_miss,
                                 state.score[pair_h] + dL_det[pair_h, pair_j], L_new])
         max_score = np.maximum(np.concatenate([state.max_score, state.max_score[pair_h],
@@ -187,7 +236,8 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         n_child = children.N
         nodes = state.next_node + np.arange(n_child, dtype=np.int64)
         ancestry = np.concatenate([nodes[:, None], parent_anc[:, :-1]], axis=1)
-        status = np.where((children.status == CONFIRMED) | (score >= self.confirm_score),
+        was_confirmed = children.status == CONFIRMED        # the parent's status
+        status = np.where(was_confirmed | (score >= self.confirm_score),
                           CONFIRMED, TENTATIVE).astype(np.int8)
         children = replace(children, status=status)
         ids = np.concatenate([state.track_ids, born.track_id])
@@ -195,11 +245,18 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         # deletion, the global hypotheses' scores, N-scan pruning, reduction
         dead = (score < max_score - self.delete_score_drop) | (
             frame.t - children.last_hit_t > self.max_coast_s)
+        dead[n_child - M:] |= no_birth
+        if self.duplicate_gate_probability is not None:
+            dead |= duplicated(children, ~dead & (status == CONFIRMED),
+                               float(chi2.ppf(self.duplicate_gate_probability, 4)))
         A = np.where((A >= 0) & ~dead[np.maximum(A, 0)], A, -1)
         log_w = np.where(A >= 0, score[np.maximum(A, 0)], 0.0).sum(axis=1)
         if self.n_scan and A.shape[0] > 1:
             A = A[n_scan_consistent(A, ancestry, int(np.argmax(log_w)))]
             log_w = np.where(A >= 0, score[np.maximum(A, 0)], 0.0).sum(axis=1)
+        if self.reidentify_probability is not None and A.shape[0]:
+            A, ids, children = self._reidentify(A, A[int(np.argmax(log_w))], ids, children,
+                                                was_confirmed, frame.t)
         A, log_w, rows, ids, _ = reduce_hypotheses(
             A, log_w, np.ones(n_child, dtype=bool), ids, np.zeros((A.shape[0], 0), bool),
             self.hypothesis_threshold, self.max_hypotheses, merge="max")
@@ -209,11 +266,101 @@ class TrackOrientedMHT(DeferredDecisionTracker):
                        A=A, log_w=log_w, next_node=state.next_node + n_child)
         return replace(new, tracks=self.estimate(new))
 
+    def _birth_gated(self, x_b: Array, P_b: Array, leaves: TrackTable) -> NDArray[np.bool_]:
+        """(M,) whether each detection's birth lies inside the position gate
+        (:func:`~trackfw.management.m_of_n.position_gated`) of a confirmed leaf."""
+        conf = leaves.status == CONFIRMED
+        if self.birth_gate_probability is None or not conf.any():
+            return np.zeros(x_b.shape[0], dtype=bool)
+        gamma = float(chi2.ppf(self.birth_gate_probability, 2))
+        return np.asarray(position_gated(x_b, P_b, leaves.x[conf], leaves.P[conf], gamma,
+                                         self.birth_gate_max_m).any(axis=1))
+
+    def _reidentify(self, A: NDArray[np.intp], best: NDArray[np.intp], ids: NDArray[np.int64],
+                    children: TrackTable, was_confirmed: NDArray[np.bool_], t: float
+                    ) -> tuple[NDArray[np.intp], NDArray[np.int64], TrackTable]:
+        """A track of the best global hypothesis ``best`` confirmed in this frame takes
+        the identity of a lost one of it (confirmed, no detection for more than
+        ``report_coast_s``) by :func:`~trackfw.management.m_of_n.reidentified_pairs`
+        (tracker=best's rule); the lost track leaves every hypothesis."""
+        assert self.reidentify_probability is not None and self.report_coast_s is not None
+        cols = np.flatnonzero(best >= 0)
+        rows = best[cols]
+        table = children.take(rows)
+        confirmed = table.status == CONFIRMED
+        new = confirmed & ~was_confirmed[rows]
+        lost = confirmed & ~new & (t - table.last_hit_t > self.report_coast_s)
+        na, lb = reidentified_pairs(table, new, lost,
+                                    float(chi2.ppf(self.reidentify_probability, 4)),
+                                    self.reidentify_min_speed_mps, t,
+                                    self.reidentify_accel_mps2)
+        if not na.size:
+            return A, ids, children
+        A, ids = A.copy(), ids.copy()
+        track_id, born_t = children.track_id.copy(), children.born_t.copy()
+        for c_new, c_lost, r_lost in zip(cols[na], cols[lb], rows[lb], strict=True):
+            mine = track_id == ids[c_new]
+            track_id[mine], born_t[mine] = ids[c_lost], children.born_t[r_lost]
+            ids[c_new] = ids[c_lost]
+            A[:, c_lost] = -1
+        return A, ids, replace(children, track_id=track_id, born_t=born_t)
+
     def estimate(self, state: MHTState) -> TrackTable:
         """The confirmed leaves of the best global hypothesis."""
         assert state.leaves is not None
         if state.A.shape[0] == 0 or state.A.shape[1] == 0:
             return state.leaves.take(np.zeros(0, np.intp))
         rows = state.A[0][state.A[0] >= 0]
-        rows = rows[state.leaves.status[rows] == CONFIRMED]
+        shown = state.leaves.status[rows] == CONFIRMED
+        if self.report_coast_s is not None and state.t is not None:
+            shown &= state.t - state.leaves.last_hit_t[rows] <= self.report_coast_s
+        rows = rows[shown]
         return state.leaves.take(np.sort(rows))
+
+
+def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_],
+               gamma: float) -> NDArray[np.bool_]:
+    """(H,) the leaves that duplicate an older track's: among the ``candidate`` leaves,
+    those within ``d^2 = e^T (P_a + P_b)^-1 e <= gamma`` on ``x, y, vx, vy`` (state rows
+    0-3) of a leaf of another track born earlier (ties: the lower track id is older).
+
+    A long-coasting track's wide covariance takes in a new track on its object: the new
+    one goes and the old identity stays, and the birth gate then gives the object's
+    detections to the old track. Measured on two seed-1 bend drives: limiting the gate to
+    2 or 4 m raised the identity switches from 7.6 to 46 or 23 a minute, and so did
+    sparing the new tracks not detected within report_coast_s (22 a minute: in one run
+    the static objects' tracks changed ids every frame for 0.4 s). It also deletes a
+    coasting track near an older coasting one that is not its object."""
+    out = np.zeros(leaves.N, dtype=bool)
+    idx = np.flatnonzero(candidate)
+    if idx.size < 2:
+        return out
+    a, b = np.triu_indices(idx.size, k=1)
+    a, b = idx[a], idx[b]
+    other = leaves.track_id[a] != leaves.track_id[b]
+    a, b = a[other], b[other]
+    if not a.size:
+        return out
+    e = leaves.x[a, :4] - leaves.x[b, :4]
+    S = leaves.P[a, :4, :4] + leaves.P[b, :4, :4]
+    d2 = np.einsum("ki,ki->k", e, np.linalg.solve(S, e[:, :, None])[:, :, 0])
+    near = d2 <= gamma
+    a, b = a[near], b[near]
+    b_younger = (leaves.born_t[b] > leaves.born_t[a]) | (
+        (leaves.born_t[b] == leaves.born_t[a]) & (leaves.track_id[b] > leaves.track_id[a]))
+    out[np.where(b_younger, b, a)] = True
+    return out
+
+
+def _mixture_log_likelihood(leaves: TrackTable,
+                            measure: partial[PredictedMeasurement], z: Array) -> Array:
+    """(H, M) ``log sum_j mu_j N(z; eta_j, S_j)`` of every detection under each leaf's
+    modes (``mu``: the predicted model probabilities): an IMM track's likelihood."""
+    assert leaves.mode_x is not None and leaves.mode_P is not None
+    assert leaves.mode_prob is not None
+    H, r, n = leaves.mode_x.shape
+    pm = measure(leaves.mode_x.reshape(H * r, n), leaves.mode_P.reshape(H * r, n, n))
+    _, logq_m, _ = innovations(z, pm)                                  # (H r, M)
+    with np.errstate(divide="ignore"):
+        log_mu = np.log(leaves.mode_prob)
+    return np.asarray(logsumexp(logq_m.reshape(H, r, -1) + log_mu[:, :, None], axis=1))
