@@ -382,3 +382,37 @@ def test_mht_best_config_builds_with_the_models_of_tracker_best() -> None:
     assert tracker.filter_motion.n == best.filter_motion.n
     assert tracker.birth_gate_probability is not None
     assert tracker.duplicate_gate_probability is not None
+
+
+def test_reidentification_gives_a_reborn_track_the_lost_identity() -> None:
+    """A car detected for 1 s, unseen for 2 s, seen again 3 m to the side (outside every
+    track hypothesis' gate): its new track, once confirmed, takes the lost track's id with
+    the re-identification (tracker=best's rule: moving, within the 4-dof gate of the lost
+    track's covariance grown by 1 m/s^2 over the gap), and keeps a new id without it."""
+    sensor = LinearSensor(measurement_noise_var=(0.3, 0.2, 0.5, 0.5), unmeasured_var=25.0)
+
+    def ids_at_end(**kw: object) -> tuple[list[int], int]:
+        trk = small_mht(sensors={"lidar": sensor}, gate_probability=0.9,
+                        delete_score_drop=500.0, max_coast_s=10.0, report_coast_s=0.3,
+                        **kw)
+        state = trk.initial_state()
+        first = None
+        for k in range(100):
+            t = 0.04 * k
+            truth = np.array([10.0 + 5.0 * t, 1.0 + (3.0 if t > 3.0 else 0.0), 5.0, 0.0])
+            z = truth[None] if (t < 1.0 or t > 3.0) else np.zeros((0, 4))
+            f = SensorFrame(t=t, sensor="lidar", frame=k, z=z, measures=RADAR_MEASURES,
+                            object_id=np.full(len(z), -1, np.int64), speed_mps=0.0,
+                            yaw_rate_rps=0.0, kind="lidar")
+            state = trk.update(state, f)
+            if first is None and state.tracks.N:
+                first = int(state.tracks.track_id[0])
+        assert first is not None
+        return state.tracks.track_id.tolist(), first
+
+    got, first = ids_at_end()
+    assert len(got) == 1 and got[0] != first
+    got, first = ids_at_end(reidentify_probability=0.99999, reidentify_accel_mps2=1.0)
+    assert got == [first]
+    with pytest.raises(ValueError, match="reidentify_probability needs report_coast_s"):
+        small_mht(reidentify_probability=0.99)
