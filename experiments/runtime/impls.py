@@ -535,7 +535,7 @@ class MhtBestImpl(DeferredImpl):
     states, birth gate and duplicate deletion."""
 
     name = "trackfw_mht_best"
-    family = "mht"
+    family = "mht_best"
     tracker_name = "mht_best"
 
 
