@@ -33,7 +33,25 @@ multi-Bernoulli mixture). Then:
 - the global hypotheses below ``hypothesis_threshold`` or beyond ``max_hypotheses`` are
   dropped, equal ones merged.
 
-The output is the confirmed leaves of the best global hypothesis, with their track ids.
+The output is the confirmed leaves of the best global hypothesis, with their track ids
+(with ``report_coast_s``: those detected within it).
+
+Optional, each off by default (``tracker=mht_best`` turns them on, with tracker=best's
+models; docs/association.md):
+
+- the motion model may be an interacting multiple model: each leaf carries its modes
+  (the Tracker's IMM prediction and correction) and a detection's score uses the IMM's
+  likelihood ``sum_j mu_j N(z; eta_j, S_j)``; sensors may have error states
+  (``sensors.<key>.error``), which each leaf carries as a Tracker's track does;
+- **birth gate** (``birth_gate_probability``, ``birth_gate_max_m``): a detection inside
+  the position gate of a confirmed leaf starts no track (a false alarm if no track
+  takes it);
+- **duplicate deletion** (``duplicate_gate_probability``): of two confirmed leaves of
+  different tracks inside a 4-dof gate of each other, the younger track's is deleted
+  (:func:`duplicated`);
+- **re-identification** (``reidentify_probability``): a track of the best hypothesis
+  confirmed in this frame takes the identity of a lost one (tracker=best's rule,
+  :func:`~trackfw.management.m_of_n.reidentified_pairs`).
 """
 
 from __future__ import annotations
