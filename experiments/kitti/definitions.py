@@ -23,6 +23,7 @@ CONFIGS: dict[str, list[str]] = {
                              "management=m_of_n", "tracker.manager.min_hit_probability=0.5"],
     # the deferred-decision trackers (issue 18) with their shipped parameters
     "mht": ["tracker=mht", PAPER_LIDAR_XY],
+    "mht_best": ["tracker=mht_best", PAPER_LIDAR_XY],
     "pmbm": ["tracker=pmbm", PAPER_LIDAR_XY],
     "gmphd": ["tracker=gmphd", PAPER_LIDAR_XY],
 }

@@ -96,7 +96,7 @@ def report(metrics: pd.DataFrame, tuning: pd.DataFrame, runs: pd.DataFrame) -> s
     out += [f"- `{c}`: `{overrides[c]}`" for c in configs]
     out += ["", "`PAPER_LIDAR_XY` keeps the paper's calibrated lidar noise on x and y "
             "(the paper's lidar also measures velocity; this one does not)."]
-    deferred = [c for c in ("mht", "pmbm", "gmphd") if c in configs]
+    deferred = [c for c in ("mht", "mht_best", "pmbm", "gmphd") if c in configs]
     if deferred:
         out += ["", ", ".join(f"`{c}`" for c in deferred) + ": the deferred-decision "
                 "trackers (docs/association.md) with their shipped parameters: their "
