@@ -334,6 +334,11 @@ def test_duplicated_deletes_the_younger_of_two_close_tracks() -> None:
     # not a candidate (e.g. tentative): not compared
     only = np.array([True, False, True, True])
     assert not duplicated(t, only, float(chi2.ppf(0.99, 4))).any()
+    # with the global hypotheses: only two leaves of one hypothesis are duplicates (row 1
+    # is with row 0 in the first hypothesis, row 2 with row 3 in the second)
+    A = np.array([[0, 1, 3], [2, -1, 3]], np.intp)      # columns: tracks 7, 8, 9
+    assert duplicated(t, every, float(chi2.ppf(0.99, 4)), A).tolist() == [
+        True, False, False, False]
 
 
 def test_duplicate_gate_removes_a_second_confirmed_track_on_one_target() -> None:

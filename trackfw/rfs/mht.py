@@ -266,7 +266,7 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         dead[n_child - M:] |= no_birth
         if self.duplicate_gate_probability is not None:
             dead |= duplicated(children, ~dead & (status == CONFIRMED),
-                               float(chi2.ppf(self.duplicate_gate_probability, 4)))
+                               float(chi2.ppf(self.duplicate_gate_probability, 4)), A)
         A = np.where((A >= 0) & ~dead[np.maximum(A, 0)], A, -1)
         log_w = np.where(A >= 0, score[np.maximum(A, 0)], 0.0).sum(axis=1)
         if self.n_scan and A.shape[0] > 1:
@@ -336,11 +336,15 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         return state.leaves.take(np.sort(rows))
 
 
-def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_],
-               gamma: float) -> NDArray[np.bool_]:
+def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_], gamma: float,
+               A: NDArray[np.intp] | None = None) -> NDArray[np.bool_]:
     """(H,) the leaves that duplicate an older track's: among the ``candidate`` leaves,
     those within ``d^2 = e^T (P_a + P_b)^-1 e <= gamma`` on ``x, y, vx, vy`` (state rows
-    0-3) of a leaf of another track born earlier (ties: the lower track id is older).
+    0-3) of a leaf of another track born earlier (ties: the lower track id is older)
+    and, with the global hypotheses ``A`` (G, n_T) over these leaves, in one hypothesis
+    with it: two tracks of different hypotheses on one object are alternatives, not
+    duplicates (deleting one of them could leave its hypothesis without the object; on
+    the seed-1 drives GOSPA 2.267 -> 2.251 on the highway, 1.888 -> 1.870 on the bend).
 
     A long-coasting track's wide covariance takes in a new track on its object: the new
     one goes and the old identity stays, and the birth gate then gives the object's
@@ -364,6 +368,12 @@ def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_],
     d2 = np.einsum("ki,ki->k", e, np.linalg.solve(S, e[:, :, None])[:, :, 0])
     near = d2 <= gamma
     a, b = a[near], b[near]
+    if A is not None and a.size:     # only two tracks of one global hypothesis
+        g, _ = np.nonzero(A >= 0)
+        member = np.zeros((leaves.N, A.shape[0]), dtype=bool)
+        member[A[A >= 0], g] = True
+        together = (member[a] & member[b]).any(axis=1)
+        a, b = a[together], b[together]
     b_younger = (leaves.born_t[b] > leaves.born_t[a]) | (
         (leaves.born_t[b] == leaves.born_t[a]) & (leaves.track_id[b] > leaves.track_id[a]))
     out[np.where(b_younger, b, a)] = True
