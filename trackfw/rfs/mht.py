@@ -64,13 +64,13 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, model_validator
 from scipy.special import logsumexp
-from scipy.stats import chi2
 
 from trackfw.association import Association
 from trackfw.errors import ConfigError
 from trackfw.frames import SensorFrame
+from trackfw.gating.chi2 import chi2_threshold
 from trackfw.kalman import Array
-from trackfw.management.m_of_n import position_gated, reidentified_pairs
+from trackfw.management.m_of_n import birth_gated, reidentified_pairs
 from trackfw.motion import PredictedMeasurement
 from trackfw.rfs.base import DeferredDecisionTracker
 from trackfw.rfs.pmbm import expand_hypotheses, gains, innovations, reduce_hypotheses
@@ -209,7 +209,7 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         y, logq, d2 = innovations(z, pred)
         if leaves.mode_prob is not None and leaves.N and M:
             logq = _mixture_log_likelihood(leaves, measure, z)
-        gated = d2 < chi2.ppf(self.gate_probability, z.shape[1])
+        gated = d2 < chi2_threshold(self.gate_probability, z.shape[1])
         pD = self.p_D(leaves.x, frame)
         log_fa = np.log(self.clutter_density)
         with np.errstate(divide="ignore"):
@@ -266,7 +266,7 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         dead[n_child - M:] |= no_birth
         if self.duplicate_gate_probability is not None:
             dead |= duplicated(children, ~dead & (status == CONFIRMED),
-                               float(chi2.ppf(self.duplicate_gate_probability, 4)), A)
+                               chi2_threshold(self.duplicate_gate_probability, 4), A)
         A = np.where((A >= 0) & ~dead[np.maximum(A, 0)], A, -1)
         log_w = np.where(A >= 0, score[np.maximum(A, 0)], 0.0).sum(axis=1)
         if self.n_scan and A.shape[0] > 1:
@@ -286,13 +286,14 @@ class TrackOrientedMHT(DeferredDecisionTracker):
 
     def _birth_gated(self, x_b: Array, P_b: Array, leaves: TrackTable) -> NDArray[np.bool_]:
         """(M,) whether each detection's birth lies inside the position gate
-        (:func:`~trackfw.management.m_of_n.position_gated`) of a confirmed leaf."""
+        (:func:`~trackfw.management.m_of_n.birth_gated`, MOfNManagement's) of a
+        confirmed leaf."""
         conf = leaves.status == CONFIRMED
         if self.birth_gate_probability is None or not conf.any():
             return np.zeros(x_b.shape[0], dtype=bool)
-        gamma = float(chi2.ppf(self.birth_gate_probability, 2))
-        return np.asarray(position_gated(x_b, P_b, leaves.x[conf], leaves.P[conf], gamma,
-                                         self.birth_gate_max_m).any(axis=1))
+        return birth_gated(x_b, P_b, leaves.x[conf], leaves.P[conf],
+                           chi2_threshold(self.birth_gate_probability, 2),
+                           self.birth_gate_max_m)
 
     def _reidentify(self, A: NDArray[np.intp], best: NDArray[np.intp], ids: NDArray[np.int64],
                     children: TrackTable, was_confirmed: NDArray[np.bool_], t: float
@@ -309,7 +310,7 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         new = confirmed & ~was_confirmed[rows]
         lost = confirmed & ~new & (t - table.last_hit_t > self.report_coast_s)
         na, lb = reidentified_pairs(table, new, lost,
-                                    float(chi2.ppf(self.reidentify_probability, 4)),
+                                    chi2_threshold(self.reidentify_probability, 4),
                                     self.reidentify_min_speed_mps, t,
                                     self.reidentify_accel_mps2)
         if not na.size:
