@@ -87,6 +87,22 @@ def test_update_weights_sum_to_detection_shares() -> None:
     assert set(out.tracks.track_id.tolist()) <= {0, 1}
 
 
+def test_per_sensor_values_are_the_sensors_own() -> None:
+    """p_D and kappa given for the lidar (sensor_detection_probability,
+    sensor_clutter_density) give the update of the same values given for every sensor;
+    the lidar's own values win over the others."""
+    state = PHDState(tracks=TrackTable.empty(4), t=0.0, mixture=mixture(X0, P0), w=W0)
+    want = small_phd(detection_probability=0.8, clutter_density=0.05).update(state, frame(DT, Z))
+    got = small_phd(detection_probability=0.3, clutter_density=9.0,
+                    sensor_detection_probability={"lidar": 0.8},
+                    sensor_clutter_density={"lidar": 0.05}).update(state, frame(DT, Z))
+    other = small_phd().update(state, frame(DT, Z))
+    assert got.mixture is not None and want.mixture is not None and other.mixture is not None
+    np.testing.assert_array_equal(got.w, want.w)
+    np.testing.assert_array_equal(got.mixture.x, want.mixture.x)
+    assert other.w.shape != want.w.shape or not np.allclose(other.w, want.w)
+
+
 def test_two_targets_keep_their_labels() -> None:
     """Two targets 8 m apart for 4 s, p_D 0.9, some clutter: after the start-up, every
     frame detecting both has one estimate on each, and each keeps one label throughout.

@@ -108,16 +108,25 @@ def brute_force(frames_z: list[np.ndarray], dt: float) -> tuple[float, list[np.n
     return totals[best], [x for x, _, _ in hyps[best]], len(hyps)
 
 
-def test_best_global_hypothesis_equals_brute_force() -> None:
+PER_SENSOR: dict[str, Any] = dict(   # the sensor's own p_D and beta_FA, other defaults
+    detection_probability=0.5, clutter_density=1.0,
+    sensor_detection_probability={"lidar": P_D}, sensor_clutter_density={"lidar": BETA_FA})
+
+
+@pytest.mark.parametrize("per_sensor", [False, True], ids=["global", "per-sensor"])
+def test_best_global_hypothesis_equals_brute_force(per_sensor: bool) -> None:
     """Two crossing tracks, three frames with ambiguous detections (2, 2, 1) and every
     pair within a wide gate: with no pruning (no N-scan, no thresholds), the MHT's best
     global hypothesis has the best total score of an exhaustive enumeration of every
-    history, and the same track states (to 1e-9)."""
+    history, and the same track states (to 1e-9). The same with ``p_D`` and ``beta_FA``
+    given for the lidar by ``sensor_detection_probability`` and ``sensor_clutter_density``
+    (and other values for the other sensors)."""
     dt = 0.1
     frames_z = [np.array([[10.5, 0.4], [10.6, -0.5]]), np.array([[11.2, 0.2], [10.9, -0.1]]),
                 np.array([[11.5, 0.0]])]
     trk = small_mht(gate_probability=1 - 1e-15, n_scan=0, max_hypotheses=10**12,
-                    hypothesis_threshold=0.0, delete_score_drop=1e9, max_coast_s=1e9)
+                    hypothesis_threshold=0.0, delete_score_drop=1e9, max_coast_s=1e9,
+                    **(PER_SENSOR if per_sensor else {}))
     state = two_tracks(0)
     for k, z in enumerate(frames_z, start=1):
         state = trk.update(state, frame(dt * k, z))
@@ -130,6 +139,20 @@ def test_best_global_hypothesis_equals_brute_force() -> None:
     want = np.array(states)
     order_g, order_w = np.lexsort(got.T[::-1]), np.lexsort(want.T[::-1])
     np.testing.assert_allclose(got[order_g], want[order_w], rtol=1e-9, atol=1e-9)
+
+
+def test_per_sensor_values_name_a_configured_sensor() -> None:
+    """A sensor key of sensor_detection_probability / sensor_clutter_density that is not
+    in sensors is refused, naming the field and the key; values outside their ranges
+    too."""
+    for field, value in (("sensor_detection_probability", {"radar": 0.9}),
+                         ("sensor_clutter_density", {"radar": 1e-4})):
+        with pytest.raises(ValueError, match=f"{field}: no sensor 'radar'"):
+            small_mht(**{field: value})
+    with pytest.raises(ValueError, match="sensor_detection_probability"):
+        small_mht(sensor_detection_probability={"lidar": 1.0})
+    with pytest.raises(ValueError, match="sensor_clutter_density"):
+        small_mht(sensor_clutter_density={"lidar": 0.0})
 
 
 def test_n_scan_consistency() -> None:
@@ -159,6 +182,30 @@ def test_confirmation_and_deletion_by_score() -> None:
     assert gone_at is not None
     # deleted by the 3rd miss (ceil(6 / -log(1 - p_D)) = 3), not reported from then on
     assert gone_at - 20 == int(np.ceil(6.0 / -np.log(1 - P_D))) - 1
+
+
+def test_tentative_max_coast_deletes_a_tentative_track_out_of_coverage() -> None:
+    """One detection starts a tentative track; after it the sensor's range ends short of
+    it (p_D = 0: its score does not fall). It is kept until max_coast_s, or deleted once
+    it has gone tentative_max_coast_s without a detection; a confirmed track is not."""
+    def alive_after(z_frames: int, **kw: object) -> list[int]:
+        trk = small_mht(max_coast_s=10.0, confirm_score=0.5, **kw)
+        state, alive = trk.initial_state(), []
+        for k in range(30):
+            t = 0.05 * k
+            if k < z_frames:
+                f = frame(t, np.array([[10.0, 2.0]]))
+            else:
+                f = replace(frame(t, np.zeros((0, 2))), max_range_m=5.0)
+            state = trk.update(state, f)
+            assert state.leaves is not None
+            alive.append(int(np.unique(state.leaves.track_id).size))
+        return alive
+    assert alive_after(1) == [1] * 30                        # kept out of coverage
+    alive = alive_after(1, tentative_max_coast_s=0.32)
+    assert alive == [1] * 7 + [0] * 23                       # gone after 0.35 s > 0.32 s
+    # confirmed (score above 0.5 after two detections): kept
+    assert alive_after(2, tentative_max_coast_s=0.32)[-1] == 1
 
 
 def test_crossing_targets_keep_their_ids() -> None:

@@ -136,17 +136,23 @@ def test_one_target_no_clutter_is_the_bernoulli_filter() -> None:
 
 
 @pytest.mark.parametrize("r0", [1.0, 0.6])
-def test_one_target_in_clutter_is_pda_and_the_bernoulli_filter(r0: float) -> None:
+@pytest.mark.parametrize("per_sensor", [False, True], ids=["global", "per-sensor"])
+def test_one_target_in_clutter_is_pda_and_the_bernoulli_filter(r0: float, per_sensor: bool
+                                                               ) -> None:
     """One Bernoulli, an empty PPP, clutter ``lambda``, four detections: the PMBM keeps
     one global hypothesis per origin of the track (miss, or each detection); over them
     the existence is the Bernoulli filter's ``r (1 - Delta) / (1 - r Delta)``,
     ``Delta = p_D (1 - sum_j q_j / lambda)``, and the existence-weighted moment-matched
     state is the PDA update (``ProbabilisticDataAssociation`` weights with the gate
-    probability -> 1, ``kalman.update_pda``); to 1e-9."""
+    probability -> 1, ``kalman.update_pda``); to 1e-9. The same with ``p_D`` and
+    ``lambda`` given as the lidar's own."""
     p_D, lam = 0.85, 0.01
-    trk = small_pmbm(survival_probability=1.0, detection_probability=p_D, clutter_density=lam,
-                     birth_weight=1e-12, gate_probability=1 - 1e-15, hypothesis_threshold=0.0,
-                     max_hypotheses=50)
+    # p_D and lambda as the lidar's own (sensor_detection_probability, ...) or as everyone's
+    given = (dict(detection_probability=0.5, clutter_density=1.0,
+                  sensor_detection_probability={"lidar": p_D}, sensor_clutter_density={"lidar": lam})
+             if per_sensor else dict(detection_probability=p_D, clutter_density=lam))
+    trk = small_pmbm(survival_probability=1.0, birth_weight=1e-12, gate_probability=1 - 1e-15,
+                     hypothesis_threshold=0.0, max_hypotheses=50, **given)
     z = X0[:2] + np.array([[0.3, -0.2], [-0.9, 0.4], [1.5, 1.1], [0.1, 0.6]])
     state = trk.update(one_bernoulli(r0, X0, P0), frame(0.0, z))
     assert state.hypotheses is not None

@@ -6,7 +6,8 @@
 # only within 0.89 s of the last detection. The scores' parameters were chosen on seed-1
 # highway and bend drives (the ablations score seed 0): clutter density 1e-5 (not 1e-4),
 # confirmation at a score of 3, deletion 60 below the best score (a radar dropout of
-# ~1.5 s does not delete a track: tracker=best keeps one through 37 misses).
+# ~1.5 s does not delete a track: tracker=best keeps one through 37 misses), deletion
+# of a tentative track 0.25 s after its last detection.
 #   trackfw-run tracker=mht_best
 #   trackfw-run tracker=mht_best scenario=bend tracker.max_hypotheses=100
 defaults:
@@ -25,6 +26,8 @@ confirm_score: 3.0             # a track is confirmed at this log-likelihood rat
 delete_score_drop: 60.0        # ... and deleted when its score falls this far below its best
 max_coast_s: 20.0              # ... or after this long without a detection, s (outside every
                                # coverage p_D = 0: the score does not fall)
+tentative_max_coast_s: 0.25    # a tentative track after this long without one, s (else one
+                               # that left the coverage lived 20 s, its covariance growing)
 report_coast_s: 0.89           # output a confirmed track only within this long of its last hit
 birth_gate_probability: 0.99   # no new track from a detection inside this position gate of a
 birth_gate_max_m: 9.34         # confirmed track (and this near it): tracker=best's birth gate

@@ -21,7 +21,7 @@ other than the defaults, which it would not use.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Annotated, ClassVar
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -52,7 +52,9 @@ class DeferredDecisionTracker(Tracker):
     ``detection_probability`` (``p_D``) applies inside the reporting sensor's coverage
     (``fov_deg``, ``max_range_m`` of the frame), 0 outside it; ``clutter_density``
     (``kappa``, ``lambda_c``, ``beta_FA``) is the density of false detections per unit
-    volume of the measurement space, uniform.
+    volume of the measurement space, uniform. ``sensor_detection_probability`` and
+    ``sensor_clutter_density`` set either for one sensor (by its key in ``sensors``), for
+    sensors that differ: a lidar that reports no clutter and a radar that does.
     """
 
     #: whether the tracker takes an interacting multiple model (the track-oriented MHT:
@@ -66,6 +68,12 @@ class DeferredDecisionTracker(Tracker):
     detection_probability: float = Field(default=0.9, gt=0.0, lt=1.0)
     clutter_density: float = Field(default=1.0e-4, gt=0.0, description="false detections "
                                    "per unit volume of measurement space")
+    sensor_detection_probability: dict[str, Annotated[float, Field(gt=0.0, lt=1.0)]] = Field(
+        default_factory=dict, description="p_D of a sensor (its key in sensors) instead of "
+                                          "detection_probability")
+    sensor_clutter_density: dict[str, Annotated[float, Field(gt=0.0)]] = Field(
+        default_factory=dict, description="false detections per unit volume of a sensor's "
+                                          "measurement space instead of clutter_density")
 
     @model_validator(mode="after")
     def _check_rfs(self) -> DeferredDecisionTracker:
@@ -77,6 +85,11 @@ class DeferredDecisionTracker(Tracker):
                     f"{name}: {me} has no {name} stage (it associates and manages its "
                     f"tracks itself), got {type(got).__name__}; drop {option} (or "
                     f"tracker.{name}) from the command line")
+        for field in ("sensor_detection_probability", "sensor_clutter_density"):
+            unknown = sorted(set(getattr(self, field)) - set(self.sensors))
+            if unknown:
+                raise ValueError(f"{field}: no sensor {unknown[0]!r} in sensors (keys: "
+                                 f"{sorted(self.sensors)})")
         with_error = sorted(k for k, m in self.sensors.items() if m.error is not None)
         if with_error and not self.error_states:
             raise ValueError(f"sensors.{with_error[0]}.error: {me} has no error states "
@@ -99,12 +112,24 @@ class DeferredDecisionTracker(Tracker):
                               f"t={state.t}")
         return self.sensor_model(frame.sensor, frame.kind), dt
 
+    def frame_detection_probability(self, frame: SensorFrame) -> float:
+        """``p_D`` inside the frame's coverage: its sensor's entry of
+        ``sensor_detection_probability``, else ``detection_probability``."""
+        key = self.sensor_key(frame.sensor, frame.kind)
+        return self.sensor_detection_probability.get(key, self.detection_probability)
+
+    def frame_clutter_density(self, frame: SensorFrame) -> float:
+        """The clutter density of the frame's sensor: its entry of
+        ``sensor_clutter_density``, else ``clutter_density``."""
+        key = self.sensor_key(frame.sensor, frame.kind)
+        return self.sensor_clutter_density.get(key, self.clutter_density)
+
     def p_D(self, x: Array, frame: SensorFrame) -> Array:
-        """(J,) detection probability of states ``x`` (J, n): ``detection_probability``
-        inside the frame's coverage, 0 outside."""
+        """(J,) detection probability of states ``x`` (J, n): the frame's
+        (:meth:`frame_detection_probability`) inside its coverage, 0 outside."""
         idx = self._sensor_rows[1][:2]
         inside = in_coverage(x[:, idx], frame.fov_deg, frame.max_range_m)
-        return np.where(inside, self.detection_probability, 0.0)
+        return np.where(inside, self.frame_detection_probability(frame), 0.0)
 
 
 class RandomFiniteSetTracker(DeferredDecisionTracker):

@@ -194,7 +194,7 @@ class GaussianMixturePHD(RandomFiniteSetTracker):
         T, c = self.sensor_map(frame.speed_mps, frame.yaw_rate_rps)
         pred = self._measurement(sensor, T, c, frame.measures, mix.x, mix.P)
         up = phd_update(w, mix.x, mix.P, frame.z, pred, self.p_D(mix.x, frame),
-                        self.clutter_density)
+                        self.frame_clutter_density(frame))
         detected = up.det >= 0
         grown = mix.take(up.parent)
         grown = replace(grown.with_state(up.m, up.P),

@@ -51,7 +51,16 @@ models; docs/association.md):
   (:func:`duplicated`);
 - **re-identification** (``reidentify_probability``): a track of the best hypothesis
   confirmed in this frame takes the identity of a lost one (tracker=best's rule,
-  :func:`~trackfw.management.m_of_n.reidentified_pairs`).
+  :func:`~trackfw.management.m_of_n.reidentified_pairs`);
+- **tentative deletion** (``tentative_max_coast_s``): a track never confirmed is deleted
+  after this long without a detection. Without it, a tentative track whose state leaves
+  the sensors' coverage (``p_D = 0``: its score stops falling) lives ``max_coast_s``,
+  its covariance growing: on a seed-1 bend drive of tracker=mht_best 17 tentative tracks
+  a frame, 12 of them a second or more without a detection, position variances up to
+  2e7 m^2, each gating detections far from it.
+
+``p_D`` and ``beta_FA`` may differ by sensor (``sensor_detection_probability``,
+``sensor_clutter_density``; :class:`~trackfw.rfs.base.DeferredDecisionTracker`).
 """
 
 from __future__ import annotations
@@ -145,6 +154,9 @@ class TrackOrientedMHT(DeferredDecisionTracker):
                                      "falls this far below its best is deleted")
     max_coast_s: float = Field(default=1.0, gt=0.0, description="a track without a "
                                "detection for longer is deleted, s")
+    tentative_max_coast_s: float | None = Field(
+        default=None, gt=0.0, description="a tentative track (never confirmed) without a "
+        "detection for longer is deleted, s, inside coverage or not; None: max_coast_s")
     report_coast_s: float | None = Field(default=None, gt=0.0, description="output a "
                                          "confirmed track only within this long of its "
                                          "last detection, s; None: every confirmed track")
@@ -211,12 +223,12 @@ class TrackOrientedMHT(DeferredDecisionTracker):
             logq = _mixture_log_likelihood(leaves, measure, z)
         gated = d2 < chi2_threshold(self.gate_probability, z.shape[1])
         pD = self.p_D(leaves.x, frame)
-        log_fa = np.log(self.clutter_density)
+        log_fa = np.log(self.frame_clutter_density(frame))
         with np.errstate(divide="ignore"):
             dL_miss = np.log1p(-pD)
             dL_det = np.where(gated, np.log(pD)[:, None] + logq - log_fa, -np.inf)
         gated &= np.isfinite(dL_det)
-        L_new = np.full(M, np.log(self.detection_probability * self.new_target_density)
+        L_new = np.full(M, np.log(self.frame_detection_probability(frame) * self.new_target_density)
                         - log_fa)
         x_b, P_b = self._births(sensor, z, frame, errors)
         no_birth = self._birth_gated(x_b, P_b, leaves)
@@ -263,6 +275,9 @@ class TrackOrientedMHT(DeferredDecisionTracker):
         # deletion, the global hypotheses' scores, N-scan pruning, reduction
         dead = (score < max_score - self.delete_score_drop) | (
             frame.t - children.last_hit_t > self.max_coast_s)
+        if self.tentative_max_coast_s is not None:
+            dead |= (status != CONFIRMED) & (
+                frame.t - children.last_hit_t > self.tentative_max_coast_s)
         dead[n_child - M:] |= no_birth
         if self.duplicate_gate_probability is not None:
             dead |= duplicated(children, ~dead & (status == CONFIRMED),

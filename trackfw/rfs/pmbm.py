@@ -402,7 +402,7 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
         """The new Bernoulli of each detection (Garcia-Fernandez et al. 2018, eq. 35-38):
         states (M, n), covariances (M, n, n), existences ``e / (e + lambda_c)`` and log
         weight factors ``log(e + lambda_c)``."""
-        M, lam = z.shape[0], self.clutter_density
+        M, lam = z.shape[0], self.frame_clutter_density(frame)
         y_u, logq_u, _ = innovations(z, pred_u)
         rho = (self.p_D(und.x, frame) * w_u)[:, None] * np.exp(logq_u)          # (U, M)
         e = rho.sum(axis=0)
