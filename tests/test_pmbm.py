@@ -99,6 +99,21 @@ def test_k_best_sums_equal_brute_force() -> None:
                                 for p in picks], sums)
 
 
+@pytest.mark.parametrize("k", [1, 3, 7, 40])
+def test_k_best_sums_of_many_short_lists_with_ties(k: int) -> None:
+    """Many lists (most of two entries, as a frame's single-pair clusters give) with tied
+    steps: the k best sums are an exhaustive enumeration's, each pick once, although
+    only the lists whose first step is among the k smallest are searched."""
+    rng = np.random.default_rng(7)
+    lists = [np.sort(np.round(rng.normal(size=n) * 2) / 2) for n in [2] * 9 + [3, 1, 3]]
+    every = sorted(sum(c) for c in itertools.product(*lists))
+    picks, sums = k_best_sums(lists, k)
+    np.testing.assert_allclose(sums, every[:k], atol=1e-12)
+    np.testing.assert_allclose([sum(lst[i] for lst, i in zip(lists, p, strict=True))
+                                for p in picks], sums, atol=1e-12)
+    assert len({tuple(p) for p in picks.tolist()}) == k
+
+
 # ---------------------------------------------------------------- reductions
 
 

@@ -379,17 +379,26 @@ def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_], gamma: float,
     a, b = a[other], b[other]
     if not a.size:
         return out
-    e = leaves.x[a, :4] - leaves.x[b, :4]
-    S = leaves.P[a, :4, :4] + leaves.P[b, :4, :4]
-    d2 = np.einsum("ki,ki->k", e, np.linalg.solve(S, e[:, :, None])[:, :, 0])
-    near = d2 <= gamma
-    a, b = a[near], b[near]
+    # the position part first (closed form): the 4-dof d^2 is at least its 2-dof
+    # marginal's, so a pair outside the gate on x, y is outside it on x, y, vx, vy
+    e = leaves.x[a, :2] - leaves.x[b, :2]
+    S = leaves.P[a, :2, :2] + leaves.P[b, :2, :2]
+    det = S[:, 0, 0] * S[:, 1, 1] - S[:, 0, 1] * S[:, 1, 0]
+    d2_xy = (S[:, 1, 1] * e[:, 0] ** 2 - (S[:, 0, 1] + S[:, 1, 0]) * e[:, 0] * e[:, 1]
+             + S[:, 0, 0] * e[:, 1] ** 2) / det
+    a, b = a[d2_xy <= gamma], b[d2_xy <= gamma]
     if A is not None and a.size:     # only two tracks of one global hypothesis
         g, _ = np.nonzero(A >= 0)
         member = np.zeros((leaves.N, A.shape[0]), dtype=bool)
         member[A[A >= 0], g] = True
         together = (member[a] & member[b]).any(axis=1)
         a, b = a[together], b[together]
+    if not a.size:
+        return out
+    e = leaves.x[a, :4] - leaves.x[b, :4]
+    S = leaves.P[a, :4, :4] + leaves.P[b, :4, :4]
+    d2 = np.einsum("ki,ki->k", e, np.linalg.solve(S, e[:, :, None])[:, :, 0])
+    a, b = a[d2 <= gamma], b[d2 <= gamma]
     b_younger = (leaves.born_t[b] > leaves.born_t[a]) | (
         (leaves.born_t[b] == leaves.born_t[a]) & (leaves.track_id[b] > leaves.track_id[a]))
     out[np.where(b_younger, b, a)] = True

@@ -124,23 +124,39 @@ def k_best_sums(costs: list[Array], k: int) -> tuple[NDArray[np.intp], Array]:
     index vectors, each popped vector pushing its ``C`` successors).
     """
     C = len(costs)
-    start = tuple([0] * C)
-    heap = [(float(sum(c[0] for c in costs)), start)]
+    base = float(sum(c[0] for c in costs))
+    # Only lists whose first step is among the k smallest (ties included) can leave their
+    # first entry in the k best: a step larger than that has k + 1 sums below it (the
+    # first pick and each of those k steps alone). The others stay at 0, which changes
+    # no sum and no tie order (indices compare lexicographically, theirs are all 0).
+    step = np.array([c[1] - c[0] if c.size > 1 else np.inf for c in costs])
+    live = np.flatnonzero(np.isfinite(step))
+    if live.size > k:
+        live = live[step[live] <= np.partition(step[live], k - 1)[k - 1]]
+    lists = [costs[c] for c in live.tolist()]
+    L = len(lists)
+    start = tuple([0] * L)
+    heap = [(base, start)]
     seen = {start}
     picks: list[tuple[int, ...]] = []
     sums: list[float] = []
-    while heap and len(picks) < k:
+    while heap:
         total, idx = heapq.heappop(heap)
         picks.append(idx)
         sums.append(total)
-        for c in range(C):
-            if idx[c] + 1 < costs[c].size:
+        if len(picks) == k:
+            break
+        for c in range(L):
+            if idx[c] + 1 < lists[c].size:
                 nxt = idx[:c] + (idx[c] + 1,) + idx[c + 1:]
                 if nxt not in seen:
                     seen.add(nxt)
-                    heapq.heappush(heap, (total - float(costs[c][idx[c]])
-                                          + float(costs[c][idx[c] + 1]), nxt))
-    return np.array(picks, dtype=np.intp).reshape(-1, C), np.array(sums)
+                    heapq.heappush(heap, (total - float(lists[c][idx[c]])
+                                          + float(lists[c][idx[c] + 1]), nxt))
+    out = np.zeros((len(picks), C), dtype=np.intp)
+    if L:
+        out[:, live] = np.array(picks, dtype=np.intp).reshape(-1, L)
+    return out, np.array(sums)
 
 
 def k_best_assignments(n_t: int, M: int, ti: NDArray[np.intp], dj: NDArray[np.intp],
@@ -164,15 +180,18 @@ def k_best_assignments(n_t: int, M: int, ti: NDArray[np.intp], dj: NDArray[np.in
         return np.full((1, M), -1, dtype=np.intp), np.zeros(1)
     label = cluster_labels(n_t, M, ti, dj)
     lists_assign, lists_cost, lists_dets = [], [], []
-    for c in np.unique(label).tolist():
-        sel = np.flatnonzero(label == c)
-        if sel.size == 1:
+    by_label = np.argsort(label, kind="stable")       # each cluster's pairs in order
+    _, first, size = np.unique(label[by_label], return_index=True, return_counts=True)
+    for s0, n in zip(first.tolist(), size.tolist(), strict=True):
+        sel = by_label[s0:s0 + n]
+        if n == 1:      # the pair, or a new object: the cheaper first (the pair on a tie)
             p = int(sel[0])
-            opts = np.array([[int(ti[p])], [-1]], dtype=np.intp)
-            cst = np.array([float(cost[p]), 0.0])
-            order = np.argsort(cst, kind="stable")[:k]
-            lists_assign.append(opts[order])
-            lists_cost.append(cst[order])
+            c_p = float(cost[p])
+            pair_first = c_p <= 0.0          # (argsort puts a NaN last)
+            opts = np.array([[int(ti[p])], [-1]] if pair_first else [[-1], [int(ti[p])]],
+                            dtype=np.intp)[:k]
+            lists_assign.append(opts)
+            lists_cost.append(np.array([c_p, 0.0] if pair_first else [0.0, c_p])[:k])
             lists_dets.append(np.array([int(dj[p])], dtype=np.intp))
             continue
         ut, uti = np.unique(ti[sel], return_inverse=True)
