@@ -164,7 +164,8 @@ def test_one_target_in_clutter_is_pda_and_the_bernoulli_filter(r0: float, per_se
     p_D, lam = 0.85, 0.01
     # p_D and lambda as the lidar's own (sensor_detection_probability, ...) or as everyone's
     given = (dict(detection_probability=0.5, clutter_density=1.0,
-                  sensor_detection_probability={"lidar": p_D}, sensor_clutter_density={"lidar": lam})
+                  sensor_detection_probability={"lidar": p_D},
+                  sensor_clutter_density={"lidar": lam})
              if per_sensor else dict(detection_probability=p_D, clutter_density=lam))
     trk = small_pmbm(survival_probability=1.0, birth_weight=1e-12, gate_probability=1 - 1e-15,
                      hypothesis_threshold=0.0, max_hypotheses=50, **given)
