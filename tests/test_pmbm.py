@@ -114,6 +114,11 @@ def test_k_best_sums_of_many_short_lists_with_ties(k: int) -> None:
     assert len({tuple(p) for p in picks.tolist()}) == k
 
 
+def test_k_best_sums_of_none_is_empty() -> None:
+    picks, sums = k_best_sums([np.array([0.0, 1.0]), np.array([2.0])], 0)
+    assert picks.shape == (0, 2) and sums.shape == (0,)
+
+
 # ---------------------------------------------------------------- reductions
 
 

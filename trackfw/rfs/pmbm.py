@@ -121,9 +121,11 @@ def k_best_sums(costs: list[Array], k: int) -> tuple[NDArray[np.intp], Array]:
     """The ``k`` smallest sums picking one entry of each sorted list ``costs[c]``.
 
     Returns the picks (k', C) and their sums (k',), smallest first (a heap over the
-    index vectors, each popped vector pushing its ``C`` successors).
+    index vectors, each popped vector pushing its successors; none for ``k < 1``).
     """
     C = len(costs)
+    if k < 1:
+        return np.zeros((0, C), dtype=np.intp), np.zeros(0)
     base = float(sum(c[0] for c in costs))
     # Only lists whose first step is among the k smallest (ties included) can leave their
     # first entry in the k best: a step larger than that has k + 1 sums below it (the
