@@ -247,20 +247,23 @@ def expand_hypotheses(A: NDArray[np.intp], log_w: Array, n_best: int, gated: NDA
         assign, total = k_best_assignments(cols.size, M, ti.astype(np.intp),
                                            dj.astype(np.intp), cost, k)
         base = float(l_miss[h].sum() + l_new.sum())
-        for s in range(assign.shape[0]):
-            row = np.full(n_T + M, -1, dtype=np.intp)
-            row[cols] = h                                  # missed children: rows 0..H-1
-            det = np.flatnonzero(assign[s] >= 0)
-            tr = assign[s, det]
-            row[cols[tr]] = H + pair_of[h[tr], det]        # detected children
-            newborn = np.flatnonzero(assign[s] < 0)
-            row[n_T + newborn] = H + n_pairs + newborn     # new tracks
-            new_A.append(row)
-            new_log_w.append(float(log_w[a]) + base - float(total[s]))
-            new_assign.append(assign[s] >= 0)
-    G = len(new_A)
-    return (np.array(new_A, dtype=np.intp).reshape(G, n_T + M), np.array(new_log_w),
-            np.array(new_assign, dtype=bool).reshape(G, M))
+        S = assign.shape[0]
+        rows = np.full((S, n_T + M), -1, dtype=np.intp)
+        rows[:, cols] = h                                  # missed children: rows 0..H-1
+        on = assign >= 0
+        s_det, det = np.nonzero(on)
+        tr = assign[s_det, det]
+        rows[s_det, cols[tr]] = H + pair_of[h[tr], det]    # detected children
+        s_new, newborn = np.nonzero(~on)
+        rows[s_new, n_T + newborn] = H + n_pairs + newborn  # new tracks
+        new_A.append(rows)
+        new_log_w.append([float(log_w[a]) + base - float(t) for t in total])
+        new_assign.append(on)
+    if not new_A:
+        return (np.zeros((0, n_T + M), dtype=np.intp), np.zeros(0),
+                np.zeros((0, M), dtype=bool))
+    return (np.concatenate(new_A), np.array([w for ws in new_log_w for w in ws]),
+            np.concatenate(new_assign))
 
 
 def reduce_hypotheses(A: NDArray[np.intp], log_w: Array, alive: NDArray[np.bool_],
