@@ -386,15 +386,6 @@ def test_duplicated_deletes_the_younger_of_two_close_tracks() -> None:
     A = np.array([[0, 1, 3], [2, -1, 3]], np.intp)      # columns: tracks 7, 8, 9
     assert duplicated(t, every, float(chi2.ppf(0.99, 4)), A).tolist() == [
         True, False, False, False]
-    # lost leaves (no detection for report_coast_s): two lost ones are not duplicates; a
-    # lost one beside one detected recently still is
-    gamma = float(chi2.ppf(0.99, 4))
-    assert duplicated(t, every, gamma, A, np.array([True, True, False, False])).tolist() == [
-        False, False, False, False]
-    assert duplicated(t, every, gamma, A, np.array([True, False, False, False])).tolist() == [
-        True, False, False, False]
-    assert duplicated(t, every, gamma, None, np.array([True, True, False, False])).tolist() == [
-        False, False, True, False]
 
 
 def test_duplicate_gate_removes_a_second_confirmed_track_on_one_target() -> None:

@@ -32,8 +32,7 @@ report_coast_s: 0.89           # output a confirmed track only within this long 
 birth_gate_probability: 0.99   # no new track from a detection inside this position gate of a
 birth_gate_max_m: 9.34         # confirmed track (and this near it): tracker=best's birth gate
 duplicate_gate_probability: 0.99  # of two confirmed tracks this close on x, y, vx, vy, the
-                                  # younger's hypothesis is deleted (not of two both lost:
-                                  # undetected for report_coast_s)
+                                  # younger's hypothesis is deleted
 ego:
   _target_: trackfw.ego.ExactEgoCompensation
 motion:                        # tracker=best's (conf/tracker/best_white.yaml)

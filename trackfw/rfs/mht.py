@@ -48,7 +48,7 @@ models; docs/association.md):
   takes it);
 - **duplicate deletion** (``duplicate_gate_probability``): of two confirmed leaves of
   different tracks inside a 4-dof gate of each other, the younger track's is deleted
-  (:func:`duplicated`; with ``report_coast_s``, not when neither was detected within it);
+  (:func:`duplicated`);
 - **re-identification** (``reidentify_probability``): a track of the best hypothesis
   confirmed in this frame takes the identity of a lost one (tracker=best's rule,
   :func:`~trackfw.management.m_of_n.reidentified_pairs`);
@@ -280,10 +280,8 @@ class TrackOrientedMHT(DeferredDecisionTracker):
                 frame.t - children.last_hit_t > self.tentative_max_coast_s)
         dead[n_child - M:] |= no_birth
         if self.duplicate_gate_probability is not None:
-            lost = (None if self.report_coast_s is None
-                    else frame.t - children.last_hit_t > self.report_coast_s)
             dead |= duplicated(children, ~dead & (status == CONFIRMED),
-                               chi2_threshold(self.duplicate_gate_probability, 4), A, lost)
+                               chi2_threshold(self.duplicate_gate_probability, 4), A)
         A = np.where((A >= 0) & ~dead[np.maximum(A, 0)], A, -1)
         log_w = np.where(A >= 0, score[np.maximum(A, 0)], 0.0).sum(axis=1)
         if self.n_scan and A.shape[0] > 1:
@@ -355,8 +353,7 @@ class TrackOrientedMHT(DeferredDecisionTracker):
 
 
 def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_], gamma: float,
-               A: NDArray[np.intp] | None = None, lost: NDArray[np.bool_] | None = None
-               ) -> NDArray[np.bool_]:
+               A: NDArray[np.intp] | None = None) -> NDArray[np.bool_]:
     """(H,) the leaves that duplicate an older track's: among the ``candidate`` leaves,
     those within ``d^2 = e^T (P_a + P_b)^-1 e <= gamma`` on ``x, y, vx, vy`` (state rows
     0-3) of a leaf of another track born earlier (ties: the lower track id is older)
@@ -364,11 +361,6 @@ def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_], gamma: float,
     with it: two tracks of different hypotheses on one object are alternatives, not
     duplicates (deleting one of them could leave its hypothesis without the object; on
     the seed-1 drives GOSPA 2.267 -> 2.251 on the highway, 1.888 -> 1.870 on the bend).
-    With ``lost`` (H,) bool (the MHT: no detection for ``report_coast_s``), two lost
-    leaves are not duplicates: two objects that left the coverage coast until their
-    growing covariances gate each other, and deleting one lost the object's identity
-    when it came back (seed-1 bend: switches 4.9 -> 1.6 a minute, IDF1 0.9906 -> 0.9917,
-    HOTA 0.9032 -> 0.9039; the highway unchanged).
 
     A long-coasting track's wide covariance takes in a new track on its object: the new
     one goes and the old identity stays, and the birth gate then gives the object's
@@ -385,8 +377,6 @@ def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_], gamma: float,
     a, b = idx[a], idx[b]
     other = leaves.track_id[a] != leaves.track_id[b]
     a, b = a[other], b[other]
-    if lost is not None:
-        a, b = a[~(lost[a] & lost[b])], b[~(lost[a] & lost[b])]
     if not a.size:
         return out
     # the position part first (closed form): the 4-dof d^2 is at least its 2-dof
