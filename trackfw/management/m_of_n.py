@@ -284,14 +284,18 @@ def position_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: n
     rows 0 and 1), and ``|e| <= max_m`` when given. The 2 x 2 inverse in closed form, as
     the compiled cycle computes it."""
     e = x_birth[:, None, :2] - x[None, :, :2]
-    S = P_birth[:, None, :2, :2] + P[None, :, :2, :2]
-    a, b, c = S[..., 0, 0], S[..., 0, 1], S[..., 1, 1]
-    d2 = (c * e[..., 0] ** 2 - 2.0 * b * e[..., 0] * e[..., 1] + a * e[..., 1] ** 2) / (
-        a * c - b * b)
-    near = d2 <= gamma
+    near = position_d2(e, P_birth[:, None, :2, :2] + P[None, :, :2, :2]) <= gamma
     if max_m is not None:
         near &= (e ** 2).sum(axis=2) <= max_m * max_m
     return np.asarray(near)
+
+
+def position_d2(e: np.ndarray, S: np.ndarray) -> np.ndarray:
+    """``e^T S^-1 e`` of position differences ``e`` (..., 2) and their symmetric
+    covariances ``S`` (..., 2, 2), the 2 x 2 inverse in closed form."""
+    a, b, c = S[..., 0, 0], S[..., 0, 1], S[..., 1, 1]
+    return np.asarray((c * e[..., 0] ** 2 - 2.0 * b * e[..., 0] * e[..., 1]
+                       + a * e[..., 1] ** 2) / (a * c - b * b))
 
 
 def reidentified(tracks: TrackTable, new: np.ndarray, lost: np.ndarray, gamma: float,

@@ -79,7 +79,7 @@ from trackfw.errors import ConfigError
 from trackfw.frames import SensorFrame
 from trackfw.gating.chi2 import chi2_threshold
 from trackfw.kalman import Array
-from trackfw.management.m_of_n import birth_gated, reidentified_pairs
+from trackfw.management.m_of_n import birth_gated, position_d2, reidentified_pairs
 from trackfw.motion import PredictedMeasurement
 from trackfw.rfs.base import DeferredDecisionTracker
 from trackfw.rfs.pmbm import expand_hypotheses, gains, innovations, reduce_hypotheses
@@ -381,12 +381,9 @@ def duplicated(leaves: TrackTable, candidate: NDArray[np.bool_], gamma: float,
         return out
     # the position part first (closed form): the 4-dof d^2 is at least its 2-dof
     # marginal's, so a pair outside the gate on x, y is outside it on x, y, vx, vy
-    e = leaves.x[a, :2] - leaves.x[b, :2]
-    S = leaves.P[a, :2, :2] + leaves.P[b, :2, :2]
-    det = S[:, 0, 0] * S[:, 1, 1] - S[:, 0, 1] * S[:, 1, 0]
-    d2_xy = (S[:, 1, 1] * e[:, 0] ** 2 - (S[:, 0, 1] + S[:, 1, 0]) * e[:, 0] * e[:, 1]
-             + S[:, 0, 0] * e[:, 1] ** 2) / det
-    a, b = a[d2_xy <= gamma], b[d2_xy <= gamma]
+    near = position_d2(leaves.x[a, :2] - leaves.x[b, :2],
+                       leaves.P[a, :2, :2] + leaves.P[b, :2, :2]) <= gamma
+    a, b = a[near], b[near]
     if A is not None and a.size:     # only two tracks of one global hypothesis
         g, _ = np.nonzero(A >= 0)
         member = np.zeros((leaves.N, A.shape[0]), dtype=bool)
