@@ -83,9 +83,12 @@ class FrameErrors:
         ``angular``, its across column times the range ``|s_xy|``: an angle's effect)."""
         if not self.line_of_sight:
             return self.B
-        az = np.arctan2(s[:, 1], s[:, 0])
-        c, sn = np.cos(az), np.sin(az)
-        r = np.hypot(s[:, 0], s[:, 1]) if self.angular else 1.0
+        rxy = np.hypot(s[:, 0], s[:, 1])   # (cos, sin) of the azimuth: (x, y) / |xy|
+        at_origin = rxy == 0.0             # (azimuth 0 at the origin, as arctan2's)
+        safe = np.where(at_origin, 1.0, rxy)
+        c = np.where(at_origin, 1.0, s[:, 0] / safe)
+        sn = np.where(at_origin, 0.0, s[:, 1] / safe)
+        r = rxy if self.angular else 1.0
         out = np.repeat(self.B[None], s.shape[0], axis=0)
         for ja, jc, rx, ry in self.line_of_sight:
             out[:, rx, ja], out[:, ry, ja] = c, sn          # along: (cos, sin)

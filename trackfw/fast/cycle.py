@@ -106,6 +106,7 @@ from trackfw.fast.stages import (
     apply_ego_rows,
     combine,
     ego_map,
+    error_laws,
     error_matrix,
     imm_predict_rows,
     lane_errors_per_track,
@@ -422,6 +423,90 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
             PU[o, b, a] = v
 
 
+@njit(inline="always")
+def _joseph4_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
+                  Pxz: np.ndarray, io: int, Rd: np.ndarray, Hc: np.ndarray, Hv: np.ndarray,
+                  n: int, XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
+    """:func:`_joseph_body` for four measured columns, the diagonal noise ``Rd`` and ``H``
+    by its row entries (``h_rows``): the same operations in the same order, with what
+    each loop reads again and again (the factor of ``S``, a row of ``K``, ``H``) held in
+    scalars. The compiler cannot tell that the scratch ``W`` does not overlap the arrays
+    it reads, so it would load them again after every write."""
+    # S = Pzz + R = L L^T
+    s00 = Pzz[io, 0, 0] + Rd[0]
+    l00 = math.sqrt(s00) if s00 > 0.0 else math.nan
+    q0 = 1.0 / l00
+    l10 = (Pzz[io, 1, 0] + 0.0) * q0
+    s11 = Pzz[io, 1, 1] + Rd[1] - l10 * l10
+    l11 = math.sqrt(s11) if s11 > 0.0 else math.nan
+    q1 = 1.0 / l11
+    l20 = (Pzz[io, 2, 0] + 0.0) * q0
+    l21 = (Pzz[io, 2, 1] + 0.0 - l20 * l10) * q1
+    s22 = Pzz[io, 2, 2] + Rd[2] - l20 * l20 - l21 * l21
+    l22 = math.sqrt(s22) if s22 > 0.0 else math.nan
+    q2 = 1.0 / l22
+    l30 = (Pzz[io, 3, 0] + 0.0) * q0
+    l31 = (Pzz[io, 3, 1] + 0.0 - l30 * l10) * q1
+    l32 = (Pzz[io, 3, 2] + 0.0 - l30 * l20 - l31 * l21) * q2
+    s33 = Pzz[io, 3, 3] + Rd[3] - l30 * l30 - l31 * l31 - l32 * l32
+    l33 = math.sqrt(s33) if s33 > 0.0 else math.nan
+    q3 = 1.0 / l33
+    W[0, 0, 0], W[0, 1, 0], W[0, 1, 1] = l00, l10, l11
+    W[0, 2, 0], W[0, 2, 1], W[0, 2, 2] = l20, l21, l22
+    W[0, 3, 0], W[0, 3, 1], W[0, 3, 2], W[0, 3, 3] = l30, l31, l32, l33
+    W[4, 0, 0], W[4, 0, 1], W[4, 0, 2], W[4, 0, 3] = q0, q1, q2, q3
+    y0, y1, y2, y3 = y[0], y[1], y[2], y[3]
+    for r_ in range(n):         # K = Pxz S^-1: L w = Pxz^T's column, then L^T k = w
+        w0 = Pxz[io, r_, 0] * q0
+        w1 = (Pxz[io, r_, 1] - l10 * w0) * q1
+        w2 = (Pxz[io, r_, 2] - l20 * w0 - l21 * w1) * q2
+        w3 = (Pxz[io, r_, 3] - l30 * w0 - l31 * w1 - l32 * w2) * q3
+        k3 = w3 * q3
+        k2 = (w2 - l32 * k3) * q2
+        k1 = (w1 - l21 * k2 - l31 * k3) * q1
+        k0 = (w0 - l10 * k1 - l20 * k2 - l30 * k3) * q0
+        W[1, r_, 0], W[1, r_, 1], W[1, r_, 2], W[1, r_, 3] = k0, k1, k2, k3
+        XU[o, r_] = X[i, r_] + (0.0 + k0 * y0 + k1 * y1 + k2 * y2 + k3 * y3)
+    for a in range(n):          # B = P - K Pxz^T
+        k0, k1, k2, k3 = W[1, a, 0], W[1, a, 1], W[1, a, 2], W[1, a, 3]
+        for c in range(n):
+            W[2, a, c] = P[i, a, c] - (0.0 + k0 * Pxz[io, c, 0] + k1 * Pxz[io, c, 1]
+                                       + k2 * Pxz[io, c, 2] + k3 * Pxz[io, c, 3])
+    c00, c01, c10, c11 = Hc[0, 0], Hc[0, 1], Hc[1, 0], Hc[1, 1]
+    c20, c21, c30, c31 = Hc[2, 0], Hc[2, 1], Hc[3, 0], Hc[3, 1]
+    v00, v01, v10, v11 = Hv[0, 0], Hv[0, 1], Hv[1, 0], Hv[1, 1]
+    v20, v21, v30, v31 = Hv[2, 0], Hv[2, 1], Hv[3, 0], Hv[3, 1]
+    r0, r1, r2, r3 = Rd[0], Rd[1], Rd[2], Rd[3]
+    for a in range(n):          # D = B H^T - K R
+        d0 = 0.0 + W[2, a, c00] * v00
+        if c01 >= 0:
+            d0 += W[2, a, c01] * v01
+        d1 = 0.0 + W[2, a, c10] * v10
+        if c11 >= 0:
+            d1 += W[2, a, c11] * v11
+        d2 = 0.0 + W[2, a, c20] * v20
+        if c21 >= 0:
+            d2 += W[2, a, c21] * v21
+        d3 = 0.0 + W[2, a, c30] * v30
+        if c31 >= 0:
+            d3 += W[2, a, c31] * v31
+        W[3, a, 0] = d0 - W[1, a, 0] * r0
+        W[3, a, 1] = d1 - W[1, a, 1] * r1
+        W[3, a, 2] = d2 - W[1, a, 2] * r2
+        W[3, a, 3] = d3 - W[1, a, 3] * r3
+    for a in range(n):          # B - D K^T, symmetrised
+        da0, da1, da2, da3 = W[3, a, 0], W[3, a, 1], W[3, a, 2], W[3, a, 3]
+        ka0, ka1, ka2, ka3 = W[1, a, 0], W[1, a, 1], W[1, a, 2], W[1, a, 3]
+        for b in range(a, n):
+            v = W[2, a, b] - (0.0 + da0 * W[1, b, 0] + da1 * W[1, b, 1]
+                              + da2 * W[1, b, 2] + da3 * W[1, b, 3])
+            if b > a:
+                v = 0.5 * (v + (W[2, b, a] - (0.0 + W[3, b, 0] * ka0 + W[3, b, 1] * ka1
+                                               + W[3, b, 2] * ka2 + W[3, b, 3] * ka3)))
+            PU[o, a, b] = v
+            PU[o, b, a] = v
+
+
 @njit(refcounts=False)
 def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
             Pxz: np.ndarray, io: int, Rd: np.ndarray, Rn: np.ndarray, ir: int, full: bool,
@@ -431,7 +516,8 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
     sensor noise) the matrix ``Rn[ir]``: an IMM mode's update (a lone model's are
     :func:`_joseph_rows`), with constant loop bounds for 7 and 5 states (tracker=best,
     tracker=best_white) and 4 measured columns, which the compiler unrolls (each size
-    unrolled costs its own compilation)."""
+    unrolled costs its own compilation), by :func:`_joseph4_body` when ``H`` is given by
+    its row entries and ``R`` is diagonal (a lidar's)."""
     if full:
         if n == 7 and m == 4:
             _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, 7, 4,
@@ -442,6 +528,10 @@ def _joseph(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray
         else:
             _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, True, Hf, Hc, Hv, h_rows, n, m,
                          XU, PU, o, W)
+    elif n == 7 and m == 4 and h_rows:
+        _joseph4_body(X, P, i, y, Pzz, Pxz, io, Rd, Hc, Hv, 7, XU, PU, o, W)
+    elif n == 5 and m == 4 and h_rows:
+        _joseph4_body(X, P, i, y, Pzz, Pxz, io, Rd, Hc, Hv, 5, XU, PU, o, W)
     elif n == 7 and m == 4:
         _joseph_body(X, P, i, y, Pzz, Pxz, io, Rd, Rn, ir, False, Hf, Hc, Hv, h_rows, 7, 4,
                      XU, PU, o, W)
@@ -1438,10 +1528,6 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Te = _fw(ws, of, (n, n))
     shift = _fw(ws, of, (n,))
     has_ego = ego_map(ci, n, speed, yaw, dt, Te, shift)
-    Tc = _iw(wi, oi, (n, 2))
-    Tv = _fw(ws, of, (n, 2))
-    if has_ego:
-        row_entries(Te, n, n, Tc, Tv)
     unmodelled = cf[CF_UNMODELLED_VAR]
     Pi = _fw(ws, of, (R1, R1))
     for a in range(r):
@@ -1450,12 +1536,13 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     D = ci[CI_ERR_D]    # the sensors' error states in the state
     Fj = _fw(ws, of, (SCRATCH, SCRATCH))
     ea = _fw(ws, of, (2, MAX_ERR))
+    error_laws(ci, cf, dt, ea)   # (a, q) of each error state over dt, once a frame
     lone_cv = (not imm and ci[CI_MODELS] == MOTION_CV and n == 4 and ci[CI_MODELS + 3] == 0
                and ci[CI_MODELS + 4] == 1 and ci[CI_MODELS + 5] == 2
                and ci[CI_MODELS + 6] == 3)
     if imm:
         imm_predict_rows(ci, cf, Fin, N, r, n, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0, wmix,
-                         unmodelled, has_ego, Tc, Tv, shift, X, P, S, Fj, ea)
+                         unmodelled, has_ego, Te, shift, X, P, S, Fj, ea)
     for i in range(0 if lone_cv or imm else N):   # a lone model (CV: below, at once)
         for a in range(n):
             X0[0, a] = Fin[i, a]
@@ -1468,7 +1555,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                            Fj if ci[CI_MODELS] == MOTION_CT else Fm[0],
                            X0, P0, MX, MP, i, ea)
         if has_ego:
-            apply_ego(Tc, Tv, shift, MX, MP, i, np.int64(0), n, S)
+            apply_ego(ci, Te, shift, MX, MP, i, np.int64(0), n)
         for a in range(n):
             X[i, a] = MX[i, 0, a]
             for b in range(n):
@@ -1476,7 +1563,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     if lone_cv:
         predict_cv_packed(Fin, N, dt, Qm, X, P, S)
         if has_ego:
-            apply_ego_rows(Tc, Tv, shift, X, P, MX, MP, N, n, S)
+            apply_ego_rows(ci, Te, shift, X, P, MX, MP, N, n)
     # -- measurement prediction --------------------------------------------------------
     Hf = _fw(ws, of, (m, n))
     zc = _fw(ws, of, (m,))

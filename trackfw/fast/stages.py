@@ -227,7 +227,10 @@ def _predict_ct(ci: np.ndarray, j: int, dt: float, Qm: np.ndarray, X0: np.ndarra
     vx, vy, w = S[3, 0, 2], S[3, 0, 3], S[3, 0, 4]
     u = w * dt
     sinc, cosc, dsinc, dcosc = turn_coefficients(u)
-    c, s = math.cos(u), math.sin(u)
+    if abs(u) < _SERIES_BELOW:  # sin u = u sinc(u), cos u = 1 - u cosc(u) (their series)
+        c, s = 1.0 - u * cosc, u * sinc
+    else:
+        c, s = math.cos(u), math.sin(u)
     f02, f03 = dt * sinc, -dt * cosc
     f12, f13 = dt * cosc, dt * sinc
     f04 = dt * dt * (dsinc * vx - dcosc * vy)
@@ -315,53 +318,65 @@ def ego_map(ci: np.ndarray, n: int, speed: float, yaw: float, dt: float, T: np.n
 
 
 @njit(inline="always")
-def _apply_ego_body(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
-              MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
-    """:func:`apply_ego`'s arithmetic."""
+def _apply_ego_body(ci: np.ndarray, T: np.ndarray, shift: np.ndarray, MX: np.ndarray,
+                    MP: np.ndarray, i: int, j: int, n: int) -> None:
+    """:func:`apply_ego`'s arithmetic, in place: ``T`` is the identity but for the planar
+    rotations of :func:`ego_map`'s pairs, so ``T P`` changes only each pair's two rows and
+    ``(T P) T^T`` its two columns. The dense products' sums with their zero terms left
+    out, in their order (the same numbers as the products of the whole ``T``), then
+    symmetrised."""
     for a in range(n):
-        acc = (MX[i, j, Tc[a, 0]] - shift[Tc[a, 0]]) * Tv[a, 0]
-        if Tc[a, 1] >= 0:
-            acc += (MX[i, j, Tc[a, 1]] - shift[Tc[a, 1]]) * Tv[a, 1]
-        S[3, 0, a] = acc
-    for a in range(n):          # T P
-        for b in range(n):
-            acc = Tv[a, 0] * MP[i, j, Tc[a, 0], b]
-            if Tc[a, 1] >= 0:
-                acc += Tv[a, 1] * MP[i, j, Tc[a, 1], b]
-            S[2, a, b] = acc
-    for a in range(n):          # (T P) T^T
-        MX[i, j, a] = S[3, 0, a]
-        for b in range(n):
-            acc = S[2, a, Tc[b, 0]] * Tv[b, 0]
-            if Tc[b, 1] >= 0:
-                acc += S[2, a, Tc[b, 1]] * Tv[b, 1]
-            S[0, a, b] = acc
+        MX[i, j, a] = MX[i, j, a] - shift[a]
+    for p in range(3):          # x = T (x - shift), then the rows of T P
+        u, v = ci[CI_PAIRS + 2 * p], ci[CI_PAIRS + 2 * p + 1]
+        if u < 0 or v < 0:
+            continue
+        a, b = min(u, v), max(u, v)
+        taa, tab, tba, tbb = T[a, a], T[a, b], T[b, a], T[b, b]
+        xa, xb = MX[i, j, a], MX[i, j, b]
+        MX[i, j, a] = xa * taa + xb * tab
+        MX[i, j, b] = xa * tba + xb * tbb
+        for c in range(n):
+            pa, pb = MP[i, j, a, c], MP[i, j, b, c]
+            MP[i, j, a, c] = taa * pa + tab * pb
+            MP[i, j, b, c] = tba * pa + tbb * pb
+    for p in range(3):          # the columns of (T P) T^T
+        u, v = ci[CI_PAIRS + 2 * p], ci[CI_PAIRS + 2 * p + 1]
+        if u < 0 or v < 0:
+            continue
+        a, b = min(u, v), max(u, v)
+        taa, tab, tba, tbb = T[a, a], T[a, b], T[b, a], T[b, b]
+        for c in range(n):
+            pa, pb = MP[i, j, c, a], MP[i, j, c, b]
+            MP[i, j, c, a] = pa * taa + pb * tab
+            MP[i, j, c, b] = pa * tba + pb * tbb
     for a in range(n):
-        for b in range(n):
-            MP[i, j, a, b] = 0.5 * (S[0, a, b] + S[0, b, a])
+        for b in range(a + 1, n):
+            v_ = 0.5 * (MP[i, j, a, b] + MP[i, j, b, a])
+            MP[i, j, a, b] = v_
+            MP[i, j, b, a] = v_
 
 
 @njit(refcounts=False)
-def apply_ego(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, MX: np.ndarray,
-              MP: np.ndarray, i: int, j: int, n: int, S: np.ndarray) -> None:
+def apply_ego(ci: np.ndarray, T: np.ndarray, shift: np.ndarray, MX: np.ndarray,
+              MP: np.ndarray, i: int, j: int, n: int) -> None:
     """``x = T (x - shift)``, ``P = sym(T P T^T)`` in place on ``MX[i, j], MP[i, j]``,
-    with ``T`` as its row entries (:func:`row_entries`); constant loop bounds for states of
-    4, 5 and 7 components (the compiler unrolls them; 7: CT with two sensor error
-    states, tracker=best)."""
+    with ``T, shift`` of :func:`ego_map`; constant loop bounds for states of 4, 5 and 7
+    components (the compiler unrolls them; 7: CT with two sensor error states,
+    tracker=best)."""
     if n == 4:
-        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 4, S)
+        _apply_ego_body(ci, T, shift, MX, MP, i, j, 4)
     elif n == 5:
-        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 5, S)
+        _apply_ego_body(ci, T, shift, MX, MP, i, j, 5)
     elif n == 7:
-        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, 7, S)
+        _apply_ego_body(ci, T, shift, MX, MP, i, j, 7)
     else:
-        _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, n, S)
+        _apply_ego_body(ci, T, shift, MX, MP, i, j, n)
 
 
 @njit(refcounts=False)
-def apply_ego_rows(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, X: np.ndarray,
-                   P: np.ndarray, MX: np.ndarray, MP: np.ndarray, N: int, n: int,
-                   S: np.ndarray) -> None:
+def apply_ego_rows(ci: np.ndarray, T: np.ndarray, shift: np.ndarray, X: np.ndarray,
+                   P: np.ndarray, MX: np.ndarray, MP: np.ndarray, N: int, n: int) -> None:
     """:func:`apply_ego` of every track's ``X[i], P[i]`` in place (through ``MX[i, 0],
     MP[i, 0]``, as the cycle of a lone model does), in one call (constant loop bounds
     for 4 components)."""
@@ -371,9 +386,9 @@ def apply_ego_rows(Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray, X: np.ndar
             for b in range(n):
                 MP[i, 0, a, b] = P[i, a, b]
         if n == 4:
-            _apply_ego_body(Tc, Tv, shift, MX, MP, i, 0, 4, S)
+            _apply_ego_body(ci, T, shift, MX, MP, i, 0, 4)
         else:
-            _apply_ego_body(Tc, Tv, shift, MX, MP, i, 0, n, S)
+            _apply_ego_body(ci, T, shift, MX, MP, i, 0, n)
         for a in range(n):
             X[i, a] = MX[i, 0, a]
             for b in range(n):
@@ -472,9 +487,8 @@ def imm_predict_rows(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, N: int, r:
                      n: int, dt: float, Fm: np.ndarray, Qm: np.ndarray, Pi: np.ndarray,
                      MU: np.ndarray, MX: np.ndarray, MP: np.ndarray, C: np.ndarray,
                      X0: np.ndarray, P0: np.ndarray, w: np.ndarray, unmodelled_var: float,
-                     has_ego: bool, Tc: np.ndarray, Tv: np.ndarray, shift: np.ndarray,
-                     X: np.ndarray, P: np.ndarray, S: np.ndarray, Fj: np.ndarray,
-                     ea: np.ndarray) -> None:
+                     has_ego: bool, T: np.ndarray, shift: np.ndarray, X: np.ndarray,
+                     P: np.ndarray, S: np.ndarray, Fj: np.ndarray, ea: np.ndarray) -> None:
     """The IMM's prediction of every track of the packed rows ``Fin``: its modes and
     probabilities into ``MX[i], MP[i], MU[i]``, mixing (``C[i]``: the predicted model
     probabilities), each model's prediction (with the error states) and the ego map in
@@ -488,17 +502,17 @@ def imm_predict_rows(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, N: int, r:
     if r == 2 and n == 7:
         for i in range(N):
             _imm_predict_track(ci, cf, Fin, i, 2, 7, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
-                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               w, unmodelled_var, has_ego, T, shift, X, P, S, Fj, ea,
                                True)
     elif r == 2 and n == 5:
         for i in range(N):
             _imm_predict_track(ci, cf, Fin, i, 2, 5, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
-                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               w, unmodelled_var, has_ego, T, shift, X, P, S, Fj, ea,
                                True)
     else:
         for i in range(N):
             _imm_predict_track(ci, cf, Fin, i, r, n, dt, Fm, Qm, Pi, MU, MX, MP, C, X0, P0,
-                               w, unmodelled_var, has_ego, Tc, Tv, shift, X, P, S, Fj, ea,
+                               w, unmodelled_var, has_ego, T, shift, X, P, S, Fj, ea,
                                False)
 
 
@@ -507,8 +521,8 @@ def _imm_predict_track(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, i: int, 
                        n: int, dt: float, Fm: np.ndarray, Qm: np.ndarray, Pi: np.ndarray,
                        MU: np.ndarray, MX: np.ndarray, MP: np.ndarray, C: np.ndarray,
                        X0: np.ndarray, P0: np.ndarray, w: np.ndarray,
-                       unmodelled_var: float, has_ego: bool, Tc: np.ndarray,
-                       Tv: np.ndarray, shift: np.ndarray, X: np.ndarray, P: np.ndarray,
+                       unmodelled_var: float, has_ego: bool, T: np.ndarray,
+                       shift: np.ndarray, X: np.ndarray, P: np.ndarray,
                        S: np.ndarray, Fj: np.ndarray, ea: np.ndarray, inlined: bool) -> None:
     """:func:`imm_predict_rows` of track ``i`` (``inlined``: the stages' bodies inlined,
     ``r`` and ``n`` constants)."""
@@ -516,17 +530,19 @@ def _imm_predict_track(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, i: int, 
     o_mx = n + nn + 2
     o_mp = o_mx + r * n
     o_mu = o_mp + r * nn
-    for j in range(r):
-        MU[i, j] = Fin[i, o_mu + j]
-        for a in range(n):
-            MX[i, j, a] = Fin[i, o_mx + j * n + a]
-            for b in range(n):
-                MP[i, j, a, b] = Fin[i, o_mp + j * nn + a * n + b]
-    if inlined:
-        _mix_weights(MU, Pi, i, r, C, w)
-        for j in range(r):
-            _combine_body(w, j, MX, MP, i, r, n, X0, P0, j)
+    if inlined and r == 2:      # mixed from the packed row itself (the modes are
+        MU[i, 0] = Fin[i, o_mu]     # predicted anew into MX[i], MP[i] below)
+        MU[i, 1] = Fin[i, o_mu + 1]
+        _mix_weights(MU, Pi, i, 2, C, w)
+        for j in range(2):
+            _mix2_packed(Fin, i, o_mx, o_mp, n, w[j, 0], w[j, 1], X0, P0, j)
     else:
+        for j in range(r):
+            MU[i, j] = Fin[i, o_mu + j]
+            for a in range(n):
+                MX[i, j, a] = Fin[i, o_mx + j * n + a]
+                for b in range(n):
+                    MP[i, j, a, b] = Fin[i, o_mp + j * nn + a * n + b]
         mix(MU, Pi, MX, MP, i, r, n, C, X0, P0, w)
     D = ci[CI_ERR_D]
     for j in range(r):
@@ -551,9 +567,9 @@ def _imm_predict_track(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, i: int, 
                 predict_errors(ci, cf, j, dt, Fm[j], X0, P0, MX, MP, i, ea)
         if has_ego:
             if inlined:
-                _apply_ego_body(Tc, Tv, shift, MX, MP, i, j, n, S)
+                _apply_ego_body(ci, T, shift, MX, MP, i, j, n)
             else:
-                apply_ego(Tc, Tv, shift, MX, MP, i, j, n, S)
+                apply_ego(ci, T, shift, MX, MP, i, j, n)
     if inlined:
         _combine_body(C, i, MX, MP, i, r, n, X, P, i)
     else:
@@ -561,9 +577,45 @@ def _imm_predict_track(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, i: int, 
 
 
 @njit(inline="always")
-def _combine_body(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int, n: int,
-            X: np.ndarray, P: np.ndarray, o: int) -> None:
-    """:func:`combine`'s arithmetic."""
+def _mix2_packed(Fin: np.ndarray, i: int, o_mx: int, o_mp: int, n: int, w0: float,
+                 w1: float, X0: np.ndarray, P0: np.ndarray, j: int) -> None:
+    """Two modes' moment-matched mixture with the weights ``w0, w1`` into ``X0[j],
+    P0[j]``, the modes read from the packed row ``Fin[i]`` (means at ``o_mx``,
+    covariances at ``o_mp``): :func:`_combine_body`'s closed form for two modes."""
+    nn = n * n
+    c = w0 * w1
+    for a in range(n):
+        X0[j, a] = w0 * Fin[i, o_mx + a] + w1 * Fin[i, o_mx + n + a]
+    for a in range(n):
+        da = c * (Fin[i, o_mx + a] - Fin[i, o_mx + n + a])
+        for b in range(a, n):
+            v = (w0 * Fin[i, o_mp + a * n + b] + w1 * Fin[i, o_mp + nn + a * n + b]
+                 + da * (Fin[i, o_mx + b] - Fin[i, o_mx + n + b]))
+            P0[j, a, b] = v
+            P0[j, b, a] = v
+
+
+@njit(inline="always")
+def _combine_body(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: int,
+                  n: int, X: np.ndarray, P: np.ndarray, o: int) -> None:
+    """:func:`combine`'s arithmetic. For two modes, the spread term in closed form: with
+    ``mu_0 + mu_1 = 1`` the deviations from the mean are ``mu_1 d`` and ``-mu_0 d``
+    (``d = x_0 - x_1``), so ``P = mu_0 P_0 + mu_1 P_1 + mu_0 mu_1 d d^T``, on the upper
+    triangle (the modes' covariances are symmetric) and mirrored: a third of the
+    general sum's operations, the same moments to rounding."""
+    if r == 2:
+        w0, w1 = MU[iu, 0], MU[iu, 1]
+        c = w0 * w1
+        for a in range(n):
+            X[o, a] = w0 * MX[i, 0, a] + w1 * MX[i, 1, a]
+        for a in range(n):
+            da = c * (MX[i, 0, a] - MX[i, 1, a])
+            for b in range(a, n):
+                v = (w0 * MP[i, 0, a, b] + w1 * MP[i, 1, a, b]
+                     + da * (MX[i, 0, b] - MX[i, 1, b]))
+                P[o, a, b] = v
+                P[o, b, a] = v
+        return
     for a in range(n):
         acc = 0.0
         for j in range(r):
@@ -776,6 +828,14 @@ def error_law(ci: np.ndarray, cf: np.ndarray, d: int, dt: float) -> tuple[float,
     return 1.0, cf[CF_ERR_Q + d] * dt
 
 
+@njit
+def error_laws(ci: np.ndarray, cf: np.ndarray, dt: float, ea: np.ndarray) -> None:
+    """Every error state's :func:`error_law` over ``dt`` into ``ea[0, d], ea[1, d]``: once
+    a frame, for :func:`predict_errors` of every track and mode (an exponential each)."""
+    for d in range(ci[CI_ERR_D]):
+        ea[0, d], ea[1, d] = error_law(ci, cf, d, dt)
+
+
 @njit(refcounts=False)
 def predict_errors(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndarray,
                    X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray, i: int,
@@ -783,7 +843,8 @@ def predict_errors(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndar
     """The error states' part of model ``j``'s prediction of ``X0[j], P0[j]`` into
     ``MX[i, j], MP[i, j]`` (``ErrorAugmented.predict``): ``e' = mu + a (e - mu)``,
     ``P_ee' = P_ee a a^T + diag(q)`` (symmetrised), ``P_ke' = F P_ke a`` with the model's
-    Jacobian ``F`` over its ``k`` components; ``ea`` (2, MAX_ERR) scratch."""
+    Jacobian ``F`` over its ``k`` components; ``ea`` (2, MAX_ERR): the laws ``(a, q)``
+    of :func:`error_laws` over ``dt``."""
     _predict_errors_body(ci, cf, j, dt, F, X0, P0, MX, MP, i, ea)
 
 
@@ -791,12 +852,13 @@ def predict_errors(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndar
 def _predict_errors_body(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: np.ndarray,
                          X0: np.ndarray, P0: np.ndarray, MX: np.ndarray, MP: np.ndarray,
                          i: int, ea: np.ndarray) -> None:
-    """:func:`predict_errors`' arithmetic."""
+    """:func:`predict_errors`' arithmetic; for models of 4 and 5 components (CV, CT) the
+    cross-covariance ``F P_ke`` in scalars, read before any of it is written (the
+    compiler cannot tell that ``MP`` does not overlap ``P0`` and ``F``, and would read
+    them again after each write), the same sums in the same order."""
     D = ci[CI_ERR_D]
     base = CI_MODELS + j * MODEL_INTS
     k = ci[base + 2]
-    for d in range(D):
-        ea[0, d], ea[1, d] = error_law(ci, cf, d, dt)
     for d in range(D):
         e = ci[CI_ERR_IDX + d]
         mu = cf[CF_ERR_MU + d]
@@ -805,11 +867,45 @@ def _predict_errors_body(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: n
             e2 = ci[CI_ERR_IDX + d2]
             MP[i, j, e, e2] = P0[j, e, e2] * (ea[0, d] * ea[0, d2]) + (
                 ea[1, d] if d == d2 else 0.0)
+        g = ea[0, d]
+        if k == 4:
+            i0, i1, i2, i3 = ci[base + 3], ci[base + 4], ci[base + 5], ci[base + 6]
+            p0, p1, p2, p3 = P0[j, i0, e], P0[j, i1, e], P0[j, i2, e], P0[j, i3, e]
+            v0 = (0.0 + F[0, 0] * p0 + F[0, 1] * p1 + F[0, 2] * p2 + F[0, 3] * p3) * g
+            v1 = (0.0 + F[1, 0] * p0 + F[1, 1] * p1 + F[1, 2] * p2 + F[1, 3] * p3) * g
+            v2 = (0.0 + F[2, 0] * p0 + F[2, 1] * p1 + F[2, 2] * p2 + F[2, 3] * p3) * g
+            v3 = (0.0 + F[3, 0] * p0 + F[3, 1] * p1 + F[3, 2] * p2 + F[3, 3] * p3) * g
+            MP[i, j, i0, e] = MP[i, j, e, i0] = v0
+            MP[i, j, i1, e] = MP[i, j, e, i1] = v1
+            MP[i, j, i2, e] = MP[i, j, e, i2] = v2
+            MP[i, j, i3, e] = MP[i, j, e, i3] = v3
+            continue
+        if k == 5:
+            i0, i1, i2, i3 = ci[base + 3], ci[base + 4], ci[base + 5], ci[base + 6]
+            i4 = ci[base + 7]
+            p0, p1, p2, p3 = P0[j, i0, e], P0[j, i1, e], P0[j, i2, e], P0[j, i3, e]
+            p4 = P0[j, i4, e]
+            v0 = (0.0 + F[0, 0] * p0 + F[0, 1] * p1 + F[0, 2] * p2 + F[0, 3] * p3
+                  + F[0, 4] * p4) * g
+            v1 = (0.0 + F[1, 0] * p0 + F[1, 1] * p1 + F[1, 2] * p2 + F[1, 3] * p3
+                  + F[1, 4] * p4) * g
+            v2 = (0.0 + F[2, 0] * p0 + F[2, 1] * p1 + F[2, 2] * p2 + F[2, 3] * p3
+                  + F[2, 4] * p4) * g
+            v3 = (0.0 + F[3, 0] * p0 + F[3, 1] * p1 + F[3, 2] * p2 + F[3, 3] * p3
+                  + F[3, 4] * p4) * g
+            v4 = (0.0 + F[4, 0] * p0 + F[4, 1] * p1 + F[4, 2] * p2 + F[4, 3] * p3
+                  + F[4, 4] * p4) * g
+            MP[i, j, i0, e] = MP[i, j, e, i0] = v0
+            MP[i, j, i1, e] = MP[i, j, e, i1] = v1
+            MP[i, j, i2, e] = MP[i, j, e, i2] = v2
+            MP[i, j, i3, e] = MP[i, j, e, i3] = v3
+            MP[i, j, i4, e] = MP[i, j, e, i4] = v4
+            continue
         for a in range(k):
             acc = 0.0
             for c in range(k):
                 acc += F[a, c] * P0[j, ci[base + 3 + c], e]
-            v = acc * ea[0, d]
+            v = acc * g
             ia = ci[base + 3 + a]
             MP[i, j, ia, e] = v
             MP[i, j, e, ia] = v
@@ -842,9 +938,12 @@ def error_matrix(ci: np.ndarray, x: float, y: float, Bl: np.ndarray) -> None:
         Bl[ci[CI_LERR_COL + k], k] = 1.0
     if ci[CI_LERR_FRAME] == ERR_FRAME_SENSOR:
         return
-    az = math.atan2(y, x)
-    c, sn = math.cos(az), math.sin(az)
-    rng = math.hypot(x, y) if ci[CI_LERR_FRAME] == ERR_FRAME_ANGULAR else 1.0
+    rxy = math.hypot(x, y)     # (cos, sin) of the azimuth: (x, y) / |xy| (FrameErrors.at)
+    if rxy == 0.0:
+        c, sn = 1.0, 0.0
+    else:
+        c, sn = x / rxy, y / rxy
+    rng = rxy if ci[CI_LERR_FRAME] == ERR_FRAME_ANGULAR else 1.0
     for p in range(2):
         o = CI_LERR_PAIRS + 4 * p
         ja, jc, rx, ry = ci[o], ci[o + 1], ci[o + 2], ci[o + 3]
