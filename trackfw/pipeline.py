@@ -187,7 +187,7 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
     state = tracker.initial_state()
     bad = 0
     first_bad = ""
-    nis_parts: list[tuple[Array, Array, Array, Array]] = []   # frame, sensor, dof, nis
+    nis_parts: list[tuple[Array, Array, Array]] = []   # output frame, dof, nis
     # The reported rows, in frame order: each compiled chunk's at once (its table is a
     # view of the driver's reused buffers), the frames tracked one by one since the last
     # chunk together (their lists kept, not copied, until then)
@@ -258,8 +258,7 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         k = len(out_t)
         if state.nis.size:
             L = state.nis.size
-            nis_parts.append((np.full(L, k), np.full(L, frame.sensor, dtype=object),
-                              np.full(L, len(frame.measures)), state.nis))
+            nis_parts.append((np.full(L, k), np.full(L, len(frame.measures)), state.nis))
         output((frame,))
         if not pending:
             pending_k0 = k
@@ -302,7 +301,6 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
                 nc = result.nis_counts
                 ks = np.arange(k0, k0 + len(chunk))
                 nis_parts.append((np.repeat(ks, nc),
-                                  np.repeat(np.array([f.sensor for f in chunk], object), nc),
                                   np.repeat([len(f.measures) for f in chunk], nc),
                                   result.nis))
             last = int(result.nis_counts[-1])
@@ -339,13 +337,13 @@ def _run_tracker(tracker: Tracker, frames: Iterable[SensorFrame], progress: bool
         bar.close()
     output_frames = pd.DataFrame({"output_frame": np.arange(len(out_t)), "t": out_t,
                                   "sensor": out_sensor, "frame": out_frame})
-    nis = pd.DataFrame({
-        "output_frame": (np.concatenate([p[0] for p in nis_parts]).astype(np.int64)
-                         if nis_parts else np.zeros(0, np.int64)),
-        "sensor": (np.concatenate([p[1] for p in nis_parts]) if nis_parts
-                   else np.zeros(0, object)),
-        "nis": np.concatenate([p[3] for p in nis_parts]) if nis_parts else np.zeros(0),
-        "dof": (np.concatenate([p[2] for p in nis_parts]).astype(np.int64)
+    nis_frame = (np.concatenate([p[0] for p in nis_parts]).astype(np.int64)
+                 if nis_parts else np.zeros(0, np.int64))
+    nis = pd.DataFrame({   # an update's sensor: its output frame's (taken, as the tracks')
+        "output_frame": nis_frame,
+        "sensor": _taken(out_sensor, nis_frame) if nis_parts else np.zeros(0, object),
+        "nis": np.concatenate([p[2] for p in nis_parts]) if nis_parts else np.zeros(0),
+        "dof": (np.concatenate([p[1] for p in nis_parts]).astype(np.int64)
                 if nis_parts else np.zeros(0, np.int64))})
     dropped = DroppedFrames(bad, first_bad)
     report_pending()

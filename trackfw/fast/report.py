@@ -44,7 +44,8 @@ def report_packed(F: np.ndarray, rows: np.ndarray, n: int, e: np.ndarray, over_g
         xo[k, 1] = (0.0 + x1) + 0.0
         xo[k, 2] = ((0.0 + x1 * w) + F[r, i2]) + -speed[k]
         xo[k, 3] = ((0.0 + x0 * v) + F[r, i3]) + 0.0
-        for c in range(n):          # T P
+        for q in range(4):          # T P: the columns (T P) T^T reads
+            c = e[q]
             p0, p1 = F[r, n + i0 * n + c], F[r, n + i1 * n + c]
             TP[0, c] = 0.0 + p0
             TP[1, c] = 0.0 + p1
