@@ -23,6 +23,7 @@ compilation of a large kernel for nothing (the cold compile lost some 100 s to t
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -101,6 +102,9 @@ from trackfw.fast.layout import (
 )
 from trackfw.fast.lsap import linear_sum_assignment
 from trackfw.fast.stages import (
+    _combine_body,
+    _measure_body,
+    _measure_rows_body,
     add_error_columns,
     apply_ego,
     apply_ego_rows,
@@ -801,6 +805,80 @@ def _general_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.n
             PU[o, b, a] = v
 
 
+@njit(inline="always")
+def _imm_update_pair(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
+                     chosen_d: np.ndarray, p: int, z: np.ndarray, MX: np.ndarray,
+                     MP: np.ndarray, C: np.ndarray, r: int, n: int, m: int, los: bool,
+                     h_rows: bool, per_track: bool, e0: int, e1: int, Bl: np.ndarray,
+                     Hf: np.ndarray, Hl: np.ndarray, Hc: np.ndarray, Hv: np.ndarray,
+                     zc: np.ndarray, Rd: np.ndarray, Rn: np.ndarray, scratch: Any,
+                     XU: np.ndarray, PU: np.ndarray, inlined: bool) -> None:
+    """:func:`_imm_update_pairs` of pair ``p`` (``inlined``: the stages' bodies inlined,
+    two modes, ``n`` and ``m`` constants; ``scratch``: ``zq, Pzq, Pxq, yv, Rq, xq, Pq, W,
+    ll`` in a tuple, as an inlined function takes at most 30 arguments)."""
+    zq, Pzq, Pxq, yv, Rq, xq, Pq, W, ll = scratch
+    i, j = chosen_t[p], chosen_d[p]
+    mxi, mpi = MX[i], MP[i]
+    for q in range(r):
+        if los:     # B at the mode's own state, as the numpy path's measure(modes)
+            error_matrix(ci, mxi[q, e0], mxi[q, e1], Bl)
+            add_error_columns(ci, Hf, Bl, m, Hl)
+            if inlined:
+                _measure_body(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+            else:
+                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, np.int64(0), n, m)
+        elif h_rows and inlined:
+            _measure_rows_body(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+        elif h_rows:
+            measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
+        else:
+            measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, np.int64(0), n, m)
+        for a in range(m):
+            yv[a] = z[j, a] - zq[0, a]
+        if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
+            noise_at(ci, cf, m, mxi[q, e0], mxi[q, e1], Rq, 0)
+        if los and inlined:
+            _general_body(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
+                          per_track, n, m, xq, Pq, 0, W)
+        elif los:
+            _general_update(mxi, mpi, q, yv, Pzq, Pxq, np.int64(0), Rd,
+                            Rq if per_track else Rn, np.int64(0), per_track, n, m, xq,
+                            Pq, np.int64(0), W)
+        elif inlined:
+            _joseph4_body(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Hc, Hv, n, xq, Pq, 0, W)
+        else:
+            _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
+                    per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
+        d2 = 0.0
+        det_l = 1.0           # whitening by the factor of S left in W[0] (and
+        for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
+            s = 0.0
+            for b in range(a):
+                s += W[0, a, b] * W[1, SCRATCH - 1, b]
+            W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
+            d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
+            det_l *= W[0, a, a]
+        ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
+        for a in range(n):
+            MX[i, q, a] = xq[0, a]
+            for b in range(n):
+                MP[i, q, a, b] = Pq[0, a, b]
+    top = -np.inf
+    for q in range(r):   # InteractingMultipleModel.posterior
+        ll[q] = math.log(max(C[i, q], 1e-300)) + ll[q]
+        top = max(top, ll[q])
+    tot = 0.0
+    for q in range(r):
+        ll[q] = math.exp(ll[q] - top)
+        tot += ll[q]
+    for q in range(r):
+        C[i, q] = ll[q] / tot
+    if inlined:
+        _combine_body(C, i, MX, MP, i, 2, n, XU, PU, p)
+    else:
+        combine(C, i, MX, MP, i, r, n, XU, PU, p)
+
+
 @njit(refcounts=False)
 def _imm_update_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
                       chosen_d: np.ndarray, L: int, z: np.ndarray, MX: np.ndarray,
@@ -817,55 +895,33 @@ def _imm_update_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
     in ``MX[i], MP[i]``, the model probabilities ``C[i]`` (``InteractingMultipleModel.
     posterior``) and the combination into ``XU[p], PU[p]``. One call for every pair,
     compiled without reference counts: the per-track views ``MX[i]``, ``MP[i]`` cost
-    none here (in the driver, two atomic operations each)."""
-    for p in range(L):
-        i, j = chosen_t[p], chosen_d[p]
-        mxi, mpi = MX[i], MP[i]
-        for q in range(r):
-            if los:     # B at the mode's own state, as the numpy path's measure(modes)
-                error_matrix(ci, mxi[q, e0], mxi[q, e1], Bl)
-                add_error_columns(ci, Hf, Bl, m, Hl)
-                measure(Hl, zc, mxi, mpi, q, zq, Pzq, Pxq, np.int64(0), n, m)
-            elif h_rows:
-                measure_rows(Hc, Hv, zc, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m)
-            else:
-                measure(Hf, zc, mxi, mpi, q, zq, Pzq, Pxq, np.int64(0), n, m)
-            for a in range(m):
-                yv[a] = z[j, a] - zq[0, a]
-            if per_track:   # R at the mode's own state, as the numpy path's measure(modes)
-                noise_at(ci, cf, m, mxi[q, e0], mxi[q, e1], Rq, 0)
-            if los:
-                _general_update(mxi, mpi, q, yv, Pzq, Pxq, np.int64(0), Rd,
-                                Rq if per_track else Rn, np.int64(0), per_track, n, m, xq,
-                                Pq, np.int64(0), W)
-            else:
-                _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
-                        per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
-            d2 = 0.0
-            det_l = 1.0           # whitening by the factor of S left in W[0] (and
-            for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
-                s = 0.0
-                for b in range(a):
-                    s += W[0, a, b] * W[1, SCRATCH - 1, b]
-                W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
-                d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
-                det_l *= W[0, a, a]
-            ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
-            for a in range(n):
-                MX[i, q, a] = xq[0, a]
-                for b in range(n):
-                    MP[i, q, a, b] = Pq[0, a, b]
-        top = -np.inf
-        for q in range(r):   # InteractingMultipleModel.posterior
-            ll[q] = math.log(max(C[i, q], 1e-300)) + ll[q]
-            top = max(top, ll[q])
-        tot = 0.0
-        for q in range(r):
-            ll[q] = math.exp(ll[q] - top)
-            tot += ll[q]
-        for q in range(r):
-            C[i, q] = ll[q] / tot
-        combine(C, i, MX, MP, i, r, n, XU, PU, p)
+    none here (in the driver, two atomic operations each). Two modes of 7 or 5 components
+    with a lidar (H by its row entries, a constant diagonal R) or tracker=best's
+    line-of-sight radar (7 components, R per track) have their stages inlined with
+    constant loop bounds: a call per pair and mode passes a dozen array structures."""
+    scratch = (zq, Pzq, Pxq, yv, Rq, xq, Pq, W, ll)
+    lidar = h_rows and not los and not per_track and m == 4 and r == 2
+    radar = los and per_track and m == 4 and r == 2 and n == 7
+    if lidar and n == 7:
+        for p in range(L):
+            _imm_update_pair(ci, cf, chosen_t, chosen_d, p, z, MX, MP, C, 2, 7, 4, False, True,
+                             False, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, Rd, Rn, scratch, XU, PU,
+                             True)
+    elif lidar and n == 5:
+        for p in range(L):
+            _imm_update_pair(ci, cf, chosen_t, chosen_d, p, z, MX, MP, C, 2, 5, 4, False, True,
+                             False, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, Rd, Rn, scratch, XU, PU,
+                             True)
+    elif radar:
+        for p in range(L):
+            _imm_update_pair(ci, cf, chosen_t, chosen_d, p, z, MX, MP, C, 2, 7, 4, True,
+                             h_rows, True, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, Rd, Rn, scratch,
+                             XU, PU, True)
+    else:
+        for p in range(L):
+            _imm_update_pair(ci, cf, chosen_t, chosen_d, p, z, MX, MP, C, r, n, m, los, h_rows,
+                             per_track, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, Rd, Rn, scratch,
+                             XU, PU, False)
 
 
 @njit
