@@ -428,6 +428,16 @@ def _joseph_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.nd
 
 
 @njit(inline="always")
+def _bh_entry(W: np.ndarray, a: int, c0: int, c1: int, v0: float, v1: float) -> float:
+    """Entry ``(a, j)`` of ``B H^T`` (``B`` in ``W[2]``) for the row ``j`` of ``H`` by its
+    entries: columns ``c0`` and ``c1`` (-1: none), values ``v0``, ``v1``."""
+    acc = 0.0 + W[2, a, c0] * v0
+    if c1 >= 0:
+        acc += W[2, a, c1] * v1
+    return acc
+
+
+@njit(inline="always")
 def _joseph4_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.ndarray,
                   Pxz: np.ndarray, io: int, Rd: np.ndarray, Hc: np.ndarray, Hv: np.ndarray,
                   n: int, XU: np.ndarray, PU: np.ndarray, o: int, W: np.ndarray) -> None:
@@ -482,22 +492,10 @@ def _joseph4_body(X: np.ndarray, P: np.ndarray, i: int, y: np.ndarray, Pzz: np.n
     v20, v21, v30, v31 = Hv[2, 0], Hv[2, 1], Hv[3, 0], Hv[3, 1]
     r0, r1, r2, r3 = Rd[0], Rd[1], Rd[2], Rd[3]
     for a in range(n):          # D = B H^T - K R
-        d0 = 0.0 + W[2, a, c00] * v00
-        if c01 >= 0:
-            d0 += W[2, a, c01] * v01
-        d1 = 0.0 + W[2, a, c10] * v10
-        if c11 >= 0:
-            d1 += W[2, a, c11] * v11
-        d2 = 0.0 + W[2, a, c20] * v20
-        if c21 >= 0:
-            d2 += W[2, a, c21] * v21
-        d3 = 0.0 + W[2, a, c30] * v30
-        if c31 >= 0:
-            d3 += W[2, a, c31] * v31
-        W[3, a, 0] = d0 - W[1, a, 0] * r0
-        W[3, a, 1] = d1 - W[1, a, 1] * r1
-        W[3, a, 2] = d2 - W[1, a, 2] * r2
-        W[3, a, 3] = d3 - W[1, a, 3] * r3
+        W[3, a, 0] = _bh_entry(W, a, c00, c01, v00, v01) - W[1, a, 0] * r0
+        W[3, a, 1] = _bh_entry(W, a, c10, c11, v10, v11) - W[1, a, 1] * r1
+        W[3, a, 2] = _bh_entry(W, a, c20, c21, v20, v21) - W[1, a, 2] * r2
+        W[3, a, 3] = _bh_entry(W, a, c30, c31, v30, v31) - W[1, a, 3] * r3
     for a in range(n):          # B - D K^T, symmetrised
         da0, da1, da2, da3 = W[3, a, 0], W[3, a, 1], W[3, a, 2], W[3, a, 3]
         ka0, ka1, ka2, ka3 = W[1, a, 0], W[1, a, 1], W[1, a, 2], W[1, a, 3]
