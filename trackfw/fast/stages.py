@@ -656,9 +656,8 @@ def combine(MU: np.ndarray, iu: int, MX: np.ndarray, MP: np.ndarray, i: int, r: 
 def row_entries(A: np.ndarray, rows: int, cols: int, C: np.ndarray, V: np.ndarray) -> bool:
     """The entries that are not zero of each row of ``A[:rows, :cols]``: ``C[a]`` (2)
     receives their columns in increasing order (-1: none) and ``V[a]`` their values (the
-    first two). Returns whether every row has one or two (an ego map ``T``, a planar
-    rotation, always has; a sensor's ``H`` has when it is a selection, or one with the
-    over-ground velocity's yaw term)."""
+    first two). Returns whether every row has one or two (a sensor's ``H`` has when it
+    is a selection, or one with the over-ground velocity's yaw term)."""
     ok = True
     for a in range(rows):
         q = 0
