@@ -867,38 +867,11 @@ def _predict_errors_body(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: n
             MP[i, j, e, e2] = P0[j, e, e2] * (ea[0, d] * ea[0, d2]) + (
                 ea[1, d] if d == d2 else 0.0)
         g = ea[0, d]
-        if k == 4:
-            i0, i1, i2, i3 = ci[base + 3], ci[base + 4], ci[base + 5], ci[base + 6]
-            p0, p1, p2, p3 = P0[j, i0, e], P0[j, i1, e], P0[j, i2, e], P0[j, i3, e]
-            v0 = (0.0 + F[0, 0] * p0 + F[0, 1] * p1 + F[0, 2] * p2 + F[0, 3] * p3) * g
-            v1 = (0.0 + F[1, 0] * p0 + F[1, 1] * p1 + F[1, 2] * p2 + F[1, 3] * p3) * g
-            v2 = (0.0 + F[2, 0] * p0 + F[2, 1] * p1 + F[2, 2] * p2 + F[2, 3] * p3) * g
-            v3 = (0.0 + F[3, 0] * p0 + F[3, 1] * p1 + F[3, 2] * p2 + F[3, 3] * p3) * g
-            MP[i, j, i0, e] = MP[i, j, e, i0] = v0
-            MP[i, j, i1, e] = MP[i, j, e, i1] = v1
-            MP[i, j, i2, e] = MP[i, j, e, i2] = v2
-            MP[i, j, i3, e] = MP[i, j, e, i3] = v3
+        if k == 4:              # CV, CT: constant loop bounds
+            _error_cross(ci, base, F, P0, MP, i, j, e, g, 4)
             continue
         if k == 5:
-            i0, i1, i2, i3 = ci[base + 3], ci[base + 4], ci[base + 5], ci[base + 6]
-            i4 = ci[base + 7]
-            p0, p1, p2, p3 = P0[j, i0, e], P0[j, i1, e], P0[j, i2, e], P0[j, i3, e]
-            p4 = P0[j, i4, e]
-            v0 = (0.0 + F[0, 0] * p0 + F[0, 1] * p1 + F[0, 2] * p2 + F[0, 3] * p3
-                  + F[0, 4] * p4) * g
-            v1 = (0.0 + F[1, 0] * p0 + F[1, 1] * p1 + F[1, 2] * p2 + F[1, 3] * p3
-                  + F[1, 4] * p4) * g
-            v2 = (0.0 + F[2, 0] * p0 + F[2, 1] * p1 + F[2, 2] * p2 + F[2, 3] * p3
-                  + F[2, 4] * p4) * g
-            v3 = (0.0 + F[3, 0] * p0 + F[3, 1] * p1 + F[3, 2] * p2 + F[3, 3] * p3
-                  + F[3, 4] * p4) * g
-            v4 = (0.0 + F[4, 0] * p0 + F[4, 1] * p1 + F[4, 2] * p2 + F[4, 3] * p3
-                  + F[4, 4] * p4) * g
-            MP[i, j, i0, e] = MP[i, j, e, i0] = v0
-            MP[i, j, i1, e] = MP[i, j, e, i1] = v1
-            MP[i, j, i2, e] = MP[i, j, e, i2] = v2
-            MP[i, j, i3, e] = MP[i, j, e, i3] = v3
-            MP[i, j, i4, e] = MP[i, j, e, i4] = v4
+            _error_cross(ci, base, F, P0, MP, i, j, e, g, 5)
             continue
         for a in range(k):
             acc = 0.0
@@ -915,6 +888,25 @@ def _predict_errors_body(ci: np.ndarray, cf: np.ndarray, j: int, dt: float, F: n
             v = 0.5 * (MP[i, j, e, e2] + MP[i, j, e2, e])
             MP[i, j, e, e2] = v
             MP[i, j, e2, e] = v
+
+
+@njit(inline="always")
+def _error_cross(ci: np.ndarray, base: int, F: np.ndarray, P0: np.ndarray, MP: np.ndarray,
+                 i: int, j: int, e: int, g: float, k: int) -> None:
+    """:func:`_predict_errors_body`'s ``P_ke' = F P_ke a`` of error state ``e`` (``g`` its
+    ``a``) for a model of 4 or 5 components: ``P_ke``'s entries read into scalars before
+    any of it is written, the sums in the general loop's order."""
+    p0, p1 = P0[j, ci[base + 3], e], P0[j, ci[base + 4], e]
+    p2, p3 = P0[j, ci[base + 5], e], P0[j, ci[base + 6], e]
+    p4 = P0[j, ci[base + 7], e] if k == 5 else 0.0
+    for a in range(k):
+        v = 0.0 + F[a, 0] * p0 + F[a, 1] * p1 + F[a, 2] * p2 + F[a, 3] * p3
+        if k == 5:
+            v += F[a, 4] * p4
+        v *= g
+        ia = ci[base + 3 + a]
+        MP[i, j, ia, e] = v
+        MP[i, j, e, ia] = v
 
 
 @njit

@@ -257,13 +257,12 @@ def expand_hypotheses(A: NDArray[np.intp], log_w: Array, n_best: int, gated: NDA
         s_new, newborn = np.nonzero(~on)
         rows[s_new, n_T + newborn] = H + n_pairs + newborn  # new tracks
         new_A.append(rows)
-        new_log_w.append([float(log_w[a]) + base - float(t) for t in total])
+        new_log_w.append(float(log_w[a]) + base - np.asarray(total, dtype=float))
         new_assign.append(on)
     if not new_A:
         return (np.zeros((0, n_T + M), dtype=np.intp), np.zeros(0),
                 np.zeros((0, M), dtype=bool))
-    return (np.concatenate(new_A), np.array([w for ws in new_log_w for w in ws]),
-            np.concatenate(new_assign))
+    return np.concatenate(new_A), np.concatenate(new_log_w), np.concatenate(new_assign)
 
 
 def reduce_hypotheses(A: NDArray[np.intp], log_w: Array, alive: NDArray[np.bool_],
