@@ -165,20 +165,26 @@ def test_deferred_cycle_starts_from_a_warm_state_and_leaves_it_unchanged(name: s
 
 
 def test_cold_table_has_every_measurement_and_refuses_bad_arguments(tmp_path: Path) -> None:
-    """experiments/runtime/cold.py: one table per heap, a row per measured call with both
-    timings (no timing asserted); bad arguments exit 2 with one line."""
+    """experiments/runtime/cold.py: one table per heap, a row per measured call with its
+    three conditions' timings (no timing asserted); bad arguments exit 2 with one line."""
     out = tmp_path / "cold.md"
     done = subprocess.run([sys.executable, str(REPO / "experiments/runtime/cold.py"),
-                           "--reps", "5", "--heap", "0", "100", "--markdown", str(out)],
+                           "--reps", "5", "--heap", "0", "100", "--evict-mb", "1", "--markdown",
+                           str(out)],
                           capture_output=True, text=True, cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     text = out.read_text()
     assert text.count("## ") == 2 and "--heap 0 100" in text
     rows = [line for line in text.splitlines() if line.startswith("| ") and "warm" not in line]
     assert len(rows) == 2 * 5
-    assert all(len(r.split("|")) == 7 for r in rows)
+    assert all(len(r.split("|")) == 9 for r in rows)
+    assert "after 1 MB of other data were written" in text
     assert sum(r.startswith("| Tracker.update") for r in rows) == 2
     bad = subprocess.run([sys.executable, str(REPO / "experiments/runtime/cold.py"),
                           "--reps", "1"], capture_output=True, text=True, cwd=tmp_path)
     assert bad.returncode == 2 and "--reps must be >= 5" in bad.stderr
+    assert "Traceback" not in bad.stderr
+    bad = subprocess.run([sys.executable, str(REPO / "experiments/runtime/cold.py"),
+                          "--evict-mb", "0"], capture_output=True, text=True, cwd=tmp_path)
+    assert bad.returncode == 2 and "--evict-mb" in bad.stderr and "0.0" in bad.stderr
     assert "Traceback" not in bad.stderr

@@ -4,12 +4,14 @@ run.py times each implementation's cycle after a ``gc.collect()``, interleaved w
 others (Stone Soup's 100 ms cycles in between): the CPU caches hold none of trackfw's
 code or data when its cycle starts. This measures, for the reference cycle at N = 50
 (run.py's scene and configuration), the median time of ``Tracker.update`` and of its one
-compiled call (``trackfw.fast.path._call``) back to back ("warm") and after a
+compiled call (``trackfw.fast.path._call``) back to back ("warm"), after a
 ``gc.collect()`` ("after gc": as run.py, after ``gc.freeze()`` of the modules' objects,
-so that the collector walks only ``--heap`` small containers made after it), and, for
-scale, the same for a compiled function that does nothing with the driver's argument
-list (15 arguments, three arrays returned) or with none, for ``np.empty(3)`` and for a
-Python function that does nothing.
+so that the collector walks only ``--heap`` small containers made after it), and after
+``--evict-mb`` MB of other data were written and then a ``gc.collect()`` ("evicted": what
+another implementation's cycle leaves in the caches), and, for scale, the same for a
+compiled function that does nothing with the driver's argument list (15 arguments,
+three arrays returned) or with none, for ``np.empty(3)`` and for a Python function that
+does nothing.
 
     python experiments/runtime/cold.py --markdown experiments/runtime/cold.md
 """
@@ -33,16 +35,23 @@ from typing import Any
 
 import numpy as np
 
+#: the conditions of a measurement: back to back, after a gc.collect(), after other data
+#: were written over the caches and a gc.collect()
+CONDITIONS = ("warm", "after gc", "evicted")
 
-def _median_us(fn: Callable[[], Any], reps: int, cold: bool,
+
+def _median_us(fn: Callable[[], Any], reps: int, condition: str, evict: np.ndarray,
                inner: list[float] | None = None) -> tuple[float, float | None]:
-    """Median microseconds of ``fn()`` over ``reps`` calls (``cold``: a ``gc.collect()``
-    before each), and of the times ``fn`` appended to ``inner`` meanwhile."""
+    """Median microseconds of ``fn()`` over ``reps`` calls in ``condition``
+    (:data:`CONDITIONS`; "evicted" adds one to every element of ``evict`` before each
+    ``gc.collect()``), and of the times ``fn`` appended to ``inner`` meanwhile."""
     times = []
     if inner is not None:
         inner.clear()
     for _ in range(reps):
-        if cold:
+        if condition == "evicted":
+            evict += 1.0
+        if condition != "warm":
             gc.collect()
         t0 = time.perf_counter()
         fn()
@@ -51,7 +60,7 @@ def _median_us(fn: Callable[[], Any], reps: int, cold: bool,
             1e6 * float(np.median(inner)) if inner else None)
 
 
-def measure(reps: int, heap: int) -> list[dict[str, Any]]:
+def measure(reps: int, heap: int, evict_mb: float) -> list[dict[str, Any]]:
     from numba import njit
 
     import trackfw.fast.path as fast_path
@@ -94,56 +103,62 @@ def measure(reps: int, heap: int) -> list[dict[str, Any]]:
     gc.collect()
     gc.freeze()     # as run.py: the modules' objects out of the collector's way
     keep = [{"a": k, "b": [k]} for k in range(heap)]   # a heap for gc.collect() to walk
+    evict = np.zeros(max(1, int(evict_mb * 1e6 / 8)))
     rows = []
     fast_path._call = timed_call
     try:
-        for cold in (False, True):
-            total, driver = _median_us(lambda: impl.cycle(inputs), reps, cold, inner)
+        for cold in CONDITIONS:
+            total, driver = _median_us(lambda: impl.cycle(inputs), reps, cold, evict,
+                                       inner)
             rows.append({"what": "Tracker.update, reference cycle N = 50", "cold": cold,
                          "median_us": total, "of_which_compiled_call_us": driver})
     finally:
         fast_path._call = call
-    for cold in (False, True):
+    for cold in CONDITIONS:
         rows.append({"what": "compiled function doing nothing (15 arguments, 3 arrays out)",
                      "cold": cold, "median_us": _median_us(lambda: nothing_compiled(*args),
-                                                           reps, cold)[0],
+                                                           reps, cold, evict)[0],
                      "of_which_compiled_call_us": None})
         rows.append({"what": "compiled function doing nothing (no arguments)", "cold": cold,
-                     "median_us": _median_us(nothing_compiled_no_arguments, reps, cold)[0],
+                     "median_us": _median_us(nothing_compiled_no_arguments, reps, cold,
+                                              evict)[0],
                      "of_which_compiled_call_us": None})
         rows.append({"what": "np.empty(3)", "cold": cold,
-                     "median_us": _median_us(lambda: np.empty(3), reps, cold)[0],
+                     "median_us": _median_us(lambda: np.empty(3), reps, cold, evict)[0],
                      "of_which_compiled_call_us": None})
         rows.append({"what": "Python function doing nothing", "cold": cold,
-                     "median_us": _median_us(nothing_python, reps, cold)[0],
+                     "median_us": _median_us(nothing_python, reps, cold, evict)[0],
                      "of_which_compiled_call_us": None})
-    del keep
+    del keep, evict
     gc.unfreeze()
     return rows
 
 
-def markdown(rows: list[dict[str, Any]], command: str | None, reps: int, heap: int) -> str:
+def markdown(rows: list[dict[str, Any]], command: str | None, reps: int, heap: int,
+             evict_mb: float) -> str:
     lines = ["# One cycle with cold caches (run.py's method)", "",
              "Written by `experiments/runtime/cold.py`; regenerate with:", "", "```bash",
              command, "```", ""] if command else []
     lines += [f"## {heap:,} containers for the collector", "",
-             f"Medians of {reps} calls each, back to back (warm) and after a `gc.collect()` "
+             f"Medians of {reps} calls each, back to back (warm), after a `gc.collect()` "
              f"(after gc; as run.py, the modules' objects frozen first, then {heap:,} small "
-             "containers made for the collector to walk).", "",
-             "| what | warm us | after gc us | compiled call warm us | after gc us |",
-             "|---|---|---|---|---|"]
-    by_what: dict[str, dict[bool, dict[str, Any]]] = {}
+             "containers made for the collector to walk), and after "
+             f"{evict_mb:g} MB of other data were written, then a `gc.collect()` (evicted: "
+             "as after another implementation's cycle).", "",
+             "| what | warm us | after gc us | evicted us | compiled call: warm us | "
+             "after gc us | evicted us |",
+             "|---|---|---|---|---|---|---|"]
+    by_what: dict[str, dict[str, dict[str, Any]]] = {}
     for row in rows:
         by_what.setdefault(row["what"], {})[row["cold"]] = row
 
     def cell(v: float | None) -> str:
         return "-" if v is None else f"{v:.1f}"
 
-    for what, pair in by_what.items():
-        w, c = pair[False], pair[True]
-        lines.append(f"| {what} | {cell(w['median_us'])} | {cell(c['median_us'])} | "
-                     f"{cell(w['of_which_compiled_call_us'])} | "
-                     f"{cell(c['of_which_compiled_call_us'])} |")
+    for what, by in by_what.items():
+        cells = [cell(by[c]["median_us"]) for c in CONDITIONS] + [
+            cell(by[c]["of_which_compiled_call_us"]) for c in CONDITIONS]
+        lines.append(f"| {what} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -153,14 +168,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--heap", type=int, nargs="+", default=[0, 20_000, 200_000],
                     help="small containers made after gc.freeze(), alive while "
                          "gc.collect() runs (one table each)")
+    ap.add_argument("--evict-mb", type=float, default=64.0,
+                    help="MB of other data written before each call of the 'evicted' "
+                         "condition (more than the last-level cache)")
     ap.add_argument("--markdown", type=Path, help="write the table here")
     args = ap.parse_args(argv)
-    if args.reps < 5 or min(args.heap) < 0:
-        ap.error(f"--reps must be >= 5 and --heap >= 0 (got {args.reps}, {args.heap})")
+    if args.reps < 5 or min(args.heap) < 0 or not 0 < args.evict_mb <= 4096:
+        ap.error(f"--reps must be >= 5, --heap >= 0 and --evict-mb in (0, 4096] (got "
+                 f"{args.reps}, {args.heap}, {args.evict_mb})")
     command = "python experiments/runtime/cold.py" + "".join(
         f" {shlex.quote(a)}" for a in (argv if argv is not None else sys.argv[1:]))
-    text = "\n".join(markdown(measure(args.reps, heap), command if k == 0 else None,
-                              args.reps, heap) for k, heap in enumerate(args.heap))
+    text = "\n".join(markdown(measure(args.reps, heap, args.evict_mb),
+                              command if k == 0 else None, args.reps, heap, args.evict_mb)
+                     for k, heap in enumerate(args.heap))
     if args.markdown:
         args.markdown.write_text(text)
     print(text)

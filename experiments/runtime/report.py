@@ -48,17 +48,23 @@ def _skip(v: object) -> str | None:
 
 def table_rows(rows_in: list[dict[str, object]]) -> list[list[str]]:
     """The results table's rows from cycles.csv's rows (or run.py's ``cycle_rows``)."""
+    def ratio(us: float | None, base: float | None) -> float | None:
+        return us / base if us is not None and base else None
+
     ref = {r["N"]: _value(r["us_per_cycle"]) for r in rows_in if r["impl"] == "trackfw"}
+    # (a table written before the back-to-back column has none: "-")
+    ref_b2b = {r["N"]: _value(r.get("us_back_to_back")) for r in rows_in
+               if r["impl"] == "trackfw"}
     rows = []
     for r in rows_in:
         us = _value(r["us_per_cycle"])
-        base = ref.get(r["N"])
-        ratio = us / base if us is not None and base else None
+        b2b = _value(r.get("us_back_to_back"))
         n = int(r["N"])  # type: ignore[call-overload]
         rows.append([
             str(r["impl"]), str(n), str(int(r["M"])),  # type: ignore[call-overload]
             _fmt(us), _fmt(us / n if us is not None else None),
-            _fmt(ratio), _fmt(_value(r["peak_mb"])), _fmt(_value(r["inputs_mb"])),
+            _fmt(ratio(us, ref.get(r["N"]))), _fmt(b2b), _fmt(ratio(b2b, ref_b2b.get(r["N"]))),
+            _fmt(_value(r["peak_mb"])), _fmt(_value(r["inputs_mb"])),
             str(int(r["reps"])) if _skip(r["skip"]) is None  # type: ignore[call-overload]
             else "skipped",
         ])
@@ -67,8 +73,9 @@ def table_rows(rows_in: list[dict[str, object]]) -> list[list[str]]:
 
 #: the deferred-decision trackers' implementations (impls.py: DeferredImpl)
 DEFERRED = ("trackfw_mht", "trackfw_mht_best", "trackfw_pmbm", "trackfw_gmphd")
-HEADER = ["impl", "N", "M", "median us/cycle", "us/object", "x trackfw", "peak MB",
-          "of which inputs MB", "reps"]
+HEADER = ["impl", "N", "M", "median us/cycle", "us/object", "x trackfw",
+          "back to back us/cycle", "x trackfw back to back", "peak MB", "of which inputs MB",
+          "reps"]
 
 
 def _md(df: object) -> list[str]:
@@ -252,13 +259,18 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
         "implementation's inputs (track table, Stone Soup tracks, filterpy filters) is not "
         "timed; the compiled path's track table enters packed, as a tracker's state holds "
         "it between two compiled frames. The implementations of a size are timed "
-        "interleaved (one cycle each per round). Garbage collection stays on (collected "
-        "before each repetition; the objects alive before the timing phase are frozen out "
-        "of it).",
+        "interleaved (one turn each per round). A turn times two cycles on fresh inputs: "
+        "the first after the other implementations' turns, which leave their own code and "
+        "data in the CPU caches (`median us/cycle`, the interleaved time), the second right "
+        "after it (`back to back us/cycle`: as when one tracker runs frame after frame; "
+        "`experiments/runtime/cold.py` measures what the difference is made of). Garbage "
+        "collection stays on (collected before each cycle; the objects alive before the "
+        "timing phase are frozen out of it). `reps`: turns.",
         "- Memory: `tracemalloc` peak of building the inputs plus the cycle, in a separate "
         "pass (Python and numpy allocations; native buffers of LAPACK and of scipy's "
         "assignment solver are not traced). MB = 10^6 bytes.",
-        "- `x trackfw`: the median time divided by trackfw's at the same size.",
+        "- `x trackfw`: the median time divided by trackfw's at the same size (`x trackfw "
+        "back to back`: the back-to-back times').",
         "",
     ]
     analysis = path.parent / "analysis.md"

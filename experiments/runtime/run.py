@@ -127,6 +127,7 @@ class Result:
     N: int
     M: int
     times_s: list[float] = field(default_factory=list)
+    back_to_back_s: list[float] = field(default_factory=list)
     peak_bytes: float | None = None
     input_bytes: float | None = None
     skip: str | None = None
@@ -134,6 +135,10 @@ class Result:
     @property
     def us_per_cycle(self) -> float | None:
         return statistics.median(self.times_s) * 1e6 if self.times_s else None
+
+    @property
+    def us_back_to_back(self) -> float | None:
+        return statistics.median(self.back_to_back_s) * 1e6 if self.back_to_back_s else None
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -289,30 +294,36 @@ def plan(args: argparse.Namespace, models: dict[str, tuple[CostModel, CostModel]
 
 def time_interleaved(impls: dict[str, Implementation], scene: Scene,
                      args: argparse.Namespace, warm_up: dict[str, bool]
-                     ) -> dict[str, list[float]]:
-    """Timed cycles of every implementation in turn (one cycle each per round, so that
-    the machine's load falls on all alike), each until it has ``--min-reps`` cycles and
-    has run for ``--budget-s`` (or ``--max-reps``)."""
+                     ) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
+    """Timed cycles of every implementation in turn (one turn each per round, so that
+    the machine's load falls on all alike), each until it has ``--min-reps`` turns and
+    has run for ``--budget-s`` (or ``--max-reps``). A turn times two cycles, each on
+    fresh inputs after a ``gc.collect()``: the first after the other implementations'
+    turns (their code and data in the caches: the interleaved time), the second right
+    after it (its own: the back-to-back time, as when one tracker runs frame after
+    frame). Returns the two lists of times per implementation."""
     for name, impl in impls.items():
         if warm_up.get(name, True):
             impl.cycle(impl.prepare(scene))
     times: dict[str, list[float]] = {name: [] for name in impls}
+    back_to_back: dict[str, list[float]] = {name: [] for name in impls}
     spent = dict.fromkeys(impls, 0.0)
     active = list(impls)
     while active:
         for name in list(active):
-            inputs = impls[name].prepare(scene)
-            gc.collect()
-            t0 = time.perf_counter()
-            out = impls[name].cycle(inputs)
-            dt = time.perf_counter() - t0
-            del out, inputs
-            times[name].append(dt)
-            spent[name] += dt
+            for sample in (times, back_to_back):
+                inputs = impls[name].prepare(scene)
+                gc.collect()
+                t0 = time.perf_counter()
+                out = impls[name].cycle(inputs)
+                dt = time.perf_counter() - t0
+                del out, inputs
+                sample[name].append(dt)
+                spent[name] += dt
             n = len(times[name])
             if n >= args.max_reps or (n >= args.min_reps and spent[name] >= args.budget_s):
                 active.remove(name)
-    return times
+    return times, back_to_back
 
 
 def check_all(args: argparse.Namespace, settings: Settings, impls: dict[str, Implementation],
@@ -371,12 +382,14 @@ def run_benchmark(args: argparse.Namespace, settings: Settings,
                            settings.measurement_noise_var)
         size_tasks = [t for t in tasks if t.N == N]
         bar.set_postfix_str(f"N={N}: timing, interleaved")
-        times = time_interleaved({t.impl: impls[t.impl] for t in size_tasks if t.skip is None},
-                                 scene, args, {k: v < 5.0 for k, v in check_s[N].items()})
+        times, back_to_back = time_interleaved(
+            {t.impl: impls[t.impl] for t in size_tasks if t.skip is None}, scene, args,
+            {k: v < 5.0 for k, v in check_s[N].items()})
         for task in size_tasks:
             res = Result(task.impl, N, scene.M, skip=task.skip)
             if task.skip is None:
                 res.times_s = times[task.impl]
+                res.back_to_back_s = back_to_back[task.impl]
                 bar.set_postfix_str(f"N={N} {task.impl}: memory")
                 res.peak_bytes, res.input_bytes, _ = traced_cycle(impls[task.impl], scene)
             results.append(res)
@@ -399,7 +412,8 @@ def write_csv(path: Path, results: list[Result]) -> None:
 def cycle_rows(results: list[Result]) -> list[dict[str, object]]:
     """The rows of cycles.csv: every implementation and size, at full precision."""
     return [{"impl": r.impl, "N": r.N, "M": r.M, "reps": len(r.times_s),
-             "us_per_cycle": r.us_per_cycle, "peak_mb": None if r.peak_bytes is None
+             "us_per_cycle": r.us_per_cycle, "us_back_to_back": r.us_back_to_back,
+             "peak_mb": None if r.peak_bytes is None
              else r.peak_bytes / MB, "inputs_mb": None if r.input_bytes is None
              else r.input_bytes / MB, "skip": r.skip} for r in results]
 
