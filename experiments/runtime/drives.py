@@ -60,11 +60,14 @@ def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best_white
 
 def hour_drive(seed: int = 0, window_s: float = 360.0) -> pd.DataFrame:
     """A one-hour highway drive tracked frame by frame, in windows of ``window_s``:
-    median us per frame, tracks alive, and Python heap in use (tracemalloc) and the
-    process's max RSS at the end of each window."""
+    median us per frame, tracks alive, and Python heap in use (tracemalloc, started
+    after the compiled cycle was loaded) and the process's max RSS at the end of each
+    window."""
     rec = simulate(load_scenario("highway", {"repetitions": 1, "duration_s": 3600.0}), seed)[0]
     frames = list(iter_frames(rec))
     tracker = _tracker()
+    for frame in frames[:50]:   # load the compiled cycle before the heap is traced
+        tracker.update(tracker.initial_state(), frame)
     state = tracker.initial_state()
     t_start = frames[0].t
     rows, times = [], []

@@ -102,7 +102,8 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
         "",
         "Each scenario's 7 simulated drives, frames in memory, through `run_tracker` with "
         "every sensor (which runs a compiled sensor's frames 512 at a time through one "
-        "compiled call); the trackers take each drive in turn (`drives.py: drive_times`; "
+        "compiled call); the trackers take each drive in turn, in an interpreter of their own "
+        "(`drives.py: drive_times`, run by run.py's `in_fresh_interpreter`; "
         "`path`: which path the tracker took, compiled or numpy; `best` adds the "
         "radar's angular error states and the re-identification to `best_white`):",
         "",
@@ -112,8 +113,10 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
         "",
         *_md(drives),
         "",
-        "A one-hour highway drive (`tracker=paper`), in six-minute windows (`drives.py: "
-        "hour_drive`): per-frame time, live tracks, Python heap in use (tracemalloc) and "
+        "A one-hour highway drive (`tracker=paper`, `Tracker.update` frame by frame, in an "
+        "interpreter of its own), in six-minute windows (`drives.py: hour_drive`): per-frame "
+        "time, live tracks, Python heap in use (tracemalloc, started once the compiled cycle "
+        "is loaded) and "
         "the process's maximum RSS (tracemalloc's own bookkeeping is included in the RSS):",
         "",
         *_md(hour),
@@ -149,9 +152,9 @@ def kitti_section(kitti: pd.DataFrame) -> list[str]:
         "",
         "Every KITTI tracking sequence (`--kitti` / `$TRACKFW_KITTI`: its cars, with the "
         "simulated position-only lidar of experiments/kitti, converted in memory), frames "
-        "in memory, through `run_tracker` (`drives.py: kitti_fps`; the configurations of "
-        "experiments/kitti: `tracker=paper` and `tracker=best` with the paper's lidar "
-        "noise on x and y). All sequences:",
+        "in memory, through `run_tracker` in an interpreter of its own (`drives.py: "
+        "kitti_fps`; the configurations of experiments/kitti: `tracker=paper` and "
+        "`tracker=best` with the paper's lidar noise on x and y). All sequences:",
         "",
         *_md(per.reset_index()),
         "",

@@ -41,6 +41,7 @@ import tracemalloc
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy.optimize import nnls
@@ -483,6 +484,18 @@ def profile(args: argparse.Namespace, settings: Settings) -> None:
         pstats.Stats(prof, stream=sys.stdout).strip_dirs().sort_stats(key).print_stats(15)
 
 
+def in_fresh_interpreter(fn: Any, *args: Any) -> Any:
+    """``fn(*args)`` in a fresh interpreter (multiprocessing's spawn), for the drives'
+    timings: in this process, after the cycles phase (Stone Soup's objects, the filterpy
+    loop's 1.7 GB at N = 10 000, the frozen heap), the same drives took some 15 % longer
+    than on their own."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        return pool.submit(fn, *args).result()
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     commit = git_commit()
@@ -509,12 +522,13 @@ def main(argv: list[str] | None = None) -> int:
     start_up: dict[str, float] = {}
     if args.drives:
         from experiments.runtime.drives import drive_times, hour_drive, kitti_fps, start_up_times
-        print("timing whole drives ...", file=sys.stderr)
-        drives, hour = drive_times(args.seed), hour_drive(args.seed)
+        print("timing whole drives (in a fresh interpreter) ...", file=sys.stderr)
+        drives = in_fresh_interpreter(drive_times, args.seed)
+        hour = in_fresh_interpreter(hour_drive, args.seed)
         print(drives.to_string(index=False), hour.to_string(index=False), sep="\n")
         if args.kitti:
             print("timing KITTI ...", file=sys.stderr)
-            kitti = kitti_fps(args.kitti)
+            kitti = in_fresh_interpreter(kitti_fps, args.kitti)
             print(kitti.to_string(index=False))
         print("timing the compiled path's start-up ...", file=sys.stderr)
         start_up = start_up_times()
