@@ -186,7 +186,7 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
         *[f"- {k}: {v}" for k, v in run["environment"].items()],
         f"- scene seed {args.seed}; cost and gate covariance `{args.covariance}`; timing "
         f"budget {args.budget_s:g} s per implementation and size, at least "
-        f"{args.min_reps} repetitions",
+        f"{args.min_reps} turns (of two cycles each)",
         "",
         "## Results",
         "",

@@ -110,16 +110,16 @@ class Task:
         return self.memory_skip or self.time_skip
 
     def judge_time(self, args: argparse.Namespace, cycle_s: float, basis: str) -> None:
-        """Skip when the estimated total (check, warm-up, --min-reps cycles, the traced
-        memory pass) exceeds --max-impl-minutes."""
+        """Skip when the estimated total (check, warm-up, --min-reps turns of two cycles,
+        the traced memory pass) exceeds --max-impl-minutes."""
         self.cycle_s = cycle_s
-        total_s = cycle_s * (2 + args.min_reps + TRACED_SLOWDOWN)
+        total_s = cycle_s * (2 + 2 * args.min_reps + TRACED_SLOWDOWN)
         self.time_skip = None
         if total_s > 60.0 * args.max_impl_minutes:
             self.time_skip = (f"would run longer than --max-impl-minutes "
                               f"{args.max_impl_minutes:g}: estimated {cycle_s / 60:.3g} min "
                               f"per cycle ({basis}), {total_s / 60:.3g} min with the check, "
-                              f"{args.min_reps} timed cycles and the memory pass")
+                              f"{args.min_reps} timed turns of two cycles and the memory pass")
 
 
 @dataclass
@@ -169,11 +169,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--budget-s", type=float, default=20.0,
                    help="timed repetitions per implementation and size go on until this "
                    "much time has passed (and at least --min-reps)")
-    p.add_argument("--min-reps", type=int, default=3)
-    p.add_argument("--max-reps", type=int, default=500)
+    p.add_argument("--min-reps", type=int, default=3,
+                   help="timed turns (of two cycles: interleaved, back to back) at least")
+    p.add_argument("--max-reps", type=int, default=500, help="timed turns at most")
     p.add_argument("--max-impl-minutes", type=float, default=60.0,
                    help="skip an implementation at a size whose estimated total (check, "
-                   "warm-up, --min-reps timed cycles, memory pass) exceeds this")
+                   "warm-up, --min-reps timed turns of two cycles, memory pass) exceeds this")
     p.add_argument("--memory-fraction", type=float, default=0.8,
                    help="refuse a size whose estimated peak exceeds this fraction of "
                    "MemAvailable")
