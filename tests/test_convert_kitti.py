@@ -148,8 +148,14 @@ def test_simulated_lidar_is_seeded(kitti: dict[str, Path]) -> None:
     assert 0.9 * len(lab) <= len(a.detections) <= len(lab)
     radar = kitti_recording(kitti["labels"], poses=kitti["poses"], simulate="radar",
                             simulate_options={"clutter_per_frame": 1.0})
-    assert radar.sensors["lidar"].measures == ("x", "y", "vx", "vy")
+    assert list(radar.sensors) == ["radar"]     # named after its kind by default
+    assert radar.sensors["radar"].measures == ("x", "y", "vx", "vy")
+    assert set(radar.detections["sensor"]) == set(radar.frames["sensor"]) == {"radar"}
     validate_recording(radar)
+    named = kitti_recording(kitti["labels"], poses=kitti["poses"], simulate="radar",
+                            sensor="front")
+    assert list(named.sensors) == ["front"]
+    assert list(a.sensors) == ["lidar"]
 
 
 def _oxts_line(k: int, origin: tuple[float, float, float],

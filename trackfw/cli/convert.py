@@ -103,7 +103,8 @@ def _parser() -> argparse.ArgumentParser:
     ki.add_argument("--classes", default="Car",
                     help="comma-separated KITTI classes kept as targets and detections "
                          "(default Car)")
-    ki.add_argument("--sensor", default="lidar", help="the sensor's name (default lidar)")
+    ki.add_argument("--sensor", default=None,
+                    help="the sensor's name (default: radar with --simulate radar, else lidar)")
     ki.add_argument("--fov-deg", type=_pair, default=None, metavar="LO,HI",
                     help="the sensor's azimuth interval (default -41,41: the camera's)")
     ki.add_argument("--max-range-m", type=float, default=100.0,

@@ -206,7 +206,8 @@ def kitti_recording(labels: str | os.PathLike[str], *,
                     simulate: SimulatedSensor | None = None,
                     simulate_options: Mapping[str, Any] | None = None,
                     seed: int = 0, classes: Sequence[str] = ("Car",),
-                    sensor: str = "lidar", fov_deg: tuple[float, float] = KITTI_FOV_DEG,
+                    sensor: str | None = None,
+                    fov_deg: tuple[float, float] = KITTI_FOV_DEG,
                     max_range_m: float = 100.0,
                     oxts_antenna_m: tuple[float, float] = KITTI_OXTS_ANTENNA_M,
                     name: str | None = None) -> Recording:
@@ -219,6 +220,8 @@ def kitti_recording(labels: str | os.PathLike[str], *,
     defaults of their configs at 10 Hz over ``fov_deg`` and ``max_range_m``, overridden by
     ``simulate_options`` (fields of :class:`~trackfw.simulate.LidarConfig` /
     :class:`~trackfw.simulate.RadarConfig`), drawing from ``numpy.random.default_rng(seed)``.
+    The sensor is named ``sensor``; by default after its kind: ``"radar"`` for
+    ``simulate="radar"``, else ``"lidar"`` (so that a tracker's radar model serves it).
     """
     if (poses is None) == (oxts is None):
         raise RecordingError(str(labels), "give the ego motion as exactly one of a pose file "
@@ -226,6 +229,8 @@ def kitti_recording(labels: str | os.PathLike[str], *,
     if (detections is None) == (simulate is None):
         raise RecordingError(str(labels), "give exactly one of a detection file and a "
                                           "simulated sensor (simulate='lidar')")
+    if sensor is None:
+        sensor = "radar" if simulate == "radar" else "lidar"
     lab_file = str(labels)
     lab = read_kitti_objects(labels)
     if poses is not None:
