@@ -289,8 +289,9 @@ def main(markdown: Path = HERE / "RESULTS.md") -> Path:
     require(d, ("run.json", "cycles.csv"), "the benchmark (the command at the top of "
             "RESULTS.md)")
     run = json.loads((d / "run.json").read_text())
-    cycles = pd.read_csv(d / "cycles.csv").astype(object).where(
-        lambda df: df.notna(), None).to_dict(orient="records")
+    cycles = [{str(k): v for k, v in row.items()} for row in pd.read_csv(
+        d / "cycles.csv").astype(object).where(lambda df: df.notna(), None).to_dict(
+        orient="records")]
     extra = None
     if (d / "drives.csv").exists() and (d / "hour.csv").exists():
         extra = drives_section(pd.read_csv(d / "drives.csv"), pd.read_csv(d / "hour.csv"),
