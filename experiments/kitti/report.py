@@ -104,6 +104,12 @@ def report(metrics: pd.DataFrame, tuning: pd.DataFrame, runs: pd.DataFrame) -> s
                 "four-column sensors; per m^2 on this position-only lidar), birth and "
                 "existence thresholds were not tuned for these sequences (the false "
                 "track-frames of the PMBM and the GM-PHD above are what they give)."]
+    if "pmbm + report_coast_s" in configs:
+        out += ["", "`pmbm + report_coast_s`: the PMBM reporting a Bernoulli only within "
+                "1 s of its last detection (docs/rfs.md). Outside the camera's view, where "
+                "the labels end, `p_D` is 0 and only `p_S` per prediction lowers a "
+                "Bernoulli's existence, so the shipped PMBM keeps reporting a car that has "
+                "left for some 6.8 s (68 predictions at 10 Hz): false track-frames."]
 
     chosen, paper = pooled[(CHOSEN, "val")], pooled[(PAPER, "val")]
     beats = {m: chosen[m] > paper[m] for m in ("mota", "idf1")}

@@ -36,8 +36,8 @@ One cycle per sensor frame:
    ``birth_weight`` times the probability that the detection is not an existing
    track's), PPP pruned and merged as the GM-PHD's (Vo & Ma 2006, Table II);
 7. estimation (estimator 1 of Garcia-Fernandez et al.): the Bernoullis of the most
-   likely global hypothesis with ``r > estimation_threshold``, reported with their
-   track's id.
+   likely global hypothesis with ``r > estimation_threshold`` (with ``report_coast_s``:
+   those detected within it), reported with their track's id.
 """
 
 from __future__ import annotations
@@ -322,6 +322,10 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
     - ``existence_threshold``: smaller existence probabilities become "does not exist";
     - ``estimation_threshold``: the existence above which a Bernoulli of the best global
       hypothesis is reported;
+    - ``report_coast_s``: report a Bernoulli only within this long of its last
+      detection (None: whenever its existence is above the threshold). Outside every
+      sensor's coverage ``p_D`` is 0, so only ``p_S`` per prediction lowers ``r``: a
+      certain object stays above 0.5 for 68 predictions (6.8 s of a 10 Hz sensor);
     - ``prune_threshold``, ``merge_threshold``, ``max_components``: the PPP's reduction
       (as the GM-PHD's).
     """
@@ -331,6 +335,7 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
     hypothesis_threshold: float = Field(default=1.0e-3, ge=0.0, lt=1.0)
     existence_threshold: float = Field(default=1.0e-4, ge=0.0, lt=1.0)
     estimation_threshold: float = Field(default=0.5, ge=0.0, lt=1.0)
+    report_coast_s: float | None = Field(default=None, gt=0.0)
     prune_threshold: float = Field(default=1.0e-5, gt=0.0, lt=1.0)
     merge_threshold: float = Field(default=4.0, ge=0.0)
     max_components: int = Field(default=1000, ge=1)
@@ -446,12 +451,16 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
 
     def estimate(self, state: PMBMState) -> TrackTable:
         """The Bernoullis of the most likely global hypothesis with existence above
-        ``estimation_threshold``, as confirmed tracks (their track's id)."""
+        ``estimation_threshold`` (and, with ``report_coast_s``, detected within it), as
+        confirmed tracks (their track's id)."""
         assert state.hypotheses is not None
         if state.A.shape[0] == 0 or state.A.shape[1] == 0:
             return state.hypotheses.take(np.zeros(0, np.intp))
         rows = state.A[0][state.A[0] >= 0]                  # hypotheses sorted: 0 is the best
-        rows = rows[state.r[rows] > self.estimation_threshold]
+        shown = state.r[rows] > self.estimation_threshold
+        if self.report_coast_s is not None and state.t is not None:
+            shown &= state.t - state.hypotheses.last_hit_t[rows] <= self.report_coast_s
+        rows = rows[shown]
         out = state.hypotheses.take(np.sort(rows))
         return replace(out, status=np.full(out.N, CONFIRMED, dtype=np.int8))
 
