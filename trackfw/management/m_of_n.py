@@ -178,10 +178,8 @@ class MOfNManagement(TrackManager):
         return self
 
     def reported(self, tracks: TrackTable, t: float | np.ndarray) -> np.ndarray:
-        out = tracks.status != TENTATIVE
-        if self.report_coast_s is not None:
-            out &= t - tracks.last_hit_t <= self.report_coast_s
-        return out
+        return (tracks.status != TENTATIVE) & detected_within(tracks.last_hit_t, t,
+                                                               self.report_coast_s)
 
     def manage(self, outcome: FrameOutcome) -> TrackTable:
         tracks = outcome.predicted
@@ -268,6 +266,16 @@ class MOfNManagement(TrackManager):
                                   self.report_coast_s or 0.0, self.reidentify_accel_mps2,
                                   self.reidentify_static_max_m or 0.0,
                                   self.confirm_gate_max_speed_mps or 0.0))
+
+
+def detected_within(last_hit_t: np.ndarray, t: float | np.ndarray,
+                    report_coast_s: float | None) -> np.ndarray:
+    """Whether each track's last detection ``last_hit_t`` is at most ``report_coast_s``
+    before ``t`` (all True for None): the reporting rule of every manager and tracker
+    with a ``report_coast_s`` (M-of-N, the TOMHT, the PMBM)."""
+    if report_coast_s is None:
+        return np.ones(np.shape(last_hit_t), dtype=bool)
+    return np.asarray(t - last_hit_t <= report_coast_s)
 
 
 def birth_gated(x_birth: np.ndarray, P_birth: np.ndarray, x: np.ndarray, P: np.ndarray,

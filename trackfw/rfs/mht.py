@@ -79,7 +79,12 @@ from trackfw.errors import ConfigError
 from trackfw.frames import SensorFrame
 from trackfw.gating.chi2 import chi2_threshold
 from trackfw.kalman import Array
-from trackfw.management.m_of_n import birth_gated, position_d2, reidentified_pairs
+from trackfw.management.m_of_n import (
+    birth_gated,
+    detected_within,
+    position_d2,
+    reidentified_pairs,
+)
 from trackfw.motion import PredictedMeasurement
 from trackfw.rfs.base import DeferredDecisionTracker
 from trackfw.rfs.pmbm import expand_hypotheses, gains, innovations, reduce_hypotheses
@@ -346,8 +351,9 @@ class TrackOrientedMHT(DeferredDecisionTracker):
             return state.leaves.take(np.zeros(0, np.intp))
         rows = state.A[0][state.A[0] >= 0]
         shown = state.leaves.status[rows] == CONFIRMED
-        if self.report_coast_s is not None and state.t is not None:
-            shown &= state.t - state.leaves.last_hit_t[rows] <= self.report_coast_s
+        if state.t is not None:
+            shown &= detected_within(state.leaves.last_hit_t[rows], state.t,
+                                     self.report_coast_s)
         rows = rows[shown]
         return state.leaves.take(np.sort(rows))
 

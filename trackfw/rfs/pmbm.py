@@ -58,6 +58,7 @@ from trackfw.association.jpda import murty_k_best
 from trackfw.errors import ConfigError
 from trackfw.frames import SensorFrame
 from trackfw.kalman import Array
+from trackfw.management.m_of_n import detected_within
 from trackfw.motion import PredictedMeasurement
 from trackfw.rfs.base import RandomFiniteSetTracker
 from trackfw.rfs.gmphd import prune_and_merge
@@ -458,8 +459,9 @@ class PoissonMultiBernoulliMixture(RandomFiniteSetTracker):
             return state.hypotheses.take(np.zeros(0, np.intp))
         rows = state.A[0][state.A[0] >= 0]                  # hypotheses sorted: 0 is the best
         shown = state.r[rows] > self.estimation_threshold
-        if self.report_coast_s is not None and state.t is not None:
-            shown &= state.t - state.hypotheses.last_hit_t[rows] <= self.report_coast_s
+        if state.t is not None:
+            shown &= detected_within(state.hypotheses.last_hit_t[rows], state.t,
+                                     self.report_coast_s)
         rows = rows[shown]
         out = state.hypotheses.take(np.sort(rows))
         return replace(out, status=np.full(out.N, CONFIRMED, dtype=np.int8))
