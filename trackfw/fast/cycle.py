@@ -842,7 +842,7 @@ def _imm_update_pair(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
             _general_update(mxi, mpi, q, yv, Pzq, Pxq, np.int64(0), Rd,
                             Rq if per_track else Rn, np.int64(0), per_track, n, m, xq,
                             Pq, np.int64(0), W)
-        elif inlined:
+        elif h_rows and inlined:    # H by its rows, as measured above
             _joseph4_body(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Hc, Hv, n, xq, Pq, 0, W)
         else:
             _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
