@@ -107,28 +107,25 @@ def measure(reps: int, heap: int, evict_mb: float) -> list[dict[str, Any]]:
     rows = []
     fast_path._call = timed_call
     try:
-        for cold in CONDITIONS:
-            total, driver = _median_us(lambda: impl.cycle(inputs), reps, cold, evict,
+        for condition in CONDITIONS:
+            total, driver = _median_us(lambda: impl.cycle(inputs), reps, condition, evict,
                                        inner)
-            rows.append({"what": "Tracker.update, reference cycle N = 50", "cold": cold,
-                         "median_us": total, "of_which_compiled_call_us": driver})
+            rows.append({"what": "Tracker.update, reference cycle N = 50",
+                         "condition": condition, "median_us": total,
+                         "of_which_compiled_call_us": driver})
     finally:
         fast_path._call = call
-    for cold in CONDITIONS:
-        rows.append({"what": "compiled function doing nothing (15 arguments, 3 arrays out)",
-                     "cold": cold, "median_us": _median_us(lambda: nothing_compiled(*args),
-                                                           reps, cold, evict)[0],
-                     "of_which_compiled_call_us": None})
-        rows.append({"what": "compiled function doing nothing (no arguments)", "cold": cold,
-                     "median_us": _median_us(nothing_compiled_no_arguments, reps, cold,
-                                              evict)[0],
-                     "of_which_compiled_call_us": None})
-        rows.append({"what": "np.empty(3)", "cold": cold,
-                     "median_us": _median_us(lambda: np.empty(3), reps, cold, evict)[0],
-                     "of_which_compiled_call_us": None})
-        rows.append({"what": "Python function doing nothing", "cold": cold,
-                     "median_us": _median_us(nothing_python, reps, cold, evict)[0],
-                     "of_which_compiled_call_us": None})
+    for_scale: list[tuple[str, Callable[[], Any]]] = [
+        ("compiled function doing nothing (15 arguments, 3 arrays out)",
+         lambda: nothing_compiled(*args)),
+        ("compiled function doing nothing (no arguments)", nothing_compiled_no_arguments),
+        ("np.empty(3)", lambda: np.empty(3)),
+        ("Python function doing nothing", nothing_python)]
+    for condition in CONDITIONS:
+        for what, fn in for_scale:
+            rows.append({"what": what, "condition": condition,
+                         "median_us": _median_us(fn, reps, condition, evict)[0],
+                         "of_which_compiled_call_us": None})
     del keep, evict
     gc.unfreeze()
     return rows
@@ -136,8 +133,8 @@ def measure(reps: int, heap: int, evict_mb: float) -> list[dict[str, Any]]:
 
 def markdown(rows: list[dict[str, Any]], command: str | None, reps: int, heap: int,
              evict_mb: float) -> str:
-    lines = ["# One cycle with cold caches (run.py's method)", "",
-             "Written by `experiments/runtime/cold.py`; regenerate with:", "", "```bash",
+    lines = ["# One cycle with condition caches (run.py's method)", "",
+             "Written by `experiments/runtime/condition.py`; regenerate with:", "", "```bash",
              command, "```", ""] if command else []
     lines += [f"## {heap:,} containers for the collector", "",
              f"Medians of {reps} calls each, back to back (warm), after a `gc.collect()` "
@@ -150,7 +147,7 @@ def markdown(rows: list[dict[str, Any]], command: str | None, reps: int, heap: i
              "|---|---|---|---|---|---|---|"]
     by_what: dict[str, dict[str, dict[str, Any]]] = {}
     for row in rows:
-        by_what.setdefault(row["what"], {})[row["cold"]] = row
+        by_what.setdefault(row["what"], {})[row["condition"]] = row
 
     def cell(v: float | None) -> str:
         return "-" if v is None else f"{v:.1f}"
