@@ -85,10 +85,14 @@ def write_markdown(path: Path, run: dict[str, Any], df: pd.DataFrame) -> None:
         "",
         "```bash",
         ("python experiments/crossing/likelihood.py && " if likelihood_rows(path.parent)
-         is not None else "") + run["command"],
+         is not None else "")
+        + ("python experiments/crossing/models.py && " if models_rows(path.parent)
+           is not None else "") + run["command"],
         "```",
-        *(["", "(`likelihood.py` writes likelihood.csv and likelihood.md, which the "
-           "deferred-decisions reading below quotes.)"]
+        *(["", "(`likelihood.py` writes likelihood.csv and likelihood.md"
+           + (", `models.py` models.csv, models_map.csv and models.md" if
+              models_rows(path.parent) is not None else "")
+           + ", which the deferred-decisions reading below quotes.)"]
           if likelihood_rows(path.parent) is not None else []),
         "",
         f"{run['environment']}; {run['elapsed_s'] / 60:.1f} min.",
@@ -185,7 +189,8 @@ def write_markdown(path: Path, run: dict[str, Any], df: pd.DataFrame) -> None:
         "the first in which gate-first GNN swaps at the crossing; it also shows the other "
         "modes that are common in that condition (see the table).",
         "",
-        *findings(df, run["conditions"], likelihood_rows(path.parent)),
+        *findings(df, run["conditions"], likelihood_rows(path.parent),
+                  models_rows(path.parent)),
     ]
     path.write_text("\n".join(lines) + "\n")
 
@@ -194,6 +199,34 @@ def likelihood_rows(directory: Path) -> pd.DataFrame | None:
     """likelihood.csv of ``directory`` (experiments/crossing/likelihood.py), if written."""
     path = directory / "likelihood.csv"
     return pd.read_csv(path) if path.is_file() else None
+
+
+def models_rows(directory: Path) -> tuple[pd.DataFrame, pd.DataFrame] | None:
+    """models.csv and models_map.csv of ``directory`` (experiments/crossing/models.py),
+    if written."""
+    runs, maps = directory / "models.csv", directory / "models_map.csv"
+    if not (runs.is_file() and maps.is_file()):
+        return None
+    return pd.read_csv(runs), pd.read_csv(maps)
+
+
+def models_sentence(models: tuple[pd.DataFrame, pd.DataFrame]) -> str:
+    """What models.py found: the swaps under other q and other motion models."""
+    runs, maps = models
+    counts = maps.groupby("q")["map_swapped"].sum()
+    n_map = int(maps.groupby("q").size().iloc[0])
+    cross = runs[(runs["scenario"] == "crossing")
+                 & (runs["motion"] != "cv 2")].groupby(["method", "motion"])
+    swaps = cross["principal_swapped"].sum()
+    n_runs = int(cross.size().iloc[0])
+    others = sorted({str(m) for m in runs["motion"]} - {"cv 2"})
+    return (" Nor is it a matter of the one motion model (`python "
+            "experiments/crossing/models.py`, models.md): under constant velocity at q = "
+            f"{', '.join(f'{q:g}' for q in counts.index)} m^2/s^3 the likeliest history ends "
+            f"swapped in {int(counts.min())}-{int(counts.max())} of the {n_map} noisy "
+            f"crossing runs, and `mht` and `pmbm` with the other models "
+            f"({', '.join(f'`{m}`' for m in others)}; the PMBM takes no IMM) swap in "
+            f"{int(swaps.min())}-{int(swaps.max())} of {n_runs}.")
 
 
 def likelihood_sentence(df: pd.DataFrame, lk: pd.DataFrame) -> str:
@@ -217,7 +250,8 @@ def likelihood_sentence(df: pd.DataFrame, lk: pd.DataFrame) -> str:
 
 
 def findings(df: pd.DataFrame, conditions: list[str],
-             lk: pd.DataFrame | None = None) -> list[str]:
+             lk: pd.DataFrame | None = None,
+             models: tuple[pd.DataFrame, pd.DataFrame] | None = None) -> list[str]:
     """The reading of the tables, its numbers taken from them (true when re-run)."""
     g = df.groupby(["condition", "scenario", "method"])
 
@@ -322,7 +356,8 @@ def findings(df: pd.DataFrame, conditions: list[str],
         "among the hypotheses kept (N-scan window, number of global hypotheses): with "
         "the noisy condition's 1.2 m along-track noise the two tracks' along-track "
         "velocities are uncertain enough for a swapped history to score higher than the "
-        "true one." + ("" if lk is None else likelihood_sentence(df, lk)),
+        "true one." + ("" if lk is None else likelihood_sentence(df, lk))
+        + ("" if models is None else models_sentence(models)),
         "- **GM-PHD** (`gmphd`) keeps no memory of a missed object: a miss drops its "
         "weight to about `(1 - P_D) w`, below the extraction threshold, so its estimates "
         "drop out in missed frames (principal tracks count as lost when the last frame "
