@@ -20,8 +20,10 @@ max_hypotheses: 20             # N_h global hypotheses; hypothesis a spawns ceil
 hypothesis_threshold: 1.0e-3   # smallest normalised global hypothesis weight kept
 existence_threshold: 1.0e-4    # Bernoullis below this existence probability are dropped
 estimation_threshold: 0.5      # report the best hypothesis' Bernoullis with r above this
-report_coast_s: null           # and (if set, s) detected within this long: outside coverage only
-                               # p_S lowers r (a certain object stays above 0.5 for 68 predictions)
+report_coast_s: 1.0            # and detected within this long, s (null: no limit): outside
+                               # coverage only p_S lowers r (a certain object stays above 0.5 for
+                               # 68 predictions: 6.8 s of a 10 Hz sensor). KITTI, training half:
+                               # MOTA -0.247 -> 0.815 (experiments/kitti/RESULTS.md)
 prune_threshold: 1.0e-5        # the PPP's reduction (as tracker=gmphd's)
 merge_threshold: 4.0
 max_components: 1000

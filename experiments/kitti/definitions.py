@@ -25,8 +25,9 @@ CONFIGS: dict[str, list[str]] = {
     "mht": ["tracker=mht", PAPER_LIDAR_XY],
     "mht_best": ["tracker=mht_best", PAPER_LIDAR_XY],
     "pmbm": ["tracker=pmbm", PAPER_LIDAR_XY],
-    # the PMBM reporting a Bernoulli only within 1 s of its last detection (docs/rfs.md)
-    "pmbm + report_coast_s": ["tracker=pmbm", PAPER_LIDAR_XY, "tracker.report_coast_s=1.0"],
+    # the PMBM reporting every Bernoulli of the best hypothesis above the estimation
+    # threshold, however long undetected (before report_coast_s: 1.0 was shipped)
+    "pmbm, report_coast_s null": ["tracker=pmbm", PAPER_LIDAR_XY, "tracker.report_coast_s=null"],
     "gmphd": ["tracker=gmphd", PAPER_LIDAR_XY],
 }
 #: the search on the training half: one seeded Optuna study of `tracker=lidar_mot`

@@ -103,13 +103,14 @@ def report(metrics: pd.DataFrame, tuning: pd.DataFrame, runs: pd.DataFrame) -> s
                 "`clutter_density` (per m^2 (m/s)^2 for the simulated drives' "
                 "four-column sensors; per m^2 on this position-only lidar), birth and "
                 "existence thresholds were not tuned for these sequences (the false "
-                "track-frames of the PMBM and the GM-PHD above are what they give)."]
-    if "pmbm + report_coast_s" in configs:
-        out += ["", "`pmbm + report_coast_s`: the PMBM reporting a Bernoulli only within "
-                "1 s of its last detection (docs/rfs.md). Outside the camera's view, where "
-                "the labels end, `p_D` is 0 and only `p_S` per prediction lowers a "
-                "Bernoulli's existence, so the shipped PMBM keeps reporting a car that has "
-                "left for some 6.8 s (68 predictions at 10 Hz): false track-frames."]
+                "track-frames of the GM-PHD above are what they give)."]
+    if "pmbm, report_coast_s null" in configs:
+        out += ["", "`pmbm, report_coast_s null`: the PMBM without its `report_coast_s` "
+                "(shipped: 1 s, docs/rfs.md), reporting every Bernoulli of the best "
+                "hypothesis above the estimation threshold. Outside the camera's view, "
+                "where the labels end, `p_D` is 0 and only `p_S` per prediction lowers a "
+                "Bernoulli's existence, so it keeps reporting a car that has left for some "
+                "6.8 s (68 predictions at 10 Hz): false track-frames."]
 
     chosen, paper = pooled[(CHOSEN, "val")], pooled[(PAPER, "val")]
     beats = {m: chosen[m] > paper[m] for m in ("mota", "idf1")}
