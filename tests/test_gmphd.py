@@ -129,6 +129,33 @@ def test_two_targets_keep_their_labels() -> None:
     assert labels[0][0] != labels[1][0] and len(labels[0]) > 60
 
 
+def test_report_coast_s_hides_an_estimate_not_detected_within_it() -> None:
+    """A target seen for 1 s and then outside the coverage: p_D is 0 there, so only p_S
+    lowers its component's weight, which stays above the extraction threshold and is
+    reported, unless ``report_coast_s`` has passed since its last detection."""
+    from dataclasses import replace
+
+    rng = np.random.default_rng(5)
+    shown: dict[float | None, list[int]] = {}
+    for coast in (None, 0.5):
+        trk = small_phd(birth_weight=0.05, report_coast_s=coast)
+        state = trk.initial_state()
+        counts = []
+        for k in range(50):
+            t = 0.04 * k
+            z = (np.array([[20.0 + 5 * t, 1.0]]) + rng.normal(size=(1, 2)) * np.sqrt(R_VAR)
+                 if t < 1.0 else np.zeros((0, 2)))
+            f = frame(t, z)
+            if t >= 1.0:    # outside the coverage from t = 1 s on
+                f = replace(f, fov_deg=(170.0, 180.0))
+            state = trk.update(state, f)
+            counts.append(state.tracks.N)
+        shown[coast] = counts
+    assert shown[None][20] == shown[0.5][20] == 1     # seen: reported by both
+    assert shown[None][-1] == 1      # 1 s after the last detection, w still above 0.5
+    assert shown[0.5][-1] == 0 and shown[0.5][36] == 1 and shown[0.5][38] == 0
+
+
 def test_refuses_stages_it_does_not_use() -> None:
     with pytest.raises(ValueError, match="associator: GaussianMixturePHD has no associator"):
         small_phd(associator=JointProbabilisticDataAssociation(clutter_density=1e-3))

@@ -18,6 +18,8 @@ prune_threshold: 1.0e-5        # T (Vo & Ma, Table II)
 merge_threshold: 4.0           # U: squared Mahalanobis distance
 max_components: 1000           # J_max
 extraction_threshold: 0.5      # components with w > 0.5 are the estimates (Table III)
+report_coast_s: 1.0            # and detected within this long, s (null: no limit): outside
+                               # coverage only p_S lowers w (experiments/kitti/RESULTS.md)
 ego:
   _target_: trackfw.ego.ExactEgoCompensation
 motion:

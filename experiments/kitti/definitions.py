@@ -29,6 +29,8 @@ CONFIGS: dict[str, list[str]] = {
     # threshold, however long undetected (before report_coast_s: 1.0 was shipped)
     "pmbm, report_coast_s null": ["tracker=pmbm", PAPER_LIDAR_XY, "tracker.report_coast_s=null"],
     "gmphd": ["tracker=gmphd", PAPER_LIDAR_XY],
+    "gmphd, report_coast_s null": ["tracker=gmphd", PAPER_LIDAR_XY,
+                                   "tracker.report_coast_s=null"],
 }
 #: the search on the training half: one seeded Optuna study of `tracker=lidar_mot`
 #: (multivariate TPE, seed SAMPLER_SEED, the first STARTUP_TRIALS trials before it models

@@ -102,15 +102,17 @@ def report(metrics: pd.DataFrame, tuning: pd.DataFrame, runs: pd.DataFrame) -> s
                 "trackers (docs/association.md) with their shipped parameters: their "
                 "`clutter_density` (per m^2 (m/s)^2 for the simulated drives' "
                 "four-column sensors; per m^2 on this position-only lidar), birth and "
-                "existence thresholds were not tuned for these sequences (the false "
-                "track-frames of the GM-PHD above are what they give)."]
-    if "pmbm, report_coast_s null" in configs:
-        out += ["", "`pmbm, report_coast_s null`: the PMBM without its `report_coast_s` "
-                "(shipped: 1 s, docs/rfs.md), reporting every Bernoulli of the best "
-                "hypothesis above the estimation threshold. Outside the camera's view, "
-                "where the labels end, `p_D` is 0 and only `p_S` per prediction lowers a "
-                "Bernoulli's existence, so it keeps reporting a car that has left for some "
-                "6.8 s (68 predictions at 10 Hz): false track-frames."]
+                "existence thresholds were not tuned for these sequences."]
+    nulls = [c for c in ("pmbm, report_coast_s null", "gmphd, report_coast_s null")
+             if c in configs]
+    if nulls:
+        out += ["", ", ".join(f"`{c}`" for c in nulls) + ": without their "
+                "`report_coast_s` (shipped: 1 s, docs/rfs.md), reporting every Bernoulli "
+                "of the best hypothesis (every component) above the estimation "
+                "(extraction) threshold. Outside the camera's view, where the labels end, "
+                "`p_D` is 0 and only `p_S` per prediction lowers an existence (a weight), "
+                "so they keep reporting a car that has left for some 6.8 s (68 "
+                "predictions at 10 Hz): false track-frames."]
 
     chosen, paper = pooled[(CHOSEN, "val")], pooled[(PAPER, "val")]
     beats = {m: chosen[m] > paper[m] for m in ("mota", "idf1")}

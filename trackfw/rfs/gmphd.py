@@ -13,7 +13,10 @@ Trans. Signal Processing 54(11), 2006, Tables I-III):
 - pruning (``w < T`` dropped), merging (components within Mahalanobis distance ``U`` of
   the heaviest, on each component's own covariance, become one, moment matched), and the
   ``J_max`` heaviest kept (Table II);
-- extraction: the components with ``w > 0.5`` (Table III, one estimate per component).
+- extraction: the components with ``w > 0.5`` (Table III, one estimate per component);
+  with ``report_coast_s``, only those detected within that long (outside every sensor's
+  coverage ``p_D`` is 0 and only ``p_S`` lowers ``w``: a component of weight 1 stays
+  above 0.5 for 68 predictions).
 
 Identities: each component carries a label (Panta, Clark & Vo 2009, "Data association
 and track management for the Gaussian mixture probability hypothesis density filter",
@@ -35,6 +38,7 @@ from trackfw import kalman
 from trackfw.errors import ConfigError
 from trackfw.frames import SensorFrame
 from trackfw.kalman import Array
+from trackfw.management.m_of_n import detected_within
 from trackfw.motion import PredictedMeasurement
 from trackfw.rfs.base import RandomFiniteSetTracker
 from trackfw.tracker import TrackerState
@@ -163,8 +167,9 @@ class GaussianMixturePHD(RandomFiniteSetTracker):
     Parameters (besides :class:`~trackfw.rfs.base.RandomFiniteSetTracker`'s ``p_D``,
     ``p_S``, ``kappa`` and birth weight): ``prune_threshold`` ``T``, ``merge_threshold``
     ``U`` (squared Mahalanobis distance), ``max_components`` ``J_max`` and
-    ``extraction_threshold`` (0.5 in Vo & Ma's Table III). See :mod:`trackfw.rfs.gmphd`
-    and docs/rfs.md.
+    ``extraction_threshold`` (0.5 in Vo & Ma's Table III), and ``report_coast_s``: an
+    estimate only within this long of its component's last detection (None: whenever
+    its weight is above the threshold). See :mod:`trackfw.rfs.gmphd` and docs/rfs.md.
 
     The PHD carries no track identities; the labels of Panta, Clark & Vo (2009) give
     them (one label per birth, inherited by updates, the heaviest member's after a
@@ -176,6 +181,7 @@ class GaussianMixturePHD(RandomFiniteSetTracker):
     merge_threshold: float = Field(default=4.0, ge=0.0)
     max_components: int = Field(default=1000, ge=1)
     extraction_threshold: float = Field(default=0.5, gt=0.0)
+    report_coast_s: float | None = Field(default=None, gt=0.0)
 
     def initial_state(self) -> PHDState:
         empty = self.motion.initial_tracks()
@@ -210,12 +216,15 @@ class GaussianMixturePHD(RandomFiniteSetTracker):
             w_all, grown.x, grown.P, self.prune_threshold, self.merge_threshold,
             self.max_components)
         mix = grown.take(lead).with_state(m_new, P_new)
-        return PHDState(tracks=self.extract(mix, w_new), t=frame.t, mixture=mix, w=w_new)
+        return PHDState(tracks=self.extract(mix, w_new, frame.t), t=frame.t, mixture=mix,
+                        w=w_new)
 
-    def extract(self, mixture: TrackTable, w: Array) -> TrackTable:
-        """The estimates: the components with ``w > extraction_threshold``, one per label
-        (the heaviest; ``mixture`` is heaviest first), reported as confirmed tracks."""
-        pick = np.flatnonzero(w > self.extraction_threshold)
+    def extract(self, mixture: TrackTable, w: Array, t: float) -> TrackTable:
+        """The estimates at ``t``: the components with ``w > extraction_threshold`` (and,
+        with ``report_coast_s``, detected within it), one per label (the heaviest;
+        ``mixture`` is heaviest first), reported as confirmed tracks."""
+        pick = np.flatnonzero((w > self.extraction_threshold)
+                              & detected_within(mixture.last_hit_t, t, self.report_coast_s))
         _, first = np.unique(mixture.track_id[pick], return_index=True)
         pick = np.sort(pick[first])
         out = mixture.take(pick)
