@@ -272,7 +272,7 @@ def detected_within(last_hit_t: np.ndarray, t: float | np.ndarray,
                     report_coast_s: float | None) -> np.ndarray:
     """Whether each track's last detection ``last_hit_t`` is at most ``report_coast_s``
     before ``t`` (all True for None): the reporting rule of every manager and tracker
-    with a ``report_coast_s`` (M-of-N, the TOMHT, the PMBM)."""
+    with a ``report_coast_s`` (M-of-N, the TOMHT, the PMBM, the GM-PHD)."""
     if report_coast_s is None:
         return np.ones(np.shape(last_hit_t), dtype=bool)
     return np.asarray(t - last_hit_t <= report_coast_s)
