@@ -5,6 +5,8 @@ configuration and a two-target scene."""
 from __future__ import annotations
 
 import datetime
+from dataclasses import replace
+from typing import Any
 
 import numpy as np
 import pytest
@@ -129,16 +131,14 @@ def test_two_targets_keep_their_labels() -> None:
     assert labels[0][0] != labels[1][0] and len(labels[0]) > 60
 
 
-def test_report_coast_s_hides_an_estimate_not_detected_within_it() -> None:
-    """A target seen for 1 s and then outside the coverage: p_D is 0 there, so only p_S
-    lowers its component's weight, which stays above the extraction threshold and is
-    reported, unless ``report_coast_s`` has passed since its last detection."""
-    from dataclasses import replace
-
+def counts_leaving_coverage(make: Any) -> dict[float | None, list[int]]:
+    """Reported tracks per frame, for ``report_coast_s`` None and 0.5 s (the tracker
+    ``make(report_coast_s)``), of a target detected for 1 s at 25 Hz and then outside
+    the sensor's coverage for 1 s."""
     rng = np.random.default_rng(5)
     shown: dict[float | None, list[int]] = {}
     for coast in (None, 0.5):
-        trk = small_phd(birth_weight=0.05, report_coast_s=coast)
+        trk = make(coast)
         state = trk.initial_state()
         counts = []
         for k in range(50):
@@ -151,6 +151,15 @@ def test_report_coast_s_hides_an_estimate_not_detected_within_it() -> None:
             state = trk.update(state, f)
             counts.append(state.tracks.N)
         shown[coast] = counts
+    return shown
+
+
+def test_report_coast_s_hides_an_estimate_not_detected_within_it() -> None:
+    """A target seen for 1 s and then outside the coverage: p_D is 0 there, so only p_S
+    lowers its component's weight, which stays above the extraction threshold and is
+    reported, unless ``report_coast_s`` has passed since its last detection."""
+    shown = counts_leaving_coverage(
+        lambda coast: small_phd(birth_weight=0.05, report_coast_s=coast))
     assert shown[None][20] == shown[0.5][20] == 1     # seen: reported by both
     assert shown[None][-1] == 1      # 1 s after the last detection, w still above 0.5
     assert shown[0.5][-1] == 0 and shown[0.5][36] == 1 and shown[0.5][38] == 0

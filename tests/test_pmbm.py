@@ -5,11 +5,10 @@ against brute force, its reduction to the Bernoulli filter and to PDA on one tar
 from __future__ import annotations
 
 import itertools
-from dataclasses import replace
 
 import numpy as np
 import pytest
-from test_gmphd import Q_PSD, R_VAR, frame
+from test_gmphd import Q_PSD, R_VAR, counts_leaving_coverage, frame
 
 from trackfw import kalman
 from trackfw.association import ProbabilisticDataAssociation
@@ -238,23 +237,7 @@ def test_report_coast_s_hides_a_bernoulli_not_detected_within_it() -> None:
     """A target seen for 1 s and then outside the coverage: its Bernoulli stays above the
     estimation threshold (p_D 0 there, only p_S lowers r) and is reported, unless
     ``report_coast_s`` has passed since its last detection."""
-    rng = np.random.default_rng(5)
-    shown: dict[float | None, list[int]] = {}
-    for coast in (None, 0.5):
-        trk = small_pmbm(report_coast_s=coast)
-        state = trk.initial_state()
-        counts = []
-        for k in range(50):
-            t = 0.04 * k
-            x = 20.0 + 5 * t
-            z = (np.array([[x, 1.0]]) + rng.normal(size=(1, 2)) * np.sqrt(R_VAR) if t < 1.0
-                 else np.zeros((0, 2)))
-            f = frame(t, z)
-            if t >= 1.0:    # outside the coverage from t = 1 s on
-                f = replace(f, fov_deg=(170.0, 180.0))
-            state = trk.update(state, f)
-            counts.append(state.tracks.N)
-        shown[coast] = counts
+    shown = counts_leaving_coverage(lambda coast: small_pmbm(report_coast_s=coast))
     assert shown[None][20] == shown[0.5][20] == 1     # seen: reported by both
     assert shown[None][-1] == 1      # 1 s after the last detection, r still above 0.5
     assert shown[0.5][-1] == 0 and shown[0.5][36] == 1 and shown[0.5][38] == 0
