@@ -237,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
              "| condition | scenario | runs | single swap likelier | likeliest history "
              "swapped | seeds | gain (nats) |", "|---|---|---|---|---|---|---|"]
     lines += [f"| {r.condition} | {r.scenario} | {r.runs} | {r.swap_likelier} | "
-              f"{r.map_swapped} | {r.map_swapped_seeds or '-'} | {r.map_gain:.1f} |"
+              f"{r.map_swapped} | {str(r.map_swapped_seeds or '-')} | {r.map_gain:.1f} |"
               for r in counts.itertuples()]
     (args.out / "likelihood.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -241,7 +241,7 @@ def likelihood_sentence(df: pd.DataFrame, lk: pd.DataFrame) -> str:
                                    "seed"].astype(int))
             said.append(f"`{method}` swaps in {len(swapped)}, {len(swapped & seeds)} of them "
                         f"among those")
-        parts.append(f"{cond} {scn.replace('_', ' ')}: the likeliest history ends swapped "
+        parts.append(f"{cond} {str(scn).replace('_', ' ')}: the likeliest history ends swapped "
                      f"in {len(seeds)}/{len(g)} runs ({'; '.join(said)})")
     return (" Measured by `python experiments/crossing/likelihood.py` (likelihood.md: the "
             "likeliest labelling of the two targets' detections under the trackers' own "
