@@ -2,10 +2,11 @@
 tests that do not need it first.
 
 With pytest-xdist and numba, the process that starts the session (xdist's controller)
-starts one subprocess that compiles the compiled cycle (``trackfw.fast``: ``run_cycle``
-and ``run_frames``) into numba's on-disk cache while the workers start their tests. A
-test that reaches the compiled cycle meanwhile, in a worker or in a command-line run it
-starts, waits for that compilation and then loads the cycle from the cache
+starts one subprocess that compiles the compiled cycle (``trackfw.fast``: ``run_cycle``,
+``run_reference_cycle`` and ``run_frames``) into numba's on-disk cache while the workers
+start their tests. A test that reaches the compiled cycle meanwhile, in a worker or in a
+command-line run it starts, waits for that compilation and then loads the cycle from the
+cache
 (``trackfw.fast.jit.compile_lock``: every process compiling into one cache waits for the
 one that is), instead of compiling it once more on the same two cores (two to three
 minutes each). So that the workers have other work meanwhile, the tests of the modules
@@ -31,8 +32,11 @@ tracker = trackfw.build_tracker(trackfw.CONF_DIR + "/tracker/paper.yaml")
 frame = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
                             measures=("x", "y", "vx", "vy"), object_id=np.full(2, -1),
                             speed_mps=1.0, yaw_rate_rps=0.0)
-with compile_lock():        # both drivers in one hold
-    tracker.update(tracker.initial_state(), frame)     # run_cycle
+from trackfw.management import MOfNManagement
+general = tracker.model_copy(update={"manager": MOfNManagement()})   # not the reference
+with compile_lock():        # the three drivers in one hold
+    tracker.update(tracker.initial_state(), frame)     # run_reference_cycle
+    general.update(general.initial_state(), frame)     # run_cycle
     run_tracker(tracker, [frame])                       # run_frames
 """
 

@@ -293,6 +293,137 @@ def test_range_dependent_noise_with_the_spatial_pre_gate(gate_order: str) -> Non
     assert 0 < (ref.hits > 1).sum() < ref.N
 
 
+@pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
+def test_the_cycle_runs_through_its_entry_point_as_through_the_dispatcher(
+        drives: dict) -> None:  # type: ignore[type-arg]
+    """After its first call, Tracker.update calls run_cycle's machine code by the entry
+    point of the overload (trackfw.fast.path), not through numba's dispatch: the same
+    tables as the dispatcher's, also for a table whose buffers are not in C order (made
+    contiguous first) and for integer times and odometry."""
+    from dataclasses import replace
+
+    from trackfw.fast import path
+    from trackfw.fast.cycle import run_cycle
+    from trackfw.fast.table import packed, unpack
+    tracker = composed_tracker(["tracker=best_white"])
+    state = tracker.initial_state()
+    for f in drives["highway"][:20]:
+        state = tracker.update(state, f)
+    entry = path._ENTRIES.get(run_cycle)
+    assert entry is not None and entry is not run_cycle
+    calls = []
+
+    def counted(*args):  # type: ignore[no-untyped-def]
+        calls.append(1)
+        return entry(*args)
+
+    frames = drives["highway"][20:40]
+    by_entry, by_dispatch = state, state
+    path._ENTRIES[run_cycle] = counted
+    try:
+        for k, f in enumerate(frames):
+            if k == 5:   # buffers in Fortran order: copied to C order, same result
+                F, I = packed(by_entry.tracks, getattr(tracker.motion, "r", 0))
+                by_entry = replace(by_entry, tracks=unpack(
+                    np.asfortranarray(F), np.asfortranarray(I), by_entry.tracks.n,
+                    getattr(tracker.motion, "r", 0), by_entry.tracks.next_id,
+                    by_entry.tracks.mode_prob_birth))
+            # from frame 10 on, integer times and speeds to the entry point (exact in its
+            # float64 parameters), their float values to the dispatcher (its overload)
+            f_entry = f if k < 10 else replace(f, t=k - 8, speed_mps=int(f.speed_mps))
+            f_dispatch = f if k < 10 else replace(f, t=float(k - 8),
+                                                 speed_mps=float(int(f.speed_mps)))
+            by_entry = tracker.update(by_entry, f_entry)
+            path._ENTRIES[run_cycle] = None       # None: every call through the dispatcher
+            by_dispatch = tracker.update(by_dispatch, f_dispatch)
+            path._ENTRIES[run_cycle] = counted
+            assert_same_tracks(by_dispatch.tracks, by_entry.tracks, f"frame {k}")
+            assert np.array_equal(by_dispatch.nis, by_entry.nis)
+    finally:
+        path._ENTRIES[run_cycle] = entry
+    assert len(calls) == len(frames) and by_entry.tracks.N > 0
+
+
+#: configurations of the reference combination (trackfw.fast.reference): the paper's
+#: tracker in both gate orders, both velocity conventions and every ego compensation
+REFERENCE_CONFIGS = [
+    ["tracker=paper"],
+    ["tracker=paper", "association=gnn_gate_first"],
+    ["tracker=paper", "velocity=relative_rate"],
+    ["tracker=paper", "ego=exact", "association=gnn_gate_first"],
+]
+
+
+@pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
+@pytest.mark.parametrize("overrides", REFERENCE_CONFIGS, ids=lambda o: " ".join(o))
+def test_the_reference_driver_equals_run_cycle_bit_for_bit(
+        overrides: list[str], whole_drives: dict) -> None:  # type: ignore[type-arg]
+    """For the reference combination Tracker.update runs run_reference_cycle, the general
+    driver with its other branches left out: on every frame of a drive of each scenario,
+    both drivers on the same arguments return the same arrays, bit for bit; a frame
+    with more pairs than the dense limit takes the general driver (its spatial grid)."""
+    from trackfw.fast import path
+    from trackfw.fast.cycle import run_cycle
+    from trackfw.fast.reference import run_reference_cycle
+    from trackfw.fast.table import packed
+    tracker = composed_tracker(overrides)
+    frames_checked = 0
+    for scenario, frames in whole_drives.items():
+        state = tracker.initial_state()
+        for f in frames[:400]:
+            compiled = tracker._lane(f)[1]
+            assert compiled.reference_pairs == tracker.dense_pair_limit > 0
+            F, I = packed(state.tracks, compiled.r)
+            dt = 0.0 if state.t is None else f.t - state.t
+            fov = f.fov_deg
+            ws = [np.empty(1 << 14), np.empty(1 << 12, np.int64)]
+            z = np.array(f.z, dtype=np.float64)   # C order, writeable: compiled_update's
+            args = (compiled.ci, compiled.cf, F, I, z, float(dt), float(f.t),
+                    float(f.speed_mps), float(f.yaw_rate_rps), float(fov[0]),
+                    float(fov[1]), float(f.max_range_m), int(state.tracks.next_id))
+            general = run_cycle(*args, ws[0].copy(), ws[1].copy())
+            reference = run_reference_cycle(*args, ws[0].copy(), ws[1].copy())
+            for a, b in zip(general[:3] + general[5:], reference[:3] + reference[5:],
+                            strict=True):
+                assert np.array_equal(a, b), (scenario, f.t)
+            state = tracker.update(state, f)
+            frames_checked += state.tracks.N > 0
+    assert frames_checked > 500 and path._ENTRIES.get(run_reference_cycle) is not None
+    # past the dense limit: the general driver, and the same tracks as the numpy path
+    dense = tracker.model_copy(update={"dense_pair_limit": 4})
+    assert compare_on_frames(dense, whole_drives["highway"][:60], "sparse") > 0
+
+
+def test_only_the_reference_combination_has_a_reference_pair_limit() -> None:
+    """reference_pair_limit names the combination run_reference_cycle computes: any
+    other stage (a model, the cost, the gate's covariance or cap, the manager, the
+    association, the sensors' error states, range-dependent noise) takes the general
+    driver."""
+    from trackfw.fast.spec import reference_pair_limit
+    frame = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
+                                measures=("x", "y", "vx", "vy"), object_id=np.full(2, -1),
+                                speed_mps=1.0, yaw_rate_rps=0.0)
+    for overrides in REFERENCE_CONFIGS:
+        compiled = composed_tracker(overrides)._lane(frame)[1]
+        assert compiled.ci is not None and compiled.cf is not None, overrides
+        assert reference_pair_limit(compiled.ci, compiled.cf) > 0, overrides
+    others = [["tracker=best_white"], ["motion=ca"], ["motion=ct"], ["gating=euclidean"],
+              ["tracker.cost._target_=trackfw.association.NegLogLikelihoodCost"],
+              ["tracker.cost.covariance=innovation"], ["association=nn"],
+              ["management=m_of_n"],
+              ["tracker=paper", "gating=chi2_innovation", "association=gnn_gate_first"],
+              ["tracker=paper", "++tracker.gate.max_distance_m=3.0",
+               "association=gnn_gate_first"],
+              ["tracker=paper", "++tracker.sensors.lidar.azimuth_noise_var=0.0003"]]
+    for overrides in others:
+        compiled = composed_tracker(overrides)._lane(frame)[1]
+        if compiled.ci is None:     # the numpy path: no driver at all
+            continue
+        assert compiled.cf is not None
+        assert reference_pair_limit(compiled.ci, compiled.cf) == -1, overrides
+        assert compiled.reference_pairs == -1, overrides
+
+
 def test_packed_table_round_trip() -> None:
     from trackfw.fast.table import pack, packed, unpack
     rng = np.random.default_rng(1)

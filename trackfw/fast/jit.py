@@ -23,10 +23,11 @@ directory over a process's first compiled call, so the others wait for it and th
 the machine code it wrote (numba's cache has no lock of its own). Where ``fcntl`` is
 missing (Windows) or the file cannot be opened, there is no lock (each compiles).
 
-Two speed-ups use numba internals: :func:`view`'s intrinsic (one array header over the
-workspace, where ``reshape`` calls a C helper per array) and ``njit(refcounts=False)``
-(numba's private ``_nrt`` option). ``TRACKFW_NUMBA_INTERNALS=0`` turns both off, for a
-numba release that changed them: the same results, a little slower.
+Three speed-ups use numba internals: :func:`view`'s intrinsic (one array header over the
+workspace, where ``reshape`` calls a C helper per array), ``njit(refcounts=False)``
+(numba's private ``_nrt`` option) and :func:`entry_point` (a compiled overload called
+without numba's dispatch). ``TRACKFW_NUMBA_INTERNALS=0`` turns them off, for a numba
+release that changed them: the same results, a little slower.
 """
 
 from __future__ import annotations
@@ -191,9 +192,9 @@ def _has_nrt_option() -> bool:
     return hasattr(CPUTargetOptions, "_nrt")
 
 
-#: ``TRACKFW_NUMBA_INTERNALS=0`` turns off the two uses of numba internals (``view``'s
-#: intrinsic and ``_nrt``): the kernels compile with numba's public API only (a numba
-#: release that changed them; the same results, a little slower)
+#: ``TRACKFW_NUMBA_INTERNALS=0`` turns off the uses of numba internals (``view``'s
+#: intrinsic, ``_nrt`` and :func:`entry_point`): the kernels compile with numba's public
+#: API only (a numba release that changed them; the same results, a little slower)
 _INTERNALS = os.environ.get("TRACKFW_NUMBA_INTERNALS", "1") != "0"
 _NRT_OPTION = _INTERNALS and _numba is not None and _has_nrt_option()
 
@@ -253,3 +254,20 @@ if _INTRINSIC_VIEW:
         return impl
 elif _numba is not None:
     view = njit(view, inline="always")  # type: ignore[assignment]
+
+
+def entry_point(driver: Any, args: tuple[Any, ...]) -> Any:
+    """The Python entry point of the machine code ``driver`` compiled for the types of
+    ``args`` (what numba's dispatcher calls once it has typed every argument and looked
+    up the overload), or None: numba absent or disabled (``driver`` a plain function),
+    ``TRACKFW_NUMBA_INTERNALS=0``, no such overload, or a dispatcher that is not as this
+    expects. Valid only for arguments of those same types: numba's unboxing checks an
+    array's item size, not its number of dimensions or its order, and converts a number
+    to the parameter's type (a float given to an int64 parameter is truncated)."""
+    if _numba is None or not _INTERNALS:
+        return None
+    try:
+        sig = tuple(_numba.typeof(a) for a in args)
+        return driver.overloads[sig].entry_point
+    except Exception:   # a plain function (NUMBA_DISABLE_JIT), or other internals
+        return None

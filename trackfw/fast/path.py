@@ -10,7 +10,8 @@ from typing import Any
 import numpy as np
 
 from trackfw.fast.cycle import run_cycle, run_frames
-from trackfw.fast.jit import compile_lock
+from trackfw.fast.jit import compile_lock, entry_point
+from trackfw.fast.reference import run_reference_cycle
 from trackfw.fast.spec import Assembly
 from trackfw.fast.table import packed, unpack
 from trackfw.frames import SensorFrame
@@ -36,6 +37,31 @@ def _call(driver: Any, args: tuple[Any, ...]) -> Any:
     return out
 
 
+#: each cycle driver's machine code for the argument types compiled_update passes (the
+#: overload its first call chose), by its entry point (trackfw.fast.jit.entry_point): a
+#: call through it skips numba's dispatch (the type of each of the 15 arguments and the
+#: lookup of the overload), some 1-4 us of a cycle warm and more after numpy-heavy code
+#: has left the caches cold (experiments/runtime/analysis.md). A driver's entry is None
+#: for good when there is none (numba absent or disabled, TRACKFW_NUMBA_INTERNALS=0):
+#: every call then dispatches.
+_ENTRIES: dict[Any, Any] = {}
+
+
+def _call_cycle(driver: Any, args: tuple[Any, ...]) -> Any:
+    """``driver(*args)`` for compiled_update (``run_cycle`` or ``run_reference_cycle``),
+    through its entry point once its first call has chosen the overload."""
+    entry = _ENTRIES.get(driver, _call_cycle)
+    if entry is not _call_cycle:
+        return driver(*args) if entry is None else entry(*args)
+    # the overload of float times and odometry and an int next id: every later call's
+    # arguments convert to it exactly (an int given to a float64 parameter; a float
+    # time given to the int64 parameter of a first call with int times would not)
+    args = args[:5] + tuple(float(a) for a in args[5:12]) + (int(args[12]),) + args[13:]
+    out = _call(driver, args)
+    _ENTRIES[driver] = entry_point(driver, args)
+    return out
+
+
 def _workspaces(name: str = "arrays", floats: int = 1 << 14,
                 ints: int = 1 << 12) -> list[np.ndarray]:
     """This thread's reusable buffers ``name`` (float64, int64), grown on demand by their
@@ -54,15 +80,20 @@ def compiled_update(compiled: Assembly, tracks: TrackTable, frame: SensorFrame,
     ``compiled`` (:func:`~trackfw.fast.spec.assemble`)."""
     r = compiled.r
     F, I = packed(tracks, r)
-    z = frame.z
+    if not (F.flags.c_contiguous and I.flags.c_contiguous):   # one compiled signature
+        F, I = np.ascontiguousarray(F), np.ascontiguousarray(I)   # (the entry point's)
+    z = frame.z    # float64, (M, m): SensorFrame's
     flags = z.flags
-    if not (flags.c_contiguous and flags.writeable):   # one compiled signature
+    if not (flags.c_contiguous and flags.writeable):
         z = np.array(z, dtype=np.float64)
+    # the reference combination's own driver while its pairs are dense
+    driver = (run_reference_cycle if F.shape[0] * z.shape[0] <= compiled.reference_pairs
+              else run_cycle)
     ws = getattr(_WORK, "arrays", None) or _workspaces()
     fov = frame.fov_deg
     args = (compiled.ci, compiled.cf, F, I, z, dt, frame.t, frame.speed_mps,
             frame.yaw_rate_rps, fov[0], fov[1], frame.max_range_m, tracks.next_id, ws[0], ws[1])
-    Fo, Io, next_id, need_f, need_i, nis = _call(run_cycle, args)
+    Fo, Io, next_id, need_f, need_i, nis = _call_cycle(driver, args)
     if need_f > ws[0].shape[0]:
         ws[0] = np.empty(2 * need_f)
     if need_i > ws[1].shape[0]:

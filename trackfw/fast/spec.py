@@ -83,12 +83,15 @@ class ErrorStates:
 
 @dataclass(frozen=True)
 class Assembly:
-    """The vectors of one compiled configuration (``r`` models), or why there is none."""
+    """The vectors of one compiled configuration (``r`` models), or why there is none;
+    ``reference_pairs``: the largest ``N M`` of a frame that the reference combination's
+    own driver runs (:mod:`trackfw.fast.reference`; -1: not that combination)."""
 
     ci: np.ndarray | None
     cf: np.ndarray | None
     reason: str = ""
     r: int = 0
+    reference_pairs: int = -1
 
 
 _PAIRS = (("x", "y"), ("vx", "vy"), ("ax", "ay"))
@@ -195,7 +198,25 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
         if why:
             return Assembly(None, None, why)
     ci.flags.writeable = cf.flags.writeable = False
-    return Assembly(ci, cf, r=int(ci[L.CI_R]))
+    return Assembly(ci, cf, r=int(ci[L.CI_R]), reference_pairs=reference_pair_limit(ci, cf))
+
+
+def reference_pair_limit(ci: np.ndarray, cf: np.ndarray) -> int:
+    """The largest ``N M`` (tracks times detections) for which
+    :func:`~trackfw.fast.reference.run_reference_cycle` computes what
+    :func:`~trackfw.fast.cycle.run_cycle` does with ``ci, cf`` (its dense pairs), or -1
+    when ``ci, cf`` is not the reference combination (that module's docstring)."""
+    reference = (
+        ci[L.CI_MOTION] != L.MOTION_IMM and ci[L.CI_MODELS] == L.MOTION_CV and ci[L.CI_N] == 4
+        and ci[L.CI_M] == 4 and list(ci[L.CI_MODELS + 3:L.CI_MODELS + 7]) == [0, 1, 2, 3]
+        and list(ci[L.CI_E:L.CI_E + 4]) == [0, 1, 2, 3]
+        and ci[L.CI_ERR_D] == 0 and ci[L.CI_LERR_D] == 0
+        and cf[L.CF_AZIMUTH_VAR] == 0.0 and cf[L.CF_AZIMUTH_RATE_VAR] == 0.0
+        and ci[L.CI_COST] == L.COST_MAHALANOBIS and ci[L.CI_COST_COV] == L.COV_PREDICTED
+        and ci[L.CI_GATE] == L.GATE_CHI2 and ci[L.CI_GATE_COV] == L.COV_PREDICTED
+        and cf[L.CF_GATE_CAP] == 0.0
+        and ci[L.CI_ASSOC] == L.ASSOC_GNN and ci[L.CI_MANAGER] == L.MANAGER_PAPER)
+    return int(ci[L.CI_DENSE_LIMIT]) if reference else -1
 
 
 def _errors_into(errors: ErrorStates, ci: np.ndarray, cf: np.ndarray, m: int) -> str:
