@@ -394,6 +394,24 @@ def test_the_reference_driver_equals_run_cycle_bit_for_bit(
     assert compare_on_frames(dense, whole_drives["highway"][:60], "sparse") > 0
 
 
+@pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
+def test_path_general_runs_the_general_driver_with_the_same_tracks(
+        drives: dict) -> None:  # type: ignore[type-arg]
+    """Tracker(path="general") keeps the reference combination on run_cycle (the
+    benchmark's trackfw_general): no reference pair limit, the same tracks."""
+    paper = composed_tracker(["tracker=paper"])
+    general = paper.model_copy(update={"path": "general"})
+    frames = drives["highway"][:60]
+    assert paper._lane(frames[0])[1].reference_pairs > 0
+    assert general._lane(frames[0])[1].reference_pairs == -1
+    assert general.path_for(frames[0].sensor, frames[0].kind, frames[0].measures) == "compiled"
+    a, b = paper.initial_state(), general.initial_state()
+    for k, f in enumerate(frames):
+        a, b = paper.update(a, f), general.update(b, f)
+        assert_same_tracks(a.tracks, b.tracks, f"frame {k}")
+    assert a.tracks.N > 0
+
+
 def test_only_the_reference_combination_has_a_reference_pair_limit() -> None:
     """reference_pair_limit names the combination run_reference_cycle computes: any
     other stage (a model, the cost, the gate's covariance or cap, the manager, the

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property, lru_cache, partial
 from typing import Literal
 
@@ -201,9 +201,12 @@ class Tracker(Component):
     sensors: dict[str, SensorModel]
     velocity: VelocityFrame = "over_ground"
     dense_pair_limit: int = Field(default=4096, ge=0)
-    path: Literal["auto", "numpy"] = Field(
+    path: Literal["auto", "general", "numpy"] = Field(
         default="auto", description="auto: the compiled cycle (trackfw.fast) when every "
-        "component has a kernel and numba is available, else numpy; numpy: always numpy")
+        "component has a kernel and numba is available, else numpy; general: the same, "
+        "but the general driver (run_cycle) also for the reference combination, which "
+        "otherwise has its own (trackfw.fast.reference; for benchmarks and tests); "
+        "numpy: always numpy")
 
     @model_validator(mode="after")
     def _check_parts(self) -> Tracker:
@@ -322,7 +325,7 @@ class Tracker(Component):
         if motion.uses_sensor_noise and sensor.process_noise_var is not None:
             pad = max(0, motion.n - len(sensor.process_noise_var))   # no P_S on error states
             noise = (*sensor.process_noise_var, *(0.0,) * pad)
-        return assemble(
+        found = assemble(
             motion=motion.kernel(), ego=self.ego.kernel(),
             sensor=sensor.kernel(measures), cost=self.cost.kernel(),
             gate=self.active_gate.kernel(len(measures)), associator=self.associator.kernel(),
@@ -330,6 +333,9 @@ class Tracker(Component):
             measures=measures, process_noise_var=noise, birth_var=self.motion.birth_var,
             over_ground=self.velocity == "over_ground", dense_pair_limit=self.dense_pair_limit,
             errors=errors)
+        if self.path == "general":   # no driver of the reference combination's own
+            found = replace(found, reference_pairs=-1)
+        return found
 
     def _error_states(self, sensor: SensorModel, measures: tuple[str, ...]
                       ) -> tuple[ErrorStates | None, str]:

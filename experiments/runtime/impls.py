@@ -416,6 +416,17 @@ class TrackfwNumpyImpl(TrackfwImpl):
         self.tracker = self.tracker.model_copy(update={"path": "numpy"})
 
 
+class TrackfwGeneralImpl(TrackfwImpl):
+    """The same tracker on the compiled path's general driver (``Tracker(path="general")``:
+    ``run_cycle`` instead of the reference combination's ``run_reference_cycle``)."""
+
+    name = "trackfw_general"
+
+    def __init__(self, settings: Settings) -> None:
+        super().__init__(settings)
+        self.tracker = self.tracker.model_copy(update={"path": "general"})
+
+
 def composed_tracker(name: str) -> Tracker:
     """``tracker=NAME`` as ``trackfw-run`` composes it, lidar only."""
     from omegaconf import OmegaConf
@@ -556,7 +567,8 @@ class GmphdImpl(DeferredImpl):
 
 
 IMPLEMENTATIONS: dict[str, type[Implementation]] = {
-    cls.name: cls for cls in (TrackfwImpl, TrackfwNumpyImpl, StoneSoupImpl, FilterpyLoopImpl,
+    cls.name: cls for cls in (TrackfwImpl, TrackfwNumpyImpl, TrackfwGeneralImpl,
+                              StoneSoupImpl, FilterpyLoopImpl,
                               TrackfwBestImpl, TrackfwBestNumpyImpl, MhtImpl, MhtBestImpl,
                               PmbmImpl, GmphdImpl)}
 #: what run.py times without --impls (the deferred-decision trackers on request:
