@@ -176,10 +176,13 @@ def test_cold_table_has_every_measurement_and_refuses_bad_arguments(tmp_path: Pa
     text = out.read_text()
     assert text.count("## ") == 2 and "--heap 0 100" in text
     rows = [line for line in text.splitlines() if line.startswith("| ") and "warm" not in line]
-    assert len(rows) == 2 * 5
+    assert len(rows) == 2 * 6
     assert all(len(r.split("|")) == 9 for r in rows)
     assert "after 1 MB of other data were written" in text
-    assert sum(r.startswith("| Tracker.update") for r in rows) == 2
+    updates = [r for r in rows if r.startswith("| Tracker.update")]
+    assert len(updates) == 2 * 2 and sum("general driver" in r for r in updates) == 2
+    # the compiled call timed inside every Tracker.update (a number in each condition)
+    assert all(" - " not in r for r in updates), updates
     bad = subprocess.run([sys.executable, str(REPO / "experiments/runtime/cold.py"),
                           "--reps", "1"], capture_output=True, text=True, cwd=tmp_path)
     assert bad.returncode == 2 and "--reps must be >= 5" in bad.stderr

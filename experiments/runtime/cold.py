@@ -4,7 +4,8 @@ run.py times each implementation's cycle after a ``gc.collect()``, interleaved w
 others (Stone Soup's 100 ms cycles in between): the CPU caches hold none of trackfw's
 code or data when its cycle starts. This measures, for the reference cycle at N = 50
 (run.py's scene and configuration), the median time of ``Tracker.update`` and of its one
-compiled call (``trackfw.fast.path._call``) back to back ("warm"), after a
+compiled call (``trackfw.fast.path._call_cycle``), on the reference combination's own
+driver and on the general one (``Tracker(path="general")``), back to back ("warm"), after a
 ``gc.collect()`` ("after gc": as run.py, after ``gc.freeze()`` of the modules' objects,
 so that the collector walks only ``--heap`` small containers made after it), and after
 ``--evict-mb`` MB of other data were written and then a ``gc.collect()`` ("evicted": what
@@ -30,6 +31,7 @@ import shlex
 import sys
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -64,16 +66,18 @@ def measure(reps: int, heap: int, evict_mb: float) -> list[dict[str, Any]]:
     from numba import njit
 
     import trackfw.fast.path as fast_path
-    from experiments.runtime.impls import TrackfwImpl, paper_settings
+    from experiments.runtime.impls import TrackfwGeneralImpl, TrackfwImpl, paper_settings
     from experiments.runtime.scene import make_scene
 
     settings = paper_settings()
-    impl = TrackfwImpl(settings)
+    impls = {"reference driver": TrackfwImpl(settings),
+             "general driver": TrackfwGeneralImpl(settings)}
     scene = make_scene(50, 0, settings.process_noise_var, settings.measurement_noise_var)
-    inputs = impl.prepare(scene)
-    impl.cycle(inputs)
+    inputs = {name: impl.prepare(scene) for name, impl in impls.items()}
+    for name, impl in impls.items():
+        impl.cycle(inputs[name])
     inner: list[float] = []
-    call = fast_path._call
+    call = fast_path._call_cycle
 
     def timed_call(driver: Any, args: tuple[Any, ...]) -> Any:
         t0 = time.perf_counter()
@@ -105,16 +109,17 @@ def measure(reps: int, heap: int, evict_mb: float) -> list[dict[str, Any]]:
     keep = [{"a": k, "b": [k]} for k in range(heap)]   # a heap for gc.collect() to walk
     evict = np.zeros(max(1, int(evict_mb * 1e6 / 8)))
     rows = []
-    fast_path._call = timed_call
+    fast_path._call_cycle = timed_call
     try:
-        for condition in CONDITIONS:
-            total, driver = _median_us(lambda: impl.cycle(inputs), reps, condition, evict,
-                                       inner)
-            rows.append({"what": "Tracker.update, reference cycle N = 50",
-                         "condition": condition, "median_us": total,
-                         "of_which_compiled_call_us": driver})
+        for name, impl in impls.items():
+            for condition in CONDITIONS:
+                total, driver = _median_us(partial(impl.cycle, inputs[name]), reps,
+                                           condition, evict, inner)
+                rows.append({"what": f"Tracker.update, reference cycle N = 50, {name}",
+                             "condition": condition, "median_us": total,
+                             "of_which_compiled_call_us": driver})
     finally:
-        fast_path._call = call
+        fast_path._call_cycle = call
     for_scale: list[tuple[str, Callable[[], Any]]] = [
         ("compiled function doing nothing (15 arguments, 3 arrays out)",
          lambda: nothing_compiled(*args)),
@@ -133,8 +138,8 @@ def measure(reps: int, heap: int, evict_mb: float) -> list[dict[str, Any]]:
 
 def markdown(rows: list[dict[str, Any]], command: str | None, reps: int, heap: int,
              evict_mb: float) -> str:
-    lines = ["# One cycle with condition caches (run.py's method)", "",
-             "Written by `experiments/runtime/condition.py`; regenerate with:", "", "```bash",
+    lines = ["# One cycle with cold caches (run.py's method)", "",
+             "Written by `experiments/runtime/cold.py`; regenerate with:", "", "```bash",
              command, "```", ""] if command else []
     lines += [f"## {heap:,} containers for the collector", "",
              f"Medians of {reps} calls each, back to back (warm), after a `gc.collect()` "
