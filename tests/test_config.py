@@ -119,6 +119,25 @@ def test_every_component_option_composes_and_instantiates(override: str) -> None
     assert isinstance(tracker, trackfw.Tracker)
 
 
+@pytest.mark.parametrize("option", sorted(p.stem for p in (ROOT / "conf" / "association")
+                                           .glob("*.yaml")))
+def test_the_association_group_sets_the_cost_and_tracker_paper_keeps_it(option: str) -> None:
+    """Each association option brings its cost (gnn_nll the likelihood's, the others the
+    paper's Mahalanobis on H P H^T), and tracker=paper, composed after the association
+    group, no longer overrides it (it did: association=gnn_nll ran the Mahalanobis cost);
+    tracker.cost.covariance stays an override for every option."""
+    from trackfw.association import MahalanobisCost, NegLogLikelihoodCost
+
+    for overrides in ([f"association={option}"], [f"association={option}", "tracker=paper"]):
+        tracker = build_tracker(composed(overrides).tracker)
+        expected = (NegLogLikelihoodCost(covariance="innovation") if option == "gnn_nll"
+                    else MahalanobisCost(covariance="predicted"))
+        assert tracker.cost == expected, overrides
+    other = build_tracker(composed([f"association={option}",
+                                    "tracker.cost.covariance=innovation"]).tracker)
+    assert other.cost.covariance == "innovation"
+
+
 @pytest.mark.parametrize("option", ["pda", "jpda"])
 def test_soft_association_brings_its_own_gate(option: str) -> None:
     """association=pda/jpda writes no gate: the tracker uses the associator's (chi-square

@@ -12,3 +12,6 @@ associator:
   method: exact               # exact (k-best beyond max_exact_events) or murty (always k-best)
   max_exact_events: 10000
   k_best: 100
+cost:                            # not read by the association (its likelihoods are its own);
+  _target_: trackfw.association.MahalanobisCost   # the tracker's cost stage, as with gnn
+  covariance: predicted

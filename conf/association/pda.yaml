@@ -7,3 +7,6 @@ associator:
   detection_probability: 0.9
   gate_probability: 0.99
   clutter_density: 1.0e-4     # false detections per m^2 (m/s)^2 of [x, y, vx, vy] space
+cost:                            # not read by the association (its likelihoods are its own);
+  _target_: trackfw.association.MahalanobisCost   # the tracker's cost stage, as with gnn
+  covariance: predicted

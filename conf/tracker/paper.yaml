@@ -1,12 +1,10 @@
 # The reference configuration: Hajri & Rahal, section III (docs/algorithm.md).
-# In trackfw-run the stages come from the groups motion, ego, association, gating and
-# management (conf/config.yaml: cv, paper, gnn, chi2, paper). Built from this file alone
+# In trackfw-run the stages come from the groups motion, ego, association (the associator
+# and its cost), gating and management (conf/config.yaml: cv, paper, gnn, chi2, paper), so
+# that association=gnn_nll's cost is not overridden here. Built from this file alone
 # (library use), the missing stages take the code defaults, which are the same paper
 # components.
 _target_: trackfw.Tracker
-cost:
-  _target_: trackfw.association.MahalanobisCost
-  covariance: predicted          # the paper's I^{k-1,t}; "innovation" for S = H P H^T + N_S
 sensors:
   lidar:
     _target_: trackfw.sensors.LinearSensor
