@@ -1538,6 +1538,144 @@ def _iw(wi: np.ndarray, off: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     return np.empty(shape, np.int64)
 
 
+@njit(inline="always")
+def gate_reach(Pzz: np.ndarray, N: int, px: int, py: int, is_chi2: bool, gamma: float,
+               cap: float, innovation: bool, Ra: np.ndarray, ra_per: bool,
+               radius: np.ndarray) -> bool:
+    """The gate's reach on the ego plane per track into ``radius`` (the chi-square gate:
+    ``sqrt(gamma lambda_max)`` of the position block of ``H P H^T``, plus ``R`` with
+    ``innovation``; the Euclidean gate: ``gamma``; at most ``cap`` when it is positive), and
+    whether every track has a finite one (False without x and y columns: no reach)."""
+    has_reach = px >= 0 and py >= 0
+    if has_reach:
+        for i in range(N):
+            if is_chi2:
+                a, b, c = Pzz[i, px, px], Pzz[i, px, py], Pzz[i, py, py]
+                if innovation:
+                    ir = i if ra_per else 0
+                    a, b, c = a + Ra[ir, px, px], b + Ra[ir, px, py], c + Ra[ir, py, py]
+                lam = 0.5 * (a + c) + math.sqrt(0.25 * (a - c) ** 2 + b * b)
+                radius[i] = math.sqrt(gamma * lam) * (1 + 1e-9)
+            else:
+                radius[i] = gamma * (1 + 1e-9)
+            if cap > 0 and not radius[i] <= cap:    # the distance cap (NaN: the cap)
+                radius[i] = cap
+            if not math.isfinite(radius[i]):
+                has_reach = False
+    return has_reach
+
+
+@njit(inline="always")
+def assign_then_gate(z: np.ndarray, zp: np.ndarray, Lc: np.ndarray, Lg: np.ndarray, N: int,
+                     M: int, m: int, logdet: np.ndarray, nll: bool, is_chi2: bool,
+                     gamma: float, px: int, py: int, Cf: np.ndarray, rows: np.ndarray,
+                     cols: np.ndarray, chosen_t: np.ndarray, chosen_d: np.ndarray
+                     ) -> np.int64:
+    """The paper's order: the full Hungarian over every pair (cost into ``Cf``), then the
+    gate; the admitted pairs into ``chosen_t, chosen_d``, their number returned."""
+    _cost_rows(z, zp, Lc, N, M, m, Cf, logdet, nll)
+    q = linear_sum_assignment(Cf.reshape(N, M), rows, cols)
+    L = np.int64(0)     # not the literal 0: see the module's docstring
+    for p in range(q):
+        i, j = rows[p], cols[p]
+        if _admit(z, j, zp, i, Lg, m, is_chi2, gamma, px, py):
+            chosen_t[L] = i
+            chosen_d[L] = j
+            L += 1
+    return L
+
+
+@njit(inline="always")
+def admitted_picks(pick: np.ndarray, n_pick: int, pa: np.ndarray, pt: np.ndarray,
+                   pd: np.ndarray, chosen_t: np.ndarray, chosen_d: np.ndarray
+                   ) -> np.int64:
+    """The assigned pairs ``pick[:n_pick]`` (indices into ``pt, pd``) that the gate admits
+    (``pa``), into ``chosen_t, chosen_d``; their number."""
+    L = np.int64(0)
+    for p in range(n_pick):
+        k = pick[p]
+        if pa[k] != 0:
+            chosen_t[L] = pt[k]
+            chosen_d[L] = pd[k]
+            L += 1
+    return L
+
+
+@njit(inline="always")
+def birth_prior(ci: np.ndarray, cf: np.ndarray, m: int, speed: float, yaw: float,
+                Ps0: np.ndarray, A: np.ndarray, bvec: np.ndarray) -> bool:
+    """A new track's prior on ``x, y, vx, vy`` in the sensor's quantities (``Ps0``: the
+    unmeasured variance, the measured columns' ``N_S``) and the affine map ``A s + bvec``
+    to the tracking frame (``affine_to_over_ground``, identity otherwise); whether the
+    velocities are over ground."""
+    Ps0[:, :] = 0.0
+    for k in range(4):
+        Ps0[k, k] = cf[CF_UNMEASURED_VAR]
+    for a in range(m):
+        Ps0[ci[CI_MEAS + a], ci[CI_MEAS + a]] = cf[CF_R + a]
+    A[:, :] = 0.0
+    for k in range(4):
+        A[k, k] = 1.0
+    bvec[:] = 0.0
+    over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND
+    if over_ground:   # affine_to_over_ground
+        A[2, 1] = -yaw
+        A[3, 0] = yaw
+        bvec[2] = speed
+    return over_ground
+
+
+@njit(inline="always")
+def birth_state(s0: np.ndarray, A: np.ndarray, bvec: np.ndarray, over_ground: bool,
+                E: np.ndarray, xb: np.ndarray, q: int) -> None:
+    """Birth ``q``'s ``x, y, vx, vy`` (state columns ``E``) from the detection's ``s0``."""
+    for a in range(4):
+        if over_ground:
+            acc = 0.0
+            for b in range(4):
+                acc += s0[b] * A[a, b]
+            xb[q, E[a]] = acc + bvec[a]
+        else:
+            xb[q, E[a]] = s0[a]
+
+
+@njit(inline="always")
+def write_births(ci: np.ndarray, cf: np.ndarray, Fo: np.ndarray, Io: np.ndarray,
+                 n_keep: int, B: int, born: np.ndarray, xb: np.ndarray, Pb: np.ndarray,
+                 per_birth: bool, n: int, r: int, t: float, next_id: int) -> None:
+    """The births that start a track (``born``) as the rows after the ``n_keep`` kept
+    ones: state ``xb[b]``, covariance ``Pb[b]`` (``Pb[0]`` for all without
+    ``per_birth``), born and last hit at ``t``, every model at the same, a new id each."""
+    nn = n * n
+    o_born = n + nn
+    o_mx = o_born + 2
+    o_mp = o_mx + r * n
+    o_mu = o_mp + r * nn
+    row = n_keep - 1
+    for b in range(B):
+        if born[b] == 0:
+            continue
+        row += 1
+        kb = b if per_birth else 0
+        for a in range(n):
+            Fo[row, a] = xb[b, a]
+            for c in range(n):
+                Fo[row, n + a * n + c] = Pb[kb, a, c]
+        Fo[row, o_born] = t
+        Fo[row, o_born + 1] = t
+        for j in range(r):
+            for a in range(n):
+                Fo[row, o_mx + j * n + a] = xb[b, a]
+                for c in range(n):
+                    Fo[row, o_mp + j * nn + a * n + c] = Pb[kb, a, c]
+            Fo[row, o_mu + j] = cf[CF_MU0 + j]
+        Io[row, I_ID] = next_id + row - n_keep
+        Io[row, I_HITS] = 1
+        Io[row, I_MISSES] = 0
+        Io[row, I_HISTORY] = 1
+        Io[row, I_STATUS] = ci[CI_BIRTH_STATUS]
+
+
 @njit
 def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
               z: np.ndarray, dt: float, t: float, speed: float, yaw: float, fov_lo: float,
@@ -1558,9 +1696,6 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     R1 = max(r, 1)
     nn = n * n
     o_born = n + nn
-    o_mx = o_born + 2
-    o_mp = o_mx + r * n
-    o_mu = o_mp + r * nn
     of = np.zeros(1, np.int64)   # bump offsets into the workspaces
     oi = np.zeros(1, np.int64)
     S = _fw(ws, of, (4, SCRATCH, SCRATCH))
@@ -1703,23 +1838,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     # -- the gate's reach: the spatial pre-gate and a cheap test before d2 ----------------
     gamma = cf[CF_GATE]
     cap = cf[CF_GATE_CAP] if is_chi2 else 0.0   # only reached through the reach below
-    has_reach = px >= 0 and py >= 0
     radius = _fw(ws, of, (N,))
-    if has_reach:
-        for i in range(N):
-            if is_chi2:
-                a, b, c = Pzz[i, px, px], Pzz[i, px, py], Pzz[i, py, py]
-                if gate_cov == COV_INNOVATION:
-                    ir = i if ra_per else 0
-                    a, b, c = a + Ra[ir, px, px], b + Ra[ir, px, py], c + Ra[ir, py, py]
-                lam = 0.5 * (a + c) + math.sqrt(0.25 * (a - c) ** 2 + b * b)
-                radius[i] = math.sqrt(gamma * lam) * (1 + 1e-9)
-            else:
-                radius[i] = gamma * (1 + 1e-9)
-            if cap > 0 and not radius[i] <= cap:    # the distance cap (NaN: the cap)
-                radius[i] = cap
-            if not math.isfinite(radius[i]):
-                has_reach = False
+    has_reach = gate_reach(Pzz, N, px, py, is_chi2, gamma, cap,
+                           gate_cov == COV_INNOVATION, Ra, ra_per, radius)
     sparse = N * M > ci[CI_DENSE_LIMIT] and has_reach and N > 0 and M > 0
     gnn = ci[CI_ASSOC] == ASSOC_GNN
     every_pair = gnn and ci[CI_ORDER] == ORDER_AFTER   # the assignment sees every candidate
@@ -1729,18 +1850,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     L = np.int64(0)     # not the literal 0: see the module's docstring
     if every_pair and not sparse:
         # the paper's full Hungarian over every pair, then the gate
-        Cf = _fw(ws, of, (N * M,))
-        _cost_rows(z, zp, Lc, N, M, m, Cf, logdet, nll)
-        Cm = Cf.reshape(N, M)
-        rows = _iw(wi, oi, (min(N, M),))
-        cols = _iw(wi, oi, (min(N, M),))
-        q = linear_sum_assignment(Cm, rows, cols)
-        for p in range(q):
-            i, j = rows[p], cols[p]
-            if _admit(z, j, zp, i, Lg, m, is_chi2, gamma, px, py):
-                chosen_t[L] = i
-                chosen_d[L] = j
-                L += 1
+        L = assign_then_gate(z, zp, Lc, Lg, N, M, m, logdet, nll, is_chi2, gamma, px, py,
+                             _fw(ws, of, (N * M,)), _iw(wi, oi, (min(N, M),)),
+                             _iw(wi, oi, (min(N, M),)), chosen_t, chosen_d)
     else:
         if sparse:
             cand_t, cand_d = _grid_pairs(zp, z, px, py, radius)
@@ -1752,7 +1864,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         pd = _iw(wi, oi, (K,))
         pc = _fw(ws, of, (K,))
         pa = _iw(wi, oi, (K,))
-        q = 0
+        q = np.int64(0)
         i, j = 0, -1
         if not sparse and not every_pair and m == 4 and is_chi2:
             K = 0     # every pair, by the loop with registers
@@ -1785,12 +1897,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             n_pick = _cluster_assign(N, M, pt[:q], pd[:q], pc[:q], pick)
         else:
             n_pick = _nearest(N, M, pt, pd, pc, q, pick)
-        for p in range(n_pick):
-            k = pick[p]
-            if pa[k] != 0:
-                chosen_t[L] = pt[k]
-                chosen_d[L] = pd[k]
-                L += 1
+        L = admitted_picks(pick, n_pick, pa, pt, pd, chosen_t, chosen_d)
     # -- NIS of every update: y^T S^-1 y with S = H P H^T + R at the predicted state
     # (the numpy path's TrackerState.nis, in the order of the chosen pairs) ------------
     nis = np.empty(L)   # (without need_innov or with assoc_extra: factor S with R)
@@ -1841,22 +1948,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Pb = _fw(ws, of, (nb, n, n))
     Pb[:, :, :] = 0.0
     Ps0 = _fw(ws, of, (4, 4))
-    Ps0[:, :] = 0.0
-    for k in range(4):
-        Ps0[k, k] = cf[CF_UNMEASURED_VAR]
-    for a in range(m):
-        Ps0[ci[CI_MEAS + a], ci[CI_MEAS + a]] = cf[CF_R + a]
     A = _fw(ws, of, (4, 4))
-    A[:, :] = 0.0
-    for k in range(4):
-        A[k, k] = 1.0
     bvec = _fw(ws, of, (4,))
-    bvec[:] = 0.0
-    over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND
-    if over_ground:   # affine_to_over_ground
-        A[2, 1] = -yaw
-        A[3, 0] = yaw
-        bvec[2] = speed
+    over_ground = birth_prior(ci, cf, m, speed, yaw, Ps0, A, bvec)
     Pt = _fw(ws, of, (4, 4))
     P4 = _fw(ws, of, (4, 4))
     Ps = _fw(ws, of, (4, 4))
@@ -1919,14 +2013,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                         e = ci[CI_ERR_IDX + ci[CI_LERR_J + k]]
                         Pb[q, E[a], e] += acc
                         Pb[q, e, E[a]] += acc
-        for a in range(4):
-            if over_ground:
-                acc = 0.0
-                for b in range(4):
-                    acc += s0[b] * A[a, b]
-                xb[q, E[a]] = acc + bvec[a]
-            else:
-                xb[q, E[a]] = s0[a]
+        birth_state(s0, A, bvec, over_ground, E, xb, q)
         for k in range(D):
             xb[q, ci[CI_ERR_IDX + k]] = cf[CF_ERR_MU + k]
         q += 1
@@ -2012,29 +2099,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         Io = np.empty((n_keep + n_born, INT_WIDTH), np.int64)
         _write_kept(Fo, Io, N, n, r, keep, row_of, XU, PU, X, P, new_born, last, MX, MP, C,
                     new_id, Iin, hit, miss, hist, stat)
-    row = n_keep - 1
-    for b in range(B):
-        if born[b] == 0:
-            continue
-        row += 1
-        kb = b if per_birth else 0
-        for a in range(n):
-            Fo[row, a] = xb[b, a]
-            for c in range(n):
-                Fo[row, n + a * n + c] = Pb[kb, a, c]
-        Fo[row, o_born] = t
-        Fo[row, o_born + 1] = t
-        for j in range(r):
-            for a in range(n):
-                Fo[row, o_mx + j * n + a] = xb[b, a]
-                for c in range(n):
-                    Fo[row, o_mp + j * nn + a * n + c] = Pb[kb, a, c]
-            Fo[row, o_mu + j] = cf[CF_MU0 + j]
-        Io[row, I_ID] = next_id + row - n_keep
-        Io[row, I_HITS] = 1
-        Io[row, I_MISSES] = 0
-        Io[row, I_HISTORY] = 1
-        Io[row, I_STATUS] = ci[CI_BIRTH_STATUS]
+    write_births(ci, cf, Fo, Io, n_keep, B, born, xb, Pb, per_birth, n, r, t, next_id)
     return Fo, Io, next_id + n_born, of[0], oi[0], nis
 
 

@@ -7,29 +7,26 @@ measuring four columns with its shared diagonal noise ``N_S`` (no range-dependen
 noise), the Mahalanobis cost and the chi-square gate on the predicted covariance
 ``H P H^T`` (no distance cap), GNN in either gate order over every pair (the dense
 case: ``N M`` at most ``dense_pair_limit``) and the paper's list update.
-:func:`trackfw.fast.spec.reference_pair_limit` says whether a configuration is it; for one that is,
-``Tracker.update`` runs :func:`run_reference_cycle` instead of the general driver.
+:func:`trackfw.fast.spec.reference_pair_limit` says whether a configuration is it; for one
+that is, ``Tracker.update`` runs :func:`run_reference_cycle` instead of the general driver.
 
 Why a driver of its own: :func:`~trackfw.fast.cycle.run_cycle` carries every
 component's branch, and its machine code (some 3 MB in numba's cache) is mostly what
 a cycle of the reference combination does not run; after other code has left the CPU's
 caches cold (as the interleaved benchmark does), reading it back costs more than the
-work. The same kernels, the same order of operations: its tables equal run_cycle's
-bit for bit (tests/test_fast.py).
-"""
+work. The same kernels and stage helpers as run_cycle (``gate_reach``,
+``assign_then_gate``, ``admitted_picks``, ``birth_prior``, ``birth_state``,
+``write_births`` of :mod:`trackfw.fast.cycle`), the same order of operations: its tables
+equal run_cycle's bit for bit (tests/test_fast.py)."""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
 from trackfw.fast.cycle import (
-    _admit,
     _birth_covariance,
     _chol4_rows,
     _cluster_assign,
-    _cost_rows,
     _error_prior,
     _fw,
     _gate_first_dense4,
@@ -37,32 +34,28 @@ from trackfw.fast.cycle import (
     _joseph_rows,
     _nis_pairs,
     _write_updated,
+    admitted_picks,
+    assign_then_gate,
+    birth_prior,
+    birth_state,
     float_width,
+    gate_reach,
+    write_births,
 )
 from trackfw.fast.jit import njit
 from trackfw.fast.layout import (
     CF_GATE,
-    CF_MU0,
     CF_R,
-    CF_UNMEASURED_VAR,
-    CI_BIRTH_STATUS,
+    CI_E,
     CI_MEAS,
     CI_ORDER,
     CI_POS_X,
     CI_POS_Y,
     CI_R,
-    CI_VELOCITY,
-    I_HISTORY,
-    I_HITS,
-    I_ID,
-    I_MISSES,
-    I_STATUS,
     INT_WIDTH,
     ORDER_AFTER,
     SCRATCH,
-    VELOCITY_OVER_GROUND,
 )
-from trackfw.fast.lsap import linear_sum_assignment
 from trackfw.fast.stages import (
     apply_ego_rows,
     ego_map,
@@ -88,11 +81,7 @@ def run_reference_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np
     n, m, N, M = 4, 4, Fin.shape[0], z.shape[0]
     r = ci[CI_R]
     R1 = max(r, 1)
-    nn = n * n
-    o_born = n + nn
-    o_mx = o_born + 2
-    o_mp = o_mx + r * n
-    o_mu = o_mp + r * nn
+    o_born = n + n * n
     of = np.zeros(1, np.int64)   # bump offsets into the workspaces
     oi = np.zeros(1, np.int64)
     S = _fw(ws, of, (4, SCRATCH, SCRATCH))
@@ -140,32 +129,18 @@ def run_reference_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np
     _chol4_rows(Pzz, N, Rn, np.bool_(False), np.bool_(False), Lp)
     logdet = _fw(ws, of, (N,))   # unread: no NLL
     gamma = cf[CF_GATE]
-    has_reach = px >= 0 and py >= 0
     radius = _fw(ws, of, (N,))
-    if has_reach:
-        for i in range(N):
-            a, b, c = Pzz[i, px, px], Pzz[i, px, py], Pzz[i, py, py]
-            lam = 0.5 * (a + c) + math.sqrt(0.25 * (a - c) ** 2 + b * b)
-            radius[i] = math.sqrt(gamma * lam) * (1 + 1e-9)
-            if not math.isfinite(radius[i]):
-                has_reach = False
+    has_reach = gate_reach(Pzz, N, px, py, np.bool_(True), gamma, 0.0, np.bool_(False), Rn,
+                           np.bool_(False), radius)
     # -- association: GNN over every pair, gate first or after ---------------------------
     chosen_t = _iw(wi, oi, (min(N, M),))
     chosen_d = _iw(wi, oi, (min(N, M),))
-    L = np.int64(0)     # not the literal 0 (trackfw.fast.cycle's docstring)
     if ci[CI_ORDER] == ORDER_AFTER:
         # the paper's full Hungarian over every pair, then the gate
-        Cf = _fw(ws, of, (N * M,))
-        _cost_rows(z, zp, Lp, N, M, m, Cf, logdet, np.bool_(False))
-        rows = _iw(wi, oi, (min(N, M),))
-        cols = _iw(wi, oi, (min(N, M),))
-        q = linear_sum_assignment(Cf.reshape(N, M), rows, cols)
-        for p in range(q):
-            i, j = rows[p], cols[p]
-            if _admit(z, j, zp, i, Lp, m, np.bool_(True), gamma, px, py):
-                chosen_t[L] = i
-                chosen_d[L] = j
-                L += 1
+        L = assign_then_gate(z, zp, Lp, Lp, N, M, m, logdet, np.bool_(False),
+                             np.bool_(True), gamma, px, py, _fw(ws, of, (N * M,)),
+                             _iw(wi, oi, (min(N, M),)), _iw(wi, oi, (min(N, M),)),
+                             chosen_t, chosen_d)
     else:
         K = N * M
         pt = _iw(wi, oi, (K,))
@@ -176,12 +151,7 @@ def run_reference_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np
                                radius, has_reach, px, py, gamma, N, M, pt, pd, pc, pa)
         pick = _iw(wi, oi, (max(q, 1),))
         n_pick = _cluster_assign(N, M, pt[:q], pd[:q], pc[:q], pick)
-        for p in range(n_pick):
-            k = pick[p]
-            if pa[k] != 0:
-                chosen_t[L] = pt[k]
-                chosen_d[L] = pd[k]
-                L += 1
+        L = admitted_picks(pick, n_pick, pa, pt, pd, chosen_t, chosen_d)
     nis = np.empty(L)
     _nis_pairs(Pzz, Rn, np.bool_(False), np.bool_(True), Li, z, zp, chosen_t, chosen_d, L,
                m, nis)
@@ -203,59 +173,30 @@ def run_reference_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np
     Pb = _fw(ws, of, (1, n, n))
     Pb[:, :, :] = 0.0
     Ps0 = _fw(ws, of, (4, 4))
-    Ps0[:, :] = 0.0
-    for k in range(4):
-        Ps0[k, k] = cf[CF_UNMEASURED_VAR]
-    for a in range(m):
-        Ps0[ci[CI_MEAS + a], ci[CI_MEAS + a]] = cf[CF_R + a]
     A = _fw(ws, of, (4, 4))
-    A[:, :] = 0.0
-    for k in range(4):
-        A[k, k] = 1.0
-    over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND
-    if over_ground:   # affine_to_over_ground
-        A[2, 1] = -yaw
-        A[3, 0] = yaw
+    bvec = _fw(ws, of, (4,))
+    over_ground = birth_prior(ci, cf, m, speed, yaw, Ps0, A, bvec)
     Pt = _fw(ws, of, (4, 4))
     Ps = _fw(ws, of, (4, 4))
     _birth_covariance(ci, cf, Ps0, A, over_ground, n, Pb, np.int64(0), Pt, Ps)
     _error_prior(ci, cf, Pb, np.int64(0))   # (no error states: nothing, as run_cycle's)
-    width = float_width(n, r)
-    Fo = np.empty((L + B, width))
-    Io = np.empty((L + B, INT_WIDTH), np.int64)
-    _write_updated(Fo, Io, L, n, r, XU, PU, chosen_t, Fin, Iin, o_born, t, MX, MP, C)
+    xb = _fw(ws, of, (B, n))
     s0 = _fw(ws, of, (4,))
-    row = L - 1
+    E = ci[CI_E:CI_E + 4]
+    q = np.int64(0)     # not the literal 0 (trackfw.fast.cycle's docstring)
     for j in range(M):
         if used[j] != 0:
             continue
-        row += 1
         for k in range(4):
             s0[k] = 0.0
         for a in range(m):
             s0[ci[CI_MEAS + a]] = z[j, a]
-        for a in range(4):
-            if over_ground:
-                acc = 0.0
-                for b in range(4):
-                    acc += s0[b] * A[a, b]
-                Fo[row, a] = acc + (speed if a == 2 else 0.0)
-            else:
-                Fo[row, a] = s0[a]
-        for a in range(n):
-            for c in range(n):
-                Fo[row, n + a * n + c] = Pb[0, a, c]
-        Fo[row, o_born] = t
-        Fo[row, o_born + 1] = t
-        for jm in range(r):
-            for a in range(n):
-                Fo[row, o_mx + jm * n + a] = Fo[row, a]
-                for c in range(n):
-                    Fo[row, o_mp + jm * nn + a * n + c] = Pb[0, a, c]
-            Fo[row, o_mu + jm] = cf[CF_MU0 + jm]
-        Io[row, I_ID] = next_id + row - L
-        Io[row, I_HITS] = 1
-        Io[row, I_MISSES] = 0
-        Io[row, I_HISTORY] = 1
-        Io[row, I_STATUS] = ci[CI_BIRTH_STATUS]
+        birth_state(s0, A, bvec, over_ground, E, xb, q)
+        q += 1
+    born = _iw(wi, oi, (B,))   # every free detection starts a track
+    born[:] = 1
+    Fo = np.empty((L + B, float_width(n, r)))
+    Io = np.empty((L + B, INT_WIDTH), np.int64)
+    _write_updated(Fo, Io, L, n, r, XU, PU, chosen_t, Fin, Iin, o_born, t, MX, MP, C)
+    write_births(ci, cf, Fo, Io, L, B, born, xb, Pb, np.bool_(False), n, r, t, next_id)
     return Fo, Io, next_id + B, of[0], oi[0], nis
