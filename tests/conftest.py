@@ -2,17 +2,20 @@
 tests that do not need it first.
 
 With pytest-xdist and numba, the process that starts the session (xdist's controller)
-starts one subprocess that compiles the compiled cycle (``trackfw.fast``: ``run_cycle``,
-``run_reference_cycle`` and ``run_frames``) into numba's on-disk cache while the workers
-start their tests. A test that reaches the compiled cycle meanwhile, in a worker or in a
-command-line run it starts, waits for that compilation and then loads the cycle from the
-cache
+starts two subprocesses that compile the compiled drivers (``trackfw.fast``) into numba's
+on-disk cache while the workers start their tests: one compiles ``run_cycle`` and then
+``run_frames`` under the compile lock, the other the reference combination's
+``run_reference_cycle`` beside it, without the lock (some 35-55 s of the 250-300 s of
+compiling, off the long pole; ``run_frames`` then loads it from the cache). A test that
+reaches the compiled cycle meanwhile, in a worker or in a command-line run it starts,
+waits for the first subprocess and then loads the drivers from the cache
 (``trackfw.fast.jit.compile_lock``: every process compiling into one cache waits for the
-one that is), instead of compiling it once more on the same two cores (two to three
-minutes each). So that the workers have other work meanwhile, the tests of the modules
-in ``_COMPILED_MODULES`` run after all others (the order within each group kept).
-Without xdist, without numba or with ``NUMBA_DISABLE_JIT=1``, nothing of it happens (the
-one process compiles on first use, the order is pytest's).
+one that is), instead of compiling them once more on the same two cores. The workers
+run at a lower priority (``os.nice``), so that the compilation, on which the last tests
+wait, has a core of its own. So that the workers have other work meanwhile, the tests of
+the modules in ``_COMPILED_MODULES`` run after all others (the order within each group
+kept). Without xdist, without numba or with ``NUMBA_DISABLE_JIT=1``, nothing of it
+happens (the one process compiles on first use, the order is pytest's).
 """
 
 from __future__ import annotations
@@ -23,21 +26,32 @@ import sys
 
 import pytest
 
-_COMPILE = """
+_TRACKER = """
 import numpy as np
 import trackfw
-from trackfw.fast.jit import compile_lock
-from trackfw.pipeline import run_tracker
 tracker = trackfw.build_tracker(trackfw.CONF_DIR + "/tracker/paper.yaml")
 frame = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
                             measures=("x", "y", "vx", "vy"), object_id=np.full(2, -1),
                             speed_mps=1.0, yaw_rate_rps=0.0)
+"""
+
+#: run_cycle and run_frames, under the compile lock
+_COMPILE_GENERAL = _TRACKER + """
+from trackfw.fast.jit import compile_lock
 from trackfw.management import MOfNManagement
+from trackfw.pipeline import run_tracker
 general = tracker.model_copy(update={"manager": MOfNManagement()})   # not the reference
-with compile_lock():        # the three drivers in one hold
-    tracker.update(tracker.initial_state(), frame)     # run_reference_cycle
+with compile_lock():        # both drivers in one hold
     general.update(general.initial_state(), frame)     # run_cycle
     run_tracker(tracker, [frame])                       # run_frames
+"""
+
+#: run_reference_cycle, beside it: its first call marked made, so that it does not wait
+#: for the lock the other subprocess holds
+_COMPILE_REFERENCE = _TRACKER + """
+from trackfw.fast import path
+path._READY.add(path.run_reference_cycle)
+tracker.update(tracker.initial_state(), frame)
 """
 
 #: the test modules that reach the compiled cycle (a process's first compiled frame):
@@ -61,9 +75,14 @@ def _distributed(config: pytest.Config) -> bool:
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    if hasattr(config, "workerinput") or not _distributed(config):
+    if not _distributed(config):
         return
-    subprocess.Popen([sys.executable, "-c", _COMPILE], env=dict(os.environ))
+    if hasattr(config, "workerinput"):
+        if hasattr(os, "nice"):
+            os.nice(5)      # below the compiling subprocesses
+        return
+    for source in (_COMPILE_GENERAL, _COMPILE_REFERENCE):
+        subprocess.Popen([sys.executable, "-c", source], env=dict(os.environ))
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:

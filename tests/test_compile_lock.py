@@ -46,7 +46,7 @@ with open(sys.argv[1], "a") as f:
 
 
 def test_cached_says_whether_a_drivers_index_is_in_the_cache(tmp_path: Path) -> None:
-    """``jit.cached``: a driver's numba index (``cycle.<driver>-<line>.py3x.nbi``, in the
+    """``jit.cached``: a driver's numba index (``<module>.<driver>-<line>.py3x.nbi``, in the
     cache's per-source subdirectory) present or not, or no cache directory at all."""
     from trackfw.fast import jit
 

@@ -630,6 +630,42 @@ def test_run_tracker_many_frames_a_call_equals_frame_by_frame(
 
 
 @pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
+def test_run_frames_runs_the_reference_driver_where_update_does(
+        drives: dict, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[type-arg]
+    """run_frames (its Python body, calling the compiled drivers, so that the calls can
+    be counted) runs tracker=paper's frames on run_reference_cycle, none of
+    path="general"'s, and the two runs report the same tracks bit for bit."""
+    import pandas as pd
+
+    from trackfw import pipeline
+    from trackfw.fast import frames as frames_module
+    from trackfw.fast import path
+
+    calls = {"reference": 0, "general": 0}
+
+    def counted(name: str, driver):  # type: ignore[no-untyped-def]
+        def call(*args):  # type: ignore[no-untyped-def]
+            calls[name] += 1
+            return driver(*args)
+        return call
+
+    monkeypatch.setattr(path, "run_frames", frames_module.run_frames.py_func)
+    monkeypatch.setattr(frames_module, "run_reference_cycle",
+                        counted("reference", frames_module.run_reference_cycle))
+    monkeypatch.setattr(frames_module, "run_cycle", counted("general", frames_module.run_cycle))
+    frames = drives["highway"]
+    paper = composed_tracker(["tracker=paper"])
+    tracks, *_ = pipeline._run_tracker(paper, frames)
+    assert calls == {"reference": len(frames), "general": 0}
+    calls.update(reference=0, general=0)
+    general = paper.model_copy(update={"path": "general"})
+    tracks_general, *_ = pipeline._run_tracker(general, frames)
+    assert calls == {"reference": 0, "general": len(frames)}
+    assert len(tracks) > 0
+    pd.testing.assert_frame_equal(tracks, tracks_general, check_exact=True)
+
+
+@pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
 def test_a_chunk_that_fails_runs_again_frame_by_frame(
         drives: dict, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[type-arg]
     """A chunk whose compiled call raises (what a frame the update drops raises) runs

@@ -108,11 +108,11 @@ except ImportError:   # pragma: no cover - exercised by the fallback test in a s
 
 def cached(driver: str, directory: str | Path | None = None) -> bool:
     """Whether numba's cache (``directory``, default the one in use) holds an index of
-    the kernel ``driver`` of ``cycle.py`` (``"run_frames"``, ``"run_cycle"``): False
-    means its first call in a process compiles it (minutes, not seconds)."""
+    the driver ``driver`` (``"run_frames"``, ``"run_cycle"``, ``"run_reference_cycle"``):
+    False means its first call in a process compiles it (minutes, not seconds)."""
     root = Path(directory) if directory is not None else Path(
         os.environ.get("NUMBA_CACHE_DIR") or cache_dir())
-    return root.is_dir() and any(root.glob(f"**/cycle.{driver}-*.nbi"))
+    return root.is_dir() and any(root.glob(f"**/*.{driver}-*.nbi"))
 
 
 def available() -> bool:

@@ -9,7 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from trackfw.fast.cycle import run_cycle, run_frames
+from trackfw.fast.cycle import run_cycle
+from trackfw.fast.frames import run_frames
 from trackfw.fast.jit import compile_lock, entry_point
 from trackfw.fast.reference import run_reference_cycle
 from trackfw.fast.spec import Assembly
@@ -125,9 +126,10 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
                     frames: Sequence[SensorFrame], t_prev: float | None) -> FramesResult:
     """The tracks after each of ``frames`` (frame ``k`` of the configuration
     ``assemblies[lane[k]]``, all of one tracker; the last frame before them at
-    ``t_prev``, None for none), by one :func:`~trackfw.fast.cycle.run_frames` call: the
-    same compiled cycle as :func:`compiled_update` frame by frame, without a Python call
-    per frame. Frames must be in time order (the caller checks).
+    ``t_prev``, None for none), by one :func:`~trackfw.fast.frames.run_frames` call: the
+    same compiled drivers as :func:`compiled_update` frame by frame (the reference
+    combination's own within its pair limit), without a Python call per frame. Frames
+    must be in time order (the caller checks).
 
     The result's ``reported`` table is a view of this thread's output buffers: read it
     before the next call in the thread (``run_tracker`` reports each chunk at once);
@@ -136,6 +138,7 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     ci_all = np.stack([_given(a.ci) for a in assemblies])   # read only: as Tracker.update's
     cf_all = np.stack([_given(a.cf) for a in assemblies])
     ci_all.flags.writeable = cf_all.flags.writeable = False
+    reference_pairs = np.array([a.reference_pairs for a in assemblies], np.int64)
     F, I = packed(tracks, r)
     K = len(frames)
     zrows = np.fromiter((f.z.shape[0] for f in frames), np.int64, K)
@@ -154,8 +157,8 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     frame[:, 6] = [f.max_range_m for f in frames]
     ws = _workspaces()
     out = _workspaces("reported", 0, 0)
-    args = (ci_all, cf_all, np.ascontiguousarray(lane, np.int64), F, I, zflat, zstart,
-            zrows, frame, tracks.next_id, ws[0], ws[1], out[0], out[1])
+    args = (ci_all, cf_all, reference_pairs, np.ascontiguousarray(lane, np.int64), F, I,
+            zflat, zstart, zrows, frame, tracks.next_id, ws[0], ws[1], out[0], out[1])
     (F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1], out[0],
      out[1]) = _call(run_frames, args)
     if out[0].nbytes + out[1].nbytes > _KEEP_REPORTED_BYTES:   # not held for the thread's life
