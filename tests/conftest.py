@@ -2,20 +2,22 @@
 tests that do not need it first.
 
 With pytest-xdist and numba, the process that starts the session (xdist's controller)
-starts two subprocesses that compile the compiled drivers (``trackfw.fast``) into numba's
-on-disk cache while the workers start their tests: one compiles ``run_cycle`` and then
-``run_frames`` under the compile lock, the other the reference combination's
-``run_reference_cycle`` beside it, without the lock (some 35-55 s of the 250-300 s of
-compiling, off the long pole; ``run_frames`` then loads it from the cache). A test that
-reaches the compiled cycle meanwhile, in a worker or in a command-line run it starts,
-waits for the first subprocess and then loads the drivers from the cache
-(``trackfw.fast.jit.compile_lock``: every process compiling into one cache waits for the
-one that is), instead of compiling them once more on the same two cores. The workers
-run at a lower priority (``os.nice``), so that the compilation, on which the last tests
-wait, has a core of its own. So that the workers have other work meanwhile, the tests of
-the modules in ``_COMPILED_MODULES`` run after all others (the order within each group
-kept). Without xdist, without numba or with ``NUMBA_DISABLE_JIT=1``, nothing of it
-happens (the one process compiles on first use, the order is pytest's).
+starts two subprocesses that compile the compiled drivers (``trackfw.fast``) into
+numba's on-disk cache while the workers start their tests: one ``run_cycle`` and then
+``run_frames`` (some 200-250 s), the other the reference combination's
+``run_reference_cycle`` and ``run_reference_frames`` (some 35-55 s), each under its
+family's compile lock (``trackfw.fast.jit.compile_lock``: every process compiling a
+family into one cache waits for the one that is). A test that reaches a compiled
+driver meanwhile, in a worker or in a command-line run it starts, waits for that
+family's subprocess and then loads the drivers from the cache, instead of compiling
+them once more on the same cores: a tracker=paper run waits about a minute, not the
+four of ``run_cycle``. The workers run at a lower priority (``os.nice``), so that the
+compilation, on which the last tests wait, has a core of its own (four workers instead
+of one per core, tried: 9.6 minutes instead of 7.5 on this machine). So that the
+workers have other work meanwhile, the tests of the modules in ``_COMPILED_MODULES``
+run after all others (the order within each group kept). Without xdist, without numba
+or with ``NUMBA_DISABLE_JIT=1``, nothing of it happens (the one process compiles on
+first use, the order is pytest's).
 """
 
 from __future__ import annotations
@@ -43,15 +45,17 @@ from trackfw.pipeline import run_tracker
 general = tracker.model_copy(update={"manager": MOfNManagement()})   # not the reference
 with compile_lock():        # both drivers in one hold
     general.update(general.initial_state(), frame)     # run_cycle
-    run_tracker(tracker, [frame])                       # run_frames
+    run_tracker(general, [frame])                       # run_frames
 """
 
-#: run_reference_cycle, beside it: its first call marked made, so that it does not wait
-#: for the lock the other subprocess holds
+#: run_reference_cycle and run_reference_frames beside it, under the reference drivers'
+#: compile lock
 _COMPILE_REFERENCE = _TRACKER + """
-from trackfw.fast import path
-path._READY.add(path.run_reference_cycle)
-tracker.update(tracker.initial_state(), frame)
+from trackfw.fast.jit import compile_lock
+from trackfw.pipeline import run_tracker
+with compile_lock("reference"):
+    tracker.update(tracker.initial_state(), frame)      # run_reference_cycle
+    run_tracker(tracker, [frame])                       # run_reference_frames
 """
 
 #: the test modules that reach the compiled cycle (a process's first compiled frame):

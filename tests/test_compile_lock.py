@@ -43,6 +43,24 @@ with open(sys.argv[1], "a") as f:
             assert other() == "held"
         assert other() == "held"
     assert other() == "free"
+    # the reference drivers' family has a lock of its own: holding one leaves the other
+    # free, and inside the general one the reference one is taken (not taken as held)
+    reference = tmp_path / ".trackfw-compile-reference.lock"
+
+    def other_reference() -> str:
+        return subprocess.run([sys.executable, "-c", probe, str(reference)],
+                              capture_output=True, text=True, timeout=60,
+                              check=True).stdout.strip()
+
+    with jit.compile_lock("reference"):
+        assert other_reference() == "held"
+        assert other() == "free"
+    with jit.compile_lock():
+        with jit.compile_lock("reference"):
+            assert other_reference() == "held"
+            assert other() == "held"
+        assert other_reference() == "free"
+    assert other() == "free"
 
 
 def test_cached_says_whether_a_drivers_index_is_in_the_cache(tmp_path: Path) -> None:
@@ -71,13 +89,20 @@ def test_a_run_says_before_it_compiles_the_fast_path(monkeypatch: pytest.MonkeyP
     from trackfw.recording import iter_frames
     from trackfw.simulate import load_scenario, simulate
 
-    tracker = trackfw.build_tracker(tracker_node(["tracker=paper"]))
     rec = simulate(load_scenario("highway", {"repetitions": 1, "duration_s": 1.0}), 0)[0]
     frames = list(iter_frames(rec))[:4]
     monkeypatch.setattr(jit, "available", lambda: True)
-    for cached, said in ((False, True), (True, False)):
-        monkeypatch.setattr(jit, "cached", lambda driver, directory=None, c=cached: c)
-        caplog.clear()
-        with caplog.at_level(logging.INFO, logger="trackfw.pipeline"):
-            _announce_compile(tracker, frames)
-        assert ("compiling the fast path" in caplog.text) is said
+    # tracker=paper runs run_reference_frames (no run_cycle: about a minute to compile)
+    for name, driver, how_long in (("paper", "run_reference_frames", "about a minute"),
+                                   ("best", "run_frames", "a few minutes")):
+        tracker = trackfw.build_tracker(tracker_node([f"tracker={name}"]))
+        for cached, said in ((False, True), (True, False)):
+            asked = []
+            monkeypatch.setattr(jit, "cached", lambda driver, directory=None, c=cached,
+                                asked=asked: asked.append(driver) or c)
+            caplog.clear()
+            with caplog.at_level(logging.INFO, logger="trackfw.pipeline"):
+                _announce_compile(tracker, frames)
+            assert asked == [driver]
+            assert ("compiling the fast path" in caplog.text) is said
+            assert (how_long in caplog.text) is said

@@ -632,9 +632,12 @@ def test_run_tracker_many_frames_a_call_equals_frame_by_frame(
 @pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
 def test_run_frames_runs_the_reference_driver_where_update_does(
         drives: dict, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[type-arg]
-    """run_frames (its Python body, calling the compiled drivers, so that the calls can
-    be counted) runs tracker=paper's frames on run_reference_cycle, none of
-    path="general"'s, and the two runs report the same tracks bit for bit."""
+    """The many-frame drivers (their Python bodies, calling the compiled cycles, so
+    that the calls can be counted): tracker=paper's highway frames all on
+    run_reference_cycle (by run_reference_frames), path="general"'s all on run_cycle (by
+    run_frames), the same tracks bit for bit; with a pair limit that some frames pass,
+    run_reference_frames leaves those and the frames after them to run_frames, and the
+    run equals the frame-by-frame one."""
     import pandas as pd
 
     from trackfw import pipeline
@@ -650,6 +653,8 @@ def test_run_frames_runs_the_reference_driver_where_update_does(
         return call
 
     monkeypatch.setattr(path, "run_frames", frames_module.run_frames.py_func)
+    monkeypatch.setattr(path, "run_reference_frames",
+                        frames_module.run_reference_frames.py_func)
     monkeypatch.setattr(frames_module, "run_reference_cycle",
                         counted("reference", frames_module.run_reference_cycle))
     monkeypatch.setattr(frames_module, "run_cycle", counted("general", frames_module.run_cycle))
@@ -663,6 +668,12 @@ def test_run_frames_runs_the_reference_driver_where_update_does(
     assert calls == {"reference": 0, "general": len(frames)}
     assert len(tracks) > 0
     pd.testing.assert_frame_equal(tracks, tracks_general, check_exact=True)
+    calls.update(reference=0, general=0)
+    limited = composed_tracker(["tracker=paper", "++tracker.dense_pair_limit=200"])
+    batched, framewise = _run_both(limited, frames, monkeypatch)
+    assert calls["reference"] > 0 and calls["general"] > 0
+    assert calls["reference"] + calls["general"] == len(frames)
+    _assert_same_run(batched, framewise)
 
 
 @pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")

@@ -641,10 +641,16 @@ def _announce_compile(tracker: Tracker, frames: Sequence[SensorFrame]) -> None:
     of silence otherwise)."""
     from trackfw.fast import jit
 
-    if (frames and type(tracker).update is Tracker.update and jit.available()
-            and tracker.frame_assembly(frames[0]) is not None and not jit.cached("run_frames")):
-        log.info("compiling the fast path: its first use on this machine takes a few minutes "
+    if not (frames and type(tracker).update is Tracker.update and jit.available()):
+        return
+    first = tracker.frame_assembly(frames[0])
+    if first is None:
+        return
+    reference = first.reference_pairs >= 0   # run_reference_frames: no run_cycle
+    if not jit.cached("run_reference_frames" if reference else "run_frames"):
+        log.info("compiling the fast path: its first use on this machine takes %s "
                  "(numba caches it in %s; later runs load it in about a second)",
+                 "about a minute" if reference else "a few minutes",
                  os.environ.get("NUMBA_CACHE_DIR") or jit.cache_dir())
 
 

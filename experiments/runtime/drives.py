@@ -136,7 +136,6 @@ _START = """
 import time
 t0 = time.perf_counter()
 import numpy as np, trackfw
-from trackfw.fast.cycle import run_cycle
 t = trackfw.build_tracker(trackfw.CONF_DIR + "/tracker/{name}.yaml")
 f = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
                         measures=("x", "y", "vx", "vy"), object_id=np.full(2, -1),
@@ -151,27 +150,31 @@ print(t1 - t0, t2 - t1, time.perf_counter() - t2)
 """
 
 
-def start_up_times() -> dict[str, float]:
+def start_up_times(trackers: tuple[str, ...] = ("paper", "best")) -> dict[str, float]:
     """Seconds from a fresh interpreter to the first compiled frame done: with an empty
     numba cache (cold compilation of the cycle) and again with the cache it left
-    (``NUMBA_CACHE_DIR`` a temporary directory), the second frame's time, and the first
-    ``run_tracker`` call's after them (its many-frame driver, ``run_frames``, compiled
-    or loaded on first use)."""
+    (``NUMBA_CACHE_DIR`` a temporary directory, one per tracker), the second frame's
+    time, and the first ``run_tracker`` call's after them (its many-frame driver,
+    ``run_reference_frames`` for tracker=paper and ``run_frames`` for the others,
+    compiled or loaded on first use). Keys ``{label}_...`` for tracker=paper and
+    ``{tracker}_{label}_...`` for the others (``label``: cold, cached)."""
     import os
     import subprocess
     import sys
     import tempfile
 
     out: dict[str, float] = {}
-    with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        for label in ("cold", "cached"):
-            proc = subprocess.run([sys.executable, "-c", _START.format(name="paper")],
-                                  capture_output=True, text=True, env=env, check=True)
-            first, second, chunk = proc.stdout.split()
-            out[f"{label}_start_s"] = float(first)
-            out[f"{label}_second_frame_s"] = float(second)
-            out[f"{label}_first_run_tracker_s"] = float(chunk)
+    for name in trackers:
+        prefix = "" if name == "paper" else f"{name}_"
+        with tempfile.TemporaryDirectory() as cache:
+            env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+            for label in ("cold", "cached"):
+                proc = subprocess.run([sys.executable, "-c", _START.format(name=name)],
+                                      capture_output=True, text=True, env=env, check=True)
+                first, second, chunk = proc.stdout.split()
+                out[f"{prefix}{label}_start_s"] = float(first)
+                out[f"{prefix}{label}_second_frame_s"] = float(second)
+                out[f"{prefix}{label}_first_run_tracker_s"] = float(chunk)
     return out
 
 

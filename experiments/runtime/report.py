@@ -125,18 +125,20 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
     if start_up:
         lines += [
             "Start-up of the compiled path (`drives.py: start_up_times`: a fresh "
-            "interpreter importing trackfw, building `tracker=paper` and tracking one "
+            "interpreter importing trackfw, building the tracker and tracking one "
             "frame with `Tracker.update`, then a second, then one frame with `run_tracker`, "
-            "whose many-frame driver `run_frames` compiles or loads on first use; with an "
-            "empty numba cache, then again with the cache it wrote):",
+            "whose many-frame driver (`run_reference_frames` for tracker=paper, "
+            "`run_frames` for tracker=best) compiles or loads on first use; with an "
+            "empty numba cache of its own per tracker, then again with the cache it wrote):",
             "",
-            "| numba cache | first frame done after (s) | second frame (s) | first "
-            "run_tracker (s) |",
-            "|---|---|---|---|",
-            *[f"| {label} | {_fmt(start_up[f'{label}_start_s'])} | "
-              f"{_fmt(start_up[f'{label}_second_frame_s'])} | "
-              f"{_fmt(start_up.get(f'{label}_first_run_tracker_s', float('nan')))} |"
-              for label in ("cold", "cached") if f"{label}_start_s" in start_up],
+            "| tracker | numba cache | first frame done after (s) | second frame (s) | "
+            "first run_tracker (s) |",
+            "|---|---|---|---|---|",
+            *[f"| {name} | {label} | {_fmt(start_up[f'{prefix}{label}_start_s'])} | "
+              f"{_fmt(start_up[f'{prefix}{label}_second_frame_s'])} | "
+              f"{_fmt(start_up.get(f'{prefix}{label}_first_run_tracker_s', float('nan')))} |"
+              for name, prefix in (("paper", ""), ("best", "best_"))
+              for label in ("cold", "cached") if f"{prefix}{label}_start_s" in start_up],
             "",
         ]
     return lines

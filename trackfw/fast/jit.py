@@ -19,8 +19,9 @@ the process, so other numba code of the process caches there too.)
 Processes that start at once on a cold cache (a multirun's jobs, a test suite's workers
 and the command-line runs of its tests) compile the driver once, not once each:
 :func:`compile_lock` holds an exclusive lock on ``.trackfw-compile.lock`` in the cache
-directory over a process's first compiled call, so the others wait for it and then load
-the machine code it wrote (numba's cache has no lock of its own). Where ``fcntl`` is
+directory (``.trackfw-compile-reference.lock`` for the reference combination's drivers)
+over a process's first compiled call, so the others wait for it and then load the
+machine code it wrote (numba's cache has no lock of its own). Where ``fcntl`` is
 missing (Windows) or the file cannot be opened, there is no lock (each compiles).
 
 Three speed-ups use numba internals: :func:`view`'s intrinsic (one array header over the
@@ -124,14 +125,20 @@ def available() -> bool:
 
 
 @contextmanager
-def compile_lock() -> Iterator[None]:
-    """An exclusive lock, across processes, on the numba cache directory's
-    ``.trackfw-compile.lock`` while the body runs (a process's first call of a compiled
-    driver): another process compiling into the same cache finishes first, and this
-    one's call then loads what it wrote. No lock without numba, with ``NUMBA_DISABLE_JIT``,
-    without ``fcntl`` or when the file cannot be opened; inside the lock (the same
-    thread) it is held already."""
-    if not available() or getattr(_LOCK_DEPTH, "n", False):   # or this thread holds it
+def compile_lock(family: str = "general") -> Iterator[None]:
+    """An exclusive lock, across processes, on a lock file of the numba cache directory
+    while the body runs (a process's first call of a compiled driver): another process
+    compiling the same family of drivers into the same cache finishes first, and this
+    one's call then loads what it wrote. ``family``: ``"general"`` (``run_cycle``,
+    ``run_frames``: ``.trackfw-compile.lock``) or ``"reference"`` (the reference
+    combination's ``run_reference_cycle``, ``run_reference_frames``:
+    ``.trackfw-compile-reference.lock``), so that a process that needs only the
+    reference drivers (about a minute to compile) does not wait for another's
+    ``run_cycle`` (some four). No lock without numba, with ``NUMBA_DISABLE_JIT``,
+    without ``fcntl`` or when the file cannot be opened; inside the lock of the same
+    family (the same thread) it is held already."""
+    held = _held()
+    if not available() or family in held:   # or this thread holds it
         yield
         return
     try:
@@ -140,25 +147,33 @@ def compile_lock() -> Iterator[None]:
         yield
         return
     directory = Path(os.environ.get("NUMBA_CACHE_DIR") or cache_dir())
+    name = ".trackfw-compile.lock" if family == "general" else f".trackfw-compile-{family}.lock"
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        handle = open(directory / ".trackfw-compile.lock", "a")  # noqa: SIM115
+        handle = open(directory / name, "a")  # noqa: SIM115
     except OSError:
         yield
         return
     with handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
-        _LOCK_DEPTH.n = True
+        held.add(family)
         try:
             yield
         finally:
-            _LOCK_DEPTH.n = False
+            held.discard(family)
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-#: whether this thread holds :func:`compile_lock` (a nested use does not lock again: a
-#: second lock of the same file by the same process would wait for itself)
-_LOCK_DEPTH = threading.local()
+def _held() -> set[str]:
+    """The lock families this thread holds (a nested use of one does not lock again: a
+    second lock of the same file by the same process would wait for itself)."""
+    held: set[str] | None = getattr(_LOCKS_HELD, "families", None)
+    if held is None:
+        held = _LOCKS_HELD.families = set()
+    return held
+
+
+_LOCKS_HELD = threading.local()
 
 
 def njit(fn: F | None = None, *, inline: str = "never", refcounts: bool = True) -> Any:

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from trackfw.fast.cycle import run_cycle
-from trackfw.fast.frames import run_frames
+from trackfw.fast.frames import run_frames, run_reference_frames
 from trackfw.fast.jit import compile_lock, entry_point
 from trackfw.fast.reference import run_reference_cycle
 from trackfw.fast.spec import Assembly
@@ -29,10 +29,12 @@ _READY: set[Any] = set()
 
 
 def _call(driver: Any, args: tuple[Any, ...]) -> Any:
-    """``driver(*args)``, its first call in this process under the compile lock."""
+    """``driver(*args)``, its first call in this process under the compile lock of its
+    family (the reference combination's drivers, or the general ones)."""
     if driver in _READY:
         return driver(*args)
-    with compile_lock():
+    reference = driver is run_reference_cycle or driver is run_reference_frames
+    with compile_lock("reference" if reference else "general"):
         out = driver(*args)
     _READY.add(driver)
     return out
@@ -126,10 +128,12 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
                     frames: Sequence[SensorFrame], t_prev: float | None) -> FramesResult:
     """The tracks after each of ``frames`` (frame ``k`` of the configuration
     ``assemblies[lane[k]]``, all of one tracker; the last frame before them at
-    ``t_prev``, None for none), by one :func:`~trackfw.fast.frames.run_frames` call: the
-    same compiled drivers as :func:`compiled_update` frame by frame (the reference
-    combination's own within its pair limit), without a Python call per frame. Frames
-    must be in time order (the caller checks).
+    ``t_prev``, None for none), by one call of
+    :func:`~trackfw.fast.frames.run_reference_frames` when every lane is the reference
+    combination's (and one of :func:`~trackfw.fast.frames.run_frames` for the frames
+    from the first past its pair limit), else of ``run_frames``: the same tables bit for
+    bit as :func:`compiled_update` frame by frame, without a Python call per frame.
+    Frames must be in time order (the caller checks).
 
     The result's ``reported`` table is a view of this thread's output buffers: read it
     before the next call in the thread (``run_tracker`` reports each chunk at once);
@@ -157,13 +161,29 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     frame[:, 6] = [f.max_range_m for f in frames]
     ws = _workspaces()
     out = _workspaces("reported", 0, 0)
-    args = (ci_all, cf_all, reference_pairs, np.ascontiguousarray(lane, np.int64), F, I,
-            zflat, zstart, zrows, frame, tracks.next_id, ws[0], ws[1], out[0], out[1])
-    (F_rep, I_rep, counts, nis, nis_counts, Fo, Io, next_id, ws[0], ws[1], out[0],
-     out[1]) = _call(run_frames, args)
+    lane = np.ascontiguousarray(lane, np.int64)
+    done = 0
+    if bool(np.all(reference_pairs >= 0)):   # every lane the reference combination's
+        (F_rep, I_rep, counts, nis, nis_counts, F, I, next_id, ws[0], ws[1], out[0],
+         out[1], done) = _call(run_reference_frames, (
+             ci_all, cf_all, reference_pairs, lane, F, I, zflat, zstart, zrows, frame,
+             tracks.next_id, ws[0], ws[1], out[0], out[1]))
+    if done == 0:   # run_cycle for every frame (the same tables bit for bit)
+        (F_rep, I_rep, counts, nis, nis_counts, F, I, next_id, ws[0], ws[1], out[0],
+         out[1]) = _call(run_frames, (ci_all, cf_all, lane, F, I, zflat, zstart, zrows,
+                                      frame, tracks.next_id, ws[0], ws[1], out[0], out[1]))
+    elif done < K:  # the frames from the first past the pair limit, into buffers of
+        (F_more, I_more, counts_more, nis_more, nis_counts_more, F, I, next_id, ws[0],
+         ws[1], _, _) = _call(run_frames, (     # their own (F_rep is a view of out)
+             ci_all, cf_all, lane[done:], F, I, zflat, zstart[done:], zrows[done:],
+             frame[done:], next_id, ws[0], ws[1], np.empty(0), np.empty(0, np.int64)))
+        F_rep, I_rep = np.concatenate([F_rep, F_more]), np.concatenate([I_rep, I_more])
+        counts = np.concatenate([counts, counts_more])
+        nis = np.concatenate([nis, nis_more])
+        nis_counts = np.concatenate([nis_counts, nis_counts_more])
     if out[0].nbytes + out[1].nbytes > _KEEP_REPORTED_BYTES:   # not held for the thread's life
         out[0], out[1] = np.empty(0), np.empty(0, np.int64)    # (F_rep keeps it until read)
     n = tracks.n
     return FramesResult(
         unpack(F_rep, I_rep, n, r, next_id, tracks.mode_prob_birth, modes=False),
-        counts, nis, nis_counts, unpack(Fo, Io, n, r, next_id, tracks.mode_prob_birth))
+        counts, nis, nis_counts, unpack(F, I, n, r, next_id, tracks.mode_prob_birth))
