@@ -136,7 +136,8 @@ _START = """
 import time
 t0 = time.perf_counter()
 import numpy as np, trackfw
-t = trackfw.build_tracker(trackfw.CONF_DIR + "/tracker/{name}.yaml")
+from trackfw.cli.compose import tracker_node
+t = trackfw.build_tracker(tracker_node(["tracker={name}"]))   # as trackfw-run composes it
 f = trackfw.SensorFrame(t=0.0, sensor="lidar", frame=0, z=np.ones((2, 4)),
                         measures=("x", "y", "vx", "vy"), object_id=np.full(2, -1),
                         speed_mps=1.0, yaw_rate_rps=0.0)
@@ -157,7 +158,8 @@ def start_up_times(trackers: tuple[str, ...] = ("paper", "best")) -> dict[str, f
     time, and the first ``run_tracker`` call's after them (its many-frame driver,
     ``run_reference_frames`` for tracker=paper and ``run_frames`` for the others,
     compiled or loaded on first use). Keys ``{label}_...`` for tracker=paper and
-    ``{tracker}_{label}_...`` for the others (``label``: cold, cached)."""
+    ``{tracker}_{label}_...`` for the others (``label``: cold, cached). The tracker is
+    composed as ``trackfw-run tracker=NAME`` composes it."""
     import os
     import subprocess
     import sys
