@@ -412,6 +412,7 @@ def test_path_general_runs_the_general_driver_with_the_same_tracks(
     assert a.tracks.N > 0
 
 
+@pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled assembly")
 def test_only_the_reference_combination_has_a_reference_pair_limit() -> None:
     """reference_pair_limit names the combination run_reference_cycle computes: any
     other stage (a model, the cost, the gate's covariance or cap, the manager, the

@@ -181,8 +181,10 @@ def test_cold_table_has_every_measurement_and_refuses_bad_arguments(tmp_path: Pa
     assert "after 1 MB of other data were written" in text
     updates = [r for r in rows if r.startswith("| Tracker.update")]
     assert len(updates) == 2 * 2 and sum("general driver" in r for r in updates) == 2
-    # the compiled call timed inside every Tracker.update (a number in each condition)
-    assert all(" - " not in r for r in updates), updates
+    # the compiled call timed inside every Tracker.update (a number in each condition);
+    # with numba absent or disabled there is none (the numpy path: "-")
+    from trackfw.fast.jit import available
+    assert all((" - " not in r) is available() for r in updates), updates
     bad = subprocess.run([sys.executable, str(REPO / "experiments/runtime/cold.py"),
                           "--reps", "1"], capture_output=True, text=True, cwd=tmp_path)
     assert bad.returncode == 2 and "--reps must be >= 5" in bad.stderr
