@@ -381,8 +381,10 @@ def test_the_reference_driver_equals_run_cycle_bit_for_bit(
             args = (compiled.ci, compiled.cf, F, I, z, float(dt), float(f.t),
                     float(f.speed_mps), float(f.yaw_rate_rps), float(fov[0]),
                     float(fov[1]), float(f.max_range_m), int(state.tracks.next_id))
-            general = run_cycle(*args, ws[0].copy(), ws[1].copy())
-            reference = run_reference_cycle(*args, ws[0].copy(), ws[1].copy())
+            # through path._call: a first call in this process waits under its family's
+            # compile lock (the suite compiles the drivers in subprocesses meanwhile)
+            general = path._call(run_cycle, (*args, ws[0].copy(), ws[1].copy()))
+            reference = path._call(run_reference_cycle, (*args, ws[0].copy(), ws[1].copy()))
             for a, b in zip(general[:3] + general[5:], reference[:3] + reference[5:],
                             strict=True):
                 assert np.array_equal(a, b), (scenario, f.t)
