@@ -634,13 +634,17 @@ def test_run_tracker_many_frames_a_call_equals_frame_by_frame(
 
 @pytest.mark.skipif(not available(), reason="numba absent or disabled: no compiled lane")
 def test_run_frames_runs_the_reference_driver_where_update_does(
-        drives: dict, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[type-arg]
+        drives: dict, monkeypatch: pytest.MonkeyPatch,  # type: ignore[type-arg]
+        caplog: pytest.LogCaptureFixture) -> None:
     """The many-frame drivers (their Python bodies, calling the compiled cycles, so
     that the calls can be counted): tracker=paper's highway frames all on
     run_reference_cycle (by run_reference_frames), path="general"'s all on run_cycle (by
     run_frames), the same tracks bit for bit; with a pair limit that some frames pass,
     run_reference_frames leaves those and the frames after them to run_frames, and the
-    run equals the frame-by-frame one."""
+    run equals the frame-by-frame one; a run that reaches run_frames so, with no cached
+    run_frames, says that it compiles the general cycle."""
+    import logging
+
     import pandas as pd
 
     from trackfw import pipeline
@@ -673,7 +677,11 @@ def test_run_frames_runs_the_reference_driver_where_update_does(
     pd.testing.assert_frame_equal(tracks, tracks_general, check_exact=True)
     calls.update(reference=0, general=0)
     limited = composed_tracker(["tracker=paper", "++tracker.dense_pair_limit=200"])
-    batched, framewise = _run_both(limited, frames, monkeypatch)
+    monkeypatch.setattr(path, "_READY", set())              # as in a fresh process
+    monkeypatch.setattr(path, "cached", lambda driver: False)   # on a fresh machine
+    with caplog.at_level(logging.INFO, logger="trackfw.fast.path"):
+        batched, framewise = _run_both(limited, frames, monkeypatch)
+    assert caplog.text.count("compiling the general cycle") == 1
     assert calls["reference"] > 0 and calls["general"] > 0
     assert calls["reference"] + calls["general"] == len(frames)
     _assert_same_run(batched, framewise)

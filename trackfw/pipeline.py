@@ -643,11 +643,14 @@ def _announce_compile(tracker: Tracker, frames: Sequence[SensorFrame]) -> None:
 
     if not (frames and type(tracker).update is Tracker.update and jit.available()):
         return
+    from trackfw.fast.path import frames_driver
+
     first = tracker.frame_assembly(frames[0])
     if first is None:
         return
-    reference = first.reference_pairs >= 0   # run_reference_frames: no run_cycle
-    if not jit.cached("run_reference_frames" if reference else "run_frames"):
+    driver = frames_driver([first])     # run_reference_frames: no run_cycle
+    reference = driver == "run_reference_frames"
+    if not jit.cached(driver):
         log.info("compiling the fast path: its first use on this machine takes %s "
                  "(numba caches it in %s; later runs load it in about a second)",
                  "about a minute" if reference else "a few minutes",

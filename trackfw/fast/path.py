@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -11,12 +12,14 @@ import numpy as np
 
 from trackfw.fast.cycle import run_cycle
 from trackfw.fast.frames import run_frames, run_reference_frames
-from trackfw.fast.jit import compile_lock, entry_point
+from trackfw.fast.jit import cached, compile_lock, entry_point
 from trackfw.fast.reference import run_reference_cycle
 from trackfw.fast.spec import Assembly
 from trackfw.fast.table import packed, unpack
 from trackfw.frames import SensorFrame
 from trackfw.tracks import TrackTable
+
+log = logging.getLogger(__name__)
 
 _WORK = threading.local()
 #: run_frames' output buffers are kept for the next chunk up to this size (a tracker=best
@@ -124,6 +127,15 @@ class FramesResult:
     tracks: TrackTable
 
 
+def frames_driver(assemblies: Sequence[Assembly]) -> str:
+    """The many-frame driver :func:`compiled_frames` starts a chunk of these lanes with:
+    ``"run_reference_frames"`` when every lane is the reference combination's (it
+    leaves the frames from the first past the pair limit to ``run_frames``), else
+    ``"run_frames"``."""
+    reference = all(a.reference_pairs >= 0 for a in assemblies)
+    return "run_reference_frames" if reference else "run_frames"
+
+
 def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: TrackTable,
                     frames: Sequence[SensorFrame], t_prev: float | None) -> FramesResult:
     """The tracks after each of ``frames`` (frame ``k`` of the configuration
@@ -163,24 +175,34 @@ def compiled_frames(assemblies: Sequence[Assembly], lane: np.ndarray, tracks: Tr
     out = _workspaces("reported", 0, 0)
     lane = np.ascontiguousarray(lane, np.int64)
     done = 0
-    if bool(np.all(reference_pairs >= 0)):   # every lane the reference combination's
+    if frames_driver(assemblies) == "run_reference_frames":
         (F_rep, I_rep, counts, nis, nis_counts, F, I, next_id, ws[0], ws[1], out[0],
          out[1], done) = _call(run_reference_frames, (
              ci_all, cf_all, reference_pairs, lane, F, I, zflat, zstart, zrows, frame,
              tracks.next_id, ws[0], ws[1], out[0], out[1]))
-    if done == 0:   # run_cycle for every frame (the same tables bit for bit)
-        (F_rep, I_rep, counts, nis, nis_counts, F, I, next_id, ws[0], ws[1], out[0],
-         out[1]) = _call(run_frames, (ci_all, cf_all, lane, F, I, zflat, zstart, zrows,
-                                      frame, tracks.next_id, ws[0], ws[1], out[0], out[1]))
-    elif done < K:  # the frames from the first past the pair limit, into buffers of
+        if done < K and run_frames not in _READY and not cached("run_frames"):
+            log.info("a frame of %d tracks and %d detections is past the reference "
+                     "driver's pair limit (%d): compiling the general cycle for it, a few "
+                     "minutes on its first use on this machine (numba caches it)",
+                     F.shape[0], zrows[done], reference_pairs[lane[done]])
+    else:
+        next_id = tracks.next_id
+    if done < K:    # run_cycle from frame `done` on (the same tables bit for bit); after
+        # reference frames, into buffers of its own (F_rep is a view of out)
+        fbuf, ibuf = (out[0], out[1]) if done == 0 else (np.empty(0), np.empty(0, np.int64))
         (F_more, I_more, counts_more, nis_more, nis_counts_more, F, I, next_id, ws[0],
-         ws[1], _, _) = _call(run_frames, (     # their own (F_rep is a view of out)
+         ws[1], fbuf, ibuf) = _call(run_frames, (
              ci_all, cf_all, lane[done:], F, I, zflat, zstart[done:], zrows[done:],
-             frame[done:], next_id, ws[0], ws[1], np.empty(0), np.empty(0, np.int64)))
-        F_rep, I_rep = np.concatenate([F_rep, F_more]), np.concatenate([I_rep, I_more])
-        counts = np.concatenate([counts, counts_more])
-        nis = np.concatenate([nis, nis_more])
-        nis_counts = np.concatenate([nis_counts, nis_counts_more])
+             frame[done:], next_id, ws[0], ws[1], fbuf, ibuf))
+        if done == 0:
+            out[0], out[1] = fbuf, ibuf
+            F_rep, I_rep, counts, nis, nis_counts = (F_more, I_more, counts_more, nis_more,
+                                                     nis_counts_more)
+        else:
+            F_rep, I_rep = np.concatenate([F_rep, F_more]), np.concatenate([I_rep, I_more])
+            counts = np.concatenate([counts, counts_more])
+            nis = np.concatenate([nis, nis_more])
+            nis_counts = np.concatenate([nis_counts, nis_counts_more])
     if out[0].nbytes + out[1].nbytes > _KEEP_REPORTED_BYTES:   # not held for the thread's life
         out[0], out[1] = np.empty(0), np.empty(0, np.int64)    # (F_rep keeps it until read)
     n = tracks.n
