@@ -14,10 +14,13 @@ them once more on the same cores: a tracker=paper run waits about a minute, not 
 four of ``run_cycle``. The workers run at a lower priority (``os.nice``), so that the
 compilation, on which the last tests wait, has a core of its own (four workers instead
 of one per core, tried: 9.6 minutes instead of 7.5 on this machine). So that the
-workers have other work meanwhile, the tests of the modules in ``_COMPILED_MODULES``
-run after all others (the order within each group kept). Without xdist, without numba
-or with ``NUMBA_DISABLE_JIT=1``, nothing of it happens (the one process compiles on
-first use, the order is pytest's).
+workers have other work meanwhile, the suite runs first the tests that reach no
+compiled driver, then those that reach only the reference combination's, then those
+that reach ``run_cycle`` or ``run_frames`` (tests/driver_use.txt, measured by
+``python tests/driver_use.py``; the order within each rank kept, and the tests that
+share a module-scoped fixture kept together). Without xdist, without numba or with
+``NUMBA_DISABLE_JIT=1``, nothing of it happens (the one process compiles on first use,
+the order is pytest's).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -58,17 +62,46 @@ with compile_lock("reference"):
     run_tracker(tracker, [frame])                       # run_reference_frames
 """
 
-#: the test modules that reach the compiled cycle (a process's first compiled frame):
-#: measured by logging each test that called trackfw.fast.path's drivers in one run of the
-#: suite. A module missing here only waits for the compilation sooner; one listed
-#: needlessly only runs later.
-_COMPILED_MODULES = frozenset(
-    "test_calibration test_cli_bad_input test_cli_help test_config test_consistency "
-    "test_convert_udacity test_ct test_docs test_docs_site test_external_recording "
-    "test_fast test_faults test_hardening test_imm test_interop test_kalman_oracle "
-    "test_long_run test_many_targets test_plugins test_polar_simulation test_properties "
-    "test_range_noise test_runtime_bench test_sensor_errors test_stationary test_sweep "
-    "test_tracker test_tuning test_udacity test_viz".split())
+#: the rank of each family's tests in the suite's order: those that need no compiled
+#: driver (rank 0), then those of the reference combination's drivers, then those of
+#: run_cycle and run_frames, whose compilation takes longest
+_RANKS = {"reference": 1, "general": 2}
+
+#: tests/driver_use.txt: which test functions reach which family of drivers, measured by
+#: ``python tests/driver_use.py`` (a run of the suite that logs every driver call). A
+#: test missing there only waits for the compilation sooner; one listed needlessly only
+#: runs later.
+_DRIVER_USE = Path(__file__).with_name("driver_use.txt")
+
+
+def _driver_ranks() -> dict[str, int]:
+    """Test function id (``tests/test_x.py::test_y``) -> its rank (:data:`_RANKS`)."""
+    ranks: dict[str, int] = {}
+    if not _DRIVER_USE.exists():
+        return ranks
+    for line in _DRIVER_USE.read_text().splitlines():
+        family, _, test = line.partition("\t")
+        if family in _RANKS and test:
+            ranks[test] = _RANKS[family]
+    return ranks
+
+
+def _suite_order(items: list[pytest.Item], ranks: dict[str, int]) -> dict[int, int]:
+    """Each item's rank (by ``id``): its function's (tests/driver_use.txt), raised to the
+    highest among the items that share a module- or class-scoped fixture with it, so
+    that such a fixture is still set up once per worker (a contiguous run of its tests)."""
+    rank = {id(item): ranks.get(item.nodeid.split("[")[0], 0) for item in items}
+    sharing: dict[tuple[str, str], list[pytest.Item]] = {}
+    for item in items:
+        info = getattr(item, "_fixtureinfo", None)
+        for name, defs in (getattr(info, "name2fixturedefs", None) or {}).items():
+            if defs and str(getattr(defs[-1], "scope", "function")) in ("module", "class"):
+                sharing.setdefault((str(item.path), name), []).append(item)
+    for group in sharing.values():
+        top = max(rank[id(item)] for item in group)
+        for item in group:
+            rank[id(item)] = max(rank[id(item)], top)
+    return rank
 
 
 def _distributed(config: pytest.Config) -> bool:
@@ -91,4 +124,5 @@ def pytest_configure(config: pytest.Config) -> None:
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     if _distributed(config):
-        items.sort(key=lambda item: item.path.stem in _COMPILED_MODULES)
+        rank = _suite_order(items, _driver_ranks())
+        items.sort(key=lambda item: rank[id(item)])

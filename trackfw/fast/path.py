@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import os
 import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -66,6 +67,28 @@ def _call_cycle(driver: Any, args: tuple[Any, ...]) -> Any:
     out = _call(driver, args)
     _ENTRIES[driver] = entry_point(driver, args)
     return out
+
+
+#: ``TRACKFW_DRIVER_LOG=FILE``: every driver call appends the test running (pytest's
+#: ``PYTEST_CURRENT_TEST``, which the command-line runs a test starts inherit) and the
+#: driver's name to FILE, a line each: tests/driver_use.py's measurement of which tests
+#: reach which driver family, by which tests/conftest.py orders the suite. Unset (the
+#: default), the calls are not wrapped.
+_DRIVER_LOG = os.environ.get("TRACKFW_DRIVER_LOG")
+
+
+def _logged(call: Any) -> Any:
+    """``call`` (``_call`` or ``_call_cycle``), each call logged to ``_DRIVER_LOG``."""
+    def logged(driver: Any, args: tuple[Any, ...]) -> Any:
+        with open(str(_DRIVER_LOG), "a") as log_file:
+            log_file.write(f"{os.environ.get('PYTEST_CURRENT_TEST', '-')}\t"
+                           f"{getattr(driver, '__name__', driver)}\n")
+        return call(driver, args)
+    return logged
+
+
+if _DRIVER_LOG:
+    _call, _call_cycle = _logged(_call), _logged(_call_cycle)
 
 
 def _workspaces(name: str = "arrays", floats: int = 1 << 14,
