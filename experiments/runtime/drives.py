@@ -34,25 +34,37 @@ def _tracker(name: str = "paper") -> trackfw.Tracker:
     return trackfw.build_tracker(tracker_node([f"tracker={name}"]))
 
 
-def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best_white", "best")
-                ) -> pd.DataFrame:
+def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best_white", "best"),
+                repeats: int = 3) -> pd.DataFrame:
     """One row per tracker and drive of the highway and bend scenarios (7 each):
-    duration, frames, tracking time (frames already in memory), x real time, path. The
-    trackers take each drive in turn (interleaved)."""
+    duration, frames, tracking time (frames already in memory), x real time, path. Each
+    drive is tracked ``repeats`` times by each tracker, the trackers in turn (interleaved;
+    the first of each turn rotating), and ``tracking_s`` is the median of its repeats
+    (``tracking_s_min`` and ``tracking_s_max`` their range): a drive of tracker=best
+    takes some 0.2 s, in which the machine's other load moves a single timing by tens of
+    per cent."""
     rows = []
     built = {name: _tracker(name) for name in trackers}
+    names = list(built)
     for scenario in ("highway", "bend"):
         for rec in simulate(load_scenario(scenario), seed):
             frames = list(iter_frames(rec))
-            for name, tracker in built.items():
+            walls: dict[str, list[float]] = {name: [] for name in names}
+            for tracker in built.values():
                 run_tracker(tracker, frames[:50])   # first use: load the compiled cycle
-                gc.collect()
-                t0 = time.perf_counter()
-                run_tracker(tracker, frames)
-                wall = time.perf_counter() - t0
+            for turn in range(repeats):
+                for name in names[turn % len(names):] + names[:turn % len(names)]:
+                    gc.collect()
+                    t0 = time.perf_counter()
+                    run_tracker(built[name], frames)
+                    walls[name].append(time.perf_counter() - t0)
+            for name, tracker in built.items():
+                wall = float(np.median(walls[name]))
                 rows.append({"tracker": name, "scenario": scenario, "drive": rec.name,
                              "duration_s": rec.duration_s, "frames": len(frames),
-                             "tracking_s": wall, "x_real_time": rec.duration_s / wall,
+                             "tracking_s": wall, "tracking_s_min": min(walls[name]),
+                             "tracking_s_max": max(walls[name]),
+                             "x_real_time": rec.duration_s / wall,
                              "us_per_frame": 1e6 * wall / len(frames),
                              "path": tracker_paths(tracker, frames)})
     return pd.DataFrame(rows)

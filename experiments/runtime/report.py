@@ -102,8 +102,10 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
         "",
         "Each scenario's 7 simulated drives, frames in memory, through `run_tracker` with "
         "every sensor (which runs a compiled sensor's frames 512 at a time through one "
-        "compiled call); the trackers take each drive in turn, in an interpreter of their own "
-        "(`drives.py: drive_times`, run by run.py's `in_fresh_interpreter`; "
+        "compiled call); each drive tracked three times by each tracker, the trackers in "
+        "turn, `tracking_s` the median of the three (`tracking_s_min`, `tracking_s_max`: "
+        "their range; a scenario's row sums its drives' medians), in an interpreter of "
+        "their own (`drives.py: drive_times`, run by run.py's `in_fresh_interpreter`; "
         "`path`: which path the tracker took, compiled or numpy; `best` adds the "
         "radar's angular error states and the re-identification to `best_white`):",
         "",
