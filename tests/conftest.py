@@ -97,10 +97,15 @@ def _suite_order(items: list[pytest.Item], ranks: dict[str, int]) -> dict[int, i
         for name, defs in (getattr(info, "name2fixturedefs", None) or {}).items():
             if defs and str(getattr(defs[-1], "scope", "function")) in ("module", "class"):
                 sharing.setdefault((str(item.path), name), []).append(item)
-    for group in sharing.values():
-        top = max(rank[id(item)] for item in group)
-        for item in group:
-            rank[id(item)] = max(rank[id(item)], top)
+    changed = True
+    while changed:      # to a fixed point: a test may share two fixtures with others
+        changed = False
+        for group in sharing.values():
+            top = max(rank[id(item)] for item in group)
+            for item in group:
+                if rank[id(item)] < top:
+                    rank[id(item)] = top
+                    changed = True
     return rank
 
 

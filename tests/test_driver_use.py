@@ -37,9 +37,13 @@ def test_the_suite_runs_each_family_after_the_ones_that_compile_sooner() -> None
         _item("tests/test_b.py::test_shares_a_module_fixture", {"drive": "module"}),
         _item("tests/test_b.py::test_general_with_it", {"drive": "module"}),
         _item("tests/test_b.py::test_free", {}),
+        # a chain: c1 shares `a` with c2, c2 shares `b` with the general c3
+        _item("tests/test_c.py::test_c1", {"a": "module"}),
+        _item("tests/test_c.py::test_c2", {"a": "module", "b": "module"}),
+        _item("tests/test_c.py::test_c3", {"b": "module"}),
     ]
     ranks = {"tests/test_a.py::test_general": 2, "tests/test_a.py::test_reference": 1,
-             "tests/test_b.py::test_general_with_it": 2}
+             "tests/test_b.py::test_general_with_it": 2, "tests/test_c.py::test_c3": 2}
     rank = conftest._suite_order(items, ranks)   # type: ignore[arg-type]
     order = sorted(items, key=lambda item: rank[id(item)])
     assert [item.nodeid for item in order] == [
@@ -48,6 +52,7 @@ def test_the_suite_runs_each_family_after_the_ones_that_compile_sooner() -> None
         "tests/test_a.py::test_general[1]",
         # kept with the general test whose module-scoped fixture it shares
         "tests/test_b.py::test_shares_a_module_fixture", "tests/test_b.py::test_general_with_it",
+        "tests/test_c.py::test_c1", "tests/test_c.py::test_c2", "tests/test_c.py::test_c3",
     ]
 
 
