@@ -16,8 +16,10 @@ Why two: a tracker of the reference combination (tracker=paper, ``trackfw-run``'
 default) then never compiles ``run_cycle``, whose compilation is most of the compiled
 path's cold start (some 200 of 250 s on this 2-core machine; the reference driver and
 its loop, some 35-55 s), and a tracker of any other combination does not compile the
-reference driver. The loop's stages are the inline helpers :func:`_reported_buffers`
-and :func:`_append_frame`, shared by both.
+reference driver. The loop's stages are inline helpers shared by both
+(:func:`_chunk_outputs`, :func:`_frame_inputs`, :func:`_grown`, :func:`_append_frame`);
+the loop itself is written twice because numba caches a driver only when it names the
+cycle it calls (a cycle passed as an argument compiles again in every process).
 """
 
 from __future__ import annotations
@@ -31,19 +33,52 @@ from trackfw.fast.reference import run_reference_cycle
 
 
 @njit(inline="always")
-def _reported_buffers(K: int, N0: int, wout: int, fbuf: np.ndarray, ibuf: np.ndarray
-                      ) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The output rows' capacity and buffers for ``K`` frames from ``N0`` tracks: the
-    given flat buffers when they are large enough (all of them then), else new ones;
-    and their (rows, columns) views."""
+def _chunk_outputs(ci_all: np.ndarray, K: int, N0: int, fbuf: np.ndarray, ibuf: np.ndarray
+                   ) -> tuple[int, int, int, int, int, np.ndarray, np.ndarray, np.ndarray,
+                              np.ndarray, np.ndarray, int, np.ndarray, np.ndarray]:
+    """The reported rows' layout and the outputs of a chunk of ``K`` frames from ``N0``
+    tracks: ``head`` (the columns up to ``last_hit_t``), the row ``width``, ``r``, the
+    reported width ``wout``; the rows' capacity and flat buffers (the given ones when
+    they are large enough, all of them then, else new ones) with their (rows, columns)
+    views; the rows per frame; the NIS buffer's capacity, the buffer and the NIS per
+    frame."""
+    n, r = ci_all[0, CI_N], ci_all[0, CI_R]
+    head = n + n * n + 2
+    width = float_width(n, r)
+    wout = head + r
     cap = max(64, K * (N0 + 8))
     if fbuf.shape[0] >= cap * wout and ibuf.shape[0] >= cap * INT_WIDTH:
         cap = min(fbuf.shape[0] // wout, ibuf.shape[0] // INT_WIDTH)
     else:
         fbuf = np.empty(cap * wout)
         ibuf = np.empty(cap * INT_WIDTH, np.int64)
-    return (cap, fbuf, ibuf, fbuf[:cap * wout].reshape(cap, wout),
-            ibuf[:cap * INT_WIDTH].reshape(cap, INT_WIDTH))
+    nis_cap = max(64, 4 * K)
+    return (head, width, r, wout, cap, fbuf, ibuf, fbuf[:cap * wout].reshape(cap, wout),
+            ibuf[:cap * INT_WIDTH].reshape(cap, INT_WIDTH), np.empty(K, np.int64),
+            nis_cap, np.empty(nis_cap), np.empty(K, np.int64))
+
+
+@njit(inline="always")
+def _frame_inputs(ci_all: np.ndarray, cf_all: np.ndarray, g: int, zflat: np.ndarray,
+                  zstart: np.ndarray, zrows: np.ndarray, k: int
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Frame ``k``'s configuration (lane ``g``'s rows) and its detections, ``zrows[k]``
+    rows of the lane's ``m`` columns from ``zflat[zstart[k]]``."""
+    ci, cf = ci_all[g], cf_all[g]
+    m = ci[CI_M]
+    return ci, cf, zflat[zstart[k]:zstart[k] + zrows[k] * m].reshape(zrows[k], m)
+
+
+@njit(inline="always")
+def _grown(ws: np.ndarray, wi: np.ndarray, need_f: int, need_i: int
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """The workspaces for the next frame: twice what a frame needed when it needed more
+    than they hold (as ``compiled_update`` grows them)."""
+    if need_f > ws.shape[0]:
+        ws = np.empty(2 * need_f)
+    if need_i > wi.shape[0]:
+        wi = np.empty(2 * need_i, np.int64)
+    return ws, wi
 
 
 @njit(inline="always")
@@ -116,30 +151,18 @@ def run_frames(ci_all: np.ndarray, cf_all: np.ndarray, lane: np.ndarray, Fin: np
     valid until the next call that is given them.
     """
     K = lane.shape[0]
-    n, r = ci_all[0, CI_N], ci_all[0, CI_R]
-    head = n + n * n + 2
-    width = float_width(n, r)
-    wout = head + r
-    cap, fbuf, ibuf, F_out, I_out = _reported_buffers(K, Fin.shape[0], wout, fbuf, ibuf)
-    counts = np.empty(K, np.int64)
-    nis_cap = max(64, 4 * K)
-    nis_out = np.empty(nis_cap)
-    nis_counts = np.empty(K, np.int64)
+    (head, width, r, wout, cap, fbuf, ibuf, F_out, I_out, counts, nis_cap, nis_out,
+     nis_counts) = _chunk_outputs(ci_all, K, Fin.shape[0], fbuf, ibuf)
     F, I = Fin, Iin
     at = 0
     nat = 0
     for k in range(K):
         g = lane[k]
-        ci, cf = ci_all[g], cf_all[g]
-        m = ci[CI_M]
-        z = zflat[zstart[k]:zstart[k] + zrows[k] * m].reshape(zrows[k], m)
+        ci, cf, z = _frame_inputs(ci_all, cf_all, g, zflat, zstart, zrows, k)
         Fo, Io, next_id, need_f, need_i, nis = run_cycle(
             ci, cf, F, I, z, frame[k, 0], frame[k, 1], frame[k, 2], frame[k, 3],
             frame[k, 4], frame[k, 5], frame[k, 6], next_id, ws, wi)
-        if need_f > ws.shape[0]:
-            ws = np.empty(2 * need_f)
-        if need_i > wi.shape[0]:
-            wi = np.empty(2 * need_i, np.int64)
+        ws, wi = _grown(ws, wi, need_f, need_i)
         at, nat, cap, fbuf, ibuf, F_out, I_out, nis_cap, nis_out = _append_frame(
             Fo, Io, nis, k, at, nat, cap, fbuf, ibuf, F_out, I_out, counts, nis_cap,
             nis_out, nis_counts, head, width, r, wout)
@@ -163,15 +186,8 @@ def run_reference_frames(ci_all: np.ndarray, cf_all: np.ndarray,
     its lane's limit. Returns :func:`run_frames`' results for the frames it ran, and
     their number."""
     K = lane.shape[0]
-    n, r = ci_all[0, CI_N], ci_all[0, CI_R]
-    head = n + n * n + 2
-    width = float_width(n, r)
-    wout = head + r
-    cap, fbuf, ibuf, F_out, I_out = _reported_buffers(K, Fin.shape[0], wout, fbuf, ibuf)
-    counts = np.empty(K, np.int64)
-    nis_cap = max(64, 4 * K)
-    nis_out = np.empty(nis_cap)
-    nis_counts = np.empty(K, np.int64)
+    (head, width, r, wout, cap, fbuf, ibuf, F_out, I_out, counts, nis_cap, nis_out,
+     nis_counts) = _chunk_outputs(ci_all, K, Fin.shape[0], fbuf, ibuf)
     F, I = Fin, Iin
     at = 0
     nat = 0
@@ -180,16 +196,11 @@ def run_reference_frames(ci_all: np.ndarray, cf_all: np.ndarray,
         g = lane[k]
         if F.shape[0] * zrows[k] > reference_pairs[g]:   # run_cycle's: the caller's
             break
-        ci, cf = ci_all[g], cf_all[g]
-        m = ci[CI_M]
-        z = zflat[zstart[k]:zstart[k] + zrows[k] * m].reshape(zrows[k], m)
+        ci, cf, z = _frame_inputs(ci_all, cf_all, g, zflat, zstart, zrows, k)
         Fo, Io, next_id, need_f, need_i, nis = run_reference_cycle(
             ci, cf, F, I, z, frame[k, 0], frame[k, 1], frame[k, 2], frame[k, 3],
             frame[k, 4], frame[k, 5], frame[k, 6], next_id, ws, wi)
-        if need_f > ws.shape[0]:
-            ws = np.empty(2 * need_f)
-        if need_i > wi.shape[0]:
-            wi = np.empty(2 * need_i, np.int64)
+        ws, wi = _grown(ws, wi, need_f, need_i)
         at, nat, cap, fbuf, ibuf, F_out, I_out, nis_cap, nis_out = _append_frame(
             Fo, Io, nis, k, at, nat, cap, fbuf, ibuf, F_out, I_out, counts, nis_cap,
             nis_out, nis_counts, head, width, r, wout)
