@@ -193,3 +193,71 @@ def test_cold_table_has_every_measurement_and_refuses_bad_arguments(tmp_path: Pa
                           "--evict-mb", "0"], capture_output=True, text=True, cwd=tmp_path)
     assert bad.returncode == 2 and "--evict-mb" in bad.stderr and "0.0" in bad.stderr
     assert "Traceback" not in bad.stderr
+
+
+def test_driver_slot_equals_trackfw_and_floors_return_the_table() -> None:
+    """floor.py's slots: ``trackfw_driver`` (the compiled driver called directly with
+    Tracker.update's arguments) computes trackfw's cycle; the two floors do no tracking:
+    they hand back the input table, unchanged, as a copy."""
+    from trackfw.fast.jit import available
+    if not available():
+        pytest.skip("numba absent or disabled: no compiled driver to call")
+    scene = scene_for(50, 1, "predicted")
+    assert compare(run_impl("trackfw", scene, "predicted"),
+                   run_impl("trackfw_driver", scene, "predicted"), atol=0.0) is None
+    from trackfw.fast.table import packed
+    settings = paper_settings("predicted")
+    for name in ("floor_call", "floor_api"):
+        impl = IMPLEMENTATIONS[name](settings)
+        for _ in range(2):     # the first call (dispatch) and one through the entry point
+            state, frame = impl.prepare(scene)
+            F_in, I_in = packed(state.tracks, 0)
+            out = impl.cycle((state, frame))
+            if name == "floor_call":
+                F, I = out
+                assert np.array_equal(F, F_in) and np.array_equal(I, I_in)
+                assert not np.shares_memory(F, F_in)
+            else:
+                assert np.array_equal(out.tracks.x, state.tracks.x)
+                assert np.array_equal(out.tracks.track_id, state.tracks.track_id)
+                assert out.t == frame.t
+                assert not np.shares_memory(packed(out.tracks, 0)[0], F_in)
+
+def test_floor_table_has_every_slot_and_refuses_bad_arguments(tmp_path: Path) -> None:
+    """experiments/runtime/floor.py: a row per slot with its two times, the neighbours'
+    and the bars' columns, a row per round and slot (no timing asserted); bad arguments
+    exit 2 with one line."""
+    from trackfw.fast.jit import available
+    script = str(REPO / "experiments/runtime/floor.py")
+    if not available():
+        done = subprocess.run([sys.executable, script, "--rounds", "1", "--budget-s", "0.01",
+                               "--neighbours", "filterpy_loop"], capture_output=True,
+                              text=True, cwd=tmp_path)
+        assert done.returncode == 2 and "no compiled path" in done.stderr
+        assert "Traceback" not in done.stderr
+        return
+    out = tmp_path / "floor.md"
+    done = subprocess.run([sys.executable, script, "--rounds", "2", "--budget-s", "0.01",
+                           "--neighbours", "filterpy_loop", "--markdown", str(out),
+                           "--no-progress"], capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    text = out.read_text()
+    assert "--rounds 2 --budget-s 0.01 --neighbours filterpy_loop" in text
+    summary = [line for line in text.splitlines() if line.startswith("| ")
+               and line.split("|")[1].strip() in ("trackfw", "trackfw_driver", "floor_api",
+                                                   "floor_call")]
+    assert [line.split("|")[1].strip() for line in summary] == [
+        "trackfw", "trackfw_driver", "floor_api", "floor_call"]
+    # slot, two times, filterpy's time, its ratio and its bar's time
+    assert all(len(line.split("|")) == 8 for line in summary)
+    assert "filterpy_loop / 50 us" in text
+    per_round = [line for line in text.splitlines() if line.startswith("| 1 |")
+                 or line.startswith("| 2 |")]
+    assert len(per_round) == 2 * 4
+    for argv, field in ((["--rounds", "0"], "--rounds"),
+                        (["--neighbours", "trackfw"], "trackfw"),
+                        (["--budget-s", "-1"], "-1.0")):
+        bad = subprocess.run([sys.executable, script, *argv], capture_output=True,
+                             text=True, cwd=tmp_path)
+        assert bad.returncode == 2 and field in bad.stderr, bad.stderr
+        assert "Traceback" not in bad.stderr

@@ -48,6 +48,7 @@ from scipy.stats import chi2
 from experiments.runtime.scene import Scene
 from trackfw import ConfigError, SensorFrame, Tracker, TrackerState, TrackTable, build_tracker
 from trackfw.association import GlobalNearestNeighbour, MahalanobisCost
+from trackfw.fast.jit import njit
 from trackfw.gating import ChiSquareGate
 from trackfw.management import PaperManagement
 from trackfw.motion import ConstantVelocity
@@ -483,6 +484,121 @@ class TrackfwBestNumpyImpl(TrackfwBestImpl):
 WARM_UP_FRAMES = 8
 
 
+class TrackfwDriverImpl(TrackfwImpl):
+    """``trackfw``'s cycle without :meth:`Tracker.update`'s Python: the compiled driver
+    that ``Tracker.update`` runs (``trackfw.fast.path.compiled_update``), called through
+    its entry point with the arguments that function passes, on the same packed table.
+    Its outputs are ``trackfw``'s (checked equal); what the two differ by is the Python
+    around the call (experiments/runtime/floor.py)."""
+
+    name = "trackfw_driver"
+
+    def __init__(self, settings: Settings) -> None:
+        super().__init__(settings)
+        self.entry: Any = None
+
+    def prepare(self, scene: Scene) -> tuple[Any, ...]:  # type: ignore[override]
+        from trackfw.fast import path
+        from trackfw.fast.cycle import run_cycle
+        from trackfw.fast.reference import run_reference_cycle
+        from trackfw.fast.table import packed
+
+        state, frame = super().prepare(scene)
+        compiled = self.tracker.frame_assembly(frame)
+        if compiled is None:
+            raise ConfigError(f"{self.name}: the benchmark's tracker has no compiled path "
+                              "(numba absent or disabled)")
+        F, I = packed(state.tracks, 0)
+        z = np.ascontiguousarray(frame.z, dtype=np.float64)
+        driver = (run_reference_cycle if F.shape[0] * z.shape[0] <= compiled.reference_pairs
+                  else run_cycle)
+        ws = path._workspaces()
+        fov = frame.fov_deg
+        dt = 0.0 if state.t is None else frame.t - state.t
+        return (driver, state.tracks.n, state.tracks.next_id,
+                (compiled.ci, compiled.cf, F, I, z, float(dt), float(frame.t),
+                 float(frame.speed_mps), float(frame.yaw_rate_rps), float(fov[0]),
+                 float(fov[1]), float(frame.max_range_m), int(state.tracks.next_id),
+                 ws[0], ws[1]))
+
+    def cycle(self, inputs: tuple[Any, ...]) -> Any:  # type: ignore[override]
+        driver, _, _, args = inputs
+        if self.entry is None:
+            # the first call as Tracker.update's (under the compile lock; it finds the
+            # overload's entry point), the later ones through that entry point
+            from trackfw.fast import path
+            out = path._call_cycle(driver, args)
+            self.entry = path._ENTRIES.get(driver) or driver
+            return out
+        return self.entry(*args)
+
+    def canonical(self, output: Any, scene: Scene) -> CycleOutput:  # type: ignore[override]
+        from trackfw.fast.table import unpack
+
+        Fo, Io, next_id = output[0], output[1], output[2]
+        tracks = unpack(Fo, Io, 4, 0, next_id, None)
+        return super().canonical(TrackerState(tracks=tracks), scene)
+
+
+class FloorCallImpl(TrackfwImpl):
+    """A floor, not a tracker: what any compiled cycle behind trackfw's API pays with
+    no tracking arithmetic at all. The packed table of ``trackfw``'s state in, one
+    compiled call (through its entry point, as ``Tracker.update``'s) that returns a
+    copy of it, out. Its outputs are not a cycle's (a family of its own: not compared)."""
+
+    name = "floor_call"
+    family = "floor_call"
+
+    def __init__(self, settings: Settings) -> None:
+        super().__init__(settings)
+        self.entry: Any = None
+
+    def _call(self, F: np.ndarray, I: np.ndarray, z: np.ndarray) -> Any:
+        if self.entry is None:
+            from trackfw.fast.jit import entry_point
+            out = _copy_table(F, I, z)
+            self.entry = entry_point(_copy_table, (F, I, z)) or _copy_table
+            return out
+        return self.entry(F, I, z)
+
+    def cycle(self, inputs: tuple[TrackerState, SensorFrame]) -> Any:  # type: ignore[override]
+        from trackfw.fast.table import packed
+
+        state, frame = inputs
+        F, I = packed(state.tracks, 0)
+        return self._call(F, I, frame.z)
+
+    def canonical(self, output: Any, scene: Scene) -> CycleOutput:  # type: ignore[override]
+        return CycleOutput.sorted(np.arange(scene.N), scene.x, scene.P)
+
+
+class FloorApiImpl(FloorCallImpl):
+    """:class:`FloorCallImpl` plus what ``Tracker.update`` returns around the call: the
+    copy as a new ``TrackTable`` (``trackfw.fast.table.unpack``) in a new
+    ``TrackerState``, as the compiled path builds them."""
+
+    name = "floor_api"
+    family = "floor_api"
+
+    def cycle(self, inputs: tuple[TrackerState, SensorFrame]) -> Any:  # type: ignore[override]
+        from trackfw.fast.table import packed, unpack
+
+        state, frame = inputs
+        tracks = state.tracks
+        F, I = packed(tracks, 0)
+        Fo, Io = self._call(F, I, frame.z)
+        return TrackerState(tracks=unpack(Fo, Io, tracks.n, 0, tracks.next_id,
+                                          tracks.mode_prob_birth), t=frame.t,
+                            nis=np.zeros(0))
+
+
+@njit
+def _copy_table(F: np.ndarray, I: np.ndarray, z: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The floors' compiled call: a copy of the packed table (``z`` passed, unread)."""
+    return F.copy(), I.copy()
+
+
 class DeferredImpl(Implementation):
     """A frame of a deferred-decision tracker (``tracker=mht``, ``mht_best``, ``pmbm``,
     ``gmphd``, as shipped, lidar only) on the same scene. Their state is not a track
@@ -568,6 +684,7 @@ class GmphdImpl(DeferredImpl):
 
 IMPLEMENTATIONS: dict[str, type[Implementation]] = {
     cls.name: cls for cls in (TrackfwImpl, TrackfwNumpyImpl, TrackfwGeneralImpl,
+                              TrackfwDriverImpl, FloorCallImpl, FloorApiImpl,
                               StoneSoupImpl, FilterpyLoopImpl,
                               TrackfwBestImpl, TrackfwBestNumpyImpl, MhtImpl, MhtBestImpl,
                               PmbmImpl, GmphdImpl)}

@@ -65,7 +65,8 @@ DEFAULT_SIZES = (10, 50, 200, 1000, 10000)
 # the regime of the large sizes (trackfw switches to its spatial pre-gate beyond
 # Tracker.dense_pair_limit pairs) and small enough to cost seconds.
 CALIBRATION_SIZES = {"trackfw": (1024, 2048), "trackfw_numpy": (1024, 2048),
-                     "trackfw_general": (1024, 2048),
+                     "trackfw_general": (1024, 2048), "trackfw_driver": (1024, 2048),
+                     "floor_call": (1024, 2048), "floor_api": (1024, 2048),
                      "filterpy_loop": (1024, 2048), "stonesoup": (96, 192),
                      "trackfw_best": (1024, 2048), "trackfw_best_numpy": (1024, 2048),
                      "trackfw_mht": (48, 96), "trackfw_mht_best": (48, 96),
