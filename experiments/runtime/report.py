@@ -270,7 +270,9 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
         "the first after the other implementations' turns, which leave their own code and "
         "data in the CPU caches (`median us/cycle`, the interleaved time), the second right "
         "after it (`back to back us/cycle`: as when one tracker runs frame after frame; "
-        "`experiments/runtime/cold.py` measures what the difference is made of). Garbage "
+        "`experiments/runtime/cold.py` measures what the difference is made of, and "
+        "`experiments/runtime/floor.py` the interleaved time of a cycle with no tracking "
+        "in it). Garbage "
         "collection stays on (collected before each cycle; the objects alive before the "
         "timing phase are frozen out of it). `reps`: turns.",
         "- Memory: `tracemalloc` peak of building the inputs plus the cycle, in a separate "
