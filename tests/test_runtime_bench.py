@@ -254,6 +254,14 @@ def test_floor_table_has_every_slot_and_refuses_bad_arguments(tmp_path: Path) ->
     per_round = [line for line in text.splitlines() if line.startswith("| 1 |")
                  or line.startswith("| 2 |")]
     assert len(per_round) == 2 * 4
+    # a neighbour's library missing (Stone Soup is the bench extra): one line, exit 2
+    hidden = ("import runpy, sys; sys.modules['stonesoup'] = None; sys.argv = ['floor.py', "
+              "'--rounds', '1', '--budget-s', '0.01', '--neighbours', 'stonesoup']; "
+              f"runpy.run_path({script!r}, run_name='__main__')")
+    bad = subprocess.run([sys.executable, "-c", hidden], capture_output=True, text=True,
+                         cwd=tmp_path)
+    assert bad.returncode == 2 and "pip install -e '.[bench]'" in bad.stderr, bad.stderr
+    assert "Traceback" not in bad.stderr
     for argv, field in ((["--rounds", "0"], "--rounds"),
                         (["--neighbours", "trackfw"], "trackfw"),
                         (["--budget-s", "-1"], "-1.0")):

@@ -146,8 +146,13 @@ def main(argv: list[str] | None = None) -> int:
     try:
         rows = measure(args.rounds, args.budget_s, args.neighbours, args.seed,
                        progress=not args.no_progress)
-    except (ConfigError, ImportError) as err:   # numba disabled; Stone Soup missing
+    except ConfigError as err:      # numba absent or disabled: no compiled driver
         print(f"floor.py: {err}", file=sys.stderr)
+        return 2
+    except ImportError as err:      # a neighbour's library (Stone Soup: the bench extra)
+        print(f"floor.py: a neighbour is not available ({err}); install it (pip install "
+              "-e '.[bench]' for Stone Soup) or leave it out with --neighbours",
+              file=sys.stderr)
         return 2
     text = markdown(rows, args.neighbours, command, args.rounds, args.budget_s)
     if args.markdown:
