@@ -223,7 +223,8 @@ def test_driver_slot_equals_trackfw_and_floors_return_the_table() -> None:
                 assert out.t == frame.t
                 assert not np.shares_memory(packed(out.tracks, 0)[0], F_in)
 
-def test_floor_table_has_every_slot_and_refuses_bad_arguments(tmp_path: Path) -> None:
+def test_floor_table_has_every_slot_and_refuses_bad_arguments(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """experiments/runtime/floor.py: a row per slot with its two times, the neighbours'
     and the bars' columns, a row per round and slot (no timing asserted); bad arguments
     exit 2 with one line."""
@@ -254,18 +255,18 @@ def test_floor_table_has_every_slot_and_refuses_bad_arguments(tmp_path: Path) ->
     per_round = [line for line in text.splitlines() if line.startswith("| 1 |")
                  or line.startswith("| 2 |")]
     assert len(per_round) == 2 * 4
-    # a neighbour's library missing (Stone Soup is the bench extra): one line, exit 2
-    hidden = ("import runpy, sys; sys.modules['stonesoup'] = None; sys.argv = ['floor.py', "
-              "'--rounds', '1', '--budget-s', '0.01', '--neighbours', 'stonesoup']; "
-              f"runpy.run_path({script!r}, run_name='__main__')")
-    bad = subprocess.run([sys.executable, "-c", hidden], capture_output=True, text=True,
-                         cwd=tmp_path)
-    assert bad.returncode == 2 and "pip install -e '.[bench]'" in bad.stderr, bad.stderr
-    assert "Traceback" not in bad.stderr
+    # the refusals, in process (each a subprocess would import trackfw again): a
+    # neighbour's library missing (Stone Soup, the bench extra) and bad arguments
+    from experiments.runtime import floor
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setitem(sys.modules, "stonesoup", None)   # import stonesoup: ImportError
+        assert floor.main(["--rounds", "1", "--budget-s", "0.01", "--neighbours",
+                           "stonesoup"]) == 2
+    assert "pip install -e '.[bench]'" in capsys.readouterr().err
     for argv, field in ((["--rounds", "0"], "--rounds"),
                         (["--neighbours", "trackfw"], "trackfw"),
                         (["--budget-s", "-1"], "-1.0")):
-        bad = subprocess.run([sys.executable, script, *argv], capture_output=True,
-                             text=True, cwd=tmp_path)
-        assert bad.returncode == 2 and field in bad.stderr, bad.stderr
-        assert "Traceback" not in bad.stderr
+        with pytest.raises(SystemExit) as refused:
+            floor.main(argv)
+        assert refused.value.code == 2
+        assert field in capsys.readouterr().err
