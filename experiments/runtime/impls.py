@@ -515,14 +515,14 @@ class TrackfwDriverImpl(TrackfwImpl):
         ws = path._workspaces()
         fov = frame.fov_deg
         dt = 0.0 if state.t is None else frame.t - state.t
-        return (driver, state.tracks.n, state.tracks.next_id,
+        return (driver,
                 (compiled.ci, compiled.cf, F, I, z, float(dt), float(frame.t),
                  float(frame.speed_mps), float(frame.yaw_rate_rps), float(fov[0]),
                  float(fov[1]), float(frame.max_range_m), int(state.tracks.next_id),
                  ws[0], ws[1]))
 
     def cycle(self, inputs: tuple[Any, ...]) -> Any:  # type: ignore[override]
-        driver, _, _, args = inputs
+        driver, args = inputs
         if self.entry is None:
             # the first call as Tracker.update's (under the compile lock; it finds the
             # overload's entry point), the later ones through that entry point
@@ -536,7 +536,7 @@ class TrackfwDriverImpl(TrackfwImpl):
         from trackfw.fast.table import unpack
 
         Fo, Io, next_id = output[0], output[1], output[2]
-        tracks = unpack(Fo, Io, 4, 0, next_id, None)
+        tracks = unpack(Fo, Io, self.tracker.motion.n, 0, next_id, None)
         return super().canonical(TrackerState(tracks=tracks), scene)
 
 
