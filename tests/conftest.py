@@ -131,3 +131,18 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     if _distributed(config):
         rank = _suite_order(items, _driver_ranks())
         items.sort(key=lambda item: rank[id(item)])
+
+
+@pytest.fixture(autouse=True)
+def _trackfw_loggers_enabled(monkeypatch: pytest.MonkeyPatch) -> None:
+    """trackfw's loggers enabled in every test: a Hydra application with
+    ``hydra/job_logging: disabled`` (conf/calibration.yaml, conf/simulate.yaml) run in
+    process by an earlier test of the worker disables every existing logger
+    (``disable_existing_loggers: true``), and a test reading the log (``caplog``) would
+    then see nothing, depending on which tests its worker ran before it."""
+    import logging
+
+    for name, logger in list(logging.root.manager.loggerDict.items()):
+        if name.startswith("trackfw") and isinstance(logger, logging.Logger) \
+                and logger.disabled:
+            monkeypatch.setattr(logger, "disabled", False)
