@@ -1418,6 +1418,22 @@ def _error_cov(ci: np.ndarray, cf: np.ndarray, Bl: np.ndarray, a: int, b: int) -
     return acc
 
 
+@njit(refcounts=False)
+def _association_noise_rows(ci: np.ndarray, cf: np.ndarray, X: np.ndarray, e0: int, e1: int,
+                            Bl: np.ndarray, Rn: np.ndarray, per_track: bool, margin: float,
+                            N: int, m: int, Ra: np.ndarray) -> None:
+    """What the cost and the gate of every track see (``FrameErrors.association_noise``):
+    ``Ra[i] = R + margin B Sigma B^T`` with ``B`` at the track's predicted position
+    ``X[i, e0], X[i, e1]`` (``Rn[i]``, or ``Rn[0]`` shared). In one call without
+    reference counts: in the driver, the loop cost six atomic operations a track."""
+    for i in range(N):
+        error_matrix(ci, X[i, e0], X[i, e1], Bl)
+        for a in range(m):
+            for b in range(m):
+                Ra[i, a, b] = (Rn[i if per_track else 0, a, b]
+                               + margin * _error_cov(ci, cf, Bl, a, b))
+
+
 @njit
 def _error_prior(ci: np.ndarray, cf: np.ndarray, Pb: np.ndarray, k: int) -> None:
     """Every sensor's error states of a new track at their prior variance (their means:
@@ -1803,12 +1819,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     Ra = Rn
     if assoc_extra:
         Ra = _fw(ws, of, (N, m, m))
-        for i in range(N):
-            error_matrix(ci, X[i, e0], X[i, e1], Bl)
-            for a in range(m):
-                for b in range(m):
-                    Ra[i, a, b] = (Rn[i if per_track else 0, a, b]
-                                   + margin * _error_cov(ci, cf, Bl, a, b))
+        _association_noise_rows(ci, cf, X, e0, e1, Bl, Rn, per_track, margin, N, m, Ra)
     cost_cov, gate_cov = ci[CI_COST_COV], ci[CI_GATE_COV]
     is_chi2 = ci[CI_GATE] == GATE_CHI2
     need_pred = cost_cov != COV_INNOVATION or (is_chi2 and gate_cov != COV_INNOVATION)

@@ -57,9 +57,10 @@ from trackfw.fast.layout import (
 _SERIES_BELOW = 0.1
 
 
-@njit
+@njit(inline="always")
 def turn_coefficients(u: float) -> tuple[float, float, float, float]:
-    """``sin(u)/u``, ``(1 - cos u)/u`` and their derivatives (``trackfw.motion.ct``)."""
+    """``sin(u)/u``, ``(1 - cos u)/u`` and their derivatives (``trackfw.motion.ct``);
+    inlined into the CT prediction (a call a track and frame)."""
     if abs(u) < _SERIES_BELOW:
         u2 = u * u
         sinc = 1 - u2 / 6 * (1 - u2 / 20 * (1 - u2 / 42 * (1 - u2 / 72)))
@@ -184,6 +185,14 @@ def _predict_body(ci: np.ndarray, j: int, dt: float, Fm: np.ndarray, Qm: np.ndar
             S[1, a, 1] = S[2, a, 1] + S[2, a, 3] * dt + Qm[j, a, 1]
             S[1, a, 2] = S[2, a, 2] + Qm[j, a, 2]
             S[1, a, 3] = S[2, a, 3] + Qm[j, a, 3]
+        _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
+        return
+    if kind == MOTION_STATIONARY and dt > 0 and k == 4:   # F = diag(1, 1, 0, 0): the
+        for a in range(4):      # sparse products' sums below with their zero terms left
+            S[3, 1, a] = 0.0 + S[3, 0, a] if a < 2 else 0.0   # out (the same bits)
+            for b in range(4):
+                fpf = 0.0 + (0.0 + S[0, a, b]) if a < 2 and b < 2 else 0.0
+                S[1, a, b] = fpf + Qm[j, a, b]
         _scatter(ci, base, k, n, S, MX, MP, i, j, unmodelled_var, embed)
         return
     else:
