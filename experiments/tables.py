@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import shlex
+import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -48,3 +51,18 @@ def no_arguments(doc: str | None) -> None:
 
     argparse.ArgumentParser(description=doc,
                             formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
+
+
+def command_line(script: str, argv: Sequence[str] | None) -> str:
+    """The command that regenerates a table: ``python SCRIPT`` and its arguments
+    (``argv``, else this process's), quoted for a shell."""
+    args = argv if argv is not None else sys.argv[1:]
+    return f"python {script}" + "".join(f" {shlex.quote(a)}" for a in args)
+
+
+def publish(text: str, path: Path | None) -> int:
+    """``text`` written to ``path`` (when given) and printed; 0, a script's exit code."""
+    if path is not None:
+        path.write_text(text)
+    print(text)
+    return 0

@@ -270,3 +270,34 @@ def test_floor_table_has_every_slot_and_refuses_bad_arguments(
             floor.main(argv)
         assert refused.value.code == 2
         assert field in capsys.readouterr().err
+
+
+def test_profile_names_numba_symbols_and_refuses_without_its_tools(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """experiments/runtime/perf_profile.py: a numba symbol reads as the kernel's Python name
+    (wrappers said so, other symbols kept); without perf or nm, or with bad arguments,
+    it exits 2 with one line (perf itself is not run here)."""
+    from experiments.runtime import perf_profile as profile
+
+    kernel = ("_ZN7trackfw4fast6stages16imm_predict_rowsB4v141B48c8tJTIeFIjxB2IKSgI4CrvSC"
+              "Kg1MMYiAhicRsBpNAA_3d_3dE5ArrayIxLi1E1C8readonly7alignedE")
+    assert profile.python_name(kernel) == "trackfw.fast.stages.imm_predict_rows"
+    assert profile.python_name("_ZN7cpython7trackfw4fast6frames10run_framesB2v1B52c8tJT") \
+        == "trackfw.fast.frames.run_frames (Python wrapper)"
+    assert profile.python_name("cfunc._ZN7trackfw4fast6frames10run_framesB2v1B5") \
+        == "cfunc trackfw.fast.frames.run_frames"
+    assert profile.python_name("_ZN5numba4misc9mergesort19make_mergesort_impl12_3clocals_3e"
+                               "18argmergesort_innerB4v182") \
+        == "numba.misc.mergesort.make_mergesort_impl.<locals>.argmergesort_inner"
+    assert profile.python_name("hypot@@GLIBC_2.35") == "hypot@@GLIBC_2.35"
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(profile.shutil, "which", lambda tool: None if tool == "perf" else tool)
+        assert profile.main(["--seconds", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "perf not found on PATH" in err
+    for argv, field in ((["--seconds", "0"], "--seconds"), (["--top", "0"], "--top"),
+                        (["--scenario", "city"], "city"), (["--tracker", "nope"], "nope")):
+        with pytest.raises(SystemExit) as refused:
+            profile.main(argv)
+        assert refused.value.code == 2
+        assert field in capsys.readouterr().err

@@ -27,8 +27,6 @@ if __package__ in (None, ""):     # run as a file: the repository's experiments 
 
 import argparse
 import gc
-import shlex
-import sys
 import time
 from collections.abc import Callable
 from functools import partial
@@ -36,6 +34,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from experiments.tables import command_line, publish
 
 #: the conditions of a measurement: back to back, after a gc.collect(), after other data
 #: were written over the caches and a gc.collect()
@@ -178,15 +178,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.reps < 5 or min(args.heap) < 0 or not 0 < args.evict_mb <= 4096:
         ap.error(f"--reps must be >= 5, --heap >= 0 and --evict-mb in (0, 4096] (got "
                  f"{args.reps}, {args.heap}, {args.evict_mb})")
-    command = "python experiments/runtime/cold.py" + "".join(
-        f" {shlex.quote(a)}" for a in (argv if argv is not None else sys.argv[1:]))
+    command = command_line("experiments/runtime/cold.py", argv)
     text = "\n".join(markdown(measure(args.reps, heap, args.evict_mb),
                               command if k == 0 else None, args.reps, heap, args.evict_mb)
                      for k, heap in enumerate(args.heap))
-    if args.markdown:
-        args.markdown.write_text(text)
-    print(text)
-    return 0
+    return publish(text, args.markdown)
 
 
 if __name__ == "__main__":

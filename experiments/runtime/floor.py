@@ -33,11 +33,12 @@ if __package__ in (None, ""):     # run as a file: the repository's experiments 
 
 import argparse
 import gc
-import shlex
 import statistics
 import sys
 from pathlib import Path
 from typing import Any
+
+from experiments.tables import command_line, publish
 
 #: what takes trackfw's place in turn
 SLOTS = ("trackfw", "trackfw_driver", "floor_api", "floor_call")
@@ -139,8 +140,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"--rounds must be >= 1, --budget-s in (0, 600] and --neighbours among "
                  f"{sorted(set(IMPLEMENTATIONS) - set(SLOTS))} (got {args.rounds}, "
                  f"{args.budget_s}, {wrong or args.neighbours})")
-    command = "python experiments/runtime/floor.py" + "".join(
-        f" {shlex.quote(a)}" for a in (argv if argv is not None else sys.argv[1:]))
+    command = command_line("experiments/runtime/floor.py", argv)
     from trackfw import ConfigError
 
     try:
@@ -155,10 +155,7 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     text = markdown(rows, args.neighbours, command, args.rounds, args.budget_s)
-    if args.markdown:
-        args.markdown.write_text(text)
-    print(text)
-    return 0
+    return publish(text, args.markdown)
 
 
 if __name__ == "__main__":

@@ -272,7 +272,8 @@ def write_markdown(path: Path, run: dict[str, Any], cycles: list[dict[str, objec
         "after it (`back to back us/cycle`: as when one tracker runs frame after frame; "
         "`experiments/runtime/cold.py` measures what the difference is made of, and "
         "`experiments/runtime/floor.py` the interleaved time of a cycle with no tracking "
-        "in it). Garbage "
+        "in it; `experiments/runtime/perf_profile.py` profiles a tracker's compiled frames with "
+        "perf, perf_profile.md). Garbage "
         "collection stays on (collected before each cycle; the objects alive before the "
         "timing phase are frozen out of it). `reps`: turns.",
         "- Memory: `tracemalloc` peak of building the inputs plus the cycle, in a separate "
