@@ -13,8 +13,8 @@ defaults:
   - scenario_defaults
   - scenario: calibration
   - _self_
-  - override hydra/job_logging: disabled
-  - override hydra/hydra_logging: disabled
+  - override hydra/job_logging: quiet     # conf/hydra/job_logging/quiet.yaml
+  - override hydra/hydra_logging: quiet   # conf/hydra/hydra_logging/quiet.yaml
 
 seed: 0                # simulator seed (ignored when data.path is set)
 data:

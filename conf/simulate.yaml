@@ -9,8 +9,8 @@ defaults:
   - scenario_defaults
   - scenario: highway
   - _self_
-  - override hydra/job_logging: disabled
-  - override hydra/hydra_logging: disabled
+  - override hydra/job_logging: quiet     # conf/hydra/job_logging/quiet.yaml
+  - override hydra/hydra_logging: quiet   # conf/hydra/hydra_logging/quiet.yaml
 
 seed: 0             # non-negative seed of every random draw
 out: ???            # required: directory receiving NAME-00, NAME-01, ...

@@ -135,11 +135,12 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 @pytest.fixture(autouse=True)
 def _trackfw_loggers_enabled(monkeypatch: pytest.MonkeyPatch) -> None:
-    """trackfw's loggers enabled in every test: a Hydra application with
-    ``hydra/job_logging: disabled`` (conf/calibration.yaml, conf/simulate.yaml) run in
-    process by an earlier test of the worker disables every existing logger
-    (``disable_existing_loggers: true``), and a test reading the log (``caplog``) would
-    then see nothing, depending on which tests its worker ran before it."""
+    """trackfw's loggers enabled in every test: a logging configuration with
+    ``disable_existing_loggers: true`` applied in process by an earlier test of the worker
+    (Hydra's ``disabled`` job logging did so in trackfw-simulate and trackfw-calibrate
+    until conf/hydra/job_logging/quiet.yaml) disables every existing logger, and a test
+    reading the log (``caplog``) would then see nothing, depending on which tests its
+    worker ran before it."""
     import logging
 
     for name, logger in list(logging.root.manager.loggerDict.items()):

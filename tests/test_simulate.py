@@ -384,3 +384,26 @@ def test_library_has_no_hydra_and_no_print() -> None:
     for f in src.glob("*.py"):
         text = f.read_text()
         assert "import hydra" not in text and "print(" not in text, f.name
+
+
+def test_cli_in_process_leaves_the_process_loggers_enabled(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """trackfw-simulate and trackfw-calibrate run in process (a library user's, a test's)
+    log errors only and write no log file, but leave the loggers the process already
+    has enabled (conf/hydra/job_logging/quiet.yaml: Hydra's `disabled` logging would
+    disable them all)."""
+    import logging
+
+    from trackfw.cli.calibrate import main as calibrate
+    from trackfw.cli.simulate import main as simulate
+
+    logger = logging.getLogger("trackfw.fast.path")
+    monkeypatch.chdir(tmp_path)
+    for main, args in ((simulate, ["scenario.repetitions=1", "scenario.duration_s=2",
+                                   f"out={tmp_path / 'drives'}"]),
+                       (calibrate, ["scenario.duration_s=5",
+                                    f"out={tmp_path / 'c' / 'tracker' / 'x.yaml'}"])):
+        main(args)
+        assert not logger.disabled
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c", "drives"]
+    assert not list(tmp_path.rglob("*.log"))
