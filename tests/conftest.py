@@ -131,19 +131,3 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     if _distributed(config):
         rank = _suite_order(items, _driver_ranks())
         items.sort(key=lambda item: rank[id(item)])
-
-
-@pytest.fixture(autouse=True)
-def _trackfw_loggers_enabled(monkeypatch: pytest.MonkeyPatch) -> None:
-    """trackfw's loggers enabled in every test: a logging configuration with
-    ``disable_existing_loggers: true`` applied in process by an earlier test of the worker
-    (Hydra's ``disabled`` job logging did so in trackfw-simulate and trackfw-calibrate
-    until conf/hydra/job_logging/quiet.yaml) disables every existing logger, and a test
-    reading the log (``caplog``) would then see nothing, depending on which tests its
-    worker ran before it."""
-    import logging
-
-    for name, logger in list(logging.root.manager.loggerDict.items()):
-        if name.startswith("trackfw") and isinstance(logger, logging.Logger) \
-                and logger.disabled:
-            monkeypatch.setattr(logger, "disabled", False)
