@@ -11,6 +11,7 @@ kernels called directly run as Python, which is slow, so the drives are short.
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -577,6 +578,101 @@ def test_runtime_table_says_which_path(drives: dict) -> None:  # type: ignore[ty
                                             "disabled (NUMBA_DISABLE_JIT))")
     forced = paper.model_copy(update={"path": "numpy"})
     assert tracker_paths(forced, frames) == "numpy (path='numpy')"
+
+
+#: the polar radar's EKF (tracker=polar_radar: CV, the paper's ego and list update) on a
+#: simulated drive whose radar reports range, azimuth and range rate, and variants of
+#: its other components
+POLAR_CONFIGS = [
+    ["tracker=polar_radar"],
+    ["tracker=polar_radar", "velocity=relative_rate", "gating=chi2_innovation",
+     "association=gnn_gate_first"],
+    ["tracker=polar_radar", "management=m_of_n", "ego=exact", "association=gnn_nll"],
+    ["tracker=polar_radar", "motion=ct", "association=nn"],
+    ["tracker=polar_radar", "motion=ca", "gating=euclidean"],
+]
+
+
+@pytest.fixture(scope="module")
+def polar_drives() -> dict[str, list]:  # type: ignore[type-arg]
+    out = {}
+    for scenario in ("highway", "bend"):
+        rec = simulate(load_scenario(scenario, {"repetitions": 1, "duration_s": 20.0,
+                                                "sensors.radar.polar": True}), 3)[0]
+        out[scenario] = list(iter_frames(rec))[:FRAMES]
+    return out
+
+
+@pytest.mark.parametrize("overrides", POLAR_CONFIGS, ids=lambda o: " ".join(o))
+def test_compiled_polar_ekf_equals_numpy_on_drives(overrides: list[str],
+                                                   polar_drives: dict) -> None:  # type: ignore[type-arg]
+    tracker = composed_tracker(overrides)
+    radar = next(f for f in polar_drives["highway"] if f.sensor == "radar")
+    assert radar.measures == ("range", "azimuth", "range_rate")
+    assert tracker.path_for(radar.sensor, radar.kind, radar.measures) == (
+        "compiled" if available() else
+        "numpy (numba is not installed or is disabled (NUMBA_DISABLE_JIT))")
+    for scenario, frames in polar_drives.items():
+        assert compare_on_frames(tracker, frames, f"{overrides} {scenario}") > 0
+
+
+POLAR3 = ("range", "azimuth", "range_rate")
+
+
+def _behind_frames(rng: np.random.Generator) -> list:  # type: ignore[type-arg]
+    """A car 30 m behind a standing ego, on its rear axis (2 cm off it) and standing too:
+    with the azimuth noise its detections and the track's prediction jump between the
+    two sides of the seam at -pi and pi, not always together; a radar seeing all around
+    at 20 Hz."""
+    frames = []
+    for k in range(40):
+        t = 0.05 * k
+        x, y, vy = -30.0, 0.02, 0.0
+        r = math.hypot(x, y)
+        z = np.array([[r + 0.05 * rng.standard_normal(),
+                       math.atan2(y, x) + 0.002 * rng.standard_normal(),
+                       y * vy / r + 0.05 * rng.standard_normal()]])
+        z[0, 1] = (z[0, 1] + math.pi) % (2 * math.pi) - math.pi
+        frames.append(trackfw.SensorFrame(
+            t=t, sensor="radar", frame=k, z=z, measures=POLAR3,
+            object_id=np.zeros(1, np.int64), speed_mps=0.0, yaw_rate_rps=0.0, kind="radar",
+            fov_deg=(-180.0, 180.0), max_range_m=200.0))
+    return frames
+
+
+@pytest.mark.parametrize("overrides", [["tracker=polar_radar"],
+                                       ["tracker=polar_radar", "management=m_of_n",
+                                        "association=gnn_gate_first"]],
+                         ids=lambda o: " ".join(o))
+def test_the_polar_ekf_wraps_the_azimuth_on_both_paths(overrides: list[str]) -> None:
+    """Across the azimuth's seam at +-pi the innovation is wrapped (cost, gate, NIS and
+    correction), on the compiled path as on the numpy one: one track keeps its id all
+    along (without the wrap, the first detection past the seam is 2 pi away and starts
+    a new track)."""
+    frames = _behind_frames(np.random.default_rng(5))
+    assert {np.sign(f.z[0, 1]) for f in frames} == {-1.0, 1.0}
+    tracker = composed_tracker(overrides)
+    ids = _ids_on_both_paths(tracker, frames)
+    assert all(i == ids[-1] for i in ids[2:]) and len(ids[-1]) == 1, ids
+
+
+def test_the_polar_ukf_and_an_imm_with_a_polar_radar_run_the_numpy_path() -> None:
+    """What the compiled cycle does not have for a polar radar says so in path_for."""
+    ukf = composed_tracker(["tracker=polar_radar", "++tracker.sensors.radar.method=ukf"])
+    assert ukf.path_for("radar", "radar", POLAR3).startswith("numpy")
+    imm = composed_tracker(["tracker=polar_radar", "motion=imm_cv_ct"])
+    path = imm.path_for("radar", "radar", POLAR3)
+    assert path.startswith("numpy"), path
+    if available():
+        assert "no compiled kernel for the sensor" in ukf.path_for("radar", "radar", POLAR3)
+        assert "an IMM with a polar sensor" in path, path
+        ekf = composed_tracker(["tracker=polar_radar"])
+        assert ekf.path_for("radar", "radar", POLAR3) == "compiled"
+        # no range: initiate cannot place a track, as on the numpy path
+        no_range = composed_tracker(["tracker=polar_radar",
+                                     "tracker.sensors.radar.measurement_noise_var=[4e-4,0.2]"])
+        assert no_range.path_for("radar", "radar", ("azimuth", "range_rate")).startswith(
+            "numpy")
 
 
 def test_a_capped_gate_after_the_assignment_runs_the_numpy_path() -> None:

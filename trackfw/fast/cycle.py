@@ -2,8 +2,9 @@
 
 :func:`run_cycle` is what ``Tracker.update`` calls when every component of the tracker
 has a compiled kernel: prediction (a single model or an IMM's mixing, mode-matched
-prediction and combination), ego compensation, the linear sensor's prediction (its
-diagonal noise, or a range-dependent ``R_i`` per track and IMM mode), the
+prediction and combination), ego compensation, the sensor's prediction (the linear
+sensor's, its diagonal noise or a range-dependent ``R_i`` per track and IMM mode; or the
+polar radar's EKF, :mod:`trackfw.fast.polar`, its azimuth's innovations wrapped), the
 candidate pairs (all of them, or a spatial grid pre-gate with the gate's reach beyond
 ``dense_pair_limit`` pairs, as ``PairSet.near_pairs``), cost, gate, association (GNN in
 either gate order, cluster by cluster with the compiled assignment solver, or NN),
@@ -51,6 +52,7 @@ from trackfw.fast.layout import (
     CF_REPORT_COAST,
     CF_UNMEASURED_VAR,
     CF_UNMODELLED_VAR,
+    CI_ANGULAR,
     CI_ASSOC,
     CI_BIRTH_STATUS,
     CI_CONFIRM_GATE,
@@ -78,6 +80,7 @@ from trackfw.fast.layout import (
     CI_POS_Y,
     CI_R,
     CI_REID,
+    CI_SENSOR,
     CI_VELOCITY,
     COST_NLL,
     COV_INNOVATION,
@@ -98,9 +101,11 @@ from trackfw.fast.layout import (
     REID_OFF,
     REID_UNIQUE,
     SCRATCH,
+    SENSOR_POLAR,
     VELOCITY_OVER_GROUND,
 )
 from trackfw.fast.lsap import linear_sum_assignment
+from trackfw.fast.polar import measure_polar_rows, polar_birth, wrap_angle
 from trackfw.fast.stages import (
     _combine_body,
     _measure_body,
@@ -127,6 +132,7 @@ from trackfw.fast.stages import (
     range_noise,
     row_entries,
     sensor_map,
+    state_map,
 )
 
 TENTATIVE, CONFIRMED, COASTING = 0, 1, 2
@@ -204,16 +210,18 @@ def _chol4_body(A: np.ndarray, i: int, Rn: np.ndarray, ir: int, add_noise: bool,
 
 
 @njit(refcounts=False)
-def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
-    """``y^T C^-1 y`` of ``y = z[j] - zp[i]`` with ``C = L[i] L[i]^T``: forward
-    substitution in scalars, in the order of ``kalman.whitened_sq``."""
-    return _d2_body(z, j, zp, i, L, m)
+def _d2(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int,
+        ang: int) -> float:
+    """``y^T C^-1 y`` of ``y = z[j] - zp[i]`` (column ``ang`` an angle, wrapped; -1:
+    none) with ``C = L[i] L[i]^T``: forward substitution in scalars, in the order of
+    ``kalman.whitened_sq``."""
+    return _d2_body(z, j, zp, i, L, m, ang)
 
 
 @njit(refcounts=False)
 def _nis_pairs(Pzz: np.ndarray, Rn: np.ndarray, per_track: bool, refactor: bool,
                Li: np.ndarray, z: np.ndarray, zp: np.ndarray, chosen_t: np.ndarray,
-               chosen_d: np.ndarray, L: int, m: int, nis: np.ndarray) -> None:
+               chosen_d: np.ndarray, L: int, m: int, ang: int, nis: np.ndarray) -> None:
     """``nis[p]``: ``y^T S^-1 y`` of every chosen pair at the predicted state, with
     ``refactor`` the factor of ``S = Pzz + R`` (``Rn[i]`` with ``per_track``) into
     ``Li[i]`` first (the cost and gate used another covariance), in one call."""
@@ -224,23 +232,33 @@ def _nis_pairs(Pzz: np.ndarray, Rn: np.ndarray, per_track: bool, refactor: bool,
                 _chol4_body(Pzz, i, Rn, i if per_track else 0, True, Li)
             else:
                 _chol_at(Pzz, i, Rn, i if per_track else 0, np.bool_(True), Li, m)
-        nis[p] = _d2_body(z, j, zp, i, Li, m)
+        nis[p] = _d2_body(z, j, zp, i, Li, m, ang)
 
 
 @njit(inline="always")
-def _d2_body(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int) -> float:
+def _innovation(z: np.ndarray, j: int, zp: np.ndarray, i: int, a: int, ang: int) -> float:
+    """``z[j, a] - zp[i, a]``, wrapped to [-pi, pi) when column ``a`` is the angle
+    ``ang`` (``kalman.wrap_angles``)."""
+    y = z[j, a] - zp[i, a]
+    return wrap_angle(y) if a == ang else y
+
+
+@njit(inline="always")
+def _d2_body(z: np.ndarray, j: int, zp: np.ndarray, i: int, L: np.ndarray, m: int,
+             ang: int) -> float:
     """:func:`_d2`'s arithmetic."""
-    w0 = (z[j, 0] - zp[i, 0]) / L[i, 0, 0]
+    w0 = _innovation(z, j, zp, i, 0, ang) / L[i, 0, 0]
     d2 = w0 * w0
     if m > 1:
-        w1 = ((z[j, 1] - zp[i, 1]) - L[i, 1, 0] * w0) / L[i, 1, 1]
+        w1 = (_innovation(z, j, zp, i, 1, ang) - L[i, 1, 0] * w0) / L[i, 1, 1]
         d2 += w1 * w1
         if m > 2:
-            w2 = ((z[j, 2] - zp[i, 2]) - (L[i, 2, 0] * w0 + L[i, 2, 1] * w1)) / L[i, 2, 2]
+            w2 = (_innovation(z, j, zp, i, 2, ang) - (L[i, 2, 0] * w0 + L[i, 2, 1] * w1)
+                  ) / L[i, 2, 2]
             d2 += w2 * w2
             if m > 3:
-                w3 = ((z[j, 3] - zp[i, 3]) - (L[i, 3, 0] * w0 + L[i, 3, 1] * w1
-                                              + L[i, 3, 2] * w2)) / L[i, 3, 3]
+                w3 = (_innovation(z, j, zp, i, 3, ang) - (L[i, 3, 0] * w0 + L[i, 3, 1] * w1
+                                                          + L[i, 3, 2] * w2)) / L[i, 3, 3]
                 d2 += w3 * w3
     return d2
 
@@ -264,21 +282,22 @@ def _d2_4(y0: float, y1: float, y2: float, y3: float, l00: float, l10: float, l1
 
 @njit(refcounts=False)
 def _cost_rows(z: np.ndarray, zp: np.ndarray, L: np.ndarray, N: int, M: int, m: int,
-               out: np.ndarray, logdet: np.ndarray, nll: bool) -> None:
+               ang: int, out: np.ndarray, logdet: np.ndarray, nll: bool) -> None:
     """:func:`_cost_row` of every track ``i`` into ``out[i * M:]`` (plus ``logdet[i]``
     with ``nll``), in one call."""
     for i in range(N):
-        _cost_row(z, zp, L, i, M, m, out, i * M, logdet[i], nll)
+        _cost_row(z, zp, L, i, M, m, ang, out, i * M, logdet[i], nll)
 
 
 @njit(inline="always")
 def _cost_row(z: np.ndarray, zp: np.ndarray, L: np.ndarray, i: int, M: int, m: int,
-              out: np.ndarray, k0: int, add: float, nll: bool) -> None:
+              ang: int, out: np.ndarray, k0: int, add: float, nll: bool) -> None:
     """``out[k0 + j]``: ``d2`` of track ``i`` and every detection ``j`` (plus ``add``
-    with ``nll``); with four columns the track's quantities stay in registers."""
+    with ``nll``); with four columns (none an angle: the linear sensor's) the track's
+    quantities stay in registers."""
     if m != 4:
         for j in range(M):
-            d2 = _d2(z, j, zp, i, L, m)
+            d2 = _d2(z, j, zp, i, L, m, ang)
             out[k0 + j] = d2 + add if nll else d2
         return
     p0, p1, p2, p3 = zp[i, 0], zp[i, 1], zp[i, 2], zp[i, 3]
@@ -942,10 +961,10 @@ def _nearest(N: int, M: int, track: np.ndarray, det: np.ndarray, cost: np.ndarra
 
 @njit(refcounts=False)
 def _admit(z: np.ndarray, j: int, zp: np.ndarray, i: int, Lg: np.ndarray, m: int,
-           is_chi2: bool, gamma: float, px: int, py: int) -> bool:
+           ang: int, is_chi2: bool, gamma: float, px: int, py: int) -> bool:
     """The gate: ``d2 < gamma`` (chi-square) or the position distance ``<= gamma`` m."""
     if is_chi2:
-        return _d2(z, j, zp, i, Lg, m) < gamma
+        return _d2(z, j, zp, i, Lg, m, ang) < gamma
     if px < 0 and py < 0:
         return True
     s = 0.0
@@ -1583,18 +1602,18 @@ def gate_reach(Pzz: np.ndarray, N: int, px: int, py: int, is_chi2: bool, gamma: 
 
 @njit(inline="always")
 def assign_then_gate(z: np.ndarray, zp: np.ndarray, Lc: np.ndarray, Lg: np.ndarray, N: int,
-                     M: int, m: int, logdet: np.ndarray, nll: bool, is_chi2: bool,
+                     M: int, m: int, ang: int, logdet: np.ndarray, nll: bool, is_chi2: bool,
                      gamma: float, px: int, py: int, Cf: np.ndarray, rows: np.ndarray,
                      cols: np.ndarray, chosen_t: np.ndarray, chosen_d: np.ndarray
                      ) -> np.int64:
     """The paper's order: the full Hungarian over every pair (cost into ``Cf``), then the
     gate; the admitted pairs into ``chosen_t, chosen_d``, their number returned."""
-    _cost_rows(z, zp, Lc, N, M, m, Cf, logdet, nll)
+    _cost_rows(z, zp, Lc, N, M, m, ang, Cf, logdet, nll)
     q = linear_sum_assignment(Cf.reshape(N, M), rows, cols)
     L = np.int64(0)     # not the literal 0: see the module's docstring
     for p in range(q):
         i, j = rows[p], cols[p]
-        if _admit(z, j, zp, i, Lg, m, is_chi2, gamma, px, py):
+        if _admit(z, j, zp, i, Lg, m, ang, is_chi2, gamma, px, py):
             chosen_t[L] = i
             chosen_d[L] = j
             L += 1
@@ -1794,12 +1813,20 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         for a in range(m):
             for b in range(n):
                 Hf[a, b] = Hl[a, b]
-    h_rows = row_entries(Hf, m, n, Hc, Hv)   # H by its (one or two) entries per row
+    # the polar radar's EKF: h(s) and H = J(s) T per track, its azimuth column ``ang``
+    polar = ci[CI_SENSOR] == SENSOR_POLAR
+    ang = ci[CI_ANGULAR]
+    h_rows = (not polar) and row_entries(Hf, m, n, Hc, Hv)   # H by its entries per row
     if h_rows and not los:
         measure_rows_all(Hc, Hv, zc, X, P, N, zp, Pzz, Pxz, n, m)
     if los:
         measure_los_rows(ci, Hf, Bl, Hl, zc, X, P, N, zp, Pzz, Pxz, n, m, e0, e1)
-    for i in range(N if not los and not h_rows else 0):
+    if polar:
+        Hs = _fw(ws, of, (4, n))
+        zs = _fw(ws, of, (4,))
+        state_map(ci, n, speed, yaw, Hs, zs)
+        measure_polar_rows(ci, cf, Hs, zs, X, P, N, zp, Pzz, Pxz, n, m, Hl, zc)
+    for i in range(N if not los and not h_rows and not polar else 0):
         measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
     # the sensor noise: N_S shared (Rn[0]), or R_i per track at its predicted position
     px, py = ci[CI_POS_X], ci[CI_POS_Y]
@@ -1861,7 +1888,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     L = np.int64(0)     # not the literal 0: see the module's docstring
     if every_pair and not sparse:
         # the paper's full Hungarian over every pair, then the gate
-        L = assign_then_gate(z, zp, Lc, Lg, N, M, m, logdet, nll, is_chi2, gamma, px, py,
+        L = assign_then_gate(z, zp, Lc, Lg, N, M, m, ang, logdet, nll, is_chi2, gamma, px, py,
                              _fw(ws, of, (N * M,)), _iw(wi, oi, (min(N, M),)),
                              _iw(wi, oi, (min(N, M),)), chosen_t, chosen_d)
     else:
@@ -1893,12 +1920,12 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                     dx, dy = z[j, px] - zp[i, px], z[j, py] - zp[i, py]
                     if dx * dx + dy * dy > radius[i] * radius[i]:
                         continue
-                if not _admit(z, j, zp, i, Lg, m, is_chi2, gamma, px, py):
+                if not _admit(z, j, zp, i, Lg, m, ang, is_chi2, gamma, px, py):
                     continue
                 pa[q] = 1
             else:
-                pa[q] = 1 if _admit(z, j, zp, i, Lg, m, is_chi2, gamma, px, py) else 0
-            d2 = _d2(z, j, zp, i, Lc, m)
+                pa[q] = 1 if _admit(z, j, zp, i, Lg, m, ang, is_chi2, gamma, px, py) else 0
+            d2 = _d2(z, j, zp, i, Lc, m, ang)
             pc[q] = d2 + logdet[i] if nll else d2
             pt[q] = i
             pd[q] = j
@@ -1913,7 +1940,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     # (the numpy path's TrackerState.nis, in the order of the chosen pairs) ------------
     nis = np.empty(L)   # (without need_innov or with assoc_extra: factor S with R)
     _nis_pairs(Pzz, Rn, per_track, not need_innov or assoc_extra, Li, z, zp, chosen_t,
-               chosen_d, L, m, nis)
+               chosen_d, L, m, ang, nis)
     # -- correction --------------------------------------------------------------------
     hit = _iw(wi, oi, (N,))
     hit[:] = 0
@@ -1932,20 +1959,23 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     for p in range(L):
         hit[chosen_t[p]] = 1
         used[chosen_d[p]] = 1
-    if not imm and not los:
+    per_h = los or polar    # a measurement matrix per track: P - K S K^T, not Joseph's
+    if not imm and not per_h:
         _joseph_rows(X, P, chosen_t, chosen_d, L, z, zp, yv, Pzz, Pxz, Rd, Rn, per_track, Hf,
                      Hc, Hv, h_rows, n, m, XU, PU, W)
-    for p in range(L if los and not imm else 0):
+    for p in range(L if per_h and not imm else 0):
         i, j = chosen_t[p], chosen_d[p]
         for a in range(m):
             yv[a] = z[j, a] - zp[i, a]
+        if ang >= 0:
+            yv[ang] = wrap_angle(yv[ang])
         _general_update(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track,
                         n, m, XU, PU, p, W)
     if imm:
         _imm_update_pairs(ci, cf, chosen_t, chosen_d, L, z, MX, MP, C, r, n, m, los, h_rows,
                           per_track, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, zq, Pzq, Pxq, yv, Rq, Rd,
                           Rn, xq, Pq, W, ll, XU, PU)
-    # -- births: the linear sensor's initiate, in the tracking frame -------------------
+    # -- births: the sensor's initiate, in the tracking frame --------------------------
     B = 0
     for j in range(M):
         if used[j] == 0:
@@ -1954,7 +1984,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     xb[:, :] = 0.0
     # one birth covariance, or one per detection (with R_i, or the reporting sensor's
     # error states: Tracker._births)
-    per_birth = per_track or d_l > 0
+    per_birth = per_track or d_l > 0 or polar
     nb = B if per_birth else 1
     Pb = _fw(ws, of, (nb, n, n))
     Pb[:, :, :] = 0.0
@@ -1972,6 +2002,7 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     s0 = _fw(ws, of, (4,))
     zj = _fw(ws, of, (m,))
     Pse = _fw(ws, of, (4, MAX_ERR))
+    Gb = _fw(ws, of, (4, m))
     q = np.int64(0)     # not the literal 0 (the module docstring)
     for j in range(M):
         if used[j] != 0:
@@ -1986,11 +2017,16 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                 for k in range(d_l):
                     acc += Bl[a, k] * cf[CF_ERR_MU + ci[CI_LERR_J + k]]
                 zj[a] = zj[a] - acc
-        for k in range(4):
-            s0[k] = 0.0
-        for a in range(m):
-            s0[ci[CI_MEAS + a]] = zj[a]
-        if per_birth:
+        if polar:   # PolarRadar.initiate (no error states of its own: spec.assemble)
+            polar_birth(ci, cf, zj, m, s0, P4, Gb)
+            _birth_covariance(ci, cf, P4, A, over_ground, n, Pb, q, Pt, Ps)
+            _error_prior(ci, cf, Pb, q)
+        else:
+            for k in range(4):
+                s0[k] = 0.0
+            for a in range(m):
+                s0[ci[CI_MEAS + a]] = zj[a]
+        if per_birth and not polar:
             P4[:, :] = Ps0
             if per_track:   # initiate: P0 + H^T (R_i - N_S) H, R_i at the detection
                 noise_at(ci, cf, m, zj[px], zj[py], Rq, 0)

@@ -10,11 +10,14 @@ validated fields; the tracker writes them at the offsets below into two vectors,
 
 from __future__ import annotations
 
+#: the polar sensor's columns (trackfw.geometry.POLAR_COLUMNS), by their index in CI_MEAS
+POLAR_RANGE, POLAR_AZIMUTH, POLAR_RANGE_RATE = 0, 1, 2
+
 # -- kernel ids, per family ---------------------------------------------------------------
 MOTION_CV, MOTION_CA, MOTION_CT, MOTION_STATIONARY, MOTION_IMM = 1, 2, 3, 4, 9
 NOISE_SENSOR, NOISE_CONTINUOUS, NOISE_DISCRETE = 0, 1, 2
 EGO_NONE, EGO_PAPER, EGO_EXACT = 0, 1, 2
-SENSOR_LINEAR = 1
+SENSOR_LINEAR, SENSOR_POLAR = 1, 2
 COST_MAHALANOBIS, COST_NLL = 1, 2
 COV_PREDICTED, COV_INNOVATION = 0, 1
 GATE_CHI2, GATE_EUCLIDEAN = 1, 2
@@ -73,7 +76,10 @@ CI_LERR_FRAME = CI_LERR_COL + MAX_ERR   # ERR_FRAME_*
 CI_LERR_PAIRS = CI_LERR_FRAME + 1   # 2 x 4: (along, across) of the d, rows of x-, y-like
 CI_REID = CI_LERR_PAIRS + 8   # M-of-N's re-identification of lost moving tracks: REID_*
 CI_CONFIRM_GATE = CI_REID + 1   # M-of-N's confirmation gate: 1 on, 0 off
-CI_LEN = CI_CONFIRM_GATE + 1
+CI_SENSOR = CI_CONFIRM_GATE + 1   # SENSOR_LINEAR, or SENSOR_POLAR (CI_MEAS then holds the
+                     # index in POLAR_COLUMNS of each measured column)
+CI_ANGULAR = CI_SENSOR + 1   # measurement column of an angle (its innovation wrapped), -1
+CI_LEN = CI_ANGULAR + 1
 
 # CI_REID: off, the only lost track in the gate, or the mutually likeliest one
 REID_OFF, REID_UNIQUE, REID_LIKELIEST = 0, 1, 2
@@ -108,7 +114,8 @@ CF_REPORT_COAST = CF_REID_MIN_SPEED + 1   # M-of-N's report_coast_s (with re-ide
 CF_REID_ACCEL = CF_REPORT_COAST + 1   # its manoeuvre's acceleration, m/s^2 (0: none)
 CF_REID_STATIC_M = CF_REID_ACCEL + 1   # its distance for slow tracks, m (0: none)
 CF_CONFIRM_MAX_SPEED = CF_REID_STATIC_M + 1   # M-of-N's confirmation gate's speed, m/s (0: any)
-CF_LEN = CF_CONFIRM_MAX_SPEED + 1
+CF_MIN_RANGE = CF_CONFIRM_MAX_SPEED + 1   # the polar sensor's min_range_m
+CF_LEN = CF_MIN_RANGE + 1
 
 # -- the packed track table: one float64 and one int64 row per track ----------------------
 # floats: x (n), P (n n), born_t, last_hit_t, mode_x (r n), mode_P (r n n), mode_prob (r)

@@ -137,7 +137,7 @@ def run_reference_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np
     chosen_d = _iw(wi, oi, (min(N, M),))
     if ci[CI_ORDER] == ORDER_AFTER:
         # the paper's full Hungarian over every pair, then the gate
-        L = assign_then_gate(z, zp, Lp, Lp, N, M, m, logdet, np.bool_(False),
+        L = assign_then_gate(z, zp, Lp, Lp, N, M, m, np.int64(-1), logdet, np.bool_(False),
                              np.bool_(True), gamma, px, py, _fw(ws, of, (N * M,)),
                              _iw(wi, oi, (min(N, M),)), _iw(wi, oi, (min(N, M),)),
                              chosen_t, chosen_d)
@@ -154,7 +154,7 @@ def run_reference_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np
         L = admitted_picks(pick, n_pick, pa, pt, pd, chosen_t, chosen_d)
     nis = np.empty(L)
     _nis_pairs(Pzz, Rn, np.bool_(False), np.bool_(True), Li, z, zp, chosen_t, chosen_d, L,
-               m, nis)
+               m, np.int64(-1), nis)
     # -- correction (Joseph form) ------------------------------------------------------
     used = _iw(wi, oi, (M,))
     used[:] = 0

@@ -18,6 +18,8 @@ ego                --                                    --
 sensor (linear)    s index of each measured column       R diagonal (m), unmeasured_var,
                                                          azimuth_noise_var,
                                                          azimuth_rate_noise_var
+sensor (polar)     polar index of each measured column   R diagonal (m), unmeasured_var,
+                   (range 0, azimuth 1, range_rate 2)    0, 0, min_range_m
 cost               covariance (0 predicted, 1 innov.)    --
 gate               covariance                            threshold (gamma, or metres)
 associator         gate order (GNN: 0 after, 1 before)   --
@@ -149,7 +151,17 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
         ia = state_names.index(a) if a in state_names and b in state_names else -1
         ib = state_names.index(b) if a in state_names and b in state_names else -1
         ci[L.CI_PAIRS + 2 * p], ci[L.CI_PAIRS + 2 * p + 1] = ia, ib
+    ci[L.CI_SENSOR] = sensor.kernel
     ci[L.CI_MEAS:L.CI_MEAS + m] = sensor.ints
+    ci[L.CI_ANGULAR] = -1
+    if sensor.kernel == L.SENSOR_POLAR:
+        if motion.kernel == L.MOTION_IMM:
+            return Assembly(None, None, "an IMM with a polar sensor is not compiled")
+        if errors is not None and errors.lane:
+            return Assembly(None, None, "a polar sensor's own error states are not compiled")
+        if L.POLAR_AZIMUTH in sensor.ints:
+            ci[L.CI_ANGULAR] = sensor.ints.index(L.POLAR_AZIMUTH)
+        cf[L.CF_MIN_RANGE] = sensor.floats[m + 3]
     cf[L.CF_R:L.CF_R + m] = sensor.floats[:m]
     cf[L.CF_UNMEASURED_VAR] = sensor.floats[m]
     cf[L.CF_AZIMUTH_VAR], cf[L.CF_AZIMUTH_RATE_VAR] = sensor.floats[m + 1:m + 3]
@@ -207,7 +219,8 @@ def reference_pair_limit(ci: np.ndarray, cf: np.ndarray) -> int:
     :func:`~trackfw.fast.cycle.run_cycle` does with ``ci, cf`` (its dense pairs), or -1
     when ``ci, cf`` is not the reference combination (that module's docstring)."""
     reference = (
-        ci[L.CI_MOTION] != L.MOTION_IMM and ci[L.CI_MODELS] == L.MOTION_CV and ci[L.CI_N] == 4
+        ci[L.CI_SENSOR] == L.SENSOR_LINEAR
+        and ci[L.CI_MOTION] != L.MOTION_IMM and ci[L.CI_MODELS] == L.MOTION_CV and ci[L.CI_N] == 4
         and ci[L.CI_M] == 4 and list(ci[L.CI_MODELS + 3:L.CI_MODELS + 7]) == [0, 1, 2, 3]
         and list(ci[L.CI_E:L.CI_E + 4]) == [0, 1, 2, 3]
         and ci[L.CI_ERR_D] == 0 and ci[L.CI_LERR_D] == 0

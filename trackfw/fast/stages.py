@@ -413,18 +413,34 @@ def sensor_map(ci: np.ndarray, n: int, m: int, speed: float, yaw: float, Hf: np.
     index of ``s_k``, plus (over ground) ``0 + yaw`` at ``y``'s for ``vx`` and ``0 - yaw``
     at ``x``'s for ``vy``, the offset ``-speed`` for ``vx`` (written without the (4, n)
     map itself: two allocations a cycle)."""
-    over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND   # affine_to_relative_rate
     for j in range(m):
-        row = ci[CI_MEAS + j]
-        for b in range(n):
-            Hf[j, b] = 0.0
-        Hf[j, ci[CI_E + row]] = 1.0
-        zc[j] = 0.0
-        if over_ground and row == 2:
-            Hf[j, ci[CI_E + 1]] = 0.0 + yaw
-            zc[j] = -speed
-        if over_ground and row == 3:
-            Hf[j, ci[CI_E]] = 0.0 - yaw
+        state_row(ci, n, ci[CI_MEAS + j], speed, yaw, Hf, zc, j)
+
+
+@njit
+def state_map(ci: np.ndarray, n: int, speed: float, yaw: float, Hs: np.ndarray,
+              zs: np.ndarray) -> None:
+    """``s = Hs x + zs`` (4, n): the state's ``x, y, vx, vy`` as the ``relative_rate``
+    quantities a sensor model sees (``Tracker.sensor_map``; :func:`sensor_map` keeps
+    the measured rows of it)."""
+    for k in range(4):
+        state_row(ci, n, k, speed, yaw, Hs, zs, k)
+
+
+@njit(inline="always")
+def state_row(ci: np.ndarray, n: int, row: int, speed: float, yaw: float, H: np.ndarray,
+              c: np.ndarray, j: int) -> None:
+    """Row ``row`` of ``s = T x + c`` into ``H[j], c[j]``."""
+    over_ground = ci[CI_VELOCITY] == VELOCITY_OVER_GROUND   # affine_to_relative_rate
+    for b in range(n):
+        H[j, b] = 0.0
+    H[j, ci[CI_E + row]] = 1.0
+    c[j] = 0.0
+    if over_ground and row == 2:
+        H[j, ci[CI_E + 1]] = 0.0 + yaw
+        c[j] = -speed
+    if over_ground and row == 3:
+        H[j, ci[CI_E]] = 0.0 - yaw
 
 
 @njit(refcounts=False)

@@ -23,6 +23,8 @@ import numpy as np
 from pydantic import Field, field_validator
 
 from trackfw.errors import ConfigError
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.geometry import POLAR_COLUMNS
 from trackfw.kalman import Array
 from trackfw.physical import MAX_VARIANCE
@@ -212,6 +214,24 @@ class PolarRadar(SensorModel):
     @staticmethod
     def _angular(measures: tuple[str, ...]) -> tuple[int, ...]:
         return (measures.index("azimuth"),) if "azimuth" in measures else ()
+
+    def kernel(self, measures: tuple[str, ...]) -> KernelSpec | None:
+        """The EKF's compiled kernel (``trackfw.fast``): each measured column's index in
+        ``POLAR_COLUMNS``, the noise diagonal, ``unmeasured_var`` and ``min_range_m``.
+        None for the UKF (not compiled), for frames without both range and azimuth
+        (:meth:`initiate` refuses them) and for a subclass that changes a verb. Bad
+        columns raise as :meth:`measure` does."""
+        if self.method != "ekf" or not unchanged_verbs(self, PolarRadar, (
+                "measure", "initiate", "process_noise")):
+            return None
+        self._R(measures)
+        if ("range" not in measures or "azimuth" not in measures
+                or len(set(measures)) != len(measures)):
+            return None
+        return KernelSpec(kernels.SENSOR_POLAR,
+                          ints=tuple(POLAR_COLUMNS.index(c) for c in measures),
+                          floats=(*self.measurement_noise_var, self.unmeasured_var, 0.0, 0.0,
+                                  self.min_range_m))
 
     def measure(self, s: Array, Ps: Array, measures: tuple[str, ...]) -> MeasurementPrediction:
         """Predicted polar measurements of ``N`` tracks (EKF or UKF).
