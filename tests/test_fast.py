@@ -656,6 +656,67 @@ def test_the_polar_ekf_wraps_the_azimuth_on_both_paths(overrides: list[str]) -> 
     assert all(i == ids[-1] for i in ids[2:]) and len(ids[-1]) == 1, ids
 
 
+#: PDA (every gated detection weighted; M-of-N's min_hit_probability on its miss weight)
+PDA_CONFIGS = [
+    ["association=pda"],
+    ["association=pda", "management=m_of_n", "ego=exact",
+     "++tracker.manager.min_hit_probability=0.6"],
+    ["association=pda", "motion=ct", "velocity=relative_rate",
+     "++tracker.associator.detection_probability=1.0"],
+]
+
+
+@pytest.mark.parametrize("overrides", PDA_CONFIGS, ids=lambda o: " ".join(o))
+def test_compiled_pda_equals_numpy_on_drives(overrides: list[str], drives: dict) -> None:  # type: ignore[type-arg]
+    tracker = composed_tracker(overrides)
+    for scenario, frames in drives.items():
+        assert compare_on_frames(tracker, frames, f"{overrides} {scenario}") > 0
+
+
+def test_compiled_pda_with_the_polar_ekf_equals_numpy(polar_drives: dict) -> None:  # type: ignore[type-arg]
+    tracker = composed_tracker(["tracker=polar_radar", "association=pda"])
+    assert compare_on_frames(tracker, polar_drives["bend"], "polar pda bend") > 0
+
+
+@pytest.mark.parametrize("overrides", [["association=pda"],
+                                       ["association=pda", "management=m_of_n",
+                                        "++tracker.manager.min_hit_probability=0.5"]],
+                         ids=lambda o: " ".join(o))
+def test_compiled_pda_in_a_crowd_with_clutter(overrides: list[str]) -> None:
+    """Five cars a metre or two apart and clutter among them: tracks whose gates hold
+    several detections and detections in several gates (counted on the numpy path's
+    associations), the same tracks on both paths."""
+    rng = np.random.default_rng(11)
+    lanes = np.array([[20.0, -1.5], [21.0, 0.0], [22.5, 1.2], [19.0, 1.0], [23.0, -0.4]])
+    frames = []
+    for k in range(40):
+        t = 0.1 * k
+        cars = lanes + np.array([0.5 * t, 0.0])
+        rows = [[x + 0.1 * rng.standard_normal(), y + 0.1 * rng.standard_normal(),
+                 0.5 + 0.2 * rng.standard_normal(), 0.2 * rng.standard_normal()]
+                for x, y in cars if rng.random() < 0.9]
+        rows += [[rng.uniform(18.0, 25.0), rng.uniform(-2.0, 2.0), rng.normal(0.5, 1.0),
+                  rng.normal(0.0, 1.0)] for _ in range(rng.poisson(2.0))]
+        frames.append(_lidar_frame(k, t, rows))
+    seen = {"several_in_a_gate": 0, "shared": 0}
+    tracker = composed_tracker(overrides)
+    associate = tracker.associator.associate
+
+    def spy(pairs, cost, admissible):  # type: ignore[no-untyped-def]
+        out = associate(pairs, cost, admissible)
+        if out.weights is not None:
+            gated = out.weights > 0
+            seen["several_in_a_gate"] += int((gated.sum(axis=1) > 1).sum())
+            seen["shared"] += int((gated.sum(axis=0) > 1).sum())
+        return out
+
+    # on the instance: the class's verb stays the standard one, which has the kernel
+    object.__setattr__(tracker.associator, "associate", spy)
+    ids = _ids_on_both_paths(tracker, frames)
+    assert max(len(i) for i in ids) >= 5
+    assert seen["several_in_a_gate"] > 20 and seen["shared"] > 20, seen
+
+
 def test_the_polar_ukf_and_an_imm_with_a_polar_radar_run_the_numpy_path() -> None:
     """What the compiled cycle does not have for a polar radar says so in path_for."""
     ukf = composed_tracker(["tracker=polar_radar", "++tracker.sensors.radar.method=ukf"])

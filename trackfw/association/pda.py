@@ -9,6 +9,8 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from trackfw.association.base import Association, Associator
+from trackfw.fast import layout as kernels
+from trackfw.fast.spec import KernelSpec, unchanged_verbs
 from trackfw.gating import ChiSquareGate
 from trackfw.kalman import Array
 from trackfw.pairs import PairSet
@@ -74,3 +76,14 @@ class ProbabilisticDataAssociation(Associator):
         return Association(track_index=tracks_hit.astype(np.intp),
                            detection_index=weights.argmax(axis=1).astype(np.intp),
                            weights=weights, miss_weight=miss, used=used)
+
+    def kernel(self) -> KernelSpec | None:
+        """The compiled PDA (``trackfw.fast.cycle``): ``clutter_density``,
+        ``detection_probability`` and ``gate_probability``; None for a subclass that
+        changes :meth:`associate` or :meth:`required_gate`."""
+        if not unchanged_verbs(self, ProbabilisticDataAssociation,
+                               ("associate", "required_gate")):
+            return None
+        return KernelSpec(kernels.ASSOC_PDA, floats=(self.clutter_density,
+                                                     self.detection_probability,
+                                                     self.gate_probability))

@@ -7,8 +7,9 @@ sensor's, its diagonal noise or a range-dependent ``R_i`` per track and IMM mode
 polar radar's EKF, :mod:`trackfw.fast.polar`, its azimuth's innovations wrapped), the
 candidate pairs (all of them, or a spatial grid pre-gate with the gate's reach beyond
 ``dense_pair_limit`` pairs, as ``PairSet.near_pairs``), cost, gate, association (GNN in
-either gate order, cluster by cluster with the compiled assignment solver, or NN),
-Kalman correction (Joseph form; per mode with likelihoods for an IMM), births and track
+either gate order, cluster by cluster with the compiled assignment solver, NN, or PDA's
+weights over each track's gated detections), Kalman correction (Joseph form; per mode
+with likelihoods for an IMM; PDA's combined innovation), births and track
 management (the paper's list update or M-of-N), in one call. The components' kernel
 ids and parameters arrive in ``ci`` and ``cf`` (:mod:`trackfw.fast.layout`); the driver
 names every kernel it runs, so numba caches it (a kernel passed as an argument would be
@@ -28,10 +29,11 @@ from typing import Any
 
 import numpy as np
 
-from trackfw.fast.algebra import cholesky, sandwich, whitened_sq
+from trackfw.fast.algebra import cholesky, sandwich, solve_right_chol, whitened_sq
 from trackfw.fast.jit import njit, view
 from trackfw.fast.layout import (
     ASSOC_GNN,
+    ASSOC_PDA,
     CF_BIRTH_GATE,
     CF_BIRTH_GATE_MAX,
     CF_BIRTH_VAR,
@@ -42,7 +44,11 @@ from trackfw.fast.layout import (
     CF_GATE_CAP,
     CF_LERR_MARGIN,
     CF_MAX_COAST_S,
+    CF_MIN_HIT_PROBABILITY,
     CF_MU0,
+    CF_PDA_CLUTTER,
+    CF_PDA_PD,
+    CF_PDA_PG,
     CF_PI,
     CF_R,
     CF_REID_ACCEL,
@@ -939,6 +945,121 @@ def _imm_update_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
             _imm_update_pair(ci, cf, chosen_t, chosen_d, p, z, MX, MP, C, r, n, m, los, h_rows,
                              per_track, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, Rd, Rn, scratch,
                              XU, PU, False)
+
+
+@njit(refcounts=False)
+def _pda_weights(cf: np.ndarray, z: np.ndarray, zp: np.ndarray, Lg: np.ndarray, m: int,
+                 ang: int, pt: np.ndarray, pd: np.ndarray, q: int, pw: np.ndarray,
+                 beta0: np.ndarray, k_lo: np.ndarray, k_hi: np.ndarray,
+                 chosen_t: np.ndarray, chosen_d: np.ndarray, used: np.ndarray) -> np.int64:
+    """``ProbabilisticDataAssociation.associate`` over the ``q`` gated pairs ``pt, pd``
+    (track major, as the candidates): per track with a gated detection, in track order,
+    ``log b_i = log c + m/2 log 2 pi + 1/2 log |S_i| + log(1 - P_D P_G) - log P_D``
+    (``-inf`` when ``P_D P_G = 1``), ``e_ij = exp(-d2_ij / 2)`` on ``S_i = Lg[i] Lg[i]^T``,
+    both over their largest, ``beta_ij = e_ij / (b_i + sum_j e_ij)`` into ``pw`` and
+    ``beta_i0`` into ``beta0[p]``; the track's pairs ``k_lo[p]:k_hi[p]``, its likeliest
+    detection (numpy's ``argmax`` of its row) ``chosen_d[p]``; every gated detection
+    ``used``. Returns the number of updated tracks."""
+    c, p_d, p_g = cf[CF_PDA_CLUTTER], cf[CF_PDA_PD], cf[CF_PDA_PG]
+    L = np.int64(0)
+    k = 0
+    while k < q:
+        i = pt[k]
+        k1 = k
+        while k1 < q and pt[k1] == i:
+            k1 += 1
+        if p_d * p_g < 1:
+            ld = 0.0
+            for a in range(m):
+                ld += 2.0 * math.log(Lg[i, a, a])
+            log_b = (math.log(c) + 0.5 * m * math.log(2 * math.pi) + 0.5 * ld
+                     + math.log(1 - p_d * p_g) - math.log(p_d))
+        else:
+            log_b = -np.inf
+        top = log_b
+        for kk in range(k, k1):
+            pw[kk] = -0.5 * _d2(z, pd[kk], zp, i, Lg, m, ang)
+            top = max(top, pw[kk])
+        b = math.exp(log_b - top)
+        denom = b
+        for kk in range(k, k1):
+            pw[kk] = math.exp(pw[kk] - top)
+            denom += pw[kk]
+        best_w, best_j = 0.0, 0    # argmax of the row: its first largest, 0 if all are 0
+        for kk in range(k, k1):
+            pw[kk] = pw[kk] / denom
+            j = pd[kk]
+            used[j] = 1
+            if pw[kk] > best_w or (pw[kk] == best_w and best_w > 0.0 and j < best_j):
+                best_w, best_j = pw[kk], j
+        beta0[L] = b / denom
+        k_lo[L], k_hi[L] = k, k1
+        chosen_t[L], chosen_d[L] = i, best_j
+        L += 1
+        k = k1
+    return L
+
+
+@njit(refcounts=False)
+def _pda_rows(X: np.ndarray, P: np.ndarray, chosen_t: np.ndarray, L: int, Pzz: np.ndarray,
+              Pxz: np.ndarray, Rn: np.ndarray, per_track: bool, z: np.ndarray,
+              zp: np.ndarray, ang: int, pd: np.ndarray, pw: np.ndarray, k_lo: np.ndarray,
+              k_hi: np.ndarray, beta0: np.ndarray, n: int, m: int, XU: np.ndarray,
+              PU: np.ndarray, W: np.ndarray) -> None:
+    """``kalman.update_pda`` of every updated track ``p`` (track ``chosen_t[p]``, its
+    pairs ``k_lo[p]:k_hi[p]`` of ``pd`` with the weights ``pw``) into ``XU[p], PU[p]``:
+    ``S = Pzz + R``, ``W = Pxz S^-1``, ``nu = sum_j beta_j nu_j`` (angles wrapped),
+    ``x + W nu`` and ``beta0 P + (1 - beta0) (P - W S W^T) + W (sum_j beta_j nu_j nu_j^T
+    - nu nu^T) W^T``, symmetrised (``W`` scratch: S, its factor, the gain, the spread)."""
+    S, Lc, K, G = W[0], W[1], W[2], W[3]
+    y, nu = W[4, 0], W[4, 1]
+    for p in range(L):
+        i = chosen_t[p]
+        ir = i if per_track else 0
+        for a in range(m):
+            for b in range(m):
+                S[a, b] = Pzz[i, a, b] + Rn[ir, a, b]
+        cholesky(S, Lc, m)
+        solve_right_chol(Pxz[i], Lc, K, n, m)
+        for a in range(m):
+            nu[a] = 0.0
+            for b in range(m):
+                G[a, b] = 0.0
+        for kk in range(k_lo[p], k_hi[p]):
+            beta, j = pw[kk], pd[kk]
+            for a in range(m):
+                y[a] = z[j, a] - zp[i, a]
+            if ang >= 0:
+                y[ang] = wrap_angle(y[ang])
+            for a in range(m):
+                nu[a] += beta * y[a]
+                for b in range(m):
+                    G[a, b] += beta * y[a] * y[b]
+        for a in range(m):
+            for b in range(m):
+                G[a, b] -= nu[a] * nu[b]
+        b0 = beta0[p]
+        for a in range(n):
+            acc = 0.0
+            for b in range(m):
+                acc += K[a, b] * nu[b]
+            XU[p, a] = X[i, a] + acc
+        for a in range(n):
+            for c in range(a, n):
+                ksk = 0.0    # (W S W^T)[a, c] and (W spread W^T)[a, c]
+                kgk = 0.0
+                for b in range(m):
+                    sb = 0.0
+                    gb = 0.0
+                    for e in range(m):
+                        sb += S[b, e] * K[c, e]
+                        gb += G[b, e] * K[c, e]
+                    ksk += K[a, b] * sb
+                    kgk += K[a, b] * gb
+                v = (b0 * P[i, a, c] + (1 - b0) * (P[i, a, c] - ksk) + kgk)
+                w = (b0 * P[i, c, a] + (1 - b0) * (P[i, c, a] - ksk) + kgk)
+                PU[p, a, c] = 0.5 * (v + w)
+                PU[p, c, a] = PU[p, a, c]
 
 
 @njit
@@ -1881,11 +2002,19 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                            gate_cov == COV_INNOVATION, Ra, ra_per, radius)
     sparse = N * M > ci[CI_DENSE_LIMIT] and has_reach and N > 0 and M > 0
     gnn = ci[CI_ASSOC] == ASSOC_GNN
+    pda = ci[CI_ASSOC] == ASSOC_PDA   # soft: every track with a gated detection updated
     every_pair = gnn and ci[CI_ORDER] == ORDER_AFTER   # the assignment sees every candidate
     # -- cost, gate and association ------------------------------------------------------
-    chosen_t = _iw(wi, oi, (min(N, M),))
-    chosen_d = _iw(wi, oi, (min(N, M),))
+    chosen_t = _iw(wi, oi, (N if pda else min(N, M),))
+    chosen_d = _iw(wi, oi, (N if pda else min(N, M),))
+    used = _iw(wi, oi, (M,))     # the detections no new track may start from
+    used[:] = 0
+    beta0 = _fw(ws, of, (N,))    # PDA: each updated track's miss probability, its pairs
+    k_lo = _iw(wi, oi, (N,))     # k_lo[p]:k_hi[p] of pt, pd and their weights pw
+    k_hi = _iw(wi, oi, (N,))
     L = np.int64(0)     # not the literal 0: see the module's docstring
+    pd = _iw(wi, oi, (0,))   # the gated pairs' detections and costs (PDA's weights),
+    pc = _fw(ws, of, (0,))   # below unless the paper's order
     if every_pair and not sparse:
         # the paper's full Hungarian over every pair, then the gate
         L = assign_then_gate(z, zp, Lc, Lg, N, M, m, ang, logdet, nll, is_chi2, gamma, px, py,
@@ -1931,11 +2060,15 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             pd[q] = j
             q += 1
         pick = _iw(wi, oi, (max(q, 1),))
-        if gnn:
-            n_pick = _cluster_assign(N, M, pt[:q], pd[:q], pc[:q], pick)
+        if pda:     # pc becomes each pair's weight beta
+            L = _pda_weights(cf, z, zp, Lg, m, ang, pt, pd, q, pc, beta0, k_lo, k_hi,
+                             chosen_t, chosen_d, used)
         else:
-            n_pick = _nearest(N, M, pt, pd, pc, q, pick)
-        L = admitted_picks(pick, n_pick, pa, pt, pd, chosen_t, chosen_d)
+            if gnn:
+                n_pick = _cluster_assign(N, M, pt[:q], pd[:q], pc[:q], pick)
+            else:
+                n_pick = _nearest(N, M, pt, pd, pc, q, pick)
+            L = admitted_picks(pick, n_pick, pa, pt, pd, chosen_t, chosen_d)
     # -- NIS of every update: y^T S^-1 y with S = H P H^T + R at the predicted state
     # (the numpy path's TrackerState.nis, in the order of the chosen pairs) ------------
     nis = np.empty(L)   # (without need_innov or with assoc_extra: factor S with R)
@@ -1944,8 +2077,6 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     # -- correction --------------------------------------------------------------------
     hit = _iw(wi, oi, (N,))
     hit[:] = 0
-    used = _iw(wi, oi, (M,))
-    used[:] = 0
     XU = _fw(ws, of, (L, n))
     PU = _fw(ws, of, (L, n, n))
     zq = _fw(ws, of, (1, m))
@@ -1956,14 +2087,18 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
     yv = _fw(ws, of, (m,))
     ll = _fw(ws, of, (R1,))
     Rq = _fw(ws, of, (1, m, m))
-    for p in range(L):
-        hit[chosen_t[p]] = 1
+    min_hit = cf[CF_MIN_HIT_PROBABILITY]
+    for p in range(L):   # PDA: a hit when 1 - beta0 reaches M-of-N's min_hit_probability
+        hit[chosen_t[p]] = 1 if not pda or 1.0 - beta0[p] >= min_hit else 0
         used[chosen_d[p]] = 1
     per_h = los or polar    # a measurement matrix per track: P - K S K^T, not Joseph's
-    if not imm and not per_h:
+    if pda:     # every gated detection, weighted (pt, pd, pc of the association)
+        _pda_rows(X, P, chosen_t, L, Pzz, Pxz, Rn, per_track, z, zp, ang, pd, pc, k_lo, k_hi,
+                  beta0, n, m, XU, PU, W)
+    elif not imm and not per_h:
         _joseph_rows(X, P, chosen_t, chosen_d, L, z, zp, yv, Pzz, Pxz, Rd, Rn, per_track, Hf,
                      Hc, Hv, h_rows, n, m, XU, PU, W)
-    for p in range(L if per_h and not imm else 0):
+    for p in range(L if per_h and not imm and not pda else 0):
         i, j = chosen_t[p], chosen_d[p]
         for a in range(m):
             yv[a] = z[j, a] - zp[i, a]

@@ -21,7 +21,7 @@ SENSOR_LINEAR, SENSOR_POLAR = 1, 2
 COST_MAHALANOBIS, COST_NLL = 1, 2
 COV_PREDICTED, COV_INNOVATION = 0, 1
 GATE_CHI2, GATE_EUCLIDEAN = 1, 2
-ASSOC_GNN, ASSOC_NN = 1, 2
+ASSOC_GNN, ASSOC_NN, ASSOC_PDA = 1, 2, 3
 ORDER_AFTER, ORDER_BEFORE = 0, 1
 MANAGER_PAPER, MANAGER_M_OF_N = 1, 2
 VELOCITY_OVER_GROUND, VELOCITY_RELATIVE_RATE = 0, 1
@@ -88,7 +88,7 @@ REID_OFF, REID_UNIQUE, REID_LIKELIEST = 0, 1, 2
 CF_GATE = 0          # chi-square threshold gamma, or the Euclidean distance (m)
 CF_UNMEASURED_VAR = 1
 CF_MAX_COAST_S = 2
-CF_MIN_HIT_PROBABILITY = 3
+CF_MIN_HIT_PROBABILITY = 3   # M-of-N's, with a soft association (PDA)
 CF_UNMODELLED_VAR = 4
 CF_AZIMUTH_VAR = 5   # the linear sensor's range-dependent cross-range noise (0: none)
 CF_AZIMUTH_RATE_VAR = 6
@@ -115,7 +115,10 @@ CF_REID_ACCEL = CF_REPORT_COAST + 1   # its manoeuvre's acceleration, m/s^2 (0: 
 CF_REID_STATIC_M = CF_REID_ACCEL + 1   # its distance for slow tracks, m (0: none)
 CF_CONFIRM_MAX_SPEED = CF_REID_STATIC_M + 1   # M-of-N's confirmation gate's speed, m/s (0: any)
 CF_MIN_RANGE = CF_CONFIRM_MAX_SPEED + 1   # the polar sensor's min_range_m
-CF_LEN = CF_MIN_RANGE + 1
+CF_PDA_CLUTTER = CF_MIN_RANGE + 1   # PDA's clutter_density
+CF_PDA_PD = CF_PDA_CLUTTER + 1   # its detection_probability
+CF_PDA_PG = CF_PDA_PD + 1   # its gate_probability
+CF_LEN = CF_PDA_PG + 1
 
 # -- the packed track table: one float64 and one int64 row per track ----------------------
 # floats: x (n), P (n n), born_t, last_hit_t, mode_x (r n), mode_P (r n n), mode_prob (r)

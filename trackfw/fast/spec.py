@@ -22,10 +22,13 @@ sensor (polar)     polar index of each measured column   R diagonal (m), unmeasu
                    (range 0, azimuth 1, range_rate 2)    0, 0, min_range_m
 cost               covariance (0 predicted, 1 innov.)    --
 gate               covariance                            threshold (gamma, or metres)
-associator         gate order (GNN: 0 after, 1 before)   --
+associator         gate order (GNN: 0 after, 1 before)   PDA: clutter_density,
+                                                         detection_probability,
+                                                         gate_probability
 manager            confirm_hits, window, max_misses,     max_coast_s, birth gate gamma and
                    re-identification (0/1)               cap, re-identification gamma,
-                                                         min speed, report_coast_s
+                                                         min speed, report_coast_s, ...,
+                                                         min_hit_probability (10th)
 =================  ====================================  ==================================
 
 The sensors' error states (:class:`ErrorStates`, from the tracker's error layout: they are
@@ -178,6 +181,11 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     cf[L.CF_GATE] = gate.floats[0]
     ci[L.CI_ASSOC] = associator.kernel
     ci[L.CI_ORDER] = associator.ints[0] if associator.ints else 0
+    if associator.kernel == L.ASSOC_PDA:
+        cf[L.CF_PDA_CLUTTER], cf[L.CF_PDA_PD], cf[L.CF_PDA_PG] = associator.floats[:3]
+        if gate.kernel != L.GATE_CHI2 or ci[L.CI_GATE_COV] != L.COV_INNOVATION:
+            return Assembly(None, None, "PDA without its chi-square gate on the innovation "
+                                        "covariance")
     cf[L.CF_GATE_CAP] = gate.floats[1] if len(gate.floats) > 1 else 0.0
     if (cf[L.CF_GATE_CAP] > 0 and associator.kernel == L.ASSOC_GNN
             and ci[L.CI_ORDER] == L.ORDER_AFTER):
@@ -191,6 +199,7 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
         ci[L.CI_BIRTH_STATUS] = 1 if manager.ints[0] == 1 else 0
         ci[L.CI_CONFIRM_GATE] = manager.ints[4] if len(manager.ints) > 4 else 0
         cf[L.CF_CONFIRM_MAX_SPEED] = manager.floats[8] if len(manager.floats) > 8 else 0.0
+        cf[L.CF_MIN_HIT_PROBABILITY] = manager.floats[9] if len(manager.floats) > 9 else 0.0
         if cf[L.CF_CONFIRM_MAX_SPEED] > 0 and state_names[2:4] != ("vx", "vy"):
             return Assembly(None, None, "the confirmation gate's speed needs vx, vy third "
                                         "and fourth in the state")

@@ -243,13 +243,12 @@ class MOfNManagement(TrackManager):
 
     def kernel(self) -> KernelSpec | None:
         """``confirm_hits, confirm_window, max_misses``, ``max_coast_s`` and the birth
-        gate's threshold (0: none) and cap (0: none) (with a hard association every
-        updated track counts a hit, so ``min_hit_probability`` has no part in the
-        compiled cycle); with ``reidentify_probability`` its 4-dof threshold, the speed
-        floor, ``report_coast_s``, the manoeuvre's acceleration and the static objects'
-        distance (0: none), its choice as the fourth int (:func:`reidentified`,
-        compiled), ``confirm_gate`` as the fifth and its speed (0: any) as the
-        ninth float."""
+        gate's threshold (0: none) and cap (0: none); with ``reidentify_probability``
+        its 4-dof threshold, the speed floor, ``report_coast_s``, the manoeuvre's
+        acceleration and the static objects' distance (0: none), its choice as the
+        fourth int (:func:`reidentified`, compiled), ``confirm_gate`` as the fifth and its
+        speed (0: any) as the ninth float, ``min_hit_probability`` as the tenth (read with
+        PDA: with a hard association every updated track counts a hit)."""
         if not unchanged_verbs(self, MOfNManagement, ("manage",)):
             return None
         gamma = (0.0 if self.birth_gate_probability is None
@@ -265,7 +264,8 @@ class MOfNManagement(TrackManager):
                                   else 0.0, self.reidentify_min_speed_mps,
                                   self.report_coast_s or 0.0, self.reidentify_accel_mps2,
                                   self.reidentify_static_max_m or 0.0,
-                                  self.confirm_gate_max_speed_mps or 0.0))
+                                  self.confirm_gate_max_speed_mps or 0.0,
+                                  self.min_hit_probability))
 
 
 def detected_within(last_hit_t: np.ndarray, t: float | np.ndarray,
