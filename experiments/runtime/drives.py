@@ -26,15 +26,23 @@ from trackfw.pipeline import run_tracker, tracker_paths
 from trackfw.recording import iter_frames
 from trackfw.simulate import load_scenario, simulate
 
+#: the trackers whose drives have the radar report range, azimuth and range rate
+#: (``scenario.sensors.radar.polar=true``, the same seed)
+POLAR_TRACKERS = ("polar_radar", "polar_radar_numpy")
+
 
 def _tracker(name: str = "paper") -> trackfw.Tracker:
-    """``tracker=NAME`` as trackfw-run composes it (every sensor)."""
+    """``tracker=NAME`` as trackfw-run composes it (every sensor); ``NAME_numpy``: the
+    same on the numpy path (``Tracker(path="numpy")``)."""
     from trackfw.cli.compose import tracker_node
 
-    return trackfw.build_tracker(tracker_node([f"tracker={name}"]))
+    base = name.removesuffix("_numpy")
+    tracker = trackfw.build_tracker(tracker_node([f"tracker={base}"]))
+    return tracker.model_copy(update={"path": "numpy"}) if base != name else tracker
 
 
-def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best_white", "best"),
+def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best_white", "best",
+                                                            *POLAR_TRACKERS),
                 repeats: int = 3) -> pd.DataFrame:
     """One row per tracker and drive of the highway and bend scenarios (7 each):
     duration, frames, tracking time (frames already in memory), x real time, path. Each
@@ -42,23 +50,30 @@ def drive_times(seed: int = 0, trackers: tuple[str, ...] = ("paper", "best_white
     the first of each turn rotating), and ``tracking_s`` is the median of its repeats
     (``tracking_s_min`` and ``tracking_s_max`` their range): a drive of tracker=best
     takes some 0.2 s, in which the machine's other load moves a single timing by tens of
-    per cent."""
+    per cent. The trackers of ``POLAR_TRACKERS`` track the same drive with a polar
+    radar."""
     rows = []
     built = {name: _tracker(name) for name in trackers}
     names = list(built)
     for scenario in ("highway", "bend"):
-        for rec in simulate(load_scenario(scenario), seed):
-            frames = list(iter_frames(rec))
+        polar = ([list(iter_frames(r)) for r in simulate(
+            load_scenario(scenario, {"sensors.radar.polar": True}), seed)]
+            if set(names) & set(POLAR_TRACKERS) else [])
+        for k, rec in enumerate(simulate(load_scenario(scenario), seed)):
+            cartesian = list(iter_frames(rec))
+            frames_of = {name: polar[k] if name in POLAR_TRACKERS else cartesian
+                         for name in names}
             walls: dict[str, list[float]] = {name: [] for name in names}
-            for tracker in built.values():
-                run_tracker(tracker, frames[:50])   # first use: load the compiled cycle
+            for name, tracker in built.items():
+                run_tracker(tracker, frames_of[name][:50])   # first use: load the compiled cycle
             for turn in range(repeats):
                 for name in names[turn % len(names):] + names[:turn % len(names)]:
                     gc.collect()
                     t0 = time.perf_counter()
-                    run_tracker(built[name], frames)
+                    run_tracker(built[name], frames_of[name])
                     walls[name].append(time.perf_counter() - t0)
             for name, tracker in built.items():
+                frames = frames_of[name]
                 wall = float(np.median(walls[name]))
                 rows.append({"tracker": name, "scenario": scenario, "drive": rec.name,
                              "duration_s": rec.duration_s, "frames": len(frames),

@@ -98,7 +98,8 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
     per["x_real_time"] = per["duration_s"] / per["tracking_s"]
     per["us_per_frame"] = 1e6 * per["tracking_s"] / per["frames"]
     lines = [
-        "## Whole drives (`tracker=paper`, `tracker=best_white` and `tracker=best`)",
+        "## Whole drives (`tracker=paper`, `tracker=best_white`, `tracker=best` and "
+        "`tracker=polar_radar`)",
         "",
         "Each scenario's 7 simulated drives, frames in memory, through `run_tracker` with "
         "every sensor (which runs a compiled sensor's frames 512 at a time through one "
@@ -107,7 +108,10 @@ def drives_section(drives: object, hour: object, start_up: dict[str, float] | No
         "their range; a scenario's row sums its drives' medians), in an interpreter of "
         "their own (`drives.py: drive_times`, run by run.py's `in_fresh_interpreter`; "
         "`path`: which path the tracker took, compiled or numpy; `best` adds the "
-        "radar's angular error states and the re-identification to `best_white`):",
+        "radar's angular error states and the re-identification to `best_white`; "
+        "`polar_radar` tracks the same drives with the radar reporting range, azimuth "
+        "and range rate, `scenario.sensors.radar.polar=true`, by the polar EKF, and "
+        "`polar_radar_numpy` is it on the numpy path, `Tracker(path=\"numpy\")`):",
         "",
         *_md(per.reset_index()),
         "",
