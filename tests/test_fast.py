@@ -590,6 +590,9 @@ POLAR_CONFIGS = [
     ["tracker=polar_radar", "management=m_of_n", "ego=exact", "association=gnn_nll"],
     ["tracker=polar_radar", "motion=ct", "association=nn"],
     ["tracker=polar_radar", "motion=ca", "gating=euclidean"],
+    # an IMM: each mode's EKF at the mode's own state
+    ["tracker=polar_radar", "motion=imm_cv_ct"],
+    ["tracker=polar_radar", "motion=imm_ct_stationary", "management=m_of_n", "ego=exact"],
 ]
 
 
@@ -642,7 +645,8 @@ def _behind_frames(rng: np.random.Generator) -> list:  # type: ignore[type-arg]
 
 @pytest.mark.parametrize("overrides", [["tracker=polar_radar"],
                                        ["tracker=polar_radar", "management=m_of_n",
-                                        "association=gnn_gate_first"]],
+                                        "association=gnn_gate_first"],
+                                       ["tracker=polar_radar", "motion=imm_cv_ct"]],
                          ids=lambda o: " ".join(o))
 def test_the_polar_ekf_wraps_the_azimuth_on_both_paths(overrides: list[str]) -> None:
     """Across the azimuth's seam at +-pi the innovation is wrapped (cost, gate, NIS and
@@ -717,16 +721,12 @@ def test_compiled_pda_in_a_crowd_with_clutter(overrides: list[str]) -> None:
     assert seen["several_in_a_gate"] > 20 and seen["shared"] > 20, seen
 
 
-def test_the_polar_ukf_and_an_imm_with_a_polar_radar_run_the_numpy_path() -> None:
+def test_the_polar_ukf_runs_the_numpy_path() -> None:
     """What the compiled cycle does not have for a polar radar says so in path_for."""
     ukf = composed_tracker(["tracker=polar_radar", "++tracker.sensors.radar.method=ukf"])
     assert ukf.path_for("radar", "radar", POLAR3).startswith("numpy")
-    imm = composed_tracker(["tracker=polar_radar", "motion=imm_cv_ct"])
-    path = imm.path_for("radar", "radar", POLAR3)
-    assert path.startswith("numpy"), path
     if available():
         assert "no compiled kernel for the sensor" in ukf.path_for("radar", "radar", POLAR3)
-        assert "an IMM with a polar sensor" in path, path
         ekf = composed_tracker(["tracker=polar_radar"])
         assert ekf.path_for("radar", "radar", POLAR3) == "compiled"
         # no range: initiate cannot place a track, as on the numpy path

@@ -111,7 +111,7 @@ from trackfw.fast.layout import (
     VELOCITY_OVER_GROUND,
 )
 from trackfw.fast.lsap import linear_sum_assignment
-from trackfw.fast.polar import measure_polar_rows, polar_birth, wrap_angle
+from trackfw.fast.polar import measure_polar, measure_polar_rows, polar_birth, wrap_angle
 from trackfw.fast.stages import (
     _combine_body,
     _measure_body,
@@ -872,22 +872,49 @@ def _imm_update_pair(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
         else:
             _joseph(mxi, mpi, q, yv, Pzq, Pxq, 0, Rd, Rq if per_track else Rn, 0,
                     per_track, Hf, Hc, Hv, h_rows, n, m, xq, Pq, 0, W)
-        d2 = 0.0
-        det_l = 1.0           # whitening by the factor of S left in W[0] (and
-        for a in range(m):    # the reciprocals of its diagonal in W[4, 0])
-            s = 0.0
-            for b in range(a):
-                s += W[0, a, b] * W[1, SCRATCH - 1, b]
-            W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
-            d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
-            det_l *= W[0, a, a]
-        ll[q] = -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
-        for a in range(n):
-            MX[i, q, a] = xq[0, a]
-            for b in range(n):
-                MP[i, q, a, b] = Pq[0, a, b]
+        _corrected_mode(W, yv, m, xq, Pq, MX, MP, i, q, n, ll)
+    _posterior(C, i, r, ll)
+    if inlined:
+        _combine_body(C, i, MX, MP, i, 2, n, XU, PU, p)
+    else:
+        combine(C, i, MX, MP, i, r, n, XU, PU, p)
+
+
+@njit(inline="always")
+def _corrected_mode(W: np.ndarray, yv: np.ndarray, m: int, xq: np.ndarray, Pq: np.ndarray,
+                    MX: np.ndarray, MP: np.ndarray, i: int, q: int, n: int,
+                    ll: np.ndarray) -> None:
+    """Mode ``q`` of track ``i`` corrected (``xq[0], Pq[0]``) into ``MX[i, q], MP[i, q]``,
+    its log-likelihood into ``ll[q]``."""
+    ll[q] = _mode_log_likelihood(W, yv, m)
+    for a in range(n):
+        MX[i, q, a] = xq[0, a]
+        for b in range(n):
+            MP[i, q, a, b] = Pq[0, a, b]
+
+
+@njit(inline="always")
+def _mode_log_likelihood(W: np.ndarray, yv: np.ndarray, m: int) -> float:
+    """``log N(y; 0, S)`` of a mode's innovation ``yv``, whitened by the factor of ``S``
+    an update left in ``W[0]`` (and the reciprocals of its diagonal in ``W[4, 0]``)."""
+    d2 = 0.0
+    det_l = 1.0
+    for a in range(m):
+        s = 0.0
+        for b in range(a):
+            s += W[0, a, b] * W[1, SCRATCH - 1, b]
+        W[1, SCRATCH - 1, a] = (yv[a] - s) * W[4, 0, a]
+        d2 += W[1, SCRATCH - 1, a] * W[1, SCRATCH - 1, a]
+        det_l *= W[0, a, a]
+    return -0.5 * (d2 + 2.0 * math.log(det_l) + m * LOG_2PI)
+
+
+@njit(inline="always")
+def _posterior(C: np.ndarray, i: int, r: int, ll: np.ndarray) -> None:
+    """``InteractingMultipleModel.posterior``: track ``i``'s model probabilities ``C[i]``
+    from its predicted ones and the modes' log-likelihoods ``ll``."""
     top = -np.inf
-    for q in range(r):   # InteractingMultipleModel.posterior
+    for q in range(r):
         ll[q] = math.log(max(C[i, q], 1e-300)) + ll[q]
         top = max(top, ll[q])
     tot = 0.0
@@ -896,9 +923,34 @@ def _imm_update_pair(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
         tot += ll[q]
     for q in range(r):
         C[i, q] = ll[q] / tot
-    if inlined:
-        _combine_body(C, i, MX, MP, i, 2, n, XU, PU, p)
-    else:
+
+
+@njit(refcounts=False)
+def _imm_update_polar_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray,
+                            chosen_d: np.ndarray, L: int, z: np.ndarray, MX: np.ndarray,
+                            MP: np.ndarray, C: np.ndarray, r: int, n: int, m: int, ang: int,
+                            Hs: np.ndarray, zs: np.ndarray, Hl: np.ndarray, hz: np.ndarray,
+                            zq: np.ndarray, Pzq: np.ndarray, Pxq: np.ndarray,
+                            yv: np.ndarray, Rd: np.ndarray, Rn: np.ndarray, xq: np.ndarray,
+                            Pq: np.ndarray, W: np.ndarray, ll: np.ndarray, XU: np.ndarray,
+                            PU: np.ndarray) -> None:
+    """:func:`_imm_update_pairs` for the polar radar's EKF: each mode's prediction at the
+    mode's own state (``measure(modes)`` of the numpy path), its azimuth's innovation
+    wrapped, the update ``P - K S K^T`` and likelihood, the model probabilities and the
+    combination into ``XU[p], PU[p]``."""
+    for p in range(L):
+        i, j = chosen_t[p], chosen_d[p]
+        mxi, mpi = MX[i], MP[i]
+        for q in range(r):
+            measure_polar(ci, cf, Hs, zs, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m, Hl, hz)
+            for a in range(m):
+                yv[a] = z[j, a] - zq[0, a]
+            if ang >= 0:
+                yv[ang] = wrap_angle(yv[ang])
+            _general_update(mxi, mpi, q, yv, Pzq, Pxq, np.int64(0), Rd, Rn, np.int64(0),
+                            np.bool_(False), n, m, xq, Pq, np.int64(0), W)
+            _corrected_mode(W, yv, m, xq, Pq, MX, MP, i, q, n, ll)
+        _posterior(C, i, r, ll)
         combine(C, i, MX, MP, i, r, n, XU, PU, p)
 
 
@@ -1942,9 +1994,9 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         measure_rows_all(Hc, Hv, zc, X, P, N, zp, Pzz, Pxz, n, m)
     if los:
         measure_los_rows(ci, Hf, Bl, Hl, zc, X, P, N, zp, Pzz, Pxz, n, m, e0, e1)
+    Hs = _fw(ws, of, (4, n))
+    zs = _fw(ws, of, (4,))
     if polar:
-        Hs = _fw(ws, of, (4, n))
-        zs = _fw(ws, of, (4,))
         state_map(ci, n, speed, yaw, Hs, zs)
         measure_polar_rows(ci, cf, Hs, zs, X, P, N, zp, Pzz, Pxz, n, m, Hl, zc)
     for i in range(N if not los and not h_rows and not polar else 0):
@@ -2106,7 +2158,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
             yv[ang] = wrap_angle(yv[ang])
         _general_update(X, P, i, yv, Pzz, Pxz, i, Rd, Rn, i if per_track else 0, per_track,
                         n, m, XU, PU, p, W)
-    if imm:
+    if imm and polar:
+        _imm_update_polar_pairs(ci, cf, chosen_t, chosen_d, L, z, MX, MP, C, r, n, m, ang, Hs,
+                                zs, Hl, zc, zq, Pzq, Pxq, yv, Rd, Rn, xq, Pq, W, ll, XU, PU)
+    elif imm:
         _imm_update_pairs(ci, cf, chosen_t, chosen_d, L, z, MX, MP, C, r, n, m, los, h_rows,
                           per_track, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, zq, Pzq, Pxq, yv, Rq, Rd,
                           Rn, xq, Pq, W, ll, XU, PU)

@@ -42,45 +42,55 @@ def measure_polar_rows(ci: np.ndarray, cf: np.ndarray, Hs: np.ndarray, zs: np.nd
                        X: np.ndarray, P: np.ndarray, N: int, zp: np.ndarray,
                        Pzz: np.ndarray, Pxz: np.ndarray, n: int, m: int, Hl: np.ndarray,
                        hz: np.ndarray) -> None:
-    """The EKF's prediction of every track ``X[i], P[i]`` into row ``i`` of the outputs:
-    ``s = Hs x + zs`` (:func:`~trackfw.fast.stages.state_map`), ``zp = h(s)``, and with
-    the track's own ``H = J(s) Hs`` (in ``Hl``), ``Pxz = P H^T`` and ``Pzz = H P H^T``
-    (``hz``: scratch of ``m``)."""
-    rmin = cf[CF_MIN_RANGE]
+    """:func:`measure_polar` of every track ``X[i], P[i]`` into row ``i`` of the
+    outputs, in one call."""
     for i in range(N):
-        s0, s1, s2, s3 = 0.0, 0.0, 0.0, 0.0
+        measure_polar(ci, cf, Hs, zs, X, P, i, zp, Pzz, Pxz, i, n, m, Hl, hz)
+
+
+@njit(inline="always")
+def measure_polar(ci: np.ndarray, cf: np.ndarray, Hs: np.ndarray, zs: np.ndarray,
+                  X: np.ndarray, P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray,
+                  Pxz: np.ndarray, o: int, n: int, m: int, Hl: np.ndarray,
+                  hz: np.ndarray) -> None:
+    """The EKF's prediction of ``X[i], P[i]`` into row ``o`` of the outputs: ``s = Hs x +
+    zs`` (:func:`~trackfw.fast.stages.state_map`), ``zp = h(s)``, and with the track's
+    own ``H = J(s) Hs`` (in ``Hl``), ``Pxz = P H^T`` and ``Pzz = H P H^T`` (``hz``:
+    scratch of ``m``)."""
+    rmin = cf[CF_MIN_RANGE]
+    s0, s1, s2, s3 = 0.0, 0.0, 0.0, 0.0
+    for b in range(n):
+        xb = X[i, b]
+        s0 += Hs[0, b] * xb
+        s1 += Hs[1, b] * xb
+        s2 += Hs[2, b] * xb
+        s3 += Hs[3, b] * xb
+    x, y, vx, vy = s0 + zs[0], s1 + zs[1], s2 + zs[2], s3 + zs[3]
+    r = math.hypot(x, y)
+    rc = max(r, rmin)
+    for j in range(m):
+        code = ci[CI_MEAS + j]
+        j2 = 0.0
+        j3 = 0.0
+        if code == POLAR_RANGE:
+            hz[j] = r
+            j0, j1 = x / rc, y / rc
+        elif code == POLAR_AZIMUTH:
+            hz[j] = math.atan2(y, x)
+            j0, j1 = -y / rc ** 2, x / rc ** 2
+        else:   # POLAR_RANGE_RATE: the clamped derivative within min_range_m
+            hz[j] = (x * vx + y * vy) / rc
+            cross = vx * y - vy * x
+            if r < rmin:
+                j0, j1 = vx / rc, vy / rc
+            else:
+                j0, j1 = y * cross / rc ** 3, -x * cross / rc ** 3
+            j2, j3 = x / rc, y / rc
         for b in range(n):
-            xb = X[i, b]
-            s0 += Hs[0, b] * xb
-            s1 += Hs[1, b] * xb
-            s2 += Hs[2, b] * xb
-            s3 += Hs[3, b] * xb
-        x, y, vx, vy = s0 + zs[0], s1 + zs[1], s2 + zs[2], s3 + zs[3]
-        r = math.hypot(x, y)
-        rc = max(r, rmin)
-        for j in range(m):
-            code = ci[CI_MEAS + j]
-            j2 = 0.0
-            j3 = 0.0
-            if code == POLAR_RANGE:
-                hz[j] = r
-                j0, j1 = x / rc, y / rc
-            elif code == POLAR_AZIMUTH:
-                hz[j] = math.atan2(y, x)
-                j0, j1 = -y / rc ** 2, x / rc ** 2
-            else:   # POLAR_RANGE_RATE: the clamped derivative within min_range_m
-                hz[j] = (x * vx + y * vy) / rc
-                cross = vx * y - vy * x
-                if r < rmin:
-                    j0, j1 = vx / rc, vy / rc
-                else:
-                    j0, j1 = y * cross / rc ** 3, -x * cross / rc ** 3
-                j2, j3 = x / rc, y / rc
-            for b in range(n):
-                Hl[j, b] = j0 * Hs[0, b] + j1 * Hs[1, b] + j2 * Hs[2, b] + j3 * Hs[3, b]
-        _measure_body(Hl, hz, X, P, i, zp, Pzz, Pxz, i, n, m)
-        for j in range(m):
-            zp[i, j] = hz[j]
+            Hl[j, b] = j0 * Hs[0, b] + j1 * Hs[1, b] + j2 * Hs[2, b] + j3 * Hs[3, b]
+    _measure_body(Hl, hz, X, P, i, zp, Pzz, Pxz, o, n, m)
+    for j in range(m):
+        zp[o, j] = hz[j]
 
 
 @njit

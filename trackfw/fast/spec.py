@@ -158,8 +158,6 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     ci[L.CI_MEAS:L.CI_MEAS + m] = sensor.ints
     ci[L.CI_ANGULAR] = -1
     if sensor.kernel == L.SENSOR_POLAR:
-        if motion.kernel == L.MOTION_IMM:
-            return Assembly(None, None, "an IMM with a polar sensor is not compiled")
         if errors is not None and errors.lane:
             return Assembly(None, None, "a polar sensor's own error states are not compiled")
         if L.POLAR_AZIMUTH in sensor.ints:
