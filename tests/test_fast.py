@@ -509,9 +509,9 @@ def test_compiled_tables_and_numpy_tables_mix(drives: dict) -> None:  # type: ig
 
 def test_a_users_own_component_takes_the_numpy_path() -> None:
     """A subclass that overrides a verb has no kernel (the kernel would not do what it
-    does); a component without one (PDA) sends the tracker to the numpy path, which
+    does); a component without one (JPDA) sends the tracker to the numpy path, which
     says why."""
-    from trackfw.association import ProbabilisticDataAssociation
+    from trackfw.association import JointProbabilisticDataAssociation
     from trackfw.motion import ConstantVelocity
 
     class SlowerVelocity(ConstantVelocity):
@@ -522,12 +522,12 @@ def test_a_users_own_component_takes_the_numpy_path() -> None:
     assert SlowerVelocity().kernel() is None
     paper = composed_tracker(["tracker=paper"])
     own = paper.model_copy(update={"motion": SlowerVelocity()})
-    pda = paper.model_copy(update={"associator": ProbabilisticDataAssociation(
+    jpda = paper.model_copy(update={"associator": JointProbabilisticDataAssociation(
         clutter_density=1e-3)})
     if available():   # without numba, that is the reason the tracker gives first
         assert own.path_for("lidar", "lidar", ("x", "y", "vx", "vy")).startswith(
             "numpy (no compiled kernel for the motion")
-        assert "associator" in pda.path_for("lidar", "lidar", ("x", "y", "vx", "vy"))
+        assert "associator" in jpda.path_for("lidar", "lidar", ("x", "y", "vx", "vy"))
     forced = paper.model_copy(update={"path": "numpy"})
     assert forced.path_for("lidar", "lidar", ("x", "y", "vx", "vy")) == "numpy (path='numpy')"
 
