@@ -593,6 +593,12 @@ POLAR_CONFIGS = [
     # an IMM: each mode's EKF at the mode's own state
     ["tracker=polar_radar", "motion=imm_cv_ct"],
     ["tracker=polar_radar", "motion=imm_ct_stationary", "management=m_of_n", "ego=exact"],
+    # the UKF: its weights at the defaults and at other alpha, kappa; under an IMM
+    ["tracker=polar_radar", "++tracker.sensors.radar.method=ukf"],
+    ["tracker=polar_radar", "++tracker.sensors.radar.method=ukf", "motion=ct",
+     "management=m_of_n", "ego=exact", "++tracker.sensors.radar.alpha=0.5",
+     "++tracker.sensors.radar.kappa=1.0"],
+    ["tracker=polar_radar", "++tracker.sensors.radar.method=ukf", "motion=imm_cv_ct"],
 ]
 
 
@@ -646,7 +652,9 @@ def _behind_frames(rng: np.random.Generator) -> list:  # type: ignore[type-arg]
 @pytest.mark.parametrize("overrides", [["tracker=polar_radar"],
                                        ["tracker=polar_radar", "management=m_of_n",
                                         "association=gnn_gate_first"],
-                                       ["tracker=polar_radar", "motion=imm_cv_ct"]],
+                                       ["tracker=polar_radar", "motion=imm_cv_ct"],
+                                       ["tracker=polar_radar",
+                                        "++tracker.sensors.radar.method=ukf"]],
                          ids=lambda o: " ".join(o))
 def test_the_polar_ekf_wraps_the_azimuth_on_both_paths(overrides: list[str]) -> None:
     """Across the azimuth's seam at +-pi the innovation is wrapped (cost, gate, NIS and
@@ -721,12 +729,15 @@ def test_compiled_pda_in_a_crowd_with_clutter(overrides: list[str]) -> None:
     assert seen["several_in_a_gate"] > 20 and seen["shared"] > 20, seen
 
 
-def test_the_polar_ukf_runs_the_numpy_path() -> None:
+def test_a_polar_radars_own_error_states_run_the_numpy_path() -> None:
     """What the compiled cycle does not have for a polar radar says so in path_for."""
-    ukf = composed_tracker(["tracker=polar_radar", "++tracker.sensors.radar.method=ukf"])
-    assert ukf.path_for("radar", "radar", POLAR3).startswith("numpy")
+    own = composed_tracker(["tracker=polar_radar", "+tracker.sensors.radar.error={_target_:"
+                            "trackfw.sensors.GaussMarkovError,columns:[range],variance:[0.2],"
+                            "time_constant_s:[1.0]}"])
+    path = own.path_for("radar", "radar", POLAR3)
+    assert path.startswith("numpy"), path
     if available():
-        assert "no compiled kernel for the sensor" in ukf.path_for("radar", "radar", POLAR3)
+        assert "a polar sensor's own error states" in path, path
         ekf = composed_tracker(["tracker=polar_radar"])
         assert ekf.path_for("radar", "radar", POLAR3) == "compiled"
         # no range: initiate cannot place a track, as on the numpy path

@@ -4,7 +4,7 @@
 has a compiled kernel: prediction (a single model or an IMM's mixing, mode-matched
 prediction and combination), ego compensation, the sensor's prediction (the linear
 sensor's, its diagonal noise or a range-dependent ``R_i`` per track and IMM mode; or the
-polar radar's EKF, :mod:`trackfw.fast.polar`, its azimuth's innovations wrapped), the
+polar radar's EKF or UKF, :mod:`trackfw.fast.polar`, its azimuth wrapped), the
 candidate pairs (all of them, or a spatial grid pre-gate with the gate's reach beyond
 ``dense_pair_limit`` pairs, as ``PairSet.near_pairs``), cost, gate, association (GNN in
 either gate order, cluster by cluster with the compiled assignment solver, NN, or PDA's
@@ -108,6 +108,7 @@ from trackfw.fast.layout import (
     REID_UNIQUE,
     SCRATCH,
     SENSOR_POLAR,
+    SENSOR_POLAR_UKF,
     VELOCITY_OVER_GROUND,
 )
 from trackfw.fast.lsap import linear_sum_assignment
@@ -930,11 +931,11 @@ def _imm_update_polar_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray
                             chosen_d: np.ndarray, L: int, z: np.ndarray, MX: np.ndarray,
                             MP: np.ndarray, C: np.ndarray, r: int, n: int, m: int, ang: int,
                             Hs: np.ndarray, zs: np.ndarray, Hl: np.ndarray, hz: np.ndarray,
-                            zq: np.ndarray, Pzq: np.ndarray, Pxq: np.ndarray,
+                            Up: np.ndarray, zq: np.ndarray, Pzq: np.ndarray, Pxq: np.ndarray,
                             yv: np.ndarray, Rd: np.ndarray, Rn: np.ndarray, xq: np.ndarray,
                             Pq: np.ndarray, W: np.ndarray, ll: np.ndarray, XU: np.ndarray,
                             PU: np.ndarray) -> None:
-    """:func:`_imm_update_pairs` for the polar radar's EKF: each mode's prediction at the
+    """:func:`_imm_update_pairs` for the polar radar (EKF or UKF): each mode's prediction at the
     mode's own state (``measure(modes)`` of the numpy path), its azimuth's innovation
     wrapped, the update ``P - K S K^T`` and likelihood, the model probabilities and the
     combination into ``XU[p], PU[p]``."""
@@ -942,7 +943,7 @@ def _imm_update_polar_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray
         i, j = chosen_t[p], chosen_d[p]
         mxi, mpi = MX[i], MP[i]
         for q in range(r):
-            measure_polar(ci, cf, Hs, zs, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m, Hl, hz)
+            measure_polar(ci, cf, Hs, zs, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m, Hl, hz, Up)
             for a in range(m):
                 yv[a] = z[j, a] - zq[0, a]
             if ang >= 0:
@@ -1986,8 +1987,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         for a in range(m):
             for b in range(n):
                 Hf[a, b] = Hl[a, b]
-    # the polar radar's EKF: h(s) and H = J(s) T per track, its azimuth column ``ang``
-    polar = ci[CI_SENSOR] == SENSOR_POLAR
+    # the polar radar (EKF: h(s) and H = J(s) T per track; UKF), its azimuth column ``ang``
+    polar = ci[CI_SENSOR] == SENSOR_POLAR or ci[CI_SENSOR] == SENSOR_POLAR_UKF
     ang = ci[CI_ANGULAR]
     h_rows = (not polar) and row_entries(Hf, m, n, Hc, Hv)   # H by its entries per row
     if h_rows and not los:
@@ -1996,9 +1997,10 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
         measure_los_rows(ci, Hf, Bl, Hl, zc, X, P, N, zp, Pzz, Pxz, n, m, e0, e1)
     Hs = _fw(ws, of, (4, n))
     zs = _fw(ws, of, (4,))
+    Up = _fw(ws, of, (6 if polar else 0, SCRATCH, SCRATCH))   # the UKF's scratch
     if polar:
         state_map(ci, n, speed, yaw, Hs, zs)
-        measure_polar_rows(ci, cf, Hs, zs, X, P, N, zp, Pzz, Pxz, n, m, Hl, zc)
+        measure_polar_rows(ci, cf, Hs, zs, X, P, N, zp, Pzz, Pxz, n, m, Hl, zc, Up)
     for i in range(N if not los and not h_rows and not polar else 0):
         measure(Hf, zc, X, P, i, zp, Pzz, Pxz, i, n, m)
     # the sensor noise: N_S shared (Rn[0]), or R_i per track at its predicted position
@@ -2160,7 +2162,8 @@ def run_cycle(ci: np.ndarray, cf: np.ndarray, Fin: np.ndarray, Iin: np.ndarray,
                         n, m, XU, PU, p, W)
     if imm and polar:
         _imm_update_polar_pairs(ci, cf, chosen_t, chosen_d, L, z, MX, MP, C, r, n, m, ang, Hs,
-                                zs, Hl, zc, zq, Pzq, Pxq, yv, Rd, Rn, xq, Pq, W, ll, XU, PU)
+                                zs, Hl, zc, Up, zq, Pzq, Pxq, yv, Rd, Rn, xq, Pq, W, ll, XU,
+                                PU)
     elif imm:
         _imm_update_pairs(ci, cf, chosen_t, chosen_d, L, z, MX, MP, C, r, n, m, los, h_rows,
                           per_track, e0, e1, Bl, Hf, Hl, Hc, Hv, zc, zq, Pzq, Pxq, yv, Rq, Rd,

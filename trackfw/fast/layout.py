@@ -17,7 +17,7 @@ POLAR_RANGE, POLAR_AZIMUTH, POLAR_RANGE_RATE = 0, 1, 2
 MOTION_CV, MOTION_CA, MOTION_CT, MOTION_STATIONARY, MOTION_IMM = 1, 2, 3, 4, 9
 NOISE_SENSOR, NOISE_CONTINUOUS, NOISE_DISCRETE = 0, 1, 2
 EGO_NONE, EGO_PAPER, EGO_EXACT = 0, 1, 2
-SENSOR_LINEAR, SENSOR_POLAR = 1, 2
+SENSOR_LINEAR, SENSOR_POLAR, SENSOR_POLAR_UKF = 1, 2, 3   # the polar radar: EKF, UKF
 COST_MAHALANOBIS, COST_NLL = 1, 2
 COV_PREDICTED, COV_INNOVATION = 0, 1
 GATE_CHI2, GATE_EUCLIDEAN = 1, 2
@@ -76,8 +76,8 @@ CI_LERR_FRAME = CI_LERR_COL + MAX_ERR   # ERR_FRAME_*
 CI_LERR_PAIRS = CI_LERR_FRAME + 1   # 2 x 4: (along, across) of the d, rows of x-, y-like
 CI_REID = CI_LERR_PAIRS + 8   # M-of-N's re-identification of lost moving tracks: REID_*
 CI_CONFIRM_GATE = CI_REID + 1   # M-of-N's confirmation gate: 1 on, 0 off
-CI_SENSOR = CI_CONFIRM_GATE + 1   # SENSOR_LINEAR, or SENSOR_POLAR (CI_MEAS then holds the
-                     # index in POLAR_COLUMNS of each measured column)
+CI_SENSOR = CI_CONFIRM_GATE + 1   # SENSOR_LINEAR, or SENSOR_POLAR(_UKF) (CI_MEAS then
+                     # holds the index in POLAR_COLUMNS of each measured column)
 CI_ANGULAR = CI_SENSOR + 1   # measurement column of an angle (its innovation wrapped), -1
 CI_LEN = CI_ANGULAR + 1
 
@@ -118,7 +118,9 @@ CF_MIN_RANGE = CF_CONFIRM_MAX_SPEED + 1   # the polar sensor's min_range_m
 CF_PDA_CLUTTER = CF_MIN_RANGE + 1   # PDA's clutter_density
 CF_PDA_PD = CF_PDA_CLUTTER + 1   # its detection_probability
 CF_PDA_PG = CF_PDA_PD + 1   # its gate_probability
-CF_LEN = CF_PDA_PG + 1
+CF_UKF = CF_PDA_PG + 1   # 4: the polar UKF's weights Wm[0], Wc[0], the others' 1/(2c),
+                         # and the spread c (sigma points at s +- sqrt(c) L[:, k])
+CF_LEN = CF_UKF + 4
 
 # -- the packed track table: one float64 and one int64 row per track ----------------------
 # floats: x (n), P (n n), born_t, last_hit_t, mode_x (r n), mode_P (r n n), mode_prob (r)

@@ -19,7 +19,8 @@ sensor (linear)    s index of each measured column       R diagonal (m), unmeasu
                                                          azimuth_noise_var,
                                                          azimuth_rate_noise_var
 sensor (polar)     polar index of each measured column   R diagonal (m), unmeasured_var,
-                   (range 0, azimuth 1, range_rate 2)    0, 0, min_range_m
+                   (range 0, azimuth 1, range_rate 2)    0, 0, min_range_m, the UKF's
+                                                         Wm[0], Wc[0], 1/(2c), c
 cost               covariance (0 predicted, 1 innov.)    --
 gate               covariance                            threshold (gamma, or metres)
 associator         gate order (GNN: 0 after, 1 before)   PDA: clutter_density,
@@ -157,12 +158,13 @@ def assemble(*, motion: KernelSpec | None, ego: KernelSpec | None,
     ci[L.CI_SENSOR] = sensor.kernel
     ci[L.CI_MEAS:L.CI_MEAS + m] = sensor.ints
     ci[L.CI_ANGULAR] = -1
-    if sensor.kernel == L.SENSOR_POLAR:
+    if sensor.kernel in (L.SENSOR_POLAR, L.SENSOR_POLAR_UKF):
         if errors is not None and errors.lane:
             return Assembly(None, None, "a polar sensor's own error states are not compiled")
         if L.POLAR_AZIMUTH in sensor.ints:
             ci[L.CI_ANGULAR] = sensor.ints.index(L.POLAR_AZIMUTH)
         cf[L.CF_MIN_RANGE] = sensor.floats[m + 3]
+        cf[L.CF_UKF:L.CF_UKF + 4] = sensor.floats[m + 4:m + 8]
     cf[L.CF_R:L.CF_R + m] = sensor.floats[:m]
     cf[L.CF_UNMEASURED_VAR] = sensor.floats[m]
     cf[L.CF_AZIMUTH_VAR], cf[L.CF_AZIMUTH_RATE_VAR] = sensor.floats[m + 1:m + 3]

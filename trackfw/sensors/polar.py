@@ -216,22 +216,25 @@ class PolarRadar(SensorModel):
         return (measures.index("azimuth"),) if "azimuth" in measures else ()
 
     def kernel(self, measures: tuple[str, ...]) -> KernelSpec | None:
-        """The EKF's compiled kernel (``trackfw.fast``): each measured column's index in
-        ``POLAR_COLUMNS``, the noise diagonal, ``unmeasured_var`` and ``min_range_m``.
-        None for the UKF (not compiled), for frames without both range and azimuth
-        (:meth:`initiate` refuses them) and for a subclass that changes a verb. Bad
-        columns raise as :meth:`measure` does."""
-        if self.method != "ekf" or not unchanged_verbs(self, PolarRadar, (
-                "measure", "initiate", "process_noise")):
+        """The compiled kernel of the EKF or the UKF (``trackfw.fast``): each measured
+        column's index in ``POLAR_COLUMNS``, the noise diagonal, ``unmeasured_var``,
+        ``min_range_m`` and the UKF's weights ``Wm[0]``, ``Wc[0]``, ``1 / (2 c)`` and its
+        spread ``c`` (:func:`merwe_weights`). None for frames without both range and
+        azimuth (:meth:`initiate` refuses them) and for a subclass that changes a verb.
+        Bad columns raise as :meth:`measure` does."""
+        if not unchanged_verbs(self, PolarRadar, ("measure", "initiate", "process_noise")):
             return None
         self._R(measures)
         if ("range" not in measures or "azimuth" not in measures
                 or len(set(measures)) != len(measures)):
             return None
-        return KernelSpec(kernels.SENSOR_POLAR,
+        Wm, Wc, c = merwe_weights(4, self.alpha, self.beta, self.kappa)
+        return KernelSpec(kernels.SENSOR_POLAR if self.method == "ekf"
+                          else kernels.SENSOR_POLAR_UKF,
                           ints=tuple(POLAR_COLUMNS.index(c) for c in measures),
                           floats=(*self.measurement_noise_var, self.unmeasured_var, 0.0, 0.0,
-                                  self.min_range_m))
+                                  self.min_range_m, float(Wm[0]), float(Wc[0]), float(Wm[1]),
+                                  c))
 
     def measure(self, s: Array, Ps: Array, measures: tuple[str, ...]) -> MeasurementPrediction:
         """Predicted polar measurements of ``N`` tracks (EKF or UKF).
