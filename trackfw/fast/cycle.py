@@ -943,7 +943,8 @@ def _imm_update_polar_pairs(ci: np.ndarray, cf: np.ndarray, chosen_t: np.ndarray
         i, j = chosen_t[p], chosen_d[p]
         mxi, mpi = MX[i], MP[i]
         for q in range(r):
-            measure_polar(ci, cf, Hs, zs, mxi, mpi, q, zq, Pzq, Pxq, 0, n, m, Hl, hz, Up)
+            measure_polar(ci, cf, Hs, zs, mxi, mpi, q, zq, Pzq, Pxq, np.int64(0), n, m, Hl, hz,
+                          Up)
             for a in range(m):
                 yv[a] = z[j, a] - zq[0, a]
             if ang >= 0:

@@ -53,7 +53,7 @@ def measure_polar_rows(ci: np.ndarray, cf: np.ndarray, Hs: np.ndarray, zs: np.nd
         measure_polar(ci, cf, Hs, zs, X, P, i, zp, Pzz, Pxz, i, n, m, Hl, hz, U)
 
 
-@njit(inline="always")
+@njit(refcounts=False)
 def measure_polar(ci: np.ndarray, cf: np.ndarray, Hs: np.ndarray, zs: np.ndarray,
                   X: np.ndarray, P: np.ndarray, i: int, zp: np.ndarray, Pzz: np.ndarray,
                   Pxz: np.ndarray, o: int, n: int, m: int, Hl: np.ndarray,
@@ -145,7 +145,7 @@ def measure_ukf(ci: np.ndarray, cf: np.ndarray, Hs: np.ndarray, zs: np.ndarray,
                     acc += HP[a, k] * Hs[b, k]
             Ps[a, b] = acc
             Psz[a, b] = c * acc
-    cholesky(Psz, L, 4)
+    cholesky(Psz, L, np.int64(4))
     for k in range(4):          # sigma points: s, s + L[:, k], s - L[:, k]
         for a in range(4):
             sig[1 + k, a] = sig[0, a] + L[a, k]
@@ -185,8 +185,8 @@ def measure_ukf(ci: np.ndarray, cf: np.ndarray, Hs: np.ndarray, zs: np.ndarray,
             for p in range(1, 9):
                 acc += wi * sig[p, a] * Z[p, j]
             Psz[j, a] = acc
-    cholesky(Ps, L, 4)
-    solve_right_chol(Psz, L, sig, m, 4)     # G^T = Psz^T Ps^-1 (m, 4)
+    cholesky(Ps, L, np.int64(4))
+    solve_right_chol(Psz, L, sig, m, np.int64(4))   # G^T = Psz^T Ps^-1 (m, 4)
     for r in range(n):          # Pxz = P Hs^T G = (Hs P)^T G
         for j in range(m):
             acc = 0.0
