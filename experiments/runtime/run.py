@@ -247,10 +247,14 @@ def calibrate(impls: dict[str, Implementation], settings: Settings,
     models = {}
     for name, impl in impls.items():
         mem, sec, sizes = [], [], []
-        # one untimed cycle first: a compiled implementation's first call loads (with an
-        # empty numba cache: compiles) it, minutes that are not a cycle's cost
-        impl.cycle(impl.prepare(make_scene(10, seed, settings.process_noise_var,
-                                           settings.measurement_noise_var)))
+        # untimed cycles first, at N = 10 and at the first calibration size: a compiled
+        # implementation's first call of each driver it reaches (the reference driver at
+        # N = 10; run_cycle past the pair limit) loads it, with an empty numba cache
+        # compiles it, minutes that are not a cycle's cost (timed, they made the
+        # estimate skip trackfw at N = 1000 and 10 000)
+        for n in (10, CALIBRATION_SIZES[name][0]):
+            impl.cycle(impl.prepare(make_scene(n, seed, settings.process_noise_var,
+                                               settings.measurement_noise_var)))
         for n in CALIBRATION_SIZES[name]:
             scene = make_scene(n, seed, settings.process_noise_var,
                                settings.measurement_noise_var)
