@@ -197,6 +197,12 @@ CONFIGS = [
      "{_target_:trackfw.sensors.GaussMarkovError,frame:angular,columns:[x,y,vx,vy],"
      "variance:[0.2,0.0001,0.1,0.0002],time_constant_s:[1.0,2.0,1.5,1.2],"
      "association_margin:0.0}"],
+    # PDA (every gated detection weighted; M-of-N's min_hit_probability on its miss weight)
+    ["association=pda"],
+    ["association=pda", "management=m_of_n", "ego=exact",
+     "++tracker.manager.min_hit_probability=0.6"],
+    ["association=pda", "motion=ct", "velocity=relative_rate",
+     "++tracker.associator.detection_probability=1.0"],
 ]
 
 
@@ -599,6 +605,8 @@ POLAR_CONFIGS = [
      "management=m_of_n", "ego=exact", "++tracker.sensors.radar.alpha=0.5",
      "++tracker.sensors.radar.kappa=1.0"],
     ["tracker=polar_radar", "++tracker.sensors.radar.method=ukf", "motion=imm_cv_ct"],
+    # PDA's combined innovation with the wrapped azimuth
+    ["tracker=polar_radar", "association=pda"],
 ]
 
 
@@ -666,28 +674,6 @@ def test_the_polar_ekf_wraps_the_azimuth_on_both_paths(overrides: list[str]) -> 
     tracker = composed_tracker(overrides)
     ids = _ids_on_both_paths(tracker, frames)
     assert all(i == ids[-1] for i in ids[2:]) and len(ids[-1]) == 1, ids
-
-
-#: PDA (every gated detection weighted; M-of-N's min_hit_probability on its miss weight)
-PDA_CONFIGS = [
-    ["association=pda"],
-    ["association=pda", "management=m_of_n", "ego=exact",
-     "++tracker.manager.min_hit_probability=0.6"],
-    ["association=pda", "motion=ct", "velocity=relative_rate",
-     "++tracker.associator.detection_probability=1.0"],
-]
-
-
-@pytest.mark.parametrize("overrides", PDA_CONFIGS, ids=lambda o: " ".join(o))
-def test_compiled_pda_equals_numpy_on_drives(overrides: list[str], drives: dict) -> None:  # type: ignore[type-arg]
-    tracker = composed_tracker(overrides)
-    for scenario, frames in drives.items():
-        assert compare_on_frames(tracker, frames, f"{overrides} {scenario}") > 0
-
-
-def test_compiled_pda_with_the_polar_ekf_equals_numpy(polar_drives: dict) -> None:  # type: ignore[type-arg]
-    tracker = composed_tracker(["tracker=polar_radar", "association=pda"])
-    assert compare_on_frames(tracker, polar_drives["bend"], "polar pda bend") > 0
 
 
 @pytest.mark.parametrize("overrides", [["association=pda"],
